@@ -1,0 +1,82 @@
+# jetsim (engine/) and, later, jetsweep (runner/). `make help` lists the targets.
+CC      := gcc
+PKGS    := hdf5 inih gsl
+CFLAGS  ?= -O2 -g
+CFLAGS  += -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -fopenmp \
+           $(shell pkg-config --cflags $(PKGS) 2>/dev/null) -I/usr/include/hdf5/serial
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
+LDFLAGS += -fopenmp
+BUILD   ?= build
+BIN     ?= bin
+
+ENGINE_SRC := $(filter-out engine/main.c,$(wildcard engine/*.c))
+ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
+TEST_SRC   := $(wildcard tests/test_*.c)
+TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
+
+.PHONY: all deps test test-unit asan validate bench demo format format-check clean help
+
+all: $(BIN)/jetsim
+
+help:
+	@echo "make            build bin/jetsim"
+	@echo "make test       install missing packages, build, run the unit tests, the"
+	@echo "                ASan+UBSan build of them, the LIGGGHTS cross-checks and the format check"
+	@echo "make demo       install missing packages, build, run the default demo scene"
+	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
+	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS on a tube packing"
+	@echo "make format     clang-format the sources"
+
+deps:
+	@bash .ci/install-deps
+
+$(BUILD)/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(BUILD)/libjetsim.a: $(ENGINE_OBJ)
+	ar rcs $@ $^
+
+$(BIN)/jetsim: $(BUILD)/engine/main.o $(BUILD)/libjetsim.a
+	@mkdir -p $(BIN)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/tests/%.o: CFLAGS += -Iengine
+$(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libjetsim.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
+
+test-unit: $(BIN)/jetsim $(BUILD)/unit_tests
+	JETSIM=$(abspath $(BIN)/jetsim) $(BUILD)/unit_tests --jobs 2
+
+# The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer.
+asan:
+	$(MAKE) BUILD=build-asan BIN=build-asan/bin \
+	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
+	  LDFLAGS="-fsanitize=address,undefined" test-unit
+
+validate: $(BIN)/jetsim
+	bash tests/validate/run.sh $(BIN)/jetsim
+
+test: deps
+	$(MAKE) all
+	$(MAKE) format-check
+	$(MAKE) test-unit
+	$(MAKE) asan
+	$(MAKE) validate
+
+bench: deps $(BIN)/jetsim
+	bash tests/bench/run.sh $(BIN)/jetsim
+
+demo: deps $(BIN)/jetsim
+	bash tests/demo.sh $(BIN)/jetsim
+
+format:
+	clang-format -i engine/*.c engine/*.h tests/*.c tests/*.h
+
+format-check:
+	@clang-format --dry-run --Werror engine/*.c engine/*.h tests/*.c tests/*.h && echo "format: ok"
+
+clean:
+	rm -rf build build-asan bin
+
+-include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BUILD)/engine/main.d

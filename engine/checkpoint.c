@@ -1,0 +1,330 @@
+#include "checkpoint.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "h5io.h"
+#include "keys.h"
+#include "output.h"
+
+static const char PREFIX[] = "checkpoint_";
+
+/* The keys that decide the physics: a checkpoint only resumes under the same ones. */
+static char *fingerprint(const js_config *cfg) { return js_config_text(cfg, true); }
+
+/* Pair histories that are not zero, as (id_i, id_j) and shear of i against j. */
+static js_status write_pairs(hid_t f, const js_sim *sim, js_error *err) {
+  const js_neighbors *nb = &sim->nb;
+  long count = 0;
+  if (nb->with_shear)
+    for (int k = 0; k < nb->n_pairs; k++)
+      if (nb->shear[k][0] != 0.0 || nb->shear[k][1] != 0.0 || nb->shear[k][2] != 0.0) count++;
+  int *ids = malloc((size_t)(count + 1) * 2 * sizeof(int));
+  double *shear = malloc((size_t)(count + 1) * 3 * sizeof(double));
+  if (!ids || !shear) {
+    free(ids), free(shear);
+    return js_error_set(err, JS_ERR_NOMEM, "out of memory writing a checkpoint");
+  }
+  long c = 0;
+  for (int i = 0; nb->with_shear && i < sim->p.n; i++)
+    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+      const double *s = nb->shear[k];
+      if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0) continue;
+      ids[2 * c] = sim->p.id[i];
+      ids[2 * c + 1] = sim->p.id[nb->partner[k]];
+      memcpy(shear + 3 * c, s, sizeof(js_vec3));
+      c++;
+    }
+  js_status st = js_h5_write_ints(f, "pair_ids", ids, count, 2, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "pair_shear", shear, count, 3, err);
+  free(ids), free(shear);
+  return st;
+}
+
+static js_status write_walls(hid_t f, const js_sim *sim, js_error *err) {
+  js_status st = JS_OK;
+  for (int k = 0; st == JS_OK && k < sim->walls.n; k++) {
+    const js_wall *w = &sim->walls.w[k];
+    char name[64];
+    snprintf(name, sizeof name, "wall_%02d", k);
+    hid_t g = H5Gcreate2(f, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /%s", name);
+    double state[13];
+    memcpy(state, w->origin, 3 * sizeof(double));
+    memcpy(state + 3, w->moved, 3 * sizeof(double));
+    memcpy(state + 6, w->velocity, 3 * sizeof(double));
+    state[9] = w->t_off;
+    state[10] = w->active;
+    state[11] = w->work;
+    state[12] = 0;
+    st = js_h5_write_doubles(g, "state", state, 13, 1, err);
+    if (st == JS_OK) st = js_h5_attr_string(g, "name", w->name, err);
+    if (st == JS_OK && w->shear) st = js_h5_write_doubles(g, "shear", &w->shear[0][0], sim->p.n, 3, err);
+    H5Gclose(g);
+  }
+  return st;
+}
+
+static js_status write_grains(hid_t f, const js_sim *sim, js_error *err) {
+  const js_particles *p = &sim->p;
+  long n = p->n;
+  js_status st = js_h5_write_ints(f, "id", p->id, n, 1, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "x", &p->x[0][0], n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "v", &p->v[0][0], n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "w", &p->w[0][0], n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "f", &p->f[0][0], n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "t", &p->t[0][0], n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "x_ref", &p->x_ref[0][0], n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "radius", p->radius, n, 1, err);
+  return st;
+}
+
+/* Deletes all but the newest keep checkpoints. */
+static void prune(const char *dir, int keep);
+
+js_status js_checkpoint_write(const char *dir, const js_sim *sim, const js_series *series,
+                              const js_run_progress *progress, int keep, js_error *err) {
+  char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
+  snprintf(path, sizeof path, "%s/%s%012ld.h5", dir, PREFIX, sim->step);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  char *fp = fingerprint(&sim->cfg);
+  if (!fp) return js_error_set(err, JS_ERR_NOMEM, "out of memory writing a checkpoint");
+  hid_t f = js_h5_create(tmp, err);
+  if (f < 0) {
+    free(fp);
+    return JS_ERR_IO;
+  }
+  js_status st = js_h5_attr_string(f, "fingerprint", fp, err);
+  free(fp);
+  if (st == JS_OK) st = js_h5_attr_long(f, "step", sim->step, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "n_grains", sim->p.n, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "rebuilds", sim->nb.rebuilds, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "energy0", sim->energy0, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "available", sim->available, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "energy_floor", sim->energy_floor, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", progress->n_snapshots, err);
+  if (st == JS_OK)
+    st = js_h5_write_doubles(f, "snapshot_times", progress->snapshot_times, progress->n_snapshots, 1, err);
+  if (st == JS_OK) st = write_grains(f, sim, err);
+  if (st == JS_OK) st = write_pairs(f, sim, err);
+  if (st == JS_OK) st = write_walls(f, sim, err);
+  if (st == JS_OK) st = js_output_series(f, series, err);
+  if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
+  if (st == JS_OK && rename(tmp, path) != 0)
+    st = js_error_set(err, JS_ERR_IO, "%s: cannot rename: %s", tmp, strerror(errno));
+  if (st != JS_OK) {
+    unlink(tmp);
+    return st;
+  }
+  prune(dir, keep);
+  return JS_OK;
+}
+
+/* Checkpoint file names in dir, newest (highest step) first. Returns the count (<= max). */
+static int list_checkpoints(const char *dir, char names[][64], int max) {
+  DIR *d = opendir(dir);
+  if (!d) return 0;
+  int n = 0;
+  struct dirent *e;
+  while ((e = readdir(d)) && n < max) {
+    size_t len = strlen(e->d_name);
+    if (strncmp(e->d_name, PREFIX, sizeof PREFIX - 1) != 0 || len < 4 || len >= 64 ||
+        strcmp(e->d_name + len - 3, ".h5") != 0)
+      continue;
+    strcpy(names[n++], e->d_name);
+  }
+  closedir(d);
+  /* zero-padded steps: names sort as numbers */
+  for (int i = 1; i < n; i++)
+    for (int j = i; j > 0 && strcmp(names[j], names[j - 1]) > 0; j--) {
+      char t[64];
+      strcpy(t, names[j]), strcpy(names[j], names[j - 1]), strcpy(names[j - 1], t);
+    }
+  return n;
+}
+
+enum { MAX_LISTED = 1024 };
+
+static void prune(const char *dir, int keep) {
+  char (*names)[64] = malloc(MAX_LISTED * sizeof *names);
+  if (!names) return;
+  int n = list_checkpoints(dir, names, MAX_LISTED);
+  for (int i = keep; i < n; i++) {
+    char path[2 * JS_PATH_MAX];
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    unlink(path);
+  }
+  free(names);
+}
+
+void js_checkpoint_remove_all(const char *dir) { prune(dir, 0); }
+
+js_status js_checkpoint_newest(const char *dir, char *path, size_t len, js_error *err) {
+  char (*names)[64] = malloc(MAX_LISTED * sizeof *names);
+  if (!names) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  int n = list_checkpoints(dir, names, MAX_LISTED);
+  js_status st = js_error_set(err, JS_ERR_IO, "%s: no checkpoint to resume from", dir);
+  for (int i = 0; i < n; i++) {
+    snprintf(path, len, "%s/%s", dir, names[i]);
+    js_error ignored;
+    hid_t f = js_h5_open(path, &ignored);
+    if (f < 0) continue; /* unreadable (e.g. cut by a crash): try the previous one */
+    long step;
+    js_status ok = js_h5_get_attr_long(f, "step", &step, &ignored);
+    H5Fclose(f);
+    if (ok == JS_OK) {
+      st = JS_OK;
+      break;
+    }
+  }
+  free(names);
+  return st;
+}
+
+static js_status read_pairs(hid_t f, js_sim *sim, js_error *err) {
+  long count = js_h5_rows(f, "pair_ids");
+  if (count < 0) return js_error_set(err, JS_ERR_IO, "checkpoint: pair histories missing");
+  if (count == 0) return JS_OK;
+  if (!sim->nb.with_shear)
+    return js_error_set(err, JS_ERR_IO, "checkpoint: has pair histories but no tangential forces");
+  int *ids = malloc((size_t)count * 2 * sizeof(int));
+  double *shear = malloc((size_t)count * 3 * sizeof(double));
+  int *index_of_id = malloc((size_t)sim->p.n * sizeof(int));
+  js_status st = (!ids || !shear || !index_of_id) ? js_error_set(err, JS_ERR_NOMEM, "out of memory") : JS_OK;
+  if (st == JS_OK) st = js_h5_read_ints(f, "pair_ids", ids, count, 2, err);
+  if (st == JS_OK) st = js_h5_read_doubles(f, "pair_shear", shear, count, 3, err);
+  if (st == JS_OK) {
+    for (int i = 0; i < sim->p.n; i++) index_of_id[sim->p.id[i]] = i;
+    for (long c = 0; st == JS_OK && c < count; c++) {
+      int a = ids[2 * c], b = ids[2 * c + 1];
+      if (a < 0 || b < 0 || a >= sim->p.n || b >= sim->p.n) {
+        st = js_error_set(err, JS_ERR_IO, "checkpoint: bad grain id in pair histories");
+        break;
+      }
+      bool flipped;
+      int k = js_neighbors_find(&sim->nb, index_of_id[a], index_of_id[b], &flipped);
+      if (k < 0) {
+        st = js_error_set(err, JS_ERR_IO, "checkpoint: pair %d-%d is not in the rebuilt list", a, b);
+        break;
+      }
+      double sign = flipped ? -1.0 : 1.0;
+      for (int d = 0; d < 3; d++) sim->nb.shear[k][d] = sign * shear[3 * c + d];
+    }
+  }
+  free(ids), free(shear), free(index_of_id);
+  return st;
+}
+
+static js_status read_walls(hid_t f, js_sim *sim, js_error *err) {
+  js_status st = JS_OK;
+  for (int k = 0; st == JS_OK && k < sim->walls.n; k++) {
+    js_wall *w = &sim->walls.w[k];
+    char name[64];
+    snprintf(name, sizeof name, "wall_%02d", k);
+    if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+      return js_error_set(err, JS_ERR_IO, "checkpoint: wall '%s' missing", w->name);
+    hid_t g = H5Gopen2(f, name, H5P_DEFAULT);
+    double state[13];
+    st = js_h5_read_doubles(g, "state", state, 13, 1, err);
+    if (st == JS_OK) {
+      memcpy(w->origin, state, 3 * sizeof(double));
+      memcpy(w->moved, state + 3, 3 * sizeof(double));
+      memcpy(w->velocity, state + 6, 3 * sizeof(double));
+      w->t_off = state[9];
+      w->active = state[10] != 0.0;
+      w->work = state[11];
+    }
+    H5Gclose(g);
+  }
+  return st;
+}
+
+static js_status read_wall_shear(hid_t f, js_sim *sim, js_error *err) {
+  js_status st = JS_OK;
+  for (int k = 0; st == JS_OK && k < sim->walls.n; k++) {
+    js_wall *w = &sim->walls.w[k];
+    if (!w->shear) continue;
+    char name[64];
+    snprintf(name, sizeof name, "wall_%02d", k);
+    hid_t g = H5Gopen2(f, name, H5P_DEFAULT);
+    st = js_h5_read_doubles(g, "shear", &w->shear[0][0], sim->p.n, 3, err);
+    H5Gclose(g);
+  }
+  return st;
+}
+
+static js_status read_series(hid_t f, js_series *series, js_error *err) {
+  hid_t g = H5Gopen2(f, "series", H5P_DEFAULT);
+  if (g < 0) return js_error_set(err, JS_ERR_IO, "checkpoint: /series missing");
+  long rows = js_h5_rows(g, js_series_name(JS_COL_T));
+  js_status st = rows < 0 ? js_error_set(err, JS_ERR_IO, "checkpoint: /series/t missing")
+                          : js_series_reserve(series, rows, err);
+  for (int c = 0; st == JS_OK && c < JS_N_COLS; c++)
+    st = js_h5_read_doubles(g, js_series_name(c), series->col[c], rows, 1, err);
+  if (st == JS_OK) series->n = rows;
+  H5Gclose(g);
+  return st;
+}
+
+js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim,
+                             js_series *series, js_run_progress *progress, js_error *err) {
+  memset(sim, 0, sizeof *sim);
+  hid_t f = js_h5_open(path, err);
+  if (f < 0) return JS_ERR_IO;
+  char *saved = NULL, *fp = fingerprint(cfg);
+  long n = 0, step = 0, rebuilds = 0, n_snap = 0;
+  js_status st = fp ? js_h5_get_attr_string(f, "fingerprint", &saved, err)
+                    : js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  if (st == JS_OK && strcmp(saved, fp) != 0)
+    st = js_error_set(err, JS_ERR_INPUT,
+                      "%s was written for other scene keys than these (only run.time and "
+                      "output.* may change on --resume)",
+                      path);
+  free(saved), free(fp);
+  if (st == JS_OK) st = js_h5_get_attr_long(f, "n_grains", &n, err);
+  if (st == JS_OK) st = js_h5_get_attr_long(f, "step", &step, err);
+  if (st == JS_OK) st = js_h5_get_attr_long(f, "rebuilds", &rebuilds, err);
+  if (st == JS_OK) st = js_h5_get_attr_long(f, "n_snapshots", &n_snap, err);
+  if (st == JS_OK && (n_snap < 0 || n_snap > (long)(sizeof progress->snapshot_times / sizeof(double))))
+    st = js_error_set(err, JS_ERR_IO, "checkpoint: bad snapshot count");
+  if (st == JS_OK) st = js_sim_create_empty(sim, cfg, (int)n, err);
+  if (st == JS_OK) {
+    js_particles *p = &sim->p;
+    p->n = (int)n;
+    st = js_h5_read_ints(f, "id", p->id, n, 1, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "x", &p->x[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "v", &p->v[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "w", &p->w[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "f", &p->f[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "t", &p->t[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "x_ref", &p->x_ref[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "radius", p->radius, n, 1, err);
+    for (int i = 0; st == JS_OK && i < p->n; i++) js_particles_set_mass(p, i, cfg->grain.density);
+  }
+  if (st == JS_OK) st = js_h5_get_attr_double(f, "energy0", &sim->energy0, err);
+  if (st == JS_OK) st = js_h5_get_attr_double(f, "available", &sim->available, err);
+  if (st == JS_OK) st = js_h5_get_attr_double(f, "energy_floor", &sim->energy_floor, err);
+  if (st == JS_OK) st = read_walls(f, sim, err);
+  if (st == JS_OK) {
+    sim->step = step;
+    st = js_neighbors_build_from_ref(&sim->nb, &sim->p, sim->skin, sim->d.r_max, err);
+    sim->nb.rebuilds = rebuilds;
+  }
+  if (st == JS_OK) {
+    js_walls_build(&sim->walls, sim->p.x_ref, sim->p.radius, sim->p.n, sim->skin, true);
+    st = read_wall_shear(f, sim, err);
+  }
+  if (st == JS_OK) st = read_pairs(f, sim, err);
+  if (st == JS_OK) st = read_series(f, series, err);
+  if (st == JS_OK) {
+    progress->n_snapshots = (int)n_snap;
+    st = js_h5_read_doubles(f, "snapshot_times", progress->snapshot_times, n_snap, 1, err);
+  }
+  H5Fclose(f);
+  if (st != JS_OK) js_error_prefix(err, "%s", path);
+  return st;
+}

@@ -1,0 +1,115 @@
+#pragma once
+/* The resolved configuration of one run: every scene key, in SI units. Filled from the key
+ * table's defaults, then the scene file, then --set overrides (keys.c, scene.c). */
+
+#include <stdbool.h>
+
+enum { JS_PATH_MAX = 1024, JS_SCENE_TEXT_MAX = 1 << 20 };
+
+typedef enum { JS_COHESION_SJKR2 = 0, JS_COHESION_SJKR = 1 } js_cohesion_model;
+typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1 } js_init_mode;
+typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
+
+/* Material of one body; for walls a NaN field means "same as the grain" (resolved by
+ * js_config_resolve_wall_material). */
+typedef struct {
+  double youngs_modulus;   /* Pa */
+  double poisson_ratio;    /* 1 */
+  double restitution;      /* 1, pair value e for contacts with this body */
+  double friction;         /* 1, sliding friction mu_s */
+  double rolling_friction; /* 1, CDT mu_r */
+  double cohesion;         /* J/m^3, k_CED */
+} js_material;
+
+typedef struct {
+  double diameter;      /* m, mean grain diameter */
+  double radius_spread; /* 1, radii uniform in R*(1 +- spread) */
+  double density;       /* kg/m^3 */
+  double char_velocity; /* m/s, V in the Hooke stiffness */
+  js_material mat;
+} js_grain_config;
+
+typedef struct {
+  double kt_to_kn;          /* k_t / k_n */
+  bool tangential_damping;  /* gamma_t = gamma_n (true) or 0 */
+  bool limit_force;         /* clip attractive normal force to 0 */
+  js_cohesion_model cohesion_model;
+} js_contact_config;
+
+typedef struct {
+  bool enabled;
+  double point[3];    /* m, a point of the plane at t = 0 */
+  double normal[3];   /* unit after resolve, points to the grains' side */
+  double velocity[3]; /* m/s */
+  double t_off;       /* s, the wall no longer exists from this time on */
+} js_plane_config;
+
+typedef struct {
+  bool enabled;
+  double lo[3], hi[3]; /* m */
+} js_box_config;
+
+typedef struct {
+  bool enabled;
+  double diameter;   /* m, inner diameter */
+  double bottom_z;   /* m, at t = 0 */
+  double length;     /* m */
+  bool bottom;       /* closed by a plane at bottom_z */
+  double velocity_z; /* m/s */
+  double t_off;      /* s */
+} js_tube_config;
+
+typedef struct {
+  bool enabled;
+  double radius;     /* m */
+  double center_z;   /* m, at t = 0; the centre is on the axis x = y = 0 */
+  double velocity_z; /* m/s */
+  double t_off;      /* s */
+} js_ball_config;
+
+typedef struct {
+  js_init_mode mode;
+  int n_grains;
+  js_init_region region;
+  double spacing;        /* lattice spacing in largest diameters */
+  double jitter;         /* random shift, fraction of the lattice gap */
+  double velocity_sigma; /* m/s, std. dev. of random velocity components */
+  double velocity_z;     /* m/s, added to every grain */
+  char file[JS_PATH_MAX];
+  long seed;
+} js_init_config;
+
+typedef struct {
+  double dt_fraction;  /* dt = dt_fraction * shortest contact time */
+  double skin;         /* neighbour skin in largest diameters */
+  int sort_every;      /* spatial re-sort every this many rebuilds */
+  double max_overlap;  /* guard: delta / R above this stops the run */
+  double energy_guard; /* guard: energy gain beyond this fraction of what is available */
+} js_numerics_config;
+
+typedef struct {
+  double series_interval;     /* s */
+  double snapshot_interval;   /* s, 0 = none */
+  double checkpoint_interval; /* s of simulated time, 0 = off */
+  double checkpoint_wall;     /* s of wall time, 0 = off */
+  int keep_checkpoints;
+} js_output_config;
+
+typedef struct {
+  js_grain_config grain;
+  js_material wall;
+  js_contact_config contact;
+  double gravity;  /* m/s^2 along -z */
+  double run_time; /* s */
+  js_box_config box;
+  js_plane_config plane;
+  js_tube_config tube;
+  js_ball_config ball;
+  js_init_config init;
+  js_numerics_config numerics;
+  js_output_config output;
+  char scene_dir[JS_PATH_MAX]; /* directory of the scene file (relative paths) */
+} js_config;
+
+/* Copies of the wall material with every "same as grain" (NaN) field filled in. */
+js_material js_config_wall_material(const js_config *cfg);

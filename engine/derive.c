@@ -1,0 +1,102 @@
+#include "derive.h"
+
+#include <math.h>
+
+double js_effective_modulus(double e_i, double nu_i, double e_j, double nu_j) {
+  return 1.0 / ((1 - nu_i * nu_i) / e_i + (1 - nu_j * nu_j) / e_j);
+}
+
+double js_hooke_kn(double e_star, double r_star, double m_star, double v_char) {
+  double sr = sqrt(r_star);
+  return 16.0 / 15.0 * sr * e_star * pow(15.0 * m_star * v_char * v_char / (16.0 * sr * e_star), 0.2);
+}
+
+/* kn_coef such that k_n = kn_coef * R*^(2/5) m*^(1/5) reproduces js_hooke_kn. */
+static double kn_coef(double e_star, double v_char) {
+  return 16.0 / 15.0 * e_star * pow(15.0 * v_char * v_char / (16.0 * e_star), 0.2);
+}
+
+static double damping_ratio(double e) {
+  double l = log(e);
+  return fabs(l) / sqrt(l * l + M_PI * M_PI);
+}
+
+js_contact_pair js_contact_law_eval(const js_contact_law *law, double r_star, double m_star,
+                                    js_cohesion_model model, bool wall) {
+  js_contact_pair p = {.r_star = r_star, .m_star = m_star};
+  p.kn = law->kn_coef * pow(r_star, 0.4) * pow(m_star, 0.2);
+  p.kt = law->kt_to_kn * p.kn;
+  p.gamma_n = 2.0 * law->zeta * sqrt(m_star * p.kn);
+  p.gamma_t = law->tangential_damping ? p.gamma_n : 0.0;
+  double w2 = p.kn / m_star - pow(p.gamma_n / (2 * m_star), 2);
+  p.t_contact = M_PI / sqrt(w2);
+  /* dA/ddelta at small overlap: SJKR2 4 pi R* (wall 2 pi R_i), SJKR 2 pi R* (wall 2 pi R_i) */
+  double slope = wall ? 2 * M_PI * r_star : (model == JS_COHESION_SJKR2 ? 4 : 2) * M_PI * r_star;
+  p.k_cohesion = slope * law->k_ced;
+  return p;
+}
+
+static double sphere_mass(double r, double rho) { return 4.0 / 3.0 * M_PI * r * r * r * rho; }
+
+/* Refuses a law whose cohesion stiffness reaches k_n; names the k_CED limit. */
+static js_status check_cohesion(const js_contact_pair *p, double k_ced, const char *kind,
+                                js_error *err) {
+  if (p->k_cohesion < p->kn) return JS_OK;
+  return js_error_set(err, JS_ERR_INPUT,
+                      "grain.cohesion: %s cohesion stiffness %.4g N/m >= k_n = %.4g N/m: every "
+                      "overlap would attract and the packing collapse; k_CED must be below "
+                      "%.6g J/m^3",
+                      kind, p->k_cohesion, p->kn, k_ced * p->kn / p->k_cohesion);
+}
+
+js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
+  const js_grain_config *g = &cfg->grain;
+  js_material wm = js_config_wall_material(cfg);
+  double rho = g->density, v = g->char_velocity;
+  out->r_mean = 0.5 * g->diameter;
+  out->r_min = out->r_mean * (1 - g->radius_spread);
+  out->r_max = out->r_mean * (1 + g->radius_spread);
+  out->has_walls = cfg->box.enabled || cfg->plane.enabled || cfg->tube.enabled || cfg->ball.enabled;
+
+  double e_pp = js_effective_modulus(g->mat.youngs_modulus, g->mat.poisson_ratio,
+                                     g->mat.youngs_modulus, g->mat.poisson_ratio);
+  double e_pw = js_effective_modulus(g->mat.youngs_modulus, g->mat.poisson_ratio,
+                                     wm.youngs_modulus, wm.poisson_ratio);
+  out->pp = (js_contact_law){.e_star = e_pp, .kn_coef = kn_coef(e_pp, v),
+                             .zeta = damping_ratio(g->mat.restitution),
+                             .kt_to_kn = cfg->contact.kt_to_kn,
+                             .tangential_damping = cfg->contact.tangential_damping,
+                             .mu_s = g->mat.friction, .mu_r = g->mat.rolling_friction,
+                             .k_ced = g->mat.cohesion};
+  out->pw = (js_contact_law){.e_star = e_pw, .kn_coef = kn_coef(e_pw, v),
+                             .zeta = damping_ratio(wm.restitution),
+                             .kt_to_kn = cfg->contact.kt_to_kn,
+                             .tangential_damping = cfg->contact.tangential_damping,
+                             .mu_s = wm.friction, .mu_r = wm.rolling_friction,
+                             .k_ced = wm.cohesion};
+  js_cohesion_model cm = cfg->contact.cohesion_model;
+  double m_mean = sphere_mass(out->r_mean, rho), m_min = sphere_mass(out->r_min, rho);
+  out->pp_mean = js_contact_law_eval(&out->pp, out->r_mean / 2, m_mean / 2, cm, false);
+  out->pw_mean = js_contact_law_eval(&out->pw, out->r_mean, m_mean, cm, true);
+  out->pp_min = js_contact_law_eval(&out->pp, out->r_min / 2, m_min / 2, cm, false);
+  out->pw_min = js_contact_law_eval(&out->pw, out->r_min, m_min, cm, true);
+
+  /* For one density k_n / k_cohesion is the same for every equal pair and lowest for the most
+   * unequal one, so the smallest-with-largest pair is the one to check. */
+  double m_max = sphere_mass(out->r_max, rho);
+  js_contact_pair pp_mixed =
+      js_contact_law_eval(&out->pp, out->r_min * out->r_max / (out->r_min + out->r_max),
+                          m_min * m_max / (m_min + m_max), cm, false);
+  js_status st = check_cohesion(&pp_mixed, out->pp.k_ced, "grain-grain", err);
+  if (st == JS_OK && out->has_walls) st = check_cohesion(&out->pw_min, out->pw.k_ced, "grain-wall", err);
+  if (st != JS_OK) return st;
+
+  out->t_contact = out->pp_min.t_contact;
+  if (out->has_walls && out->pw_min.t_contact < out->t_contact)
+    out->t_contact = out->pw_min.t_contact;
+  out->dt = cfg->numerics.dt_fraction * out->t_contact;
+  double nu = g->mat.poisson_ratio;
+  double shear = g->mat.youngs_modulus / (2 * (1 + nu));
+  out->t_rayleigh = M_PI * out->r_min * sqrt(rho / shear) / (0.1631 * nu + 0.8766);
+  return JS_OK;
+}

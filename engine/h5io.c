@@ -1,0 +1,150 @@
+#include "h5io.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void js_h5_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
+
+hid_t js_h5_create(const char *path, js_error *err) {
+  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) js_error_set(err, JS_ERR_IO, "%s: cannot create HDF5 file", path);
+  return f;
+}
+
+hid_t js_h5_open(const char *path, js_error *err) {
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) js_error_set(err, JS_ERR_IO, "%s: cannot open HDF5 file", path);
+  return f;
+}
+
+static js_status write_any(hid_t loc, const char *name, hid_t type, const void *data, long rows,
+                           int cols, js_error *err) {
+  hsize_t dims[2] = {(hsize_t)rows, (hsize_t)cols};
+  hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, NULL);
+  hid_t set = space < 0 ? -1 : H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t rc = set < 0 ? -1 : (rows > 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0);
+  if (set >= 0) H5Dclose(set);
+  if (space >= 0) H5Sclose(space);
+  if (rc < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot write dataset '%s'", name);
+  return JS_OK;
+}
+
+js_status js_h5_write_doubles(hid_t loc, const char *name, const double *data, long rows,
+                              int cols, js_error *err) {
+  return write_any(loc, name, H5T_NATIVE_DOUBLE, data, rows, cols, err);
+}
+js_status js_h5_write_ints(hid_t loc, const char *name, const int *data, long rows, int cols,
+                           js_error *err) {
+  return write_any(loc, name, H5T_NATIVE_INT, data, rows, cols, err);
+}
+js_status js_h5_write_longs(hid_t loc, const char *name, const long *data, long rows,
+                            js_error *err) {
+  return write_any(loc, name, H5T_NATIVE_LONG, data, rows, 1, err);
+}
+
+long js_h5_rows(hid_t loc, const char *name) {
+  if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) return -1;
+  hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
+  if (set < 0) return -1;
+  hid_t space = H5Dget_space(set);
+  hsize_t dims[2] = {0, 0};
+  int nd = H5Sget_simple_extent_dims(space, dims, NULL);
+  H5Sclose(space);
+  H5Dclose(set);
+  return nd < 1 ? -1 : (long)dims[0];
+}
+
+static js_status read_any(hid_t loc, const char *name, hid_t type, void *data, long rows,
+                          int cols, js_error *err) {
+  if (H5Lexists(loc, name, H5P_DEFAULT) <= 0)
+    return js_error_set(err, JS_ERR_IO, "HDF5: dataset '%s' is missing", name);
+  hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
+  if (set < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot open dataset '%s'", name);
+  hid_t space = H5Dget_space(set);
+  hsize_t dims[2] = {0, 1};
+  int nd = H5Sget_simple_extent_dims(space, dims, NULL);
+  H5Sclose(space);
+  if (nd < 1 || (long)dims[0] != rows || (nd == 2 ? (int)dims[1] : 1) != cols) {
+    H5Dclose(set);
+    return js_error_set(err, JS_ERR_IO, "HDF5: dataset '%s' has an unexpected shape", name);
+  }
+  herr_t rc = rows > 0 ? H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
+  H5Dclose(set);
+  if (rc < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot read dataset '%s'", name);
+  return JS_OK;
+}
+
+js_status js_h5_read_doubles(hid_t loc, const char *name, double *data, long rows, int cols,
+                             js_error *err) {
+  return read_any(loc, name, H5T_NATIVE_DOUBLE, data, rows, cols, err);
+}
+js_status js_h5_read_ints(hid_t loc, const char *name, int *data, long rows, int cols,
+                          js_error *err) {
+  return read_any(loc, name, H5T_NATIVE_INT, data, rows, cols, err);
+}
+js_status js_h5_read_longs(hid_t loc, const char *name, long *data, long rows, js_error *err) {
+  return read_any(loc, name, H5T_NATIVE_LONG, data, rows, 1, err);
+}
+
+static js_status attr_any(hid_t loc, const char *name, hid_t type, const void *v, js_error *err) {
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t rc = a < 0 ? -1 : H5Awrite(a, type, v);
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  if (rc < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot write attribute '%s'", name);
+  return JS_OK;
+}
+
+js_status js_h5_attr_double(hid_t loc, const char *name, double v, js_error *err) {
+  return attr_any(loc, name, H5T_NATIVE_DOUBLE, &v, err);
+}
+js_status js_h5_attr_long(hid_t loc, const char *name, long v, js_error *err) {
+  return attr_any(loc, name, H5T_NATIVE_LONG, &v, err);
+}
+js_status js_h5_attr_string(hid_t loc, const char *name, const char *v, js_error *err) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, strlen(v) + 1);
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  js_status st = attr_any(loc, name, type, v, err);
+  H5Tclose(type);
+  return st;
+}
+
+static js_status get_attr(hid_t loc, const char *name, hid_t type, void *v, js_error *err) {
+  if (H5Aexists(loc, name) <= 0)
+    return js_error_set(err, JS_ERR_IO, "HDF5: attribute '%s' is missing", name);
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  herr_t rc = a < 0 ? -1 : H5Aread(a, type, v);
+  if (a >= 0) H5Aclose(a);
+  if (rc < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot read attribute '%s'", name);
+  return JS_OK;
+}
+
+js_status js_h5_get_attr_double(hid_t loc, const char *name, double *v, js_error *err) {
+  return get_attr(loc, name, H5T_NATIVE_DOUBLE, v, err);
+}
+js_status js_h5_get_attr_long(hid_t loc, const char *name, long *v, js_error *err) {
+  return get_attr(loc, name, H5T_NATIVE_LONG, v, err);
+}
+
+js_status js_h5_get_attr_string(hid_t loc, const char *name, char **v, js_error *err) {
+  if (H5Aexists(loc, name) <= 0)
+    return js_error_set(err, JS_ERR_IO, "HDF5: attribute '%s' is missing", name);
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  hid_t ftype = H5Aget_type(a);
+  size_t size = H5Tget_size(ftype);
+  hid_t mtype = H5Tcopy(H5T_C_S1);
+  H5Tset_size(mtype, size + 1);
+  char *buf = calloc(size + 2, 1);
+  herr_t rc = buf ? H5Aread(a, mtype, buf) : -1;
+  H5Tclose(mtype);
+  H5Tclose(ftype);
+  H5Aclose(a);
+  if (rc < 0) {
+    free(buf);
+    return js_error_set(err, JS_ERR_IO, "HDF5: cannot read attribute '%s'", name);
+  }
+  *v = buf;
+  return JS_OK;
+}

@@ -1,0 +1,150 @@
+#include "init.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void resolve_path(const js_config *cfg, char *out, size_t len) {
+  if (cfg->init.file[0] == '/')
+    snprintf(out, len, "%s", cfg->init.file);
+  else
+    snprintf(out, len, "%s/%s", cfg->scene_dir, cfg->init.file);
+}
+
+/* Parses one CSV line: 6, 9 or 10 numbers. Returns the count, 0 for a blank/comment line,
+ * -1 for a malformed line. */
+static int parse_csv_line(const char *line, double vals[10]) {
+  const char *s = line;
+  while (*s == ' ' || *s == '\t') s++;
+  if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0') return 0;
+  int n = 0;
+  for (;;) {
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || !isfinite(v) || n == 10) return -1;
+    vals[n++] = v;
+    s = end;
+    while (*s == ' ' || *s == '\t') s++;
+    if (*s == ',') {
+      s++;
+      continue;
+    }
+    if (*s == '\n' || *s == '\r' || *s == '\0') break;
+    return -1;
+  }
+  return (n == 6 || n == 9 || n == 10) ? n : -1;
+}
+
+static js_status read_file(const js_config *cfg, js_particles *p, int *count, js_error *err) {
+  char path[2 * JS_PATH_MAX];
+  resolve_path(cfg, path, sizeof path);
+  FILE *f = fopen(path, "r");
+  if (!f) return js_error_set(err, JS_ERR_IO, "init.file: cannot open '%s'", path);
+  char line[1024];
+  int lineno = 0, n = 0;
+  js_status st = JS_OK;
+  while (fgets(line, sizeof line, f)) {
+    lineno++;
+    double v[10];
+    int k = parse_csv_line(line, v);
+    if (k == 0) continue;
+    if (k < 0) {
+      st = js_error_set(err, JS_ERR_INPUT,
+                        "%s:%d: expected x,y,z,vx,vy,vz[,wx,wy,wz[,radius]] (SI numbers)", path,
+                        lineno);
+      break;
+    }
+    double r = k == 10 ? v[9] : 0.5 * cfg->grain.diameter;
+    if (!(r > 0)) {
+      st = js_error_set(err, JS_ERR_INPUT, "%s:%d: radius must be positive", path, lineno);
+      break;
+    }
+    if (p) {
+      js_particles_add(p, v, r, cfg->grain.density);
+      int i = p->n - 1;
+      memcpy(p->v[i], v + 3, sizeof(js_vec3));
+      if (k >= 9) memcpy(p->w[i], v + 6, sizeof(js_vec3));
+    }
+    n++;
+  }
+  fclose(f);
+  if (st == JS_OK && n == 0) st = js_error_set(err, JS_ERR_INPUT, "%s: no grains in the file", path);
+  *count = n;
+  return st;
+}
+
+js_status js_init_count(const js_config *cfg, int *n, js_error *err) {
+  if (cfg->init.mode == JS_INIT_FILE) return read_file(cfg, NULL, n, err);
+  *n = cfg->init.n_grains;
+  return JS_OK;
+}
+
+/* Lattice sites inside the region, from the bottom up, until n are placed. */
+static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rng, js_error *err) {
+  double r_mean = 0.5 * cfg->grain.diameter;
+  double r_max = r_mean * (1 + cfg->grain.radius_spread);
+  double a = cfg->init.spacing * 2 * r_max;
+  double shift = 0.5 * cfg->init.jitter * (a - 2 * r_max);
+  double lo[3], hi[3];
+  if (cfg->init.region == JS_REGION_TUBE) {
+    double rc = 0.5 * cfg->tube.diameter;
+    lo[0] = lo[1] = -rc, hi[0] = hi[1] = rc;
+    lo[2] = cfg->tube.bottom_z, hi[2] = cfg->tube.bottom_z + cfg->tube.length;
+  } else {
+    memcpy(lo, cfg->box.lo, sizeof lo);
+    memcpy(hi, cfg->box.hi, sizeof hi);
+  }
+  int want = cfg->init.n_grains;
+  int nx = (int)floor((hi[0] - lo[0] - 2 * r_max) / a) + 1;
+  int ny = (int)floor((hi[1] - lo[1] - 2 * r_max) / a) + 1;
+  for (int layer = 0; p->n < want; layer++) {
+    double z = lo[2] + r_max + layer * a;
+    if (z + r_max > hi[2])
+      return js_error_set(err, JS_ERR_INPUT,
+                          "init: %d grains at spacing %g do not fit in the %s (placed %d)", want,
+                          cfg->init.spacing, cfg->init.region == JS_REGION_TUBE ? "tube" : "box",
+                          p->n);
+    int placed_in_layer = 0;
+    for (int iy = 0; iy < ny && p->n < want; iy++)
+      for (int ix = 0; ix < nx && p->n < want; ix++) {
+        double x[3] = {lo[0] + r_max + ix * a, lo[1] + r_max + iy * a, z};
+        if (cfg->init.region == JS_REGION_TUBE) {
+          /* centre the square lattice on the axis and keep it inside the cylinder */
+          x[0] = (ix - 0.5 * (nx - 1)) * a;
+          x[1] = (iy - 0.5 * (ny - 1)) * a;
+          double rc = 0.5 * cfg->tube.diameter;
+          if (sqrt(x[0] * x[0] + x[1] * x[1]) + r_max + shift * sqrt(2.0) > rc) continue;
+        }
+        for (int d = 0; d < 3; d++) x[d] += shift * (2 * gsl_rng_uniform(rng) - 1);
+        double s = cfg->grain.radius_spread;
+        double r = r_mean * (1 + s * (2 * gsl_rng_uniform(rng) - 1));
+        js_particles_add(p, x, r, cfg->grain.density);
+        placed_in_layer++;
+      }
+    if (placed_in_layer == 0)
+      return js_error_set(err, JS_ERR_INPUT, "init: no lattice site fits in the region");
+  }
+  return JS_OK;
+}
+
+js_status js_init_fill(const js_config *cfg, js_particles *p, js_error *err) {
+  if (cfg->init.mode == JS_INIT_FILE) {
+    int n;
+    return read_file(cfg, p, &n, err);
+  }
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!rng) return js_error_set(err, JS_ERR_NOMEM, "out of memory for the random generator");
+  gsl_rng_set(rng, (unsigned long)cfg->init.seed);
+  js_status st = fill_lattice(cfg, p, rng, err);
+  if (st == JS_OK)
+    for (int i = 0; i < p->n; i++) {
+      for (int d = 0; d < 3; d++)
+        p->v[i][d] = cfg->init.velocity_sigma > 0 ? gsl_ran_gaussian(rng, cfg->init.velocity_sigma) : 0.0;
+      p->v[i][2] += cfg->init.velocity_z;
+    }
+  gsl_rng_free(rng);
+  return st;
+}

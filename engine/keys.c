@@ -1,0 +1,343 @@
+#include "keys.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define OFF(field) offsetof(js_config, field)
+#define INF HUGE_VAL
+
+/* Numbers: {name, alias, type, unit, default, lo, hi, lo_open, hi_open, choices, offset, help} */
+static const js_key KEYS[] = {
+    /* grain */
+    {"grain.diameter", "D", JS_KEY_DOUBLE, "m", "200e-6", 0, INF, 1, 1, NULL, OFF(grain.diameter),
+     "mean grain diameter D_g"},
+    {"grain.radius_spread", NULL, JS_KEY_DOUBLE, "1", "0", 0, 0.9, 0, 0, NULL,
+     OFF(grain.radius_spread), "polydispersity: radii uniform in R*(1-s .. 1+s); 0 = monodisperse"},
+    {"grain.density", "rho", JS_KEY_DOUBLE, "kg/m^3", "2500", 0, INF, 1, 1, NULL,
+     OFF(grain.density), "grain density rho"},
+    {"grain.youngs_modulus", "E", JS_KEY_DOUBLE, "Pa", "100e6", 0, INF, 1, 1, NULL,
+     OFF(grain.mat.youngs_modulus), "Young's modulus E"},
+    {"grain.poisson_ratio", "nu", JS_KEY_DOUBLE, "1", "0.24", -1, 0.5, 1, 1, NULL,
+     OFF(grain.mat.poisson_ratio), "Poisson's ratio nu"},
+    {"grain.restitution", "e", JS_KEY_DOUBLE, "1", "0.7", 0, 1, 1, 0, NULL,
+     OFF(grain.mat.restitution), "coefficient of restitution e (grain-grain)"},
+    {"grain.friction", "mu_s", JS_KEY_DOUBLE, "1", "0.5", 0, INF, 0, 1, NULL,
+     OFF(grain.mat.friction), "sliding friction mu_s; 0 switches tangential forces off"},
+    {"grain.rolling_friction", "mu_r", JS_KEY_DOUBLE, "1", "0.01", 0, INF, 0, 1, NULL,
+     OFF(grain.mat.rolling_friction), "CDT rolling friction mu_r; 0 switches rolling friction off"},
+    {"grain.cohesion", "k_CED", JS_KEY_DOUBLE, "J/m^3", "0", 0, INF, 0, 1, NULL,
+     OFF(grain.mat.cohesion), "SJKR cohesion energy density k_CED; 0 switches cohesion off"},
+    {"grain.char_velocity", "V", JS_KEY_DOUBLE, "m/s", "0.62", 0, INF, 1, 1, NULL,
+     OFF(grain.char_velocity), "characteristic velocity V of the Hooke stiffness k_n"},
+    /* wall material */
+    {"wall.youngs_modulus", NULL, JS_KEY_MATERIAL, "Pa", "grain", 0, INF, 1, 1, NULL,
+     OFF(wall.youngs_modulus), "wall Young's modulus; 'grain' = same as the grain"},
+    {"wall.poisson_ratio", NULL, JS_KEY_MATERIAL, "1", "grain", -1, 0.5, 1, 1, NULL,
+     OFF(wall.poisson_ratio), "wall Poisson's ratio; 'grain' = same as the grain"},
+    {"wall.restitution", NULL, JS_KEY_MATERIAL, "1", "grain", 0, 1, 1, 0, NULL,
+     OFF(wall.restitution), "grain-wall restitution; 'grain' = the grain's"},
+    {"wall.friction", NULL, JS_KEY_MATERIAL, "1", "grain", 0, INF, 0, 1, NULL,
+     OFF(wall.friction), "grain-wall sliding friction; 'grain' = the grain's"},
+    {"wall.rolling_friction", NULL, JS_KEY_MATERIAL, "1", "grain", 0, INF, 0, 1, NULL,
+     OFF(wall.rolling_friction), "grain-wall rolling friction; 'grain' = the grain's"},
+    {"wall.cohesion", NULL, JS_KEY_MATERIAL, "J/m^3", "grain", 0, INF, 0, 1, NULL,
+     OFF(wall.cohesion), "grain-wall cohesion energy density; 'grain' = the grain's"},
+    /* contact model */
+    {"contact.kt_to_kn", NULL, JS_KEY_DOUBLE, "1", "0.2857142857142857", 0, 10, 1, 0, NULL,
+     OFF(contact.kt_to_kn), "tangential stiffness k_t/k_n (paper 2/7; LIGGGHTS default 1)"},
+    {"contact.tangential_damping", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL,
+     OFF(contact.tangential_damping), "gamma_t = gamma_n (on) or 0 (off)"},
+    {"contact.limit_force", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL,
+     OFF(contact.limit_force), "clip an attractive total normal force to 0 (LIGGGHTS limitForce)"},
+    {"contact.cohesion_model", NULL, JS_KEY_ENUM, "-", "sjkr2", 0, 0, 0, 0, "sjkr2|sjkr",
+     OFF(contact.cohesion_model), "SJKR2 (A = 4 pi R* delta) or SJKR (lens area)"},
+    /* forces and run */
+    {"gravity.g", NULL, JS_KEY_DOUBLE, "m/s^2", "9.8", 0, INF, 0, 1, NULL, OFF(gravity),
+     "gravity along -z; 0 switches gravity off"},
+    {"run.time", NULL, JS_KEY_DOUBLE, "s", "1e-3", 0, INF, 1, 1, NULL, OFF(run_time),
+     "simulated time of the run"},
+    /* walls */
+    {"box.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(box.enabled),
+     "a closed box of six fixed planes"},
+    {"box.xlo", NULL, JS_KEY_DOUBLE, "m", "-1e-3", -INF, INF, 1, 1, NULL, OFF(box.lo[0]), "box"},
+    {"box.xhi", NULL, JS_KEY_DOUBLE, "m", "1e-3", -INF, INF, 1, 1, NULL, OFF(box.hi[0]), "box"},
+    {"box.ylo", NULL, JS_KEY_DOUBLE, "m", "-1e-3", -INF, INF, 1, 1, NULL, OFF(box.lo[1]), "box"},
+    {"box.yhi", NULL, JS_KEY_DOUBLE, "m", "1e-3", -INF, INF, 1, 1, NULL, OFF(box.hi[1]), "box"},
+    {"box.zlo", NULL, JS_KEY_DOUBLE, "m", "0", -INF, INF, 1, 1, NULL, OFF(box.lo[2]), "box"},
+    {"box.zhi", NULL, JS_KEY_DOUBLE, "m", "2e-3", -INF, INF, 1, 1, NULL, OFF(box.hi[2]), "box"},
+    {"plane.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(plane.enabled),
+     "one plane wall (e.g. a floor), may move"},
+    {"plane.px", NULL, JS_KEY_DOUBLE, "m", "0", -INF, INF, 1, 1, NULL, OFF(plane.point[0]),
+     "a point of the plane at t = 0, x"},
+    {"plane.py", NULL, JS_KEY_DOUBLE, "m", "0", -INF, INF, 1, 1, NULL, OFF(plane.point[1]), "y"},
+    {"plane.pz", NULL, JS_KEY_DOUBLE, "m", "0", -INF, INF, 1, 1, NULL, OFF(plane.point[2]), "z"},
+    {"plane.nx", NULL, JS_KEY_DOUBLE, "1", "0", -INF, INF, 1, 1, NULL, OFF(plane.normal[0]),
+     "normal towards the grains (normalised), x"},
+    {"plane.ny", NULL, JS_KEY_DOUBLE, "1", "0", -INF, INF, 1, 1, NULL, OFF(plane.normal[1]), "y"},
+    {"plane.nz", NULL, JS_KEY_DOUBLE, "1", "1", -INF, INF, 1, 1, NULL, OFF(plane.normal[2]), "z"},
+    {"plane.vx", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[0]),
+     "plane velocity, x"},
+    {"plane.vy", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[1]),
+     "y"},
+    {"plane.vz", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[2]),
+     "z"},
+    {"plane.t_off", NULL, JS_KEY_DOUBLE, "s", "inf", 0, INF, 0, 0, NULL, OFF(plane.t_off),
+     "the plane is removed at this time"},
+    {"tube.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(tube.enabled),
+     "the tube: inner cylinder on the z axis"},
+    {"tube.diameter", NULL, JS_KEY_DOUBLE, "m", "8e-3", 0, INF, 1, 1, NULL, OFF(tube.diameter),
+     "inner diameter D_t"},
+    {"tube.bottom_z", NULL, JS_KEY_DOUBLE, "m", "0", -INF, INF, 1, 1, NULL, OFF(tube.bottom_z),
+     "height of the tube's lower end at t = 0"},
+    {"tube.length", NULL, JS_KEY_DOUBLE, "m", "60e-3", 0, INF, 1, 1, NULL, OFF(tube.length),
+     "tube length L_t"},
+    {"tube.bottom", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL, OFF(tube.bottom),
+     "closed at the lower end by a plane"},
+    {"tube.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL,
+     OFF(tube.velocity_z), "tube velocity along z"},
+    {"tube.t_off", NULL, JS_KEY_DOUBLE, "s", "inf", 0, INF, 0, 0, NULL, OFF(tube.t_off),
+     "the tube is removed at this time"},
+    {"ball.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(ball.enabled),
+     "the meniscus ball: outer sphere surface on the axis"},
+    {"ball.radius", NULL, JS_KEY_DOUBLE, "m", "3.9e-3", 0, INF, 1, 1, NULL, OFF(ball.radius),
+     "ball radius R_m"},
+    {"ball.center_z", NULL, JS_KEY_DOUBLE, "m", "20e-3", -INF, INF, 1, 1, NULL,
+     OFF(ball.center_z), "height of the ball's centre at t = 0"},
+    {"ball.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL,
+     OFF(ball.velocity_z), "ball velocity along z"},
+    {"ball.t_off", NULL, JS_KEY_DOUBLE, "s", "inf", 0, INF, 0, 0, NULL, OFF(ball.t_off),
+     "the ball is removed at this time"},
+    /* initial state */
+    {"init.mode", NULL, JS_KEY_ENUM, "-", "lattice", 0, 0, 0, 0, "lattice|file", OFF(init.mode),
+     "lattice: n_grains on a jittered cubic lattice; file: CSV of grains"},
+    {"init.n_grains", NULL, JS_KEY_INT, "1", "1000", 1, 1e8, 0, 0, NULL, OFF(init.n_grains),
+     "grain count (lattice mode)"},
+    {"init.region", NULL, JS_KEY_ENUM, "-", "tube", 0, 0, 0, 0, "tube|box", OFF(init.region),
+     "where the lattice is built, from the region's bottom up"},
+    {"init.spacing", NULL, JS_KEY_DOUBLE, "1", "1.1", 1, 100, 0, 0, NULL, OFF(init.spacing),
+     "lattice spacing in largest grain diameters"},
+    {"init.jitter", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, 1, 0, 0, NULL, OFF(init.jitter),
+     "random shift of each grain as a fraction of the lattice gap"},
+    {"init.velocity_sigma", NULL, JS_KEY_DOUBLE, "m/s", "0", 0, INF, 0, 1, NULL,
+     OFF(init.velocity_sigma), "standard deviation of random initial velocity components"},
+    {"init.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL,
+     OFF(init.velocity_z), "initial velocity along z added to every grain"},
+    {"init.file", NULL, JS_KEY_STRING, "-", "", 0, 0, 0, 0, NULL, OFF(init.file),
+     "CSV (file mode): x,y,z,vx,vy,vz[,wx,wy,wz[,radius]] per line, SI; relative to the scene"},
+    {"init.seed", NULL, JS_KEY_LONG, "1", "1", 0, 4294967295.0, 0, 0, NULL, OFF(init.seed),
+     "seed of the random generator (GSL mt19937)"},
+    /* numerics */
+    {"numerics.dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.02", 0, 0.5, 1, 0, NULL,
+     OFF(numerics.dt_fraction), "time step as a fraction of the shortest contact time t_c"},
+    {"numerics.skin", NULL, JS_KEY_DOUBLE, "1", "0.15", 0.001, 5, 0, 0, NULL, OFF(numerics.skin),
+     "neighbour-list skin in largest grain diameters"},
+    {"numerics.sort_every", NULL, JS_KEY_INT, "1", "4", 0, 1e6, 0, 0, NULL,
+     OFF(numerics.sort_every), "spatial re-sort of grains every this many list rebuilds (0 never)"},
+    {"numerics.max_overlap", NULL, JS_KEY_DOUBLE, "1", "0.25", 0, 1, 1, 0, NULL,
+     OFF(numerics.max_overlap), "guard: stop (exit 3) when an overlap exceeds this fraction of R"},
+    {"numerics.energy_guard", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, INF, 1, 1, NULL,
+     OFF(numerics.energy_guard),
+     "guard: stop (exit 3) when energy grows by more than this fraction of what is available"},
+    /* output */
+    {"output.series_interval", NULL, JS_KEY_DOUBLE, "s", "1e-5", 0, INF, 1, 1, NULL,
+     OFF(output.series_interval), "time between time-series samples"},
+    {"output.snapshot_interval", NULL, JS_KEY_DOUBLE, "s", "0", 0, INF, 0, 1, NULL,
+     OFF(output.snapshot_interval), "time between particle snapshots; 0 = none"},
+    {"output.checkpoint_interval", NULL, JS_KEY_DOUBLE, "s", "0", 0, INF, 0, 1, NULL,
+     OFF(output.checkpoint_interval), "simulated time between checkpoints; 0 = off"},
+    {"output.checkpoint_wall", NULL, JS_KEY_DOUBLE, "s", "300", 0, INF, 0, 1, NULL,
+     OFF(output.checkpoint_wall), "wall-clock time between checkpoints; 0 = off"},
+    {"output.keep_checkpoints", NULL, JS_KEY_INT, "1", "2", 1, 1000, 0, 0, NULL,
+     OFF(output.keep_checkpoints), "how many of the newest checkpoints are kept"},
+};
+
+const js_key *js_keys(size_t *n_keys) {
+  *n_keys = sizeof KEYS / sizeof KEYS[0];
+  return KEYS;
+}
+
+const js_key *js_key_find(const char *name) {
+  for (size_t i = 0; i < sizeof KEYS / sizeof KEYS[0]; i++) {
+    if (strcmp(KEYS[i].name, name) == 0) return &KEYS[i];
+    if (KEYS[i].alias && strcmp(KEYS[i].alias, name) == 0) return &KEYS[i];
+  }
+  return NULL;
+}
+
+static js_status range_error(const js_key *key, const char *text, js_error *err) {
+  char lo[32], hi[32];
+  snprintf(lo, sizeof lo, "%g", key->lo);
+  snprintf(hi, sizeof hi, "%g", key->hi);
+  return js_error_set(err, JS_ERR_INPUT, "key '%s': value '%s' is outside %s%s, %s%s", key->name,
+                      text, key->lo_open ? "(" : "[", lo, hi, key->hi_open ? ")" : "]");
+}
+
+static int in_range(const js_key *key, double v) {
+  if (key->lo_open ? !(v > key->lo) : !(v >= key->lo)) return 0;
+  if (key->hi_open ? !(v < key->hi) : !(v <= key->hi)) return 0;
+  return 1;
+}
+
+/* strtod over the whole text; rejects empty text, trailing garbage and NaN. */
+static int parse_double(const char *text, double *out) {
+  char *end;
+  errno = 0;
+  double v = strtod(text, &end);
+  if (end == text || errno == ERANGE) return 0;
+  while (*end == ' ' || *end == '\t') end++;
+  if (*end != '\0' || isnan(v)) return 0;
+  *out = v;
+  return 1;
+}
+
+js_status js_key_set(js_config *cfg, const js_key *key, const char *text, js_error *err) {
+  char *field = (char *)cfg + key->offset;
+  double v;
+  switch (key->type) {
+  case JS_KEY_MATERIAL:
+    if (strcasecmp(text, "grain") == 0) {
+      *(double *)field = NAN;
+      return JS_OK;
+    }
+    /* fall through */
+  case JS_KEY_DOUBLE:
+    if (!parse_double(text, &v))
+      return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not a number (unit %s)",
+                          key->name, text, key->unit);
+    if (!in_range(key, v)) return range_error(key, text, err);
+    *(double *)field = v;
+    return JS_OK;
+  case JS_KEY_INT:
+  case JS_KEY_LONG:
+    if (!parse_double(text, &v) || v != floor(v))
+      return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not a whole number", key->name,
+                          text);
+    if (!in_range(key, v)) return range_error(key, text, err);
+    if (key->type == JS_KEY_INT)
+      *(int *)field = (int)v;
+    else
+      *(long *)field = (long)v;
+    return JS_OK;
+  case JS_KEY_BOOL:
+    if (!strcasecmp(text, "on") || !strcasecmp(text, "true") || !strcasecmp(text, "yes") ||
+        !strcmp(text, "1"))
+      *(bool *)field = true;
+    else if (!strcasecmp(text, "off") || !strcasecmp(text, "false") || !strcasecmp(text, "no") ||
+             !strcmp(text, "0"))
+      *(bool *)field = false;
+    else
+      return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not on/off", key->name, text);
+    return JS_OK;
+  case JS_KEY_ENUM: {
+    const char *c = key->choices;
+    size_t len = strlen(text);
+    for (int idx = 0; *c; idx++) {
+      const char *bar = strchr(c, '|');
+      size_t clen = bar ? (size_t)(bar - c) : strlen(c);
+      if (clen == len && strncasecmp(c, text, len) == 0) {
+        *(int *)field = idx;
+        return JS_OK;
+      }
+      if (!bar) break;
+      c = bar + 1;
+    }
+    return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not one of %s", key->name, text,
+                        key->choices);
+  }
+  case JS_KEY_STRING:
+    if (strlen(text) >= JS_PATH_MAX)
+      return js_error_set(err, JS_ERR_INPUT, "key '%s': value too long", key->name);
+    strcpy(field, text);
+    return JS_OK;
+  }
+  return js_error_set(err, JS_ERR_INPUT, "key '%s': unsupported type", key->name);
+}
+
+void js_key_format(const js_config *cfg, const js_key *key, char *buf, size_t len) {
+  const char *field = (const char *)cfg + key->offset;
+  switch (key->type) {
+  case JS_KEY_MATERIAL:
+    if (isnan(*(const double *)field)) {
+      snprintf(buf, len, "grain");
+      return;
+    }
+    /* fall through */
+  case JS_KEY_DOUBLE:
+    snprintf(buf, len, "%.17g", *(const double *)field);
+    return;
+  case JS_KEY_INT:
+    snprintf(buf, len, "%d", *(const int *)field);
+    return;
+  case JS_KEY_LONG:
+    snprintf(buf, len, "%ld", *(const long *)field);
+    return;
+  case JS_KEY_BOOL:
+    snprintf(buf, len, "%s", *(const bool *)field ? "on" : "off");
+    return;
+  case JS_KEY_ENUM: {
+    int idx = *(const int *)field;
+    const char *c = key->choices;
+    for (int i = 0; i < idx && c; i++) {
+      c = strchr(c, '|');
+      if (c) c++;
+    }
+    const char *bar = c ? strchr(c, '|') : NULL;
+    snprintf(buf, len, "%.*s", c ? (int)(bar ? (size_t)(bar - c) : strlen(c)) : 1, c ? c : "?");
+    return;
+  }
+  case JS_KEY_STRING:
+    snprintf(buf, len, "%s", field);
+    return;
+  }
+}
+
+void js_config_defaults(js_config *cfg) {
+  memset(cfg, 0, sizeof *cfg);
+  for (size_t i = 0; i < sizeof KEYS / sizeof KEYS[0]; i++) {
+    js_error err;
+    js_status st = js_key_set(cfg, &KEYS[i], KEYS[i].def, &err);
+    (void)st; /* the table's defaults are checked by tests/test_scene.c */
+  }
+}
+
+char *js_config_text(const js_config *cfg, bool physics_only) {
+  size_t n_keys = sizeof KEYS / sizeof KEYS[0];
+  size_t cap = n_keys * 96 + 64, len = 0;
+  char *text = malloc(cap);
+  if (!text) return NULL;
+  text[0] = '\0';
+  for (size_t i = 0; i < n_keys; i++) {
+    const char *name = KEYS[i].name;
+    if (physics_only && (!strncmp(name, "output.", 7) || !strcmp(name, "run.time"))) continue;
+    char value[JS_PATH_MAX + 32];
+    js_key_format(cfg, &KEYS[i], value, sizeof value);
+    size_t need = strlen(name) + strlen(value) + 5;
+    if (len + need >= cap) {
+      cap = 2 * (len + need);
+      char *grown = realloc(text, cap);
+      if (!grown) return free(text), NULL;
+      text = grown;
+    }
+    len += (size_t)snprintf(text + len, cap - len, "%s = %s\n", name, value);
+  }
+  return text;
+}
+
+static double inherit(double wall, double grain) { return isnan(wall) ? grain : wall; }
+
+js_material js_config_wall_material(const js_config *cfg) {
+  const js_material *g = &cfg->grain.mat, *w = &cfg->wall;
+  js_material m = {
+      .youngs_modulus = inherit(w->youngs_modulus, g->youngs_modulus),
+      .poisson_ratio = inherit(w->poisson_ratio, g->poisson_ratio),
+      .restitution = inherit(w->restitution, g->restitution),
+      .friction = inherit(w->friction, g->friction),
+      .rolling_friction = inherit(w->rolling_friction, g->rolling_friction),
+      .cohesion = inherit(w->cohesion, g->cohesion),
+  };
+  return m;
+}

@@ -1,0 +1,53 @@
+#pragma once
+/* The one table of scene keys: name, alias, unit, type, default, range, help. Parsing,
+ * validation, `jetsim keys`, the HDF5 key attributes and --help all read this table. */
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "config.h"
+#include "error.h"
+
+typedef enum {
+  JS_KEY_DOUBLE,
+  JS_KEY_INT,
+  JS_KEY_LONG,
+  JS_KEY_BOOL,
+  JS_KEY_ENUM,     /* int field; choices in `choices`, '|' separated, value = index */
+  JS_KEY_STRING,   /* char[JS_PATH_MAX] field */
+  JS_KEY_MATERIAL, /* double field, or "grain" (stored as NaN) */
+} js_key_type;
+
+typedef struct {
+  const char *name;  /* "section.key" */
+  const char *alias; /* short name, or NULL */
+  js_key_type type;
+  const char *unit;
+  const char *def;     /* default, as it would be written in a scene */
+  double lo, hi;       /* allowed range for numbers */
+  int lo_open, hi_open; /* 1: bound excluded */
+  const char *choices; /* JS_KEY_ENUM */
+  size_t offset;       /* into js_config */
+  const char *help;
+} js_key;
+
+/* The table and its length. */
+const js_key *js_keys(size_t *n_keys);
+
+/* Finds a key by "section.key" or alias; NULL if unknown. */
+const js_key *js_key_find(const char *name);
+
+/* Parses text into the key's field of cfg, checking type and range. On failure fills err
+ * with a message naming the key and the value (no file/line: the caller adds them). */
+js_status js_key_set(js_config *cfg, const js_key *key, const char *text, js_error *err);
+
+/* Writes the key's current value in cfg as scene text (round-trip for doubles). */
+void js_key_format(const js_config *cfg, const js_key *key, char *buf, size_t len);
+
+/* Every key's value as "name = value" lines, in table order; with physics_only, without
+ * run.time and output.* (what a checkpoint may differ in). Caller frees; NULL if out of
+ * memory. */
+char *js_config_text(const js_config *cfg, bool physics_only);
+
+/* Fills cfg with every key's default. */
+void js_config_defaults(js_config *cfg);

@@ -1,0 +1,198 @@
+/* jetsim: the DEM engine's command line. Every error ends as one line on stderr and the
+ * exit status of its class (0 ok, 2 bad input, 3 numerical failure, 4 I/O failure). */
+
+#include <gsl/gsl_errno.h>
+#include <omp.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "h5io.h"
+#include "keys.h"
+#include "output.h"
+#include "run.h"
+#include "scene.h"
+#include "sim.h"
+
+enum { MAX_SETS = 256 };
+
+static const char USAGE[] =
+    "usage:\n"
+    "  jetsim run SCENE [--set KEY=VALUE]... --out DIR [--threads N] [--quiet]\n"
+    "  jetsim run SCENE [--set KEY=VALUE]... --resume DIR [--threads N] [--quiet]\n"
+    "  jetsim info SCENE [--set KEY=VALUE]...\n"
+    "  jetsim keys\n"
+    "  jetsim --help | --version\n"
+    "\n"
+    "commands:\n"
+    "  run    simulate SCENE (an INI file) for run.time; write DIR/run.h5 (created as\n"
+    "         run.h5.tmp and renamed when complete), snapshots and checkpoints as the\n"
+    "         output.* keys say; print a one-line summary. --resume DIR continues from the\n"
+    "         newest checkpoint in DIR and ends with the same state as an uninterrupted run.\n"
+    "  info   print the derived quantities (k_n, m*, t_c, dt, ...) as `key = value` lines\n"
+    "  keys   print every scene key with its alias, unit, default, range and meaning\n"
+    "\n"
+    "options:\n"
+    "  --set KEY=VALUE  override a scene key: section.key, or an alias of a grain key\n"
+    "                   (E, nu, rho, mu_s, mu_r, e, k_CED, V, D); may repeat\n"
+    "  --out DIR        output directory (created if missing)\n"
+    "  --resume DIR     continue the run in DIR from its newest checkpoint\n"
+    "  --threads N      OpenMP threads (default 1); results are bit-identical for any N\n"
+    "  --quiet          no progress lines on stderr\n"
+    "\n"
+    "SIGINT/SIGTERM: write a checkpoint and exit with 128 + the signal number.\n"
+    "exit status: 0 success, 2 bad input, 3 numerical failure (a guard stopped the run),\n"
+    "             4 I/O failure, 5 out of memory.\n";
+
+static volatile sig_atomic_t stop_requested; /* the one signal flag: set by on_signal only */
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig) {
+  stop_requested = 1;
+  stop_signal = sig;
+}
+
+static int fail(const js_error *err) {
+  fprintf(stderr, "jetsim: error: %s\n", err->msg);
+  return err->status ? (int)err->status : 1;
+}
+
+static int usage_error(const char *msg, const char *arg) {
+  fprintf(stderr, "jetsim: error: %s%s%s (see jetsim --help)\n", msg, arg ? ": " : "", arg ? arg : "");
+  return JS_ERR_INPUT;
+}
+
+typedef struct {
+  const char *scene, *out, *resume;
+  const char *sets[MAX_SETS];
+  int n_sets, threads, quiet;
+} cli_args;
+
+/* Parses the arguments after the command word; returns 0 or an exit status. */
+static int parse_args(int argc, char **argv, cli_args *a, int allow_run_opts) {
+  memset(a, 0, sizeof *a);
+  a->threads = 1;
+  for (int i = 0; i < argc; i++) {
+    const char *s = argv[i];
+    int has_next = i + 1 < argc;
+    if (!strcmp(s, "--set")) {
+      if (!has_next) return usage_error("--set needs KEY=VALUE", NULL);
+      if (a->n_sets == MAX_SETS) return usage_error("too many --set options", NULL);
+      a->sets[a->n_sets++] = argv[++i];
+    } else if (!strncmp(s, "--set=", 6)) {
+      if (a->n_sets == MAX_SETS) return usage_error("too many --set options", NULL);
+      a->sets[a->n_sets++] = s + 6;
+    } else if (allow_run_opts && !strcmp(s, "--out")) {
+      if (!has_next) return usage_error("--out needs a directory", NULL);
+      a->out = argv[++i];
+    } else if (allow_run_opts && !strcmp(s, "--resume")) {
+      if (!has_next) return usage_error("--resume needs a directory", NULL);
+      a->resume = argv[++i];
+    } else if (allow_run_opts && !strcmp(s, "--threads")) {
+      char *end;
+      if (!has_next) return usage_error("--threads needs a number", NULL);
+      long n = strtol(argv[++i], &end, 10);
+      if (*end || n < 1 || n > 1024) return usage_error("--threads must be 1..1024", argv[i]);
+      a->threads = (int)n;
+    } else if (allow_run_opts && !strcmp(s, "--quiet")) {
+      a->quiet = 1;
+    } else if (s[0] == '-' && s[1] == '-') {
+      return usage_error("unknown option", s);
+    } else if (!a->scene) {
+      a->scene = s;
+    } else {
+      return usage_error("unexpected argument", s);
+    }
+  }
+  if (!a->scene) return usage_error("missing SCENE", NULL);
+  return 0;
+}
+
+static int cmd_keys(void) {
+  size_t n;
+  const js_key *keys = js_keys(&n);
+  printf("%-28s %-6s %-7s %-20s %-22s %s\n", "key", "alias", "unit", "default", "range", "meaning");
+  for (size_t i = 0; i < n; i++) {
+    const js_key *k = &keys[i];
+    char range[64] = "-";
+    if (k->type == JS_KEY_DOUBLE || k->type == JS_KEY_INT || k->type == JS_KEY_LONG ||
+        k->type == JS_KEY_MATERIAL)
+      snprintf(range, sizeof range, "%s%g, %g%s", k->lo_open ? "(" : "[", k->lo, k->hi, k->hi_open ? ")" : "]");
+    else if (k->type == JS_KEY_ENUM)
+      snprintf(range, sizeof range, "%s", k->choices);
+    else if (k->type == JS_KEY_BOOL)
+      snprintf(range, sizeof range, "on|off");
+    printf("%-28s %-6s %-7s %-20s %-22s %s\n", k->name, k->alias ? k->alias : "-", k->unit, k->def[0] ? k->def : "\"\"", range, k->help);
+  }
+  return 0;
+}
+
+static int cmd_info(int argc, char **argv) {
+  cli_args a;
+  int rc = parse_args(argc, argv, &a, 0);
+  if (rc) return rc;
+  js_scene scene;
+  js_error err = {0};
+  if (js_scene_open(&scene, a.scene, a.sets, a.n_sets, &err) != JS_OK) return fail(&err);
+  js_sim sim;
+  js_status st = js_sim_create(&sim, &scene.cfg, &err);
+  if (st == JS_OK) js_output_info(stdout, &sim);
+  js_sim_free(&sim);
+  js_scene_free(&scene);
+  return st == JS_OK ? 0 : fail(&err);
+}
+
+static int cmd_run(int argc, char **argv) {
+  cli_args a;
+  int rc = parse_args(argc, argv, &a, 1);
+  if (rc) return rc;
+  if (a.out && a.resume && strcmp(a.out, a.resume) != 0)
+    return usage_error("--out and --resume name different directories", NULL);
+  const char *dir = a.resume ? a.resume : a.out;
+  if (!dir) return usage_error("run needs --out DIR (or --resume DIR)", NULL);
+  omp_set_num_threads(a.threads);
+  js_scene scene;
+  js_error err = {0};
+  if (js_scene_open(&scene, a.scene, a.sets, a.n_sets, &err) != JS_OK) return fail(&err);
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  js_run_options opt = {.out_dir = dir, .resume = a.resume != NULL, .quiet = a.quiet, .stop = &stop_requested};
+  js_run_summary sum;
+  js_status st = js_run(&scene, &opt, &sum, &err);
+  js_scene_free(&scene);
+  if (st != JS_OK) return fail(&err);
+  if (sum.interrupted) {
+    fprintf(stderr, "jetsim: interrupted at step %ld (t = %.6g s); checkpoint written in %s\n", sum.steps, sum.t_end, dir);
+    return 128 + stop_signal;
+  }
+  printf("jetsim: done: %d grains, %ld steps, t = %.6g s, %.2f s wall, %.3g particle-steps/s, %s/run.h5\n",
+         sum.n_grains, sum.steps, sum.t_end, sum.wall_s, sum.particle_steps_per_s, dir);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  gsl_set_error_handler_off();
+  js_h5_quiet();
+  if (argc < 2) {
+    fputs(USAGE, stderr);
+    return JS_ERR_INPUT;
+  }
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    fputs(USAGE, stdout);
+    return 0;
+  }
+  if (!strcmp(cmd, "--version")) {
+    puts("jetsim 0.1.0");
+    return 0;
+  }
+  if (!strcmp(cmd, "keys")) return cmd_keys();
+  if (!strcmp(cmd, "info")) return cmd_info(argc - 2, argv + 2);
+  if (!strcmp(cmd, "run")) return cmd_run(argc - 2, argv + 2);
+  return usage_error("unknown command", cmd);
+}

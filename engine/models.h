@@ -1,0 +1,118 @@
+#pragma once
+/* The contact force of one contact, with the effects chosen at compile time, so that a kernel
+ * built without an effect does no work for it. Used by the grain-grain kernel (kernel.c) and
+ * the wall kernel (walls.c), so both follow exactly the same laws.
+ * References (shared/PHYSICS.md): LIGGGHTS 3.8 normal_model_hooke.h (Hooke + viscous damping,
+ * limitForce), tangential_model_history.h (shear history, projection, Coulomb truncation, no
+ * damping while sliding), cohesion_model_sjkr2.h / sjkr.h (F = -k_CED A while overlapping;
+ * LIGGGHTS' default tangentialReduce off: cohesion does not enter the Coulomb limit),
+ * rolling_model_cdt.h (T_r = mu_r k_n delta R* w_rel/|w_rel|). */
+
+#include <math.h>
+#include <stdbool.h>
+
+enum { JS_COH_NONE = 0, JS_COH_SJKR2 = 1, JS_COH_SJKR = 2 };
+
+typedef struct {
+  double kn, kt, gamma_n, gamma_t; /* N/m, N/m, kg/s, kg/s */
+  double mu_s, mu_r, k_ced;
+  double r_star;
+} js_coeffs;
+
+/* Geometry and kinematics of one contact. For a wall contact j is the wall: rj = 0 marks it,
+ * wj = 0, cj = 0. */
+typedef struct {
+  double n[3];   /* unit normal from j to i */
+  double delta;  /* overlap, > 0 */
+  double r;      /* centre distance (grain-grain) or centre-to-wall distance */
+  double ri, rj; /* radii (rj = 0 for a wall) */
+  double vr[3];  /* v_i - v_j at the centres (v_j: the wall's velocity) */
+  const double *wi, *wj;
+} js_contact_geom;
+
+typedef struct {
+  double f[3];       /* force on i (on j: -f) */
+  double ti[3], tj[3]; /* torques on i and on j */
+} js_contact_out;
+
+static inline double js_dot(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void js_cross(const double a[3], const double b[3], double out[3]) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Cohesion area A(delta) for the chosen model (see the file header). */
+static inline double js_cohesion_area(const int coh, const js_contact_geom *g, double r_star) {
+  const bool wall = g->rj == 0.0;
+  if (coh == JS_COH_SJKR2) return wall ? 2.0 * M_PI * g->ri * g->delta : 4.0 * M_PI * r_star * g->delta;
+  if (wall) return M_PI * (2.0 * g->ri * g->delta - g->delta * g->delta);
+  const double r = g->r, ri = g->ri, rj = g->rj;
+  return -0.25 * M_PI * (r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj) / (r * r);
+}
+
+/* Computes the contact's force and torques; updates the shear history s (if TANG).
+ * tang, roll, coh are compile-time constants at every call site. */
+static inline __attribute__((always_inline)) void
+js_contact_force(const int tang, const int roll, const int coh, const bool limit_force,
+                 const js_contact_geom *g, const js_coeffs *c, double *s, double dt,
+                 js_contact_out *out) {
+  const double *n = g->n;
+  const double vn = js_dot(g->vr, n);
+  double fn = c->kn * g->delta - c->gamma_n * vn;
+  if (limit_force && fn < 0.0) fn = 0.0;
+  double fn_total = fn;
+  if (coh) fn_total -= c->k_ced * js_cohesion_area(coh, g, c->r_star);
+  for (int d = 0; d < 3; d++) {
+    out->f[d] = fn_total * n[d];
+    out->ti[d] = 0.0;
+    out->tj[d] = 0.0;
+  }
+  if (tang) {
+    /* lever arms to the contact point; relative velocity there: vr - (ci wi + cj wj) x n */
+    const double ci = g->ri - 0.5 * g->delta;
+    const double cj = g->rj == 0.0 ? 0.0 : g->rj - 0.5 * g->delta;
+    double wsum[3], wxn[3], vt[3];
+    for (int d = 0; d < 3; d++) wsum[d] = ci * g->wi[d] + cj * g->wj[d];
+    js_cross(wsum, n, wxn);
+    for (int d = 0; d < 3; d++) vt[d] = g->vr[d] - vn * n[d] - wxn[d];
+    for (int d = 0; d < 3; d++) s[d] += vt[d] * dt;
+    const double sn = js_dot(s, n);
+    for (int d = 0; d < 3; d++) s[d] -= sn * n[d];
+    const double s2 = js_dot(s, s);
+    const double ft_friction = c->mu_s * fabs(fn);
+    double ft[3];
+    if (c->kt * c->kt * s2 > ft_friction * ft_friction) {
+      /* sliding: |F_t| = mu |F_n|, spring shortened to match, no damping */
+      const double scale = ft_friction / (c->kt * sqrt(s2));
+      for (int d = 0; d < 3; d++) {
+        s[d] *= scale;
+        ft[d] = -c->kt * s[d];
+      }
+    } else {
+      for (int d = 0; d < 3; d++) ft[d] = -c->kt * s[d] - c->gamma_t * vt[d];
+    }
+    double nxft[3];
+    js_cross(n, ft, nxft);
+    for (int d = 0; d < 3; d++) {
+      out->f[d] += ft[d];
+      out->ti[d] = -ci * nxft[d];
+      out->tj[d] = -cj * nxft[d];
+    }
+  }
+  if (roll) {
+    double wrel[3];
+    for (int d = 0; d < 3; d++) wrel[d] = g->wi[d] - (g->rj == 0.0 ? 0.0 : g->wj[d]);
+    const double wmag2 = js_dot(wrel, wrel);
+    if (wmag2 > 0.0) {
+      const double tr = c->mu_r * c->kn * g->delta * c->r_star / sqrt(wmag2);
+      for (int d = 0; d < 3; d++) {
+        out->ti[d] -= tr * wrel[d];
+        out->tj[d] += tr * wrel[d];
+      }
+    }
+  }
+}

@@ -1,0 +1,223 @@
+#include "output.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "keys.h"
+
+#define JS_VERSION "0.1.0"
+
+typedef struct {
+  const char *name, *unit;
+  double value;
+} derived_row;
+
+/* The derived quantities, in the order `jetsim info` prints them. Returns the count. */
+static int derived_rows(const js_sim *sim, derived_row *rows) {
+  const js_derived *d = &sim->d;
+  const js_contact_pair *pp = &d->pp_mean, *pw = &d->pw_mean;
+  int n = 0;
+#define ROW(nm, un, v) rows[n++] = (derived_row){nm, un, v}
+  ROW("kn_pp", "N/m", pp->kn);
+  ROW("kn_pw", "N/m", pw->kn);
+  ROW("kt_pp", "N/m", pp->kt);
+  ROW("kt_pw", "N/m", pw->kt);
+  ROW("gamma_n_pp", "kg/s", pp->gamma_n);
+  ROW("gamma_n_pw", "kg/s", pw->gamma_n);
+  ROW("gamma_t_pp", "kg/s", pp->gamma_t);
+  ROW("m_star_pp", "kg", pp->m_star);
+  ROW("m_star_pw", "kg", pw->m_star);
+  ROW("r_star_pp", "m", pp->r_star);
+  ROW("e_star_pp", "Pa", d->pp.e_star);
+  ROW("e_star_pw", "Pa", d->pw.e_star);
+  ROW("omega_n", "1/s", sqrt(pp->kn / pp->m_star));
+  ROW("t_contact_pp", "s", pp->t_contact);
+  ROW("t_contact_pw", "s", pw->t_contact);
+  ROW("t_contact", "s", d->t_contact);
+  ROW("dt", "s", sim->dt);
+  ROW("dt_over_t_contact", "1", sim->dt / d->t_contact);
+  ROW("t_rayleigh", "s", d->t_rayleigh);
+  ROW("dt_over_t_rayleigh", "1", sim->dt / d->t_rayleigh);
+  ROW("k_cohesion_pp", "N/m", pp->k_cohesion);
+  ROW("n_grains", "1", sim->p.n);
+  ROW("skin", "m", sim->skin);
+  ROW("effect_tangential", "0/1", sim->eff.tangential);
+  ROW("effect_rolling", "0/1", sim->eff.rolling);
+  ROW("effect_cohesion", "0/1/2", sim->eff.cohesion);
+  ROW("effect_gravity", "0/1", sim->cfg.gravity > 0.0);
+  ROW("n_walls", "1", sim->walls.n);
+#undef ROW
+  return n;
+}
+
+void js_output_info(FILE *out, const js_sim *sim) {
+  derived_row rows[64];
+  int n = derived_rows(sim, rows);
+  for (int i = 0; i < n; i++) fprintf(out, "%-20s = %.10g  # %s\n", rows[i].name, rows[i].value, rows[i].unit);
+  for (int k = 0; k < sim->walls.n; k++) fprintf(out, "%-20s = %s\n", "wall", sim->walls.w[k].name);
+}
+
+js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, js_error *err) {
+  hid_t g = H5Gcreate2(file, "keys", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /keys");
+  size_t n_keys;
+  const js_key *keys = js_keys(&n_keys);
+  js_status st = JS_OK;
+  for (size_t i = 0; st == JS_OK && i < n_keys; i++) {
+    const char *field = (const char *)&sim->cfg + keys[i].offset;
+    const js_key_type type = keys[i].type;
+    if (type == JS_KEY_DOUBLE || type == JS_KEY_MATERIAL) {
+      st = js_h5_attr_double(g, keys[i].name, *(const double *)field, err);
+    } else if (type == JS_KEY_INT) {
+      st = js_h5_attr_long(g, keys[i].name, *(const int *)field, err);
+    } else if (type == JS_KEY_LONG) {
+      st = js_h5_attr_long(g, keys[i].name, *(const long *)field, err);
+    } else { /* bools, enums and strings as their scene text */
+      char value[JS_PATH_MAX + 32];
+      js_key_format(&sim->cfg, &keys[i], value, sizeof value);
+      st = js_h5_attr_string(g, keys[i].name, value, err);
+    }
+  }
+  H5Gclose(g);
+  derived_row rows[64];
+  int n = derived_rows(sim, rows);
+  for (int i = 0; st == JS_OK && i < n; i++) st = js_h5_attr_double(file, rows[i].name, rows[i].value, err);
+  if (st == JS_OK) st = js_h5_attr_string(file, "scene_file", scene->path, err);
+  if (st == JS_OK) st = js_h5_attr_string(file, "scene_text", scene->text ? scene->text : "", err);
+  if (st == JS_OK) st = js_h5_attr_string(file, "overrides", scene->overrides ? scene->overrides : "", err);
+  if (st == JS_OK) st = js_h5_attr_string(file, "jetsim_version", JS_VERSION, err);
+  return st;
+}
+
+js_status js_output_series(hid_t file, const js_series *series, js_error *err) {
+  hid_t g = H5Gcreate2(file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /series");
+  js_status st = JS_OK;
+  for (int c = 0; st == JS_OK && c < JS_N_COLS; c++) {
+    st = js_h5_write_doubles(g, js_series_name(c), series->col[c], series->n, 1, err);
+    if (st == JS_OK) {
+      hid_t set = H5Dopen2(g, js_series_name(c), H5P_DEFAULT);
+      st = js_h5_attr_string(set, "unit", js_series_unit(c), err);
+      H5Dclose(set);
+    }
+  }
+  H5Gclose(g);
+  return st;
+}
+
+js_status js_output_state(hid_t loc, const js_sim *sim, js_error *err) {
+  const js_particles *p = &sim->p;
+  int n = p->n;
+  double *x = malloc((size_t)n * 3 * sizeof(double)), *v = malloc((size_t)n * 3 * sizeof(double));
+  double *w = malloc((size_t)n * 3 * sizeof(double)), *r = malloc((size_t)n * sizeof(double));
+  int *ids = malloc((size_t)n * sizeof(int));
+  js_status st = JS_OK;
+  if (!x || !v || !w || !r || !ids) st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  for (int i = 0; st == JS_OK && i < n; i++) {
+    int k = p->id[i];
+    memcpy(x + 3 * k, p->x[i], sizeof(js_vec3));
+    memcpy(v + 3 * k, p->v[i], sizeof(js_vec3));
+    memcpy(w + 3 * k, p->w[i], sizeof(js_vec3));
+    r[k] = p->radius[i];
+    ids[k] = k;
+  }
+  if (st == JS_OK) st = js_h5_write_doubles(loc, "position", x, n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(loc, "velocity", v, n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(loc, "omega", w, n, 3, err);
+  if (st == JS_OK) st = js_h5_write_doubles(loc, "radius", r, n, 1, err);
+  if (st == JS_OK) st = js_h5_write_ints(loc, "id", ids, n, 1, err);
+  if (st == JS_OK) st = js_h5_attr_double(loc, "time", js_sim_time(sim), err);
+  if (st == JS_OK) st = js_h5_attr_long(loc, "step", sim->step, err);
+  free(x), free(v), free(w), free(r), free(ids);
+  return st;
+}
+
+/* Writes path via path.tmp + rename, so that a reader never sees a partial file. */
+static js_status finish_atomic(const char *tmp, const char *path, js_error *err) {
+  if (rename(tmp, path) != 0)
+    return js_error_set(err, JS_ERR_IO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
+  return JS_OK;
+}
+
+static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const double *times,
+                            js_error *err) {
+  char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
+  snprintf(path, sizeof path, "%s/run.xdmf", dir);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot write", tmp);
+  int n = sim->p.n;
+  fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+             "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+  for (int k = 0; k < count; k++) {
+    char h5[64];
+    snprintf(h5, sizeof h5, "snapshots/snap_%06d.h5", k);
+    fprintf(f, "   <Grid Name=\"t%d\" GridType=\"Uniform\">\n    <Time Value=\"%.9g\"/>\n", k, times[k]);
+    fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%d\"/>\n", n);
+    fprintf(f, "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%d 3\" NumberType=\"Float\" "
+               "Precision=\"8\" Format=\"HDF\">%s:/position</DataItem></Geometry>\n", n, h5);
+    static const char *vec[] = {"velocity", "omega"};
+    for (int a = 0; a < 2; a++)
+      fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Vector\" Center=\"Node\"><DataItem "
+                 "Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/%s"
+                 "</DataItem></Attribute>\n", vec[a], n, h5, vec[a]);
+    fprintf(f, "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem "
+               "Dimensions=\"%d\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/radius"
+               "</DataItem></Attribute>\n", n, h5);
+    fprintf(f, "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem "
+               "Dimensions=\"%d\" NumberType=\"Int\" Format=\"HDF\">%s:/id</DataItem></Attribute>\n",
+            n, h5);
+    fprintf(f, "   </Grid>\n");
+  }
+  fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
+  if (fclose(f) != 0) return js_error_set(err, JS_ERR_IO, "%s: write failed", tmp);
+  return finish_atomic(tmp, path, err);
+}
+
+js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
+                             js_error *err) {
+  char sdir[2 * JS_PATH_MAX], path[3 * JS_PATH_MAX], tmp[3 * JS_PATH_MAX + 8];
+  snprintf(sdir, sizeof sdir, "%s/snapshots", dir);
+  if (mkdir(sdir, 0777) != 0 && errno != EEXIST)
+    return js_error_set(err, JS_ERR_IO, "%s: cannot create: %s", sdir, strerror(errno));
+  snprintf(path, sizeof path, "%s/snap_%06d.h5", sdir, index);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  hid_t f = js_h5_create(tmp, err);
+  if (f < 0) return JS_ERR_IO;
+  js_status st = js_output_state(f, sim, err);
+  if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
+  if (st == JS_OK) st = finish_atomic(tmp, path, err);
+  if (st == JS_OK) st = write_xdmf(dir, sim, index + 1, times, err);
+  return st;
+}
+
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim,
+                        const js_series *series, int n_snapshots, double wall_s, js_error *err) {
+  char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  hid_t f = js_h5_create(tmp, err);
+  if (f < 0) return JS_ERR_IO;
+  js_status st = js_output_keys(f, scene, sim, err);
+  if (st == JS_OK) st = js_output_series(f, series, err);
+  if (st == JS_OK) {
+    hid_t g = H5Gcreate2(f, "final", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    st = g < 0 ? js_error_set(err, JS_ERR_IO, "HDF5: cannot create /final") : js_output_state(g, sim, err);
+    if (g >= 0) H5Gclose(g);
+  }
+  if (st == JS_OK) st = js_h5_attr_long(f, "steps", sim->step, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "t_end", js_sim_time(sim), err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", n_snapshots, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "list_rebuilds", sim->nb.rebuilds, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "wall_seconds", wall_s, err);
+  if (st == JS_OK) st = js_h5_attr_string(f, "status", "complete", err);
+  if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
+  if (st == JS_OK) st = finish_atomic(tmp, path, err);
+  else unlink(tmp);
+  return st;
+}

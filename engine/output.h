@@ -1,0 +1,36 @@
+#pragma once
+/* What a run leaves in its output directory:
+ *   run.h5      written as run.h5.tmp and renamed when complete: root attributes (scene text,
+ *               overrides, derived quantities, summary), /keys (every resolved key),
+ *               /series (time series), /final (state at the end, by grain id)
+ *   snapshots/snap_NNNNNN.h5 + run.xdmf   optional particle snapshots for ParaView */
+
+#include <stdio.h>
+
+#include "error.h"
+#include "h5io.h"
+#include "scene.h"
+#include "series.h"
+#include "sim.h"
+
+/* The grain state in id order: positions, velocities, angular velocities, radii, ids. */
+js_status js_output_state(hid_t loc, const js_sim *sim, js_error *err);
+
+/* Writes snapshot number index at the current time and rewrites run.xdmf for snapshots
+ * 0..index (times[k]). */
+js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
+                             js_error *err);
+
+/* Writes dir/run.h5 atomically. wall_s is the wall-clock time of the run. */
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim,
+                        const js_series *series, int n_snapshots, double wall_s, js_error *err);
+
+/* Writes the resolved keys as attributes of a /keys group (and the derived quantities as
+ * root attributes). */
+js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, js_error *err);
+
+/* Writes the series datasets into group /series. */
+js_status js_output_series(hid_t file, const js_series *series, js_error *err);
+
+/* The derived quantities as `key = value` lines (jetsim info). */
+void js_output_info(FILE *out, const js_sim *sim);

@@ -1,0 +1,36 @@
+#pragma once
+/* Grains as a struct of arrays, each array 64-byte aligned. Storage order changes when the
+ * grains are sorted by cell; `id` is the permanent name of a grain. */
+
+#include "error.h"
+
+typedef double js_vec3[3];
+
+typedef struct {
+  int n, cap;
+  js_vec3 *x, *v, *w;   /* position m, velocity m/s, angular velocity rad/s */
+  js_vec3 *f, *t;       /* force N, torque N m (of the last force evaluation) */
+  js_vec3 *x_ref;       /* position at the last neighbour-list build */
+  double *radius;       /* m */
+  double *mass;         /* kg */
+  double *inv_mass;     /* 1/kg */
+  double *inv_inertia;  /* 1/(kg m^2), I = 2/5 m R^2 */
+  int *id;
+} js_particles;
+
+/* Allocates room for cap grains (n = 0). */
+js_status js_particles_alloc(js_particles *p, int cap, js_error *err);
+void js_particles_free(js_particles *p);
+
+/* Appends one grain at rest; sets mass and inertia from radius and density. */
+void js_particles_add(js_particles *p, const double x[3], double radius, double density);
+
+/* Recomputes mass, inverse mass and inverse inertia from radius and density. */
+void js_particles_set_mass(js_particles *p, int i, double density);
+
+/* Reorders every array so that new index k holds old index old_of_new[k]; scratch must hold
+ * n * 3 doubles. */
+void js_particles_permute(js_particles *p, const int *old_of_new, double *scratch);
+
+/* Permutes one per-grain vector array the same way (used by wall histories). */
+void js_vec3_permute(js_vec3 *a, int n, const int *old_of_new, double *scratch);

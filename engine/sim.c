@@ -1,0 +1,233 @@
+#include "sim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "init.h"
+#include "models.h"
+
+static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) {
+  memset(sim, 0, sizeof *sim);
+  sim->cfg = *cfg;
+  js_status st = js_derive(cfg, &sim->d, err);
+  if (st != JS_OK) return st;
+  sim->eff = js_effects_of(cfg, &sim->d);
+  sim->pair_kernel = js_pair_kernel_select(sim->eff);
+  sim->dt = sim->d.dt;
+  sim->skin = cfg->numerics.skin * 2 * sim->d.r_max;
+  js_walls_from_config(&sim->walls, cfg);
+  st = js_particles_alloc(&sim->p, n, err);
+  if (st == JS_OK) st = js_neighbors_alloc(&sim->nb, n, sim->eff.tangential, err);
+  if (st == JS_OK) st = js_walls_alloc(&sim->walls, n, sim->d.pw.mu_s > 0.0, err);
+  if (st != JS_OK) return st;
+  sim->old_of_new = malloc((size_t)(n > 0 ? n : 1) * sizeof(int));
+  if (!sim->old_of_new) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  return JS_OK;
+}
+
+js_status js_sim_create_empty(js_sim *sim, const js_config *cfg, int n_grains, js_error *err) {
+  return setup(sim, cfg, n_grains, err);
+}
+
+js_status js_sim_create(js_sim *sim, const js_config *cfg, js_error *err) {
+  int n;
+  memset(sim, 0, sizeof *sim);
+  js_status st = js_init_count(cfg, &n, err);
+  if (st == JS_OK) st = setup(sim, cfg, n, err);
+  if (st == JS_OK) st = js_init_fill(cfg, &sim->p, err);
+  if (st == JS_OK) st = js_sim_start(sim, err);
+  return st;
+}
+
+/* Energy the scene can release, and a floor for quiet scenes (1 % of lifting every grain by
+ * one diameter at 1 m/s^2), against which the guard measures a gain. */
+static void energy_reference(js_sim *sim) {
+  js_energy e = js_sim_energy(sim);
+  double zmin = HUGE_VAL, mass = 0.0;
+  for (int i = 0; i < sim->p.n; i++) {
+    if (sim->p.x[i][2] < zmin) zmin = sim->p.x[i][2];
+    mass += sim->p.mass[i];
+  }
+  if (sim->p.n == 0) zmin = 0.0;
+  sim->energy0 = e.total;
+  sim->available = e.kinetic + e.rotational + e.elastic + e.potential - mass * sim->cfg.gravity * zmin;
+  sim->energy_floor = 0.01 * mass * (sim->cfg.gravity + 1.0) * 2.0 * sim->d.r_mean;
+}
+
+js_status js_sim_start(js_sim *sim, js_error *err) {
+  js_status st = js_sim_rebuild(sim, err);
+  if (st != JS_OK) return st;
+  js_sim_forces(sim);
+  energy_reference(sim);
+  return JS_OK;
+}
+
+void js_sim_free(js_sim *sim) {
+  js_particles_free(&sim->p);
+  js_neighbors_free(&sim->nb);
+  js_walls_free(&sim->walls);
+  free(sim->old_of_new);
+  sim->old_of_new = NULL;
+}
+
+js_status js_sim_rebuild(js_sim *sim, js_error *err) {
+  int every = sim->cfg.numerics.sort_every;
+  bool sort = every > 0 && sim->nb.rebuilds % every == 0;
+  js_vec3 *extra[JS_MAX_WALLS];
+  int n_extra = 0;
+  for (int k = 0; k < sim->walls.n; k++)
+    if (sim->walls.w[k].shear) extra[n_extra++] = sim->walls.w[k].shear;
+  js_status st = js_neighbors_build(&sim->nb, &sim->p, sim->skin, sim->d.r_max, sort, extra,
+                                    n_extra, sim->old_of_new, err);
+  if (st == JS_OK) js_walls_build(&sim->walls, sim->p.x, sim->p.radius, sim->p.n, sim->skin, false);
+  return st;
+}
+
+void js_sim_forces(js_sim *sim) {
+  js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
+  if (sim->nb.n_pairs > 0)
+    sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
+                     sim->dt, &stats);
+  js_gather(&sim->nb, &sim->p, sim->cfg.gravity);
+  js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
+  sim->stats = stats;
+}
+
+/* v += dt/2 F/m, w += dt/2 T/I; with drift: x += dt v. Returns the largest squared
+ * displacement since the last list build (drift only). */
+static double kick(js_particles *p, double dt, bool drift) {
+  const int n = p->n;
+  const double h = 0.5 * dt;
+  double max_d2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+  for (int i = 0; i < n; i++) {
+    const double im = p->inv_mass[i], ii = p->inv_inertia[i];
+    for (int d = 0; d < 3; d++) {
+      p->v[i][d] += h * p->f[i][d] * im;
+      p->w[i][d] += h * p->t[i][d] * ii;
+    }
+    if (drift) {
+      double d2 = 0.0;
+      for (int d = 0; d < 3; d++) {
+        p->x[i][d] += dt * p->v[i][d];
+        const double dd = p->x[i][d] - p->x_ref[i][d];
+        d2 += dd * dd;
+      }
+      if (d2 > max_d2) max_d2 = d2;
+    }
+  }
+  return max_d2;
+}
+
+/* Storage index of the grain in the deepest grain-grain contact (only after a guard trip). */
+static int deepest_pair_grain(const js_sim *sim, double *ov_out) {
+  const js_particles *p = &sim->p;
+  double best = -1.0;
+  int who = -1;
+  for (int i = 0; i < p->n; i++)
+    for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
+      int j = sim->nb.partner[k];
+      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
+      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+      double ov = delta / fmin(p->radius[i], p->radius[j]);
+      if (ov > best) best = ov, who = p->radius[i] <= p->radius[j] ? i : j;
+    }
+  *ov_out = best;
+  return who;
+}
+
+js_status js_sim_step(js_sim *sim, js_error *err) {
+  double max_d2 = kick(&sim->p, sim->dt, true);
+  sim->step++;
+  js_walls_advance(&sim->walls, js_sim_time(sim), sim->dt);
+  double reach = sqrt(max_d2) + js_walls_max_moved(&sim->walls);
+  if (reach > 0.5 * sim->skin) {
+    js_status st = js_sim_rebuild(sim, err);
+    if (st != JS_OK) return st;
+  }
+  js_sim_forces(sim);
+  kick(&sim->p, sim->dt, false);
+  if (sim->stats.max_overlap > sim->cfg.numerics.max_overlap) {
+    double ov = sim->stats.max_overlap;
+    int i = sim->stats.max_overlap_grain;
+    if (i == -2) i = deepest_pair_grain(sim, &ov);
+    return js_error_set(err, JS_ERR_NUMERIC,
+                        "step %ld (t = %.6g s): grain %d overlaps by %.3g of its radius, beyond "
+                        "numerics.max_overlap = %g (time step too large for this stiffness?)",
+                        sim->step, js_sim_time(sim), i >= 0 ? sim->p.id[i] : -1, ov,
+                        sim->cfg.numerics.max_overlap);
+  }
+  return JS_OK;
+}
+
+js_energy js_sim_energy(const js_sim *sim) {
+  const js_particles *p = &sim->p;
+  js_energy e = {0};
+  for (int i = 0; i < p->n; i++) {
+    double m = p->mass[i], inertia = 1.0 / p->inv_inertia[i];
+    e.kinetic += 0.5 * m * js_dot(p->v[i], p->v[i]);
+    e.rotational += 0.5 * inertia * js_dot(p->w[i], p->w[i]);
+    e.potential += m * sim->cfg.gravity * p->x[i][2];
+  }
+  /* elastic energy of the normal springs, 1/2 k_n delta^2 */
+  const js_neighbors *nb = &sim->nb;
+  for (int i = 0; i < p->n; i++)
+    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+      int j = nb->partner[k];
+      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
+      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta <= 0) continue;
+      double r_star = p->radius[i] * p->radius[j] / (p->radius[i] + p->radius[j]);
+      double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
+      double kn = js_contact_law_eval(&sim->d.pp, r_star, m_star, JS_COHESION_SJKR2, false).kn;
+      e.elastic += 0.5 * kn * delta * delta;
+    }
+  for (int k = 0; k < sim->walls.n; k++) {
+    const js_wall *w = &sim->walls.w[k];
+    if (!w->active) continue;
+    for (int c = 0; c < w->n_cand; c++) {
+      int i = w->cand[c];
+      double gap, n[3];
+      if (!js_wall_gap(w, p->x[i], p->radius[i], &gap, n) || gap >= 0) continue;
+      double kn = js_contact_law_eval(&sim->d.pw, p->radius[i], p->mass[i], JS_COHESION_SJKR2, true).kn;
+      e.elastic += 0.5 * kn * gap * gap;
+    }
+  }
+  e.total = e.kinetic + e.rotational + e.potential + e.elastic;
+  return e;
+}
+
+
+js_status js_sim_check(const js_sim *sim, js_error *err) {
+  const js_particles *p = &sim->p;
+  for (int i = 0; i < p->n; i++)
+    for (int d = 0; d < 3; d++) {
+      const char *what = NULL;
+      if (!isfinite(p->x[i][d])) what = "position";
+      else if (!isfinite(p->v[i][d])) what = "velocity";
+      else if (!isfinite(p->w[i][d])) what = "angular velocity";
+      if (what)
+        return js_error_set(err, JS_ERR_NUMERIC, "step %ld (t = %.6g s): grain %d: %s is %g",
+                            sim->step, js_sim_time(sim), p->id[i], what,
+                            !isfinite(p->x[i][d]) ? p->x[i][d] : (!isfinite(p->v[i][d]) ? p->v[i][d] : p->w[i][d]));
+    }
+  double work = 0.0;
+  for (int k = 0; k < sim->walls.n; k++) work += sim->walls.w[k].work;
+  js_energy e = js_sim_energy(sim);
+  double gain = e.total - sim->energy0 - work;
+  double scale = fmax(sim->available + fabs(work), sim->energy_floor);
+  if (gain > sim->cfg.numerics.energy_guard * scale)
+    return js_error_set(err, JS_ERR_NUMERIC,
+                        "step %ld (t = %.6g s): total energy grew by %.4g J, more than "
+                        "numerics.energy_guard = %g of the %.4g J the scene can supply "
+                        "(time step too large?)",
+                        sim->step, js_sim_time(sim), gain, sim->cfg.numerics.energy_guard, scale);
+  return JS_OK;
+}
+
+int js_sim_find_id(const js_sim *sim, int id) {
+  for (int i = 0; i < sim->p.n; i++)
+    if (sim->p.id[i] == id) return i;
+  return -1;
+}

@@ -1,0 +1,67 @@
+#pragma once
+/* The engine state of one run, in one struct passed explicitly, and one velocity-Verlet step
+ * (half kick, drift, walls move, list check, forces, half kick), as LIGGGHTS' nve/sphere. */
+
+#include <stdbool.h>
+
+#include "config.h"
+#include "derive.h"
+#include "error.h"
+#include "kernel.h"
+#include "neighbor.h"
+#include "particles.h"
+#include "walls.h"
+
+typedef struct {
+  double kinetic, rotational, potential, elastic; /* J; potential m g z */
+  double total;
+} js_energy;
+
+typedef struct {
+  js_config cfg;
+  js_derived d;
+  js_effects eff;
+  js_pair_kernel pair_kernel;
+  js_particles p;
+  js_neighbors nb;
+  js_walls walls;
+  double dt;
+  long step;
+  double skin;       /* m */
+  int *old_of_new;   /* scratch for rebuilds */
+  js_contact_stats stats; /* of the last force evaluation */
+  /* energy bookkeeping for the guard */
+  double energy0;    /* total energy at the start */
+  double available;  /* energy the scene can release: kinetic, elastic, potential above the floor */
+  double energy_floor;
+} js_sim;
+
+/* Derives the contact laws, creates walls and grains (init.*), builds the list and evaluates
+ * the first forces. The caller frees with js_sim_free, also after a failure. */
+js_status js_sim_create(js_sim *sim, const js_config *cfg, js_error *err);
+
+/* The same set-up for grains the caller adds itself: n_grains empty slots; then add grains
+ * with js_particles_add (set v, w) and call js_sim_start. */
+js_status js_sim_create_empty(js_sim *sim, const js_config *cfg, int n_grains, js_error *err);
+js_status js_sim_start(js_sim *sim, js_error *err);
+
+void js_sim_free(js_sim *sim);
+
+static inline double js_sim_time(const js_sim *sim) { return (double)sim->step * sim->dt; }
+
+/* One time step. Fails with JS_ERR_NUMERIC when a guard trips (overlap beyond the bound). */
+js_status js_sim_step(js_sim *sim, js_error *err);
+
+/* Rebuilds the neighbour and wall lists (sorting when due). */
+js_status js_sim_rebuild(js_sim *sim, js_error *err);
+
+/* Evaluates forces and torques for the current positions and velocities. */
+void js_sim_forces(js_sim *sim);
+
+js_energy js_sim_energy(const js_sim *sim);
+
+/* Guards run at every sample: finite state, energy gain. */
+js_status js_sim_check(const js_sim *sim, js_error *err);
+
+/* Index (storage order) of the grain with id, or -1. */
+int js_sim_find_id(const js_sim *sim, int id);

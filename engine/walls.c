@@ -1,0 +1,267 @@
+#include "walls.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "models.h"
+
+static js_wall *add_wall(js_walls *walls, js_wall_kind kind, const char *name) {
+  js_wall *w = &walls->w[walls->n++];
+  memset(w, 0, sizeof *w);
+  w->kind = kind;
+  snprintf(w->name, sizeof w->name, "%s", name);
+  w->t_off = HUGE_VAL;
+  w->active = true;
+  return w;
+}
+
+static void add_plane(js_walls *walls, const char *name, const double point[3],
+                      const double normal[3], const double velocity[3], double t_off) {
+  js_wall *w = add_wall(walls, JS_WALL_PLANE, name);
+  double len = sqrt(js_dot(normal, normal));
+  for (int d = 0; d < 3; d++) {
+    w->origin[d] = point[d];
+    w->normal[d] = normal[d] / len;
+    w->velocity[d] = velocity ? velocity[d] : 0.0;
+  }
+  w->t_off = t_off;
+}
+
+void js_walls_from_config(js_walls *walls, const js_config *cfg) {
+  memset(walls, 0, sizeof *walls);
+  if (cfg->box.enabled) {
+    static const char *names[3][2] = {{"box_xlo", "box_xhi"}, {"box_ylo", "box_yhi"},
+                                      {"box_zlo", "box_zhi"}};
+    for (int d = 0; d < 3; d++)
+      for (int side = 0; side < 2; side++) {
+        double p[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+        p[d] = side ? cfg->box.hi[d] : cfg->box.lo[d];
+        n[d] = side ? -1.0 : 1.0;
+        add_plane(walls, names[d][side], p, n, NULL, HUGE_VAL);
+      }
+  }
+  if (cfg->plane.enabled)
+    add_plane(walls, "plane", cfg->plane.point, cfg->plane.normal, cfg->plane.velocity,
+              cfg->plane.t_off);
+  if (cfg->tube.enabled) {
+    js_wall *w = add_wall(walls, JS_WALL_CYLINDER, "tube");
+    w->origin[2] = cfg->tube.bottom_z;
+    w->radius = 0.5 * cfg->tube.diameter;
+    w->length = cfg->tube.length;
+    w->velocity[2] = cfg->tube.velocity_z;
+    w->t_off = cfg->tube.t_off;
+    if (cfg->tube.bottom) {
+      double p[3] = {0, 0, cfg->tube.bottom_z}, n[3] = {0, 0, 1}, v[3] = {0, 0, cfg->tube.velocity_z};
+      add_plane(walls, "tube_bottom", p, n, v, cfg->tube.t_off);
+    }
+  }
+  if (cfg->ball.enabled) {
+    js_wall *w = add_wall(walls, JS_WALL_SPHERE, "ball");
+    w->origin[2] = cfg->ball.center_z;
+    w->radius = cfg->ball.radius;
+    w->velocity[2] = cfg->ball.velocity_z;
+    w->t_off = cfg->ball.t_off;
+  }
+  for (int i = 0; i < walls->n; i++) walls->w[i].active = walls->w[i].t_off > 0.0;
+}
+
+js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_shear, js_error *err) {
+  for (int i = 0; i < walls->n; i++) {
+    js_wall *w = &walls->w[i];
+    w->cand = js_alloc((size_t)n_grains * sizeof(int));
+    w->cap_cand = n_grains;
+    w->shear = with_shear ? js_alloc((size_t)n_grains * sizeof(js_vec3)) : NULL;
+    if (!w->cand || (with_shear && !w->shear)) {
+      js_walls_free(walls);
+      return js_error_set(err, JS_ERR_NOMEM, "out of memory for wall '%s'", w->name);
+    }
+  }
+  return JS_OK;
+}
+
+void js_walls_free(js_walls *walls) {
+  for (int i = 0; i < walls->n; i++) {
+    free(walls->w[i].cand);
+    free(walls->w[i].shear);
+    walls->w[i].cand = NULL;
+    walls->w[i].shear = NULL;
+  }
+}
+
+bool js_wall_gap(const js_wall *w, const double x[3], double radius, double *gap, double n[3]) {
+  switch (w->kind) {
+  case JS_WALL_PLANE: {
+    double d = (x[0] - w->origin[0]) * w->normal[0] + (x[1] - w->origin[1]) * w->normal[1] +
+               (x[2] - w->origin[2]) * w->normal[2];
+    if (d <= 0.0) return false; /* behind the plane: not a contact of this side */
+    memcpy(n, w->normal, sizeof(double[3]));
+    *gap = d - radius;
+    return true;
+  }
+  case JS_WALL_CYLINDER: {
+    double z = x[2] - w->origin[2];
+    if (z < 0.0 || z > w->length) return false;
+    double dx = x[0] - w->origin[0], dy = x[1] - w->origin[1];
+    double rho = sqrt(dx * dx + dy * dy);
+    if (rho <= 0.0) return false;
+    n[0] = -dx / rho, n[1] = -dy / rho, n[2] = 0.0; /* inwards, to the grain centre */
+    *gap = w->radius - rho - radius;
+    return true;
+  }
+  case JS_WALL_SPHERE: {
+    double dx = x[0] - w->origin[0], dy = x[1] - w->origin[1], dz = x[2] - w->origin[2];
+    double r = sqrt(dx * dx + dy * dy + dz * dz);
+    if (r <= 0.0) return false;
+    n[0] = dx / r, n[1] = dy / r, n[2] = dz / r;
+    *gap = r - w->radius - radius;
+    return true;
+  }
+  }
+  return false;
+}
+
+void js_walls_build(js_walls *walls, const js_vec3 *pos, const double *radius, int n,
+                    double skin, bool restart) {
+  for (int k = 0; k < walls->n; k++) {
+    js_wall *w = &walls->w[k];
+    w->n_cand = 0;
+    if (!restart) w->moved[0] = w->moved[1] = w->moved[2] = 0.0;
+    if (!w->active) continue;
+    js_wall at_build = *w;
+    for (int d = 0; d < 3; d++) at_build.origin[d] = w->origin[d] - w->moved[d];
+    for (int i = 0; i < n; i++) {
+      double gap, nrm[3];
+      /* a grain just outside the cylinder's axial extent may enter it within the skin */
+      double x[3] = {pos[i][0], pos[i][1], pos[i][2]};
+      if (w->kind == JS_WALL_CYLINDER) {
+        double z = x[2] - at_build.origin[2];
+        if (z < 0.0 && z > -skin) x[2] = at_build.origin[2];
+        if (z > w->length && z < w->length + skin) x[2] = at_build.origin[2] + w->length;
+      }
+      if (js_wall_gap(&at_build, x, radius[i], &gap, nrm) && gap < skin)
+        w->cand[w->n_cand++] = i;
+      else if (w->shear)
+        w->shear[i][0] = w->shear[i][1] = w->shear[i][2] = 0.0;
+    }
+  }
+}
+
+void js_walls_advance(js_walls *walls, double t, double dt) {
+  for (int k = 0; k < walls->n; k++) {
+    js_wall *w = &walls->w[k];
+    if (!w->active) continue;
+    for (int d = 0; d < 3; d++) {
+      w->origin[d] += w->velocity[d] * dt;
+      w->moved[d] += w->velocity[d] * dt;
+    }
+    if (t >= w->t_off) {
+      w->active = false;
+      w->n_cand = 0;
+      w->force[0] = w->force[1] = w->force[2] = 0.0;
+    }
+  }
+}
+
+double js_walls_max_moved(const js_walls *walls) {
+  double m = 0.0;
+  for (int k = 0; k < walls->n; k++) {
+    const js_wall *w = &walls->w[k];
+    if (!w->active) continue;
+    double d = sqrt(js_dot(w->moved, w->moved));
+    if (d > m) m = d;
+  }
+  return m;
+}
+
+/* One wall's contacts with the effects fixed at compile time. Grains of one wall's list are
+ * distinct, so the loop writes each grain once; per-candidate force goes to fbuf for the
+ * wall's total, summed in list order (deterministic). */
+static inline __attribute__((always_inline)) void
+wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wall *w,
+          js_particles *p, const js_contact_law *law, const js_contact_pair *mono,
+          bool limit_force, double dt, js_contact_stats *stats) {
+  static const double zero[3] = {0, 0, 0};
+  double fsum[3] = {0, 0, 0}, power = 0.0;
+  long n_contacts = 0;
+  double max_ov = stats->max_overlap;
+  int max_i = stats->max_overlap_grain;
+  for (int c = 0; c < w->n_cand; c++) {
+    int i = w->cand[c];
+    double gap;
+    js_contact_geom g;
+    if (!js_wall_gap(w, p->x[i], p->radius[i], &gap, g.n) || gap >= 0.0) {
+      if (tang) w->shear[i][0] = w->shear[i][1] = w->shear[i][2] = 0.0;
+      continue;
+    }
+    g.delta = -gap;
+    g.ri = p->radius[i];
+    g.rj = 0.0;
+    g.r = g.ri - g.delta;
+    for (int d = 0; d < 3; d++) g.vr[d] = p->v[i][d] - w->velocity[d];
+    g.wi = p->w[i];
+    g.wj = zero;
+    js_coeffs co;
+    if (poly) {
+      js_contact_pair pr = js_contact_law_eval(law, g.ri, p->mass[i], JS_COHESION_SJKR2, true);
+      co = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, g.ri};
+    } else {
+      co = (js_coeffs){mono->kn, mono->kt, mono->gamma_n, mono->gamma_t, law->mu_s, law->mu_r,
+                       law->k_ced, g.ri};
+    }
+    js_contact_out out;
+    js_contact_force(tang, roll, coh, limit_force, &g, &co, tang ? w->shear[i] : NULL, dt, &out);
+    for (int d = 0; d < 3; d++) {
+      p->f[i][d] += out.f[d];
+      p->t[i][d] += out.ti[d];
+      fsum[d] -= out.f[d];
+    }
+    power += js_dot(out.f, w->velocity);
+    n_contacts++;
+    double ov = g.delta / g.ri;
+    if (ov > max_ov) max_ov = ov, max_i = i;
+  }
+  for (int d = 0; d < 3; d++) w->force[d] = fsum[d];
+  w->work += power * dt;
+  stats->n_contacts += n_contacts;
+  stats->max_overlap = max_ov;
+  stats->max_overlap_grain = max_i;
+}
+
+#define WALL_VARIANT(T, R, C, P)                                                                \
+  static void wall_##T##R##C##P(js_wall *w, js_particles *p, const js_contact_law *law,         \
+                                const js_contact_pair *mono, bool lf, double dt,                \
+                                js_contact_stats *st) {                                        \
+    wall_loop(T, R, C, P, w, p, law, mono, lf, dt, st);                                         \
+  }
+#define WALL_VARIANTS_C(T, R, P) WALL_VARIANT(T, R, 0, P) WALL_VARIANT(T, R, 1, P) WALL_VARIANT(T, R, 2, P)
+#define WALL_VARIANTS_R(T, P) WALL_VARIANTS_C(T, 0, P) WALL_VARIANTS_C(T, 1, P)
+WALL_VARIANTS_R(0, 0)
+WALL_VARIANTS_R(1, 0)
+WALL_VARIANTS_R(0, 1)
+WALL_VARIANTS_R(1, 1)
+
+typedef void (*wall_fn)(js_wall *, js_particles *, const js_contact_law *, const js_contact_pair *,
+                        bool, double, js_contact_stats *);
+/* indexed [poly][tang][roll][coh] */
+static const wall_fn WALL_KERNELS[2][2][2][3] = {
+    {{{wall_0000, wall_0010, wall_0020}, {wall_0100, wall_0110, wall_0120}},
+     {{wall_1000, wall_1010, wall_1020}, {wall_1100, wall_1110, wall_1120}}},
+    {{{wall_0001, wall_0011, wall_0021}, {wall_0101, wall_0111, wall_0121}},
+     {{wall_1001, wall_1011, wall_1021}, {wall_1101, wall_1111, wall_1121}}},
+};
+
+void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg,
+                    double dt, js_contact_stats *stats) {
+  const js_contact_law *law = &d->pw;
+  int tang = law->mu_s > 0.0, roll = law->mu_r > 0.0;
+  int coh = law->k_ced > 0.0 ? (cfg->contact.cohesion_model == JS_COHESION_SJKR ? 2 : 1) : 0;
+  int poly = cfg->grain.radius_spread > 0.0;
+  wall_fn fn = WALL_KERNELS[poly][tang][roll][coh];
+  for (int k = 0; k < walls->n; k++) {
+    js_wall *w = &walls->w[k];
+    if (!w->active) continue;
+    fn(w, p, law, &d->pw_mean, cfg->contact.limit_force, dt, stats);
+  }
+}

@@ -1,0 +1,76 @@
+#pragma once
+/* Analytic walls: plane, inner cylinder (the tube), outer sphere (the meniscus ball). Each
+ * moves with a prescribed velocity and exists until its t_off. Grain-wall contact uses
+ * R* = R_i, m* = m_i and the grain-wall law (LIGGGHTS fix wall/gran; shared/PHYSICS.md). */
+
+#include <stdbool.h>
+
+#include "config.h"
+#include "derive.h"
+#include "error.h"
+#include "particles.h"
+
+enum { JS_MAX_WALLS = 16 };
+
+typedef enum { JS_WALL_PLANE, JS_WALL_CYLINDER, JS_WALL_SPHERE } js_wall_kind;
+
+typedef struct {
+  js_wall_kind kind;
+  char name[24];
+  double origin[3];   /* plane: a point; cylinder: axis point at its lower end; sphere: centre */
+  double normal[3];   /* plane only, towards the grains */
+  double radius;      /* cylinder, sphere */
+  double length;      /* cylinder: extent along +z from origin */
+  double velocity[3]; /* m/s */
+  double t_off;       /* s */
+  bool active;
+  /* candidates: grains within skin of the wall at the last list build */
+  int n_cand, cap_cand;
+  int *cand;
+  js_vec3 *shear;      /* per grain (storage order), with tangential forces */
+  double moved[3];     /* displacement since the last list build */
+  double force[3];     /* total force of the grains on the wall, this step */
+  double work;         /* J, work done by the wall on the grains so far */
+} js_wall;
+
+typedef struct {
+  int n;
+  js_wall w[JS_MAX_WALLS];
+} js_walls;
+
+/* Creates the walls the scene enables (box, plane, tube + bottom, ball). */
+void js_walls_from_config(js_walls *walls, const js_config *cfg);
+
+/* Allocates candidate lists and (with_shear) histories for n_grains. */
+js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_shear, js_error *err);
+void js_walls_free(js_walls *walls);
+
+/* Gap between a grain surface and the wall (negative when overlapping) and the unit normal
+ * from the wall to the grain centre. Returns false when the wall cannot touch the grain. */
+bool js_wall_gap(const js_wall *wall, const double x[3], double radius, double *gap,
+                 double n[3]);
+
+/* Lists, for every active wall, the grains at pos whose gap is below skin. With
+ * restart = false the walls' displacement since the last build is reset first (a regular
+ * rebuild); with restart = true the list is built for the walls where they stood at the last
+ * build (origin - moved), as the run that wrote a checkpoint had it. */
+void js_walls_build(js_walls *walls, const js_vec3 *pos, const double *radius, int n,
+                    double skin, bool restart);
+
+/* Moves the walls by dt and switches off those whose t_off has come (time t after the move). */
+void js_walls_advance(js_walls *walls, double t, double dt);
+
+/* Largest displacement of any active wall since the last build. */
+double js_walls_max_moved(const js_walls *walls);
+
+/* Contact statistics of one force evaluation. */
+typedef struct {
+  long n_contacts;
+  double max_overlap;  /* delta / R */
+  int max_overlap_grain; /* storage index, -1 if none */
+} js_contact_stats;
+
+/* Adds every active wall's contact forces and torques to p->f and p->t (walls in order),
+ * fills wall->force, adds to wall->work, and updates stats. */
+void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg,
+                    double dt, js_contact_stats *stats);
