@@ -16,32 +16,36 @@ static const char PREFIX[] = "checkpoint_";
 /* The keys that decide the physics: a checkpoint only resumes under the same ones. */
 static char *fingerprint(const js_config *cfg) { return js_config_text(cfg, true); }
 
-/* Pair histories that are not zero, as (id_i, id_j) and shear of i against j. */
+enum { HIST_DOUBLES = sizeof(js_pair_history) / sizeof(double) };
+
+static bool hist_is_zero(const js_pair_history *h) {
+  static const js_pair_history zero;
+  return memcmp(h, &zero, sizeof zero) == 0;
+}
+
+/* Contact histories that are not zero, as (id_i, id_j) and the record of i against j. */
 static js_status write_pairs(hid_t f, const js_sim *sim, js_error *err) {
   const js_neighbors *nb = &sim->nb;
   long count = 0;
-  if (nb->with_shear)
-    for (int k = 0; k < nb->n_pairs; k++)
-      if (nb->shear[k][0] != 0.0 || nb->shear[k][1] != 0.0 || nb->shear[k][2] != 0.0) count++;
+  if (nb->with_history)
+    for (int k = 0; k < nb->n_pairs; k++) count += !hist_is_zero(&nb->hist[k]);
   int *ids = malloc((size_t)(count + 1) * 2 * sizeof(int));
-  double *shear = malloc((size_t)(count + 1) * 3 * sizeof(double));
-  if (!ids || !shear) {
-    free(ids), free(shear);
+  js_pair_history *hist = malloc((size_t)(count + 1) * sizeof(js_pair_history));
+  if (!ids || !hist) {
+    free(ids), free(hist);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory writing a checkpoint");
   }
   long c = 0;
-  for (int i = 0; nb->with_shear && i < sim->p.n; i++)
+  for (int i = 0; nb->with_history && i < sim->p.n; i++)
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
-      const double *s = nb->shear[k];
-      if (s[0] == 0.0 && s[1] == 0.0 && s[2] == 0.0) continue;
+      if (hist_is_zero(&nb->hist[k])) continue;
       ids[2 * c] = sim->p.id[i];
       ids[2 * c + 1] = sim->p.id[nb->partner[k]];
-      memcpy(shear + 3 * c, s, sizeof(js_vec3));
-      c++;
+      hist[c++] = nb->hist[k];
     }
   js_status st = js_h5_write_ints(f, "pair_ids", ids, count, 2, err);
-  if (st == JS_OK) st = js_h5_write_doubles(f, "pair_shear", shear, count, 3, err);
-  free(ids), free(shear);
+  if (st == JS_OK) st = js_h5_write_doubles(f, "pair_hist", (const double *)hist, count, HIST_DOUBLES, err);
+  free(ids), free(hist);
   return st;
 }
 
@@ -63,7 +67,8 @@ static js_status write_walls(hid_t f, const js_sim *sim, js_error *err) {
     state[12] = 0;
     st = js_h5_write_doubles(g, "state", state, 13, 1, err);
     if (st == JS_OK) st = js_h5_attr_string(g, "name", w->name, err);
-    if (st == JS_OK && w->shear) st = js_h5_write_doubles(g, "shear", &w->shear[0][0], sim->p.n, 3, err);
+    if (st == JS_OK && w->hist)
+      st = js_h5_write_doubles(g, "hist", (const double *)w->hist, sim->p.n, HIST_DOUBLES, err);
     H5Gclose(g);
   }
   return st;
@@ -189,14 +194,14 @@ static js_status read_pairs(hid_t f, js_sim *sim, js_error *err) {
   long count = js_h5_rows(f, "pair_ids");
   if (count < 0) return js_error_set(err, JS_ERR_IO, "checkpoint: pair histories missing");
   if (count == 0) return JS_OK;
-  if (!sim->nb.with_shear)
-    return js_error_set(err, JS_ERR_IO, "checkpoint: has pair histories but no tangential forces");
+  if (!sim->nb.with_history)
+    return js_error_set(err, JS_ERR_IO, "checkpoint: has contact histories this scene does not keep");
   int *ids = malloc((size_t)count * 2 * sizeof(int));
-  double *shear = malloc((size_t)count * 3 * sizeof(double));
+  js_pair_history *hist = malloc((size_t)count * sizeof(js_pair_history));
   int *index_of_id = malloc((size_t)sim->p.n * sizeof(int));
-  js_status st = (!ids || !shear || !index_of_id) ? js_error_set(err, JS_ERR_NOMEM, "out of memory") : JS_OK;
+  js_status st = (!ids || !hist || !index_of_id) ? js_error_set(err, JS_ERR_NOMEM, "out of memory") : JS_OK;
   if (st == JS_OK) st = js_h5_read_ints(f, "pair_ids", ids, count, 2, err);
-  if (st == JS_OK) st = js_h5_read_doubles(f, "pair_shear", shear, count, 3, err);
+  if (st == JS_OK) st = js_h5_read_doubles(f, "pair_hist", (double *)hist, count, HIST_DOUBLES, err);
   if (st == JS_OK) {
     for (int i = 0; i < sim->p.n; i++) index_of_id[sim->p.id[i]] = i;
     for (long c = 0; st == JS_OK && c < count; c++) {
@@ -211,11 +216,12 @@ static js_status read_pairs(hid_t f, js_sim *sim, js_error *err) {
         st = js_error_set(err, JS_ERR_IO, "checkpoint: pair %d-%d is not in the rebuilt list", a, b);
         break;
       }
-      double sign = flipped ? -1.0 : 1.0;
-      for (int d = 0; d < 3; d++) sim->nb.shear[k][d] = sign * shear[3 * c + d];
+      sim->nb.hist[k] = hist[c];
+      if (flipped)
+        for (int d = 0; d < 3; d++) sim->nb.hist[k].shear[d] = -hist[c].shear[d];
     }
   }
-  free(ids), free(shear), free(index_of_id);
+  free(ids), free(hist), free(index_of_id);
   return st;
 }
 
@@ -243,15 +249,15 @@ static js_status read_walls(hid_t f, js_sim *sim, js_error *err) {
   return st;
 }
 
-static js_status read_wall_shear(hid_t f, js_sim *sim, js_error *err) {
+static js_status read_wall_history(hid_t f, js_sim *sim, js_error *err) {
   js_status st = JS_OK;
   for (int k = 0; st == JS_OK && k < sim->walls.n; k++) {
     js_wall *w = &sim->walls.w[k];
-    if (!w->shear) continue;
+    if (!w->hist) continue;
     char name[64];
     snprintf(name, sizeof name, "wall_%02d", k);
     hid_t g = H5Gopen2(f, name, H5P_DEFAULT);
-    st = js_h5_read_doubles(g, "shear", &w->shear[0][0], sim->p.n, 3, err);
+    st = js_h5_read_doubles(g, "hist", (double *)w->hist, sim->p.n, HIST_DOUBLES, err);
     H5Gclose(g);
   }
   return st;
@@ -316,7 +322,7 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim
   }
   if (st == JS_OK) {
     js_walls_build(&sim->walls, sim->p.x_ref, sim->p.radius, sim->p.n, sim->skin, true);
-    st = read_wall_shear(f, sim, err);
+    st = read_wall_history(f, sim, err);
   }
   if (st == JS_OK) st = read_pairs(f, sim, err);
   if (st == JS_OK) st = read_series(f, series, err);

@@ -8,6 +8,7 @@ enum { JS_PATH_MAX = 1024, JS_SCENE_TEXT_MAX = 1 << 20 };
 
 typedef enum { JS_COHESION_SJKR2 = 0, JS_COHESION_SJKR = 1 } js_cohesion_model;
 typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1 } js_init_mode;
+typedef enum { JS_DAMPING_PREDICTED = 0, JS_DAMPING_HALF = 1 } js_damping_velocity;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
 /* Material of one body; for walls a NaN field means "same as the grain" (resolved by
@@ -85,6 +86,8 @@ typedef struct {
   int sort_every;      /* spatial re-sort every this many rebuilds */
   double max_overlap;  /* guard: delta / R above this stops the run */
   double energy_guard; /* guard: energy gain beyond this fraction of what is available */
+  js_damping_velocity damping_velocity; /* velocity the contact forces see (see integrate) */
+  bool impact_correction; /* sub-step impulse of the dashpot at contact onset/separation */
 } js_numerics_config;
 
 typedef struct {

@@ -21,13 +21,13 @@ js_effects js_effects_of(const js_config *cfg, const js_derived *d) {
 static inline __attribute__((always_inline)) void
 pair_loop(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
           const js_particles *p, const js_contact_law *law, const js_contact_pair *mono,
-          bool limit_force, double dt, js_contact_stats *stats) {
+          bool limit_force, bool correct, double dt, js_contact_stats *stats) {
   const int n = p->n;
   long n_contacts = 0;
   double max_ov = 0.0;
-  const js_vec3 *x = p->x, *v = p->v, *w = p->w;
+  const js_vec3 *x = p->x, *v = p->vp, *w = p->wp;
   const double *rad = p->radius;
-#pragma omp parallel for schedule(dynamic, 512) reduction(+ : n_contacts) reduction(max : max_ov)
+#pragma omp parallel for schedule(dynamic, 512) reduction(+ : n_contacts) reduction(max : max_ov) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
       const int j = nb->partner[k];
@@ -38,7 +38,15 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
         memset(nb->force[k], 0, sizeof(js_vec3));
         memset(nb->torque_i[k], 0, sizeof(js_vec3));
         memset(nb->torque_j[k], 0, sizeof(js_vec3));
-        if (tang) memset(nb->shear[k], 0, sizeof(js_vec3));
+        if (nb->with_history) {
+          js_pair_history *h = &nb->hist[k];
+          if (correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
+            const double r = sqrt(r2);
+            const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
+            nb->force[k][0] = fc * dx, nb->force[k][1] = fc * dy, nb->force[k][2] = fc * dz;
+          }
+          memset(h, 0, sizeof *h);
+        }
         continue;
       }
       js_contact_geom g;
@@ -60,7 +68,16 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
                         law->k_ced, mono->r_star};
       }
       js_contact_out out;
-      js_contact_force(tang, roll, coh, limit_force, &g, &c, tang ? nb->shear[k] : NULL, dt, &out);
+      js_contact_force(tang, roll, coh, limit_force, &g, &c, tang ? nb->hist[k].shear : NULL, dt, &out);
+      if (correct) {
+        js_pair_history *h = &nb->hist[k];
+        if (h->delta_prev <= 0.0) {
+          const double fc = js_onset_correction(g.delta, out.vn, out.fd, dt);
+          for (int d = 0; d < 3; d++) out.f[d] += fc * g.n[d];
+        }
+        h->delta_prev = g.delta;
+        h->fd_prev = out.fd;
+      }
       memcpy(nb->force[k], out.f, sizeof(js_vec3));
       memcpy(nb->torque_i[k], out.ti, sizeof(js_vec3));
       memcpy(nb->torque_j[k], out.tj, sizeof(js_vec3));
@@ -79,8 +96,8 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
 #define PAIR_VARIANT(T, R, C, P)                                                                 \
   static void pair_##T##R##C##P(js_neighbors *nb, const js_particles *p,                         \
                                 const js_contact_law *law, const js_contact_pair *mono, bool lf, \
-                                double dt, js_contact_stats *st) {                              \
-    pair_loop(T, R, C, P, nb, p, law, mono, lf, dt, st);                                         \
+                                bool cor, double dt, js_contact_stats *st) {                    \
+    pair_loop(T, R, C, P, nb, p, law, mono, lf, cor, dt, st);                                    \
   }
 #define PAIR_VARIANTS_C(T, R, P) PAIR_VARIANT(T, R, 0, P) PAIR_VARIANT(T, R, 1, P) PAIR_VARIANT(T, R, 2, P)
 #define PAIR_VARIANTS_R(T, P) PAIR_VARIANTS_C(T, 0, P) PAIR_VARIANTS_C(T, 1, P)
@@ -103,7 +120,7 @@ js_pair_kernel js_pair_kernel_select(js_effects e) {
 
 void js_gather(const js_neighbors *nb, js_particles *p, double gravity) {
   const int n = p->n;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
     double f[3] = {0.0, 0.0, -p->mass[i] * gravity}, t[3] = {0.0, 0.0, 0.0};
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++)

@@ -142,6 +142,12 @@ static const js_key KEYS[] = {
     {"numerics.energy_guard", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, INF, 1, 1, NULL,
      OFF(numerics.energy_guard),
      "guard: stop (exit 3) when energy grows by more than this fraction of what is available"},
+    {"numerics.damping_velocity", NULL, JS_KEY_ENUM, "-", "predicted", 0, 0, 0, 0, "predicted|half",
+     OFF(numerics.damping_velocity),
+     "velocity in damping and tangential slip: predicted full step v+dt*a, or half step (LIGGGHTS)"},
+    {"numerics.impact_correction", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL,
+     OFF(numerics.impact_correction),
+     "give the dashpot its sub-step impulse when a contact begins or ends within a step (off: LIGGGHTS)"},
     /* output */
     {"output.series_interval", NULL, JS_KEY_DOUBLE, "s", "1e-5", 0, INF, 1, 1, NULL,
      OFF(output.series_interval), "time between time-series samples"},

@@ -30,9 +30,20 @@ typedef struct {
   const double *wi, *wj;
 } js_contact_geom;
 
+/* What a contact remembers from one step to the next: the tangential spring (shear of i
+ * against j) and, for the impact correction, the overlap and the dashpot's normal force of
+ * the last evaluation. All zero: no contact at the last evaluation. */
+typedef struct {
+  double shear[3];
+  double delta_prev; /* m */
+  double fd_prev;    /* N, -gamma_n v_n along n */
+} js_pair_history;
+
 typedef struct {
   double f[3];       /* force on i (on j: -f) */
   double ti[3], tj[3]; /* torques on i and on j */
+  double vn;           /* normal relative velocity, negative while approaching */
+  double fd;           /* the dashpot's part of the normal force, along n */
 } js_contact_out;
 
 static inline double js_dot(const double a[3], const double b[3]) {
@@ -62,7 +73,9 @@ js_contact_force(const int tang, const int roll, const int coh, const bool limit
                  js_contact_out *out) {
   const double *n = g->n;
   const double vn = js_dot(g->vr, n);
-  double fn = c->kn * g->delta - c->gamma_n * vn;
+  out->vn = vn;
+  out->fd = -c->gamma_n * vn;
+  double fn = c->kn * g->delta + out->fd;
   if (limit_force && fn < 0.0) fn = 0.0;
   double fn_total = fn;
   if (coh) fn_total -= c->k_ced * js_cohesion_area(coh, g, c->r_star);
@@ -115,4 +128,22 @@ js_contact_force(const int tang, const int roll, const int coh, const bool limit
       }
     }
   }
+}
+
+/* The impact correction (see DESIGN.md, "Integration"): velocity Verlet delivers a force as
+ * the trapezoid of its values at the step ends, which is exact for the spring but not for the
+ * dashpot, whose force jumps when a contact begins or ends inside a step. The missing impulse
+ * fd * (2s - 1) dt/2, with s the fraction of the step in contact, is added as a force of half
+ * that size at the evaluation that sees the change: it then acts in both half kicks around
+ * it. Onset: s from the overlap now and the one a step ago, estimated as delta + dt v_n. */
+static inline double js_onset_correction(double delta, double vn, double fd, double dt) {
+  const double delta_old = delta + dt * vn;
+  const double s = delta_old >= 0.0 ? 1.0 : delta / (delta - delta_old);
+  return 0.5 * fd * (2.0 * s - 1.0);
+}
+
+/* Separation: delta_prev > 0 at the last evaluation, delta_now <= 0 now. */
+static inline double js_separation_correction(double delta_prev, double delta_now, double fd_prev) {
+  const double s = delta_prev / (delta_prev - delta_now);
+  return 0.5 * fd_prev * (2.0 * s - 1.0);
 }

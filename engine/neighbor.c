@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-js_status js_neighbors_alloc(js_neighbors *nb, int n_grains, bool with_shear, js_error *err) {
+js_status js_neighbors_alloc(js_neighbors *nb, int n_grains, bool with_history, js_error *err) {
   memset(nb, 0, sizeof *nb);
   nb->n_grains = n_grains;
   size_t ni = (size_t)(n_grains + 1) * sizeof(int);
@@ -13,8 +13,8 @@ js_status js_neighbors_alloc(js_neighbors *nb, int n_grains, bool with_shear, js
   nb->old_row_start = js_alloc(ni);
   nb->cell_of = js_alloc(ni);
   nb->order = js_alloc(ni);
-  nb->scratch = js_alloc((size_t)(n_grains + 1) * 3 * sizeof(double));
-  nb->with_shear = with_shear;
+  nb->scratch = js_alloc((size_t)(n_grains + 1) * sizeof(js_pair_history));
+  nb->with_history = with_history;
   if (!nb->row_start || !nb->col_start || !nb->old_row_start || !nb->cell_of || !nb->order ||
       !nb->scratch) {
     js_neighbors_free(nb);
@@ -28,13 +28,13 @@ void js_neighbors_free(js_neighbors *nb) {
   free(nb->partner);
   free(nb->col_start);
   free(nb->col_pair);
-  free(nb->shear);
+  free(nb->hist);
   free(nb->force);
   free(nb->torque_i);
   free(nb->torque_j);
   free(nb->old_row_start);
   free(nb->old_partner);
-  free(nb->old_shear);
+  free(nb->old_hist);
   free(nb->cell_start);
   free(nb->cell_of);
   free(nb->order);
@@ -46,12 +46,13 @@ void js_neighbors_free(js_neighbors *nb) {
 static js_status reserve_pairs(js_neighbors *nb, int need, js_error *err) {
   if (need <= nb->cap_pairs) return JS_OK;
   int cap = need + need / 4 + 64;
-  bool shear = nb->with_shear;
+  bool with = nb->with_history;
   size_t v3 = (size_t)cap * sizeof(js_vec3), iz = (size_t)cap * sizeof(int);
+  size_t hz = (size_t)cap * sizeof(js_pair_history);
   int *partner = js_alloc(iz), *col_pair = js_alloc(iz), *old_partner = js_alloc(iz);
   js_vec3 *force = js_alloc(v3), *ti = js_alloc(v3), *tj = js_alloc(v3);
-  js_vec3 *sh = shear ? js_alloc(v3) : NULL, *old_sh = shear ? js_alloc(v3) : NULL;
-  if (!partner || !col_pair || !old_partner || !force || !ti || !tj || (shear && (!sh || !old_sh))) {
+  js_pair_history *sh = with ? js_alloc(hz) : NULL, *old_sh = with ? js_alloc(hz) : NULL;
+  if (!partner || !col_pair || !old_partner || !force || !ti || !tj || (with && (!sh || !old_sh))) {
     free(partner), free(col_pair), free(old_partner), free(force), free(ti), free(tj);
     free(sh), free(old_sh);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory for %d neighbour pairs", cap);
@@ -59,16 +60,16 @@ static js_status reserve_pairs(js_neighbors *nb, int need, js_error *err) {
   /* the old list must survive: it is copied into the new old_* arrays */
   if (nb->cap_pairs > 0) {
     memcpy(old_partner, nb->old_partner, (size_t)nb->cap_pairs * sizeof(int));
-    if (shear) memcpy(old_sh, nb->old_shear, (size_t)nb->cap_pairs * sizeof(js_vec3));
+    if (with) memcpy(old_sh, nb->old_hist, (size_t)nb->cap_pairs * sizeof(js_pair_history));
   }
   free(nb->partner), free(nb->col_pair), free(nb->old_partner);
   free(nb->force), free(nb->torque_i), free(nb->torque_j);
-  free(nb->shear);
-  free(nb->old_shear);
+  free(nb->hist);
+  free(nb->old_hist);
   nb->partner = partner, nb->col_pair = col_pair, nb->old_partner = old_partner;
   nb->force = force, nb->torque_i = ti, nb->torque_j = tj;
-  nb->shear = shear ? sh : NULL;
-  nb->old_shear = old_sh;
+  nb->hist = sh;
+  nb->old_hist = old_sh;
   nb->cap_pairs = cap;
   return JS_OK;
 }
@@ -172,12 +173,12 @@ static js_status build_list(js_neighbors *nb, const js_vec3 *pos, const double *
   if (st != JS_OK) return st;
   bin_grains(nb, pos, n);
   nb->row_start[0] = 0;
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) nb->row_start[i + 1] = scan_row(nb, pos, radius, i, skin, NULL);
   for (int i = 0; i < n; i++) nb->row_start[i + 1] += nb->row_start[i];
   st = reserve_pairs(nb, nb->row_start[n], err);
   if (st != JS_OK) return st;
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) scan_row(nb, pos, radius, i, skin, nb->partner + nb->row_start[i]);
   nb->n_pairs = nb->row_start[n];
   /* transposed index: for each grain, the pairs where it is the partner, ascending */
@@ -214,13 +215,13 @@ static void save_old(js_neighbors *nb) {
   memcpy(nb->old_row_start, nb->row_start, (size_t)(n + 1) * sizeof(int));
   if (nb->n_pairs > 0) {
     memcpy(nb->old_partner, nb->partner, (size_t)nb->n_pairs * sizeof(int));
-    if (nb->with_shear) memcpy(nb->old_shear, nb->shear, (size_t)nb->n_pairs * sizeof(js_vec3));
+    if (nb->with_history) memcpy(nb->old_hist, nb->hist, (size_t)nb->n_pairs * sizeof(js_pair_history));
   }
 }
 
 js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max,
-                             bool sort, js_vec3 **extra, int n_extra, int *old_of_new,
-                             js_error *err) {
+                             bool sort, void **extra, const size_t *extra_size, int n_extra,
+                             int *old_of_new, js_error *err) {
   int n = p->n;
   bool had_list = nb->rebuilds > 0;
   if (had_list) save_old(nb);
@@ -231,24 +232,25 @@ js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, dou
     bin_grains(nb, p->x, n);
     memcpy(old_of_new, nb->order, (size_t)n * sizeof(int));
     js_particles_permute(p, old_of_new, nb->scratch);
-    for (int e = 0; e < n_extra; e++) js_vec3_permute(extra[e], n, old_of_new, nb->scratch);
+    for (int e = 0; e < n_extra; e++) js_permute(extra[e], extra_size[e], n, old_of_new, nb->scratch);
   }
   memcpy(p->x_ref, p->x, (size_t)n * sizeof(js_vec3));
   js_status st = build_list(nb, p->x, p->radius, n, skin, r_max, err);
   if (st != JS_OK) return st;
-  if (!nb->with_shear) return JS_OK;
+  if (!nb->with_history) return JS_OK;
   /* carry each history over to the same two grains in the new list */
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
-      nb->shear[k][0] = nb->shear[k][1] = nb->shear[k][2] = 0.0;
+      memset(&nb->hist[k], 0, sizeof nb->hist[k]);
       if (!had_list) continue;
       int oi = old_of_new[i], oj = old_of_new[nb->partner[k]];
       int lo = oi < oj ? oi : oj, hi = oi < oj ? oj : oi;
       int ko = find_old(nb, lo, hi);
       if (ko < 0) continue;
-      double sign = oi < oj ? 1.0 : -1.0; /* history is stored as i's shear against j */
-      for (int d = 0; d < 3; d++) nb->shear[k][d] = sign * nb->old_shear[ko][d];
+      nb->hist[k] = nb->old_hist[ko];
+      if (oi > oj) /* the pair is held the other way round now: shear of i against j flips */
+        for (int d = 0; d < 3; d++) nb->hist[k].shear[d] = -nb->old_hist[ko].shear[d];
     }
   }
   return JS_OK;
@@ -257,7 +259,7 @@ js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, dou
 js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double skin,
                                       double r_max, js_error *err) {
   js_status st = build_list(nb, p->x_ref, p->radius, p->n, skin, r_max, err);
-  if (st == JS_OK && nb->with_shear && nb->n_pairs > 0)
-    memset(nb->shear, 0, (size_t)nb->n_pairs * sizeof(js_vec3));
+  if (st == JS_OK && nb->with_history && nb->n_pairs > 0)
+    memset(nb->hist, 0, (size_t)nb->n_pairs * sizeof(js_pair_history));
   return st;
 }

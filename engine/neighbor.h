@@ -6,22 +6,23 @@
 #include <stdbool.h>
 
 #include "error.h"
+#include "models.h"
 #include "particles.h"
 
 typedef struct {
   int n_grains, n_pairs, cap_pairs;
-  bool with_shear;      /* tangential history is kept */
+  bool with_history;    /* contacts keep a js_pair_history */
   int *row_start;       /* n_grains + 1: pairs of grain i are row_start[i] .. row_start[i+1] */
   int *partner;         /* cap_pairs: j of each pair */
   int *col_start;       /* n_grains + 1: pairs in which grain j is the partner ... */
   int *col_pair;        /* cap_pairs: ... listed by pair index */
-  js_vec3 *shear;       /* cap_pairs: tangential history of i against j (with_shear) */
+  js_pair_history *hist; /* cap_pairs (with_history) */
   js_vec3 *force;       /* cap_pairs: force on i of each pair (on j: minus) */
   js_vec3 *torque_i;    /* cap_pairs */
   js_vec3 *torque_j;    /* cap_pairs */
   /* the previous list, kept for the history transfer */
   int *old_row_start, *old_partner;
-  js_vec3 *old_shear;
+  js_pair_history *old_hist;
   /* grid */
   double cell_size, lo[3];
   int dims[3];
@@ -33,18 +34,19 @@ typedef struct {
   long rebuilds;
 } js_neighbors;
 
-js_status js_neighbors_alloc(js_neighbors *nb, int n_grains, bool with_shear, js_error *err);
+js_status js_neighbors_alloc(js_neighbors *nb, int n_grains, bool with_history, js_error *err);
 void js_neighbors_free(js_neighbors *nb);
 
 /* Rebuilds the list for the grains' current positions with cutoff R_i + R_j + skin. When
  * sort is true the grains (and the per-grain arrays in extra[0..n_extra)) are first reordered
  * by cell, and old_of_new (n_grains) receives the permutation, else it is the identity.
- * Shear histories move to the new pairs. Sets x_ref = x. */
+ * Contact histories move to the new pairs. Sets x_ref = x. extra[e] holds per-grain
+ * records of extra_size[e] bytes. */
 js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max,
-                             bool sort, js_vec3 **extra, int n_extra, int *old_of_new,
+                             bool sort, void **extra, const size_t *extra_size, int n_extra, int *old_of_new,
                              js_error *err);
 
-/* Builds the list from x_ref without sorting or moving history (used after a restart so that
+/* Builds the list from x_ref without sorting, histories zeroed (used after a restart so that
  * the list is the one the interrupted run had). */
 js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double skin,
                                       double r_max, js_error *err);

@@ -13,13 +13,15 @@ js_status js_particles_alloc(js_particles *p, int cap, js_error *err) {
   p->f = js_alloc(v3);
   p->t = js_alloc(v3);
   p->x_ref = js_alloc(v3);
+  p->vp = js_alloc(v3);
+  p->wp = js_alloc(v3);
   p->radius = js_alloc(d);
   p->mass = js_alloc(d);
   p->inv_mass = js_alloc(d);
   p->inv_inertia = js_alloc(d);
   p->id = js_alloc((size_t)cap * sizeof(int));
   p->cap = cap;
-  if (!p->x || !p->v || !p->w || !p->f || !p->t || !p->x_ref || !p->radius || !p->mass ||
+  if (!p->x || !p->v || !p->w || !p->f || !p->t || !p->x_ref || !p->vp || !p->wp || !p->radius || !p->mass ||
       !p->inv_mass || !p->inv_inertia || !p->id) {
     js_particles_free(p);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory for %d grains", cap);
@@ -34,6 +36,8 @@ void js_particles_free(js_particles *p) {
   free(p->f);
   free(p->t);
   free(p->x_ref);
+  free(p->vp);
+  free(p->wp);
   free(p->radius);
   free(p->mass);
   free(p->inv_mass);
@@ -59,29 +63,26 @@ void js_particles_add(js_particles *p, const double x[3], double radius, double 
   js_particles_set_mass(p, i, density);
 }
 
-void js_vec3_permute(js_vec3 *a, int n, const int *old_of_new, double *scratch) {
-  js_vec3 *tmp = (js_vec3 *)scratch;
-  for (int k = 0; k < n; k++) memcpy(tmp[k], a[old_of_new[k]], sizeof(js_vec3));
-  memcpy(a, tmp, (size_t)n * sizeof(js_vec3));
-}
-
-static void permute_doubles(double *a, int n, const int *old_of_new, double *scratch) {
-  for (int k = 0; k < n; k++) scratch[k] = a[old_of_new[k]];
-  memcpy(a, scratch, (size_t)n * sizeof(double));
+void js_permute(void *a, size_t elem, int n, const int *old_of_new, void *scratch) {
+  char *src = a, *dst = scratch;
+  for (int k = 0; k < n; k++) memcpy(dst + (size_t)k * elem, src + (size_t)old_of_new[k] * elem, elem);
+  memcpy(a, scratch, (size_t)n * elem);
 }
 
 void js_particles_permute(js_particles *p, const int *old_of_new, double *scratch) {
   int n = p->n;
-  js_vec3_permute(p->x, n, old_of_new, scratch);
-  js_vec3_permute(p->v, n, old_of_new, scratch);
-  js_vec3_permute(p->w, n, old_of_new, scratch);
-  js_vec3_permute(p->f, n, old_of_new, scratch);
-  js_vec3_permute(p->t, n, old_of_new, scratch);
-  js_vec3_permute(p->x_ref, n, old_of_new, scratch);
-  permute_doubles(p->radius, n, old_of_new, scratch);
-  permute_doubles(p->mass, n, old_of_new, scratch);
-  permute_doubles(p->inv_mass, n, old_of_new, scratch);
-  permute_doubles(p->inv_inertia, n, old_of_new, scratch);
+  js_permute(p->x, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->v, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->w, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->f, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->t, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->x_ref, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->vp, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->wp, sizeof(js_vec3), n, old_of_new, scratch);
+  js_permute(p->radius, sizeof(double), n, old_of_new, scratch);
+  js_permute(p->mass, sizeof(double), n, old_of_new, scratch);
+  js_permute(p->inv_mass, sizeof(double), n, old_of_new, scratch);
+  js_permute(p->inv_inertia, sizeof(double), n, old_of_new, scratch);
   int *ids = (int *)scratch;
   for (int k = 0; k < n; k++) ids[k] = p->id[old_of_new[k]];
   memcpy(p->id, ids, (size_t)n * sizeof(int));

@@ -2,6 +2,8 @@
 /* Grains as a struct of arrays, each array 64-byte aligned. Storage order changes when the
  * grains are sorted by cell; `id` is the permanent name of a grain. */
 
+#include <stddef.h>
+
 #include "error.h"
 
 typedef double js_vec3[3];
@@ -11,6 +13,7 @@ typedef struct {
   js_vec3 *x, *v, *w;   /* position m, velocity m/s, angular velocity rad/s */
   js_vec3 *f, *t;       /* force N, torque N m (of the last force evaluation) */
   js_vec3 *x_ref;       /* position at the last neighbour-list build */
+  js_vec3 *vp, *wp;     /* velocities the contact forces see this step (integrate in sim.c) */
   double *radius;       /* m */
   double *mass;         /* kg */
   double *inv_mass;     /* 1/kg */
@@ -32,5 +35,10 @@ void js_particles_set_mass(js_particles *p, int i, double density);
  * n * 3 doubles. */
 void js_particles_permute(js_particles *p, const int *old_of_new, double *scratch);
 
-/* Permutes one per-grain vector array the same way (used by wall histories). */
-void js_vec3_permute(js_vec3 *a, int n, const int *old_of_new, double *scratch);
+/* Permutes any per-grain array of elem-byte records the same way (wall histories);
+ * scratch must hold n * elem bytes. */
+void js_permute(void *a, size_t elem, int n, const int *old_of_new, void *scratch);
+
+/* Below this many grains (or rows), loops run on one thread: the cost of waking a thread
+ * team exceeds the work. */
+enum { JS_OMP_MIN = 2048 };

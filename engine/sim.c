@@ -18,8 +18,9 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   sim->skin = cfg->numerics.skin * 2 * sim->d.r_max;
   js_walls_from_config(&sim->walls, cfg);
   st = js_particles_alloc(&sim->p, n, err);
-  if (st == JS_OK) st = js_neighbors_alloc(&sim->nb, n, sim->eff.tangential, err);
-  if (st == JS_OK) st = js_walls_alloc(&sim->walls, n, sim->d.pw.mu_s > 0.0, err);
+  if (st == JS_OK)
+    st = js_neighbors_alloc(&sim->nb, n, sim->eff.tangential || cfg->numerics.impact_correction, err);
+  if (st == JS_OK) st = js_walls_alloc(&sim->walls, n, js_walls_need_history(&sim->d, cfg), err);
   if (st != JS_OK) return st;
   sim->old_of_new = malloc((size_t)(n > 0 ? n : 1) * sizeof(int));
   if (!sim->old_of_new) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
@@ -56,6 +57,9 @@ static void energy_reference(js_sim *sim) {
 }
 
 js_status js_sim_start(js_sim *sim, js_error *err) {
+  /* the first evaluation sees the initial velocities */
+  memcpy(sim->p.vp, sim->p.v, (size_t)sim->p.n * sizeof(js_vec3));
+  memcpy(sim->p.wp, sim->p.w, (size_t)sim->p.n * sizeof(js_vec3));
   js_status st = js_sim_rebuild(sim, err);
   if (st != JS_OK) return st;
   js_sim_forces(sim);
@@ -74,12 +78,16 @@ void js_sim_free(js_sim *sim) {
 js_status js_sim_rebuild(js_sim *sim, js_error *err) {
   int every = sim->cfg.numerics.sort_every;
   bool sort = every > 0 && sim->nb.rebuilds % every == 0;
-  js_vec3 *extra[JS_MAX_WALLS];
+  void *extra[JS_MAX_WALLS];
+  size_t extra_size[JS_MAX_WALLS];
   int n_extra = 0;
   for (int k = 0; k < sim->walls.n; k++)
-    if (sim->walls.w[k].shear) extra[n_extra++] = sim->walls.w[k].shear;
+    if (sim->walls.w[k].hist) {
+      extra_size[n_extra] = sizeof(js_pair_history);
+      extra[n_extra++] = sim->walls.w[k].hist;
+    }
   js_status st = js_neighbors_build(&sim->nb, &sim->p, sim->skin, sim->d.r_max, sort, extra,
-                                    n_extra, sim->old_of_new, err);
+                                    extra_size, n_extra, sim->old_of_new, err);
   if (st == JS_OK) js_walls_build(&sim->walls, sim->p.x, sim->p.radius, sim->p.n, sim->skin, false);
   return st;
 }
@@ -88,19 +96,21 @@ void js_sim_forces(js_sim *sim) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
   if (sim->nb.n_pairs > 0)
     sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
-                     sim->dt, &stats);
+                     sim->cfg.numerics.impact_correction, sim->dt, &stats);
   js_gather(&sim->nb, &sim->p, sim->cfg.gravity);
   js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
   sim->stats = stats;
 }
 
-/* v += dt/2 F/m, w += dt/2 T/I; with drift: x += dt v. Returns the largest squared
- * displacement since the last list build (drift only). */
-static double kick(js_particles *p, double dt, bool drift) {
+/* v += dt/2 F/m, w += dt/2 T/I; with drift: x += dt v, and the velocities the next force
+ * evaluation sees: predicted, v(n+1/2) + dt/2 a(n) (the full-step velocity up to the change of
+ * force within the step), or the half-step velocity as LIGGGHTS uses. Returns the largest
+ * squared displacement since the last list build (drift only). */
+static double kick(js_particles *p, double dt, bool drift, bool predict) {
   const int n = p->n;
   const double h = 0.5 * dt;
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
     const double im = p->inv_mass[i], ii = p->inv_inertia[i];
     for (int d = 0; d < 3; d++) {
@@ -108,6 +118,10 @@ static double kick(js_particles *p, double dt, bool drift) {
       p->w[i][d] += h * p->t[i][d] * ii;
     }
     if (drift) {
+      for (int d = 0; d < 3; d++) {
+        p->vp[i][d] = predict ? p->v[i][d] + h * p->f[i][d] * im : p->v[i][d];
+        p->wp[i][d] = predict ? p->w[i][d] + h * p->t[i][d] * ii : p->w[i][d];
+      }
       double d2 = 0.0;
       for (int d = 0; d < 3; d++) {
         p->x[i][d] += dt * p->v[i][d];
@@ -138,7 +152,7 @@ static int deepest_pair_grain(const js_sim *sim, double *ov_out) {
 }
 
 js_status js_sim_step(js_sim *sim, js_error *err) {
-  double max_d2 = kick(&sim->p, sim->dt, true);
+  double max_d2 = kick(&sim->p, sim->dt, true, sim->cfg.numerics.damping_velocity == JS_DAMPING_PREDICTED);
   sim->step++;
   js_walls_advance(&sim->walls, js_sim_time(sim), sim->dt);
   double reach = sqrt(max_d2) + js_walls_max_moved(&sim->walls);
@@ -147,7 +161,7 @@ js_status js_sim_step(js_sim *sim, js_error *err) {
     if (st != JS_OK) return st;
   }
   js_sim_forces(sim);
-  kick(&sim->p, sim->dt, false);
+  kick(&sim->p, sim->dt, false, false);
   if (sim->stats.max_overlap > sim->cfg.numerics.max_overlap) {
     double ov = sim->stats.max_overlap;
     int i = sim->stats.max_overlap_grain;

@@ -67,13 +67,17 @@ void js_walls_from_config(js_walls *walls, const js_config *cfg) {
   for (int i = 0; i < walls->n; i++) walls->w[i].active = walls->w[i].t_off > 0.0;
 }
 
-js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_shear, js_error *err) {
+bool js_walls_need_history(const js_derived *d, const js_config *cfg) {
+  return d->pw.mu_s > 0.0 || cfg->numerics.impact_correction;
+}
+
+js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_error *err) {
   for (int i = 0; i < walls->n; i++) {
     js_wall *w = &walls->w[i];
     w->cand = js_alloc((size_t)n_grains * sizeof(int));
     w->cap_cand = n_grains;
-    w->shear = with_shear ? js_alloc((size_t)n_grains * sizeof(js_vec3)) : NULL;
-    if (!w->cand || (with_shear && !w->shear)) {
+    w->hist = with_history ? js_alloc((size_t)n_grains * sizeof(js_pair_history)) : NULL;
+    if (!w->cand || (with_history && !w->hist)) {
       js_walls_free(walls);
       return js_error_set(err, JS_ERR_NOMEM, "out of memory for wall '%s'", w->name);
     }
@@ -84,9 +88,9 @@ js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_shear, js_erro
 void js_walls_free(js_walls *walls) {
   for (int i = 0; i < walls->n; i++) {
     free(walls->w[i].cand);
-    free(walls->w[i].shear);
+    free(walls->w[i].hist);
     walls->w[i].cand = NULL;
-    walls->w[i].shear = NULL;
+    walls->w[i].hist = NULL;
   }
 }
 
@@ -142,8 +146,8 @@ void js_walls_build(js_walls *walls, const js_vec3 *pos, const double *radius, i
       }
       if (js_wall_gap(&at_build, x, radius[i], &gap, nrm) && gap < skin)
         w->cand[w->n_cand++] = i;
-      else if (w->shear)
-        w->shear[i][0] = w->shear[i][1] = w->shear[i][2] = 0.0;
+      else if (w->hist)
+        memset(&w->hist[i], 0, sizeof w->hist[i]);
     }
   }
 }
@@ -181,7 +185,7 @@ double js_walls_max_moved(const js_walls *walls) {
 static inline __attribute__((always_inline)) void
 wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wall *w,
           js_particles *p, const js_contact_law *law, const js_contact_pair *mono,
-          bool limit_force, double dt, js_contact_stats *stats) {
+          bool limit_force, bool correct, double dt, js_contact_stats *stats) {
   static const double zero[3] = {0, 0, 0};
   double fsum[3] = {0, 0, 0}, power = 0.0;
   long n_contacts = 0;
@@ -191,16 +195,28 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
     int i = w->cand[c];
     double gap;
     js_contact_geom g;
-    if (!js_wall_gap(w, p->x[i], p->radius[i], &gap, g.n) || gap >= 0.0) {
-      if (tang) w->shear[i][0] = w->shear[i][1] = w->shear[i][2] = 0.0;
+    bool near = js_wall_gap(w, p->x[i], p->radius[i], &gap, g.n);
+    if (!near || gap >= 0.0) {
+      if (w->hist) {
+        js_pair_history *h = &w->hist[i];
+        if (correct && near && h->delta_prev > 0.0) {
+          /* the contact ended inside this step */
+          double fc = js_separation_correction(h->delta_prev, -gap, h->fd_prev);
+          for (int d = 0; d < 3; d++) {
+            p->f[i][d] += fc * g.n[d];
+            fsum[d] -= fc * g.n[d];
+          }
+        }
+        memset(h, 0, sizeof *h);
+      }
       continue;
     }
     g.delta = -gap;
     g.ri = p->radius[i];
     g.rj = 0.0;
     g.r = g.ri - g.delta;
-    for (int d = 0; d < 3; d++) g.vr[d] = p->v[i][d] - w->velocity[d];
-    g.wi = p->w[i];
+    for (int d = 0; d < 3; d++) g.vr[d] = p->vp[i][d] - w->velocity[d];
+    g.wi = p->wp[i];
     g.wj = zero;
     js_coeffs co;
     if (poly) {
@@ -211,7 +227,16 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
                        law->k_ced, g.ri};
     }
     js_contact_out out;
-    js_contact_force(tang, roll, coh, limit_force, &g, &co, tang ? w->shear[i] : NULL, dt, &out);
+    js_contact_force(tang, roll, coh, limit_force, &g, &co, tang ? w->hist[i].shear : NULL, dt, &out);
+    if (correct) {
+      js_pair_history *h = &w->hist[i];
+      if (h->delta_prev <= 0.0) {
+        double fc = js_onset_correction(g.delta, out.vn, out.fd, dt);
+        for (int d = 0; d < 3; d++) out.f[d] += fc * g.n[d];
+      }
+      h->delta_prev = g.delta;
+      h->fd_prev = out.fd;
+    }
     for (int d = 0; d < 3; d++) {
       p->f[i][d] += out.f[d];
       p->t[i][d] += out.ti[d];
@@ -231,9 +256,9 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
 
 #define WALL_VARIANT(T, R, C, P)                                                                \
   static void wall_##T##R##C##P(js_wall *w, js_particles *p, const js_contact_law *law,         \
-                                const js_contact_pair *mono, bool lf, double dt,                \
+                                const js_contact_pair *mono, bool lf, bool cor, double dt,      \
                                 js_contact_stats *st) {                                        \
-    wall_loop(T, R, C, P, w, p, law, mono, lf, dt, st);                                         \
+    wall_loop(T, R, C, P, w, p, law, mono, lf, cor, dt, st);                                    \
   }
 #define WALL_VARIANTS_C(T, R, P) WALL_VARIANT(T, R, 0, P) WALL_VARIANT(T, R, 1, P) WALL_VARIANT(T, R, 2, P)
 #define WALL_VARIANTS_R(T, P) WALL_VARIANTS_C(T, 0, P) WALL_VARIANTS_C(T, 1, P)
@@ -243,7 +268,7 @@ WALL_VARIANTS_R(0, 1)
 WALL_VARIANTS_R(1, 1)
 
 typedef void (*wall_fn)(js_wall *, js_particles *, const js_contact_law *, const js_contact_pair *,
-                        bool, double, js_contact_stats *);
+                        bool, bool, double, js_contact_stats *);
 /* indexed [poly][tang][roll][coh] */
 static const wall_fn WALL_KERNELS[2][2][2][3] = {
     {{{wall_0000, wall_0010, wall_0020}, {wall_0100, wall_0110, wall_0120}},
@@ -262,6 +287,6 @@ void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const
   for (int k = 0; k < walls->n; k++) {
     js_wall *w = &walls->w[k];
     if (!w->active) continue;
-    fn(w, p, law, &d->pw_mean, cfg->contact.limit_force, dt, stats);
+    fn(w, p, law, &d->pw_mean, cfg->contact.limit_force, cfg->numerics.impact_correction, dt, stats);
   }
 }

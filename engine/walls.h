@@ -8,6 +8,7 @@
 #include "config.h"
 #include "derive.h"
 #include "error.h"
+#include "models.h"
 #include "particles.h"
 
 enum { JS_MAX_WALLS = 16 };
@@ -27,7 +28,7 @@ typedef struct {
   /* candidates: grains within skin of the wall at the last list build */
   int n_cand, cap_cand;
   int *cand;
-  js_vec3 *shear;      /* per grain (storage order), with tangential forces */
+  js_pair_history *hist; /* per grain (storage order), or NULL without contact history */
   double moved[3];     /* displacement since the last list build */
   double force[3];     /* total force of the grains on the wall, this step */
   double work;         /* J, work done by the wall on the grains so far */
@@ -41,8 +42,8 @@ typedef struct {
 /* Creates the walls the scene enables (box, plane, tube + bottom, ball). */
 void js_walls_from_config(js_walls *walls, const js_config *cfg);
 
-/* Allocates candidate lists and (with_shear) histories for n_grains. */
-js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_shear, js_error *err);
+/* Allocates candidate lists and (with_history) contact histories for n_grains. */
+js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_error *err);
 void js_walls_free(js_walls *walls);
 
 /* Gap between a grain surface and the wall (negative when overlapping) and the unit normal
@@ -74,3 +75,6 @@ typedef struct {
  * fills wall->force, adds to wall->work, and updates stats. */
 void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg,
                     double dt, js_contact_stats *stats);
+
+/* Whether contacts need a js_pair_history (tangential spring or impact correction). */
+bool js_walls_need_history(const js_derived *d, const js_config *cfg);

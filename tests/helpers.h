@@ -1,0 +1,41 @@
+#pragma once
+/* Test helpers: configurations built in code, two-body impacts measured with sub-step
+ * interpolation, running the jetsim binary as a child process. */
+
+#include <stdbool.h>
+
+#include "config.h"
+#include "sim.h"
+
+/* Defaults with no gravity, no walls, no friction or rolling: a clean two-body setting. */
+void th_config_bare(js_config *cfg);
+
+/* Creates a sim with the given grains (pos, vel, omega per grain; omega may be NULL). */
+void th_sim_with(js_sim *sim, const js_config *cfg, int n, const double (*x)[3],
+                 const double (*v)[3], const double (*w)[3]);
+
+/* Overlap and normal relative velocity of the contact an impact test watches. */
+typedef void (*th_probe)(const js_sim *sim, double *overlap, double *v_normal);
+
+typedef struct {
+  double v_in, v_out;   /* normal relative speed before and after the contact */
+  double duration;      /* s, between the interpolated zero crossings of the overlap */
+  long steps;
+} th_impact;
+
+/* Steps until the contact has begun and ended (fails the test after max_steps). */
+th_impact th_run_impact(js_sim *sim, th_probe probe, long max_steps);
+
+/* Runs argv (argv[0] a path) and returns its exit status; its stderr goes to err_out
+ * (may be NULL) up to len bytes. */
+int th_spawn(char *const argv[], char *err_out, int len);
+
+/* Path of the jetsim binary under test (env JETSIM, default bin/jetsim). */
+const char *th_jetsim(void);
+
+/* Writes text to a fresh file in a temporary directory; returns its path (static buffer
+ * per call site is not needed: the caller gives buf). */
+const char *th_write_file(char *buf, int len, const char *name, const char *text);
+
+/* Enables floating-point traps for invalid operations, division by zero and overflow. */
+void th_fp_traps(void);
