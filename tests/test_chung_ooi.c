@@ -8,10 +8,11 @@
  * relations become the paper's: V_t'/V_t = 1 - mu(1+e)/tan(theta), omega R = 2.5 mu (1+e) V_n.
  * Regime boundary (sphere on a plane, no initial spin): the contact slides throughout when
  * the slip V_t - omega R exceeds 3.5 mu I / m, i.e. tan(theta) > 3.5 mu (1+e). Test 4 stays
- * at least 1.5x beyond it, tests 6 and 7 at least 2x: nearer the boundary the elastic
- * tangential spring lets the contact stick as |F_n| fades at the end of the contact, and the
- * rigid-body relation no longer holds (test 7 at 1.5x: 2.6 % below it). The sticking side is
- * checked separately in test 4.
+ * at least 1.5x beyond it, test 6 at least 2x, test 7 at least 3.5x: nearer the boundary the
+ * elastic tangential spring falls behind mu |F_n| where F_n passes through zero into the
+ * dashpot's tension at the end of the contact (it needs k_t v_slip >> mu |dF_n/dt|), and the
+ * friction impulse comes out below mu I: test 7 (e = 0.5) measured 2.6 % below at 1.5x and
+ * 1.6 % at 2x, within 1 % from 3.5x on. The sticking side is checked in test 4.
  * dt = t_c/100; tolerance 1 % on every closed-form quantity. */
 
 #include <criterion/criterion.h>
@@ -188,7 +189,7 @@ static void run_test7(bool tangential_damping, double *measured_over_expected) {
     cr_assert_eq(js_derive(&cfg, &d, &err), JS_OK);
     double impulse = th_abs_impulse(d.pp_mean.kn, d.pp_mean.gamma_n, d.pp_mean.m_star, 2 * vn);
     double boundary = 7 * mu * impulse / m / (2 * R);
-    double w0 = (2.0 + 1.5 * k) * boundary; /* 2x, 3.5x, 5x the boundary */
+    double w0 = (3.5 + 1.5 * k) * boundary; /* 3.5x, 5x, 6.5x the boundary */
     double w[2][3] = {{0, 0, w0}, {0, 0, w0}};
     th_sim_with(&sim, &cfg, 2, x, v, w);
     th_run_impact(&sim, probe_pair, 1000000);
