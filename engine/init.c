@@ -98,11 +98,13 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
     memcpy(hi, cfg->box.hi, sizeof hi);
   }
   int want = cfg->init.n_grains;
-  int nx = (int)floor((hi[0] - lo[0] - 2 * r_max) / a) + 1;
-  int ny = (int)floor((hi[1] - lo[1] - 2 * r_max) / a) + 1;
+  /* sites keep r_max + the largest jitter from every wall */
+  double margin = r_max + shift;
+  int nx = (int)floor((hi[0] - lo[0] - 2 * margin) / a) + 1;
+  int ny = (int)floor((hi[1] - lo[1] - 2 * margin) / a) + 1;
   for (int layer = 0; p->n < want; layer++) {
-    double z = lo[2] + r_max + layer * a;
-    if (z + r_max > hi[2])
+    double z = lo[2] + margin + layer * a;
+    if (z + margin > hi[2])
       return js_error_set(err, JS_ERR_INPUT,
                           "init: %d grains at spacing %g do not fit in the %s (placed %d)", want,
                           cfg->init.spacing, cfg->init.region == JS_REGION_TUBE ? "tube" : "box",
@@ -110,7 +112,7 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
     int placed_in_layer = 0;
     for (int iy = 0; iy < ny && p->n < want; iy++)
       for (int ix = 0; ix < nx && p->n < want; ix++) {
-        double x[3] = {lo[0] + r_max + ix * a, lo[1] + r_max + iy * a, z};
+        double x[3] = {lo[0] + margin + ix * a, lo[1] + margin + iy * a, z};
         if (cfg->init.region == JS_REGION_TUBE) {
           /* centre the square lattice on the axis and keep it inside the cylinder */
           x[0] = (ix - 0.5 * (nx - 1)) * a;
