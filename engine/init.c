@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "walls.h"
+
 static void resolve_path(const js_config *cfg, char *out, size_t len) {
   if (cfg->init.file[0] == '/')
     snprintf(out, len, "%s", cfg->init.file);
@@ -82,8 +84,23 @@ js_status js_init_count(const js_config *cfg, int *n, js_error *err) {
   return JS_OK;
 }
 
+/* Whether a grain of radius r at x, shifted by up to `shift` along each axis, stays clear of
+ * every wall that exists at t = 0 (e.g. the ball inside the tube). Along a plane's or the
+ * tube's axis-aligned normal the shift moves a grain by at most shift (the tube region keeps
+ * shift*sqrt(2) itself); towards a sphere by up to shift*sqrt(3). */
+static bool clear_of_walls(const js_walls *walls, const double x[3], double r, double shift) {
+  for (int k = 0; k < walls->n; k++) {
+    const js_wall *w = &walls->w[k];
+    double gap, n[3], reach = w->kind == JS_WALL_SPHERE ? shift * sqrt(3.0) : shift;
+    if (w->active && js_wall_gap(w, x, r, &gap, n) && gap < reach * (1 - 1e-12)) return false;
+  }
+  return true;
+}
+
 /* Lattice sites inside the region, from the bottom up, until n are placed. */
 static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rng, js_error *err) {
+  js_walls walls;
+  js_walls_from_config(&walls, cfg);
   double r_mean = 0.5 * cfg->grain.diameter;
   double r_max = r_mean * (1 + cfg->grain.radius_spread);
   double a = cfg->init.spacing * 2 * r_max;
@@ -109,7 +126,6 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
                           "init: %d grains at spacing %g do not fit in the %s (placed %d)", want,
                           cfg->init.spacing, cfg->init.region == JS_REGION_TUBE ? "tube" : "box",
                           p->n);
-    int placed_in_layer = 0;
     for (int iy = 0; iy < ny && p->n < want; iy++)
       for (int ix = 0; ix < nx && p->n < want; ix++) {
         double x[3] = {lo[0] + margin + ix * a, lo[1] + margin + iy * a, z};
@@ -120,14 +136,12 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
           double rc = 0.5 * cfg->tube.diameter;
           if (sqrt(x[0] * x[0] + x[1] * x[1]) + r_max + shift * sqrt(2.0) > rc) continue;
         }
+        if (!clear_of_walls(&walls, x, r_max, shift)) continue;
         for (int d = 0; d < 3; d++) x[d] += shift * (2 * gsl_rng_uniform(rng) - 1);
         double s = cfg->grain.radius_spread;
         double r = r_mean * (1 + s * (2 * gsl_rng_uniform(rng) - 1));
         js_particles_add(p, x, r, cfg->grain.density);
-        placed_in_layer++;
       }
-    if (placed_in_layer == 0)
-      return js_error_set(err, JS_ERR_INPUT, "init: no lattice site fits in the region");
   }
   return JS_OK;
 }

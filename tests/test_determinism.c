@@ -1,0 +1,191 @@
+/* Reproducibility, bit for bit:
+ * - the same scene with 1 and 2 OpenMP threads gives identical final states (pair forces are
+ *   stored per contact and gathered per grain in a fixed order);
+ * - a run checkpointed in memory at a step, restored, and continued ends exactly as the run
+ *   that was not interrupted;
+ * - `jetsim run` killed with SIGKILL after its first checkpoint and resumed with --resume
+ *   writes the same /final state and /series as an uninterrupted run. */
+
+#include <criterion/criterion.h>
+#include <math.h>
+#include <omp.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "checkpoint.h"
+#include "h5io.h"
+#include "helpers.h"
+#include "scene.h"
+
+static const char *SCENE = "studies/scenes/test-determinism.scene";
+
+static void load(js_scene *scene, const char *const *sets, int n) {
+  js_error err = {0};
+  cr_assert_eq(js_scene_open(scene, SCENE, sets, n, &err), JS_OK, "%s", err.msg);
+}
+
+/* Final state in id order, as one buffer: x, v, w per grain. */
+static double *state_by_id(const js_sim *sim) {
+  int n = sim->p.n;
+  double *s = calloc((size_t)n * 9, sizeof(double));
+  for (int i = 0; i < n; i++) {
+    int k = sim->p.id[i];
+    memcpy(s + 9 * k, sim->p.x[i], 24);
+    memcpy(s + 9 * k + 3, sim->p.v[i], 24);
+    memcpy(s + 9 * k + 6, sim->p.w[i], 24);
+  }
+  return s;
+}
+
+static double *run_steps(const js_config *cfg, long steps, int threads) {
+  omp_set_num_threads(threads);
+  js_sim sim;
+  js_error err = {0};
+  cr_assert_eq(js_sim_create(&sim, cfg, &err), JS_OK, "%s", err.msg);
+  for (long s = 0; s < steps; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK, "%s", err.msg);
+  double *state = state_by_id(&sim);
+  js_sim_free(&sim);
+  return state;
+}
+
+TestSuite(determinism, .timeout = 300);
+
+Test(determinism, one_and_two_threads_are_bit_identical) {
+  js_scene scene;
+  load(&scene, NULL, 0);
+  cr_assert(scene.cfg.init.n_grains > JS_OMP_MIN, "the scene must be large enough to use threads");
+  double *a = run_steps(&scene.cfg, 3000, 1);
+  double *b = run_steps(&scene.cfg, 3000, 2);
+  cr_expect(memcmp(a, b, (size_t)scene.cfg.init.n_grains * 9 * sizeof(double)) == 0,
+            "1 and 2 threads differ");
+  free(a), free(b);
+  js_scene_free(&scene);
+}
+
+Test(determinism, in_memory_checkpoint_restore_is_bit_identical) {
+  js_scene scene;
+  load(&scene, NULL, 0);
+  char dir[] = "/tmp/jetsim-ckpt-XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  omp_set_num_threads(1);
+  js_sim sim;
+  js_error err = {0};
+  js_series series = {0};
+  js_run_progress *progress = calloc(1, sizeof *progress);
+  cr_assert_eq(js_sim_create(&sim, &scene.cfg, &err), JS_OK, "%s", err.msg);
+  for (long s = 0; s < 1700; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK);
+  cr_assert_eq(js_series_sample(&series, &sim, &err), JS_OK);
+  cr_assert_eq(js_checkpoint_write(dir, &sim, &series, progress, 2, &err), JS_OK, "%s", err.msg);
+  for (long s = 0; s < 1300; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK);
+  double *a = state_by_id(&sim);
+  long n_pairs = sim.nb.n_pairs;
+  js_sim_free(&sim);
+
+  char path[2 * JS_PATH_MAX];
+  js_sim restored;
+  js_series series2 = {0};
+  cr_assert_eq(js_checkpoint_newest(dir, path, sizeof path, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(js_checkpoint_read(path, &scene.cfg, &restored, &series2, progress, &err), JS_OK, "%s", err.msg);
+  cr_expect_eq(restored.step, 1700);
+  for (long s = 0; s < 1300; s++) cr_assert_eq(js_sim_step(&restored, &err), JS_OK);
+  double *b = state_by_id(&restored);
+  cr_expect_eq(restored.nb.n_pairs, n_pairs);
+  cr_expect(memcmp(a, b, (size_t)restored.p.n * 9 * sizeof(double)) == 0, "restored run differs");
+  free(a), free(b), free(progress);
+  js_sim_free(&restored);
+  js_series_free(&series), js_series_free(&series2);
+  js_scene_free(&scene);
+}
+
+/* Reads /final/position, velocity, omega and /series/e_total of a run.h5. */
+static double *read_run(const char *dir, long *n_out, long *rows_out) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  js_error err = {0};
+  hid_t f = js_h5_open(path, &err);
+  cr_assert(f >= 0, "%s", err.msg);
+  hid_t g = H5Gopen2(f, "final", H5P_DEFAULT);
+  long n = js_h5_rows(g, "position");
+  hid_t s = H5Gopen2(f, "series", H5P_DEFAULT);
+  long rows = js_h5_rows(s, "e_total");
+  double *buf = calloc((size_t)(9 * n + rows), sizeof(double));
+  cr_assert_eq(js_h5_read_doubles(g, "position", buf, n, 3, &err), JS_OK);
+  cr_assert_eq(js_h5_read_doubles(g, "velocity", buf + 3 * n, n, 3, &err), JS_OK);
+  cr_assert_eq(js_h5_read_doubles(g, "omega", buf + 6 * n, n, 3, &err), JS_OK);
+  cr_assert_eq(js_h5_read_doubles(s, "e_total", buf + 9 * n, rows, 1, &err), JS_OK);
+  H5Gclose(s), H5Gclose(g), H5Fclose(f);
+  *n_out = n, *rows_out = rows;
+  return buf;
+}
+
+static int has_checkpoint(const char *dir) {
+  char path[2048];
+  js_error err;
+  return js_checkpoint_newest(dir, path, sizeof path, &err) == JS_OK;
+}
+
+Test(determinism, kill_and_resume_is_bit_identical) {
+  js_h5_quiet();
+  char ref[] = "/tmp/jetsim-ref-XXXXXX", cut[] = "/tmp/jetsim-cut-XXXXXX";
+  cr_assert_not_null(mkdtemp(ref));
+  cr_assert_not_null(mkdtemp(cut));
+  const char *jetsim = th_jetsim();
+  char *ref_argv[] = {(char *)jetsim, "run", (char *)SCENE, "--out", ref, "--quiet", NULL};
+  char msg[4096];
+  cr_assert_eq(th_spawn(ref_argv, msg, sizeof msg), 0, "reference run failed: %s", msg);
+
+  /* the same run, checkpointing every 1e-4 s, killed once a checkpoint exists */
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl(jetsim, jetsim, "run", SCENE, "--out", cut, "--quiet", "--set",
+          "output.checkpoint_interval=1e-4", (char *)NULL);
+    _exit(127);
+  }
+  for (int i = 0; i < 20000 && !has_checkpoint(cut); i++) usleep(1000);
+  cr_assert(has_checkpoint(cut), "no checkpoint appeared");
+  usleep(20000);
+  kill(pid, SIGKILL);
+  int status;
+  waitpid(pid, &status, 0);
+  char run_h5[1024];
+  snprintf(run_h5, sizeof run_h5, "%s/run.h5", cut);
+  cr_assert(WIFSIGNALED(status) && access(run_h5, F_OK) != 0, "the run finished before it was killed");
+
+  char *resume_argv[] = {(char *)jetsim, "run", (char *)SCENE, "--resume", cut, "--quiet", "--set",
+                         "output.checkpoint_interval=1e-4", NULL};
+  cr_assert_eq(th_spawn(resume_argv, msg, sizeof msg), 0, "resume failed: %s", msg);
+  long n1, r1, n2, r2;
+  double *a = read_run(ref, &n1, &r1), *b = read_run(cut, &n2, &r2);
+  cr_assert_eq(n1, n2);
+  cr_assert_eq(r1, r2, "series lengths %ld and %ld", r1, r2);
+  cr_expect(memcmp(a, b, (size_t)(9 * n1) * sizeof(double)) == 0, "final states differ");
+  cr_expect(memcmp(a + 9 * n1, b + 9 * n1, (size_t)r1 * sizeof(double)) == 0, "time series differ");
+  free(a), free(b);
+}
+
+Test(determinism, resume_refuses_other_keys) {
+  char dir[] = "/tmp/jetsim-other-XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  const char *jetsim = th_jetsim();
+  /* stop at once via a tiny wall-clock checkpoint interval and SIGTERM is racy; instead make a
+   * checkpoint with a short run that keeps it: run with run.time short and kill */
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl(jetsim, jetsim, "run", SCENE, "--out", dir, "--quiet", "--set",
+          "output.checkpoint_interval=5e-5", (char *)NULL);
+    _exit(127);
+  }
+  for (int i = 0; i < 20000 && !has_checkpoint(dir); i++) usleep(1000);
+  kill(pid, SIGKILL);
+  waitpid(pid, NULL, 0);
+  cr_assert(has_checkpoint(dir));
+  char msg[4096];
+  char *argv[] = {(char *)jetsim, "run", (char *)SCENE, "--resume", dir, "--set", "E=200e6", NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "other scene keys") != NULL, "message: %s", msg);
+}
