@@ -2,7 +2,6 @@
 #include "helpers.h"
 
 #include <criterion/criterion.h>
-#include <fcntl.h>
 #include <fenv.h>
 #include <math.h>
 #include <stdio.h>
@@ -76,9 +75,8 @@ int th_spawn(char *const argv[], char *err_out, int len) {
   pid_t pid = fork();
   cr_assert_neq(pid, -1);
   if (pid == 0) {
+    dup2(pipefd[1], 1);
     dup2(pipefd[1], 2);
-    int devnull = open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
     close(pipefd[0]);
     execv(argv[0], argv);
     _exit(127);

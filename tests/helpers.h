@@ -26,8 +26,8 @@ typedef struct {
 /* Steps until the contact has begun and ended (fails the test after max_steps). */
 th_impact th_run_impact(js_sim *sim, th_probe probe, long max_steps);
 
-/* Runs argv (argv[0] a path) and returns its exit status; its stderr goes to err_out
- * (may be NULL) up to len bytes. */
+/* Runs argv (argv[0] a path) and returns its exit status; its stdout and stderr go to
+ * err_out (may be NULL) up to len bytes. */
 int th_spawn(char *const argv[], char *err_out, int len);
 
 /* Path of the jetsim binary under test (env JETSIM, default bin/jetsim). */

@@ -1,0 +1,111 @@
+/* Bad input through the command line: each kind of malformed scene or override ends with
+ * exit status 2 and one message naming the file, the line and the key. */
+
+#include <criterion/criterion.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "helpers.h"
+#include "scene.h"
+
+typedef struct {
+  const char *what, *text, *expect1, *expect2;
+} bad_case;
+
+static const bad_case CASES[] = {
+    {"unknown key", "[grain]\ndensity = 2500\nyoung = 1e8\n", "scene.scene:3", "grain.young"},
+    {"unknown section", "[grains]\ndensity = 2500\n", "scene.scene:2", "grains.density"},
+    {"not a number", "[grain]\n\ndensity = heavy\n", "scene.scene:3", "grain.density"},
+    {"trailing garbage", "[grain]\ndensity = 2500kg\n", "scene.scene:2", "grain.density"},
+    {"negative modulus", "[grain]\nyoungs_modulus = -1e8\n", "scene.scene:2", "grain.youngs_modulus"},
+    {"restitution 0", "[grain]\nrestitution = 0\n", "scene.scene:2", "(0, 1]"},
+    {"restitution above 1", "[grain]\nrestitution = 1.2\n", "scene.scene:2", "grain.restitution"},
+    {"Poisson 0.5", "[grain]\npoisson_ratio = 0.5\n", "scene.scene:2", "(-1, 0.5)"},
+    {"Poisson -1", "[grain]\npoisson_ratio = -1\n", "scene.scene:2", "grain.poisson_ratio"},
+    {"alias in its section", "[grain]\nE = -5\n", "scene.scene:2", "grain.youngs_modulus"},
+    {"alias in a wrong section", "[tube]\nenabled = on\nE = 1e8\n", "scene.scene:3", "tube.E"},
+    {"bad bool", "[tube]\nenabled = maybe\n", "scene.scene:2", "tube.enabled"},
+    {"bad choice", "[contact]\ncohesion_model = jkr\n", "scene.scene:2", "sjkr2|sjkr"},
+    {"whole number", "[init]\nn_grains = 10.5\n", "scene.scene:2", "init.n_grains"},
+    {"duplicate key", "[grain]\ndensity = 1\ndensity = 2\n", "scene.scene:3", "given twice"},
+    {"malformed line", "[grain]\ndensity 2500\n", "scene.scene:2", "malformed"},
+    {"cohesion collapse", "[grain]\ncohesion = 1e6\n", "grain.cohesion", "collapse"},
+    {"region without its wall", "[init]\nregion = box\n", "scene.scene", "box.enabled"},
+    {"tube narrower than a grain", "[tube]\nenabled = on\ndiameter = 1e-4\n", "scene.scene", "tube.diameter"},
+};
+
+/* A valid scene is "[tube]\nenabled = on\n" plus the case's lines (tube cases bring their own). */
+static const char *with_tube(char *buf, size_t len, const char *text) {
+  if (strstr(text, "[tube]") || strstr(text, "region")) snprintf(buf, len, "%s", text);
+  else snprintf(buf, len, "%s[tube]\nenabled = on\n", text);
+  return buf;
+}
+
+static int run_info(const char *scene, const char *set, char *msg, int len) {
+  char *argv[6] = {(char *)th_jetsim(), "info", (char *)scene, NULL, NULL, NULL};
+  if (set) argv[3] = "--set", argv[4] = (char *)set;
+  return th_spawn(argv, msg, len);
+}
+
+Test(scene, each_bad_scene_exits_2_naming_file_line_key) {
+  for (size_t i = 0; i < sizeof CASES / sizeof CASES[0]; i++) {
+    char path[1024], msg[4096], text[1024];
+    th_write_file(path, sizeof path, "scene.scene", with_tube(text, sizeof text, CASES[i].text));
+    int rc = run_info(path, NULL, msg, sizeof msg);
+    cr_expect_eq(rc, 2, "%s: exit %d (%s)", CASES[i].what, rc, msg);
+    cr_expect(strstr(msg, CASES[i].expect1) && strstr(msg, CASES[i].expect2),
+              "%s: message lacks '%s' / '%s': %s", CASES[i].what, CASES[i].expect1, CASES[i].expect2, msg);
+    cr_expect(strncmp(msg, "jetsim: error: ", 15) == 0 && strchr(msg, '\n') == msg + strlen(msg) - 1,
+              "%s: not one error line: %s", CASES[i].what, msg);
+  }
+}
+
+Test(scene, bad_overrides_exit_2) {
+  char path[1024], msg[4096];
+  th_write_file(path, sizeof path, "ok.scene", "[grain]\ndensity = 2500\n[tube]\nenabled = on\n");
+  static const char *sets[][2] = {{"grain.nope=1", "unknown key"}, {"e=2", "grain.restitution"},
+                                  {"rho", "expected key=value"}, {"mu_s=-0.1", "grain.friction"}};
+  for (int i = 0; i < 4; i++) {
+    int rc = run_info(path, sets[i][0], msg, sizeof msg);
+    cr_expect_eq(rc, 2, "--set %s: exit %d", sets[i][0], rc);
+    cr_expect(strstr(msg, sets[i][1]) != NULL, "--set %s: %s", sets[i][0], msg);
+  }
+}
+
+Test(scene, missing_file_is_an_io_error) {
+  char msg[4096];
+  cr_expect_eq(run_info("/nonexistent/x.scene", NULL, msg, sizeof msg), 4, "%s", msg);
+}
+
+Test(scene, aliases_and_overrides_apply) {
+  char path[1024];
+  th_write_file(path, sizeof path, "a.scene", "E = 630e6\n[grain]\nV = 1\n[tube]\nenabled = on\n");
+  js_scene scene;
+  js_error err = {0};
+  const char *sets[] = {"rho=3000", "grain.friction=0.3", "D=100e-6", "nu=0.3", "mu_r=0.02",
+                        "k_CED=1000", "e=0.5"};
+  cr_assert_eq(js_scene_open(&scene, path, sets, 7, &err), JS_OK, "%s", err.msg);
+  const js_grain_config *g = &scene.cfg.grain;
+  cr_expect(g->mat.youngs_modulus == 630e6 && g->char_velocity == 1.0 && g->density == 3000);
+  cr_expect(g->mat.friction == 0.3 && g->diameter == 100e-6 && g->mat.poisson_ratio == 0.3);
+  cr_expect(g->mat.rolling_friction == 0.02 && g->mat.cohesion == 1000 && g->mat.restitution == 0.5);
+  cr_expect(strstr(scene.overrides, "grain.density=3000") != NULL, "%s", scene.overrides);
+  js_scene_free(&scene);
+}
+
+Test(scene, info_prints_the_paper_check_values) {
+  /* `jetsim info` on Table 2 grains: k_n = 2917.90 N/m for E = 630 MPa, V = 1 m/s */
+  char path[1024], out[8192];
+  th_write_file(path, sizeof path, "t2.scene",
+                "[grain]\nyoungs_modulus = 100e6\nchar_velocity = 0.62\n[tube]\nenabled = on\n");
+  char *argv[] = {(char *)th_jetsim(), "info", path, "--set", "E=630e6", "--set", "V=1", NULL};
+  cr_assert_eq(th_spawn(argv, out, sizeof out), 0, "%s", out);
+  double kn = 0;
+  const char *line = strstr(out, "kn_pp");
+  cr_assert_not_null(line, "%s", out);
+  cr_assert_eq(sscanf(line, "kn_pp = %lf", &kn), 1);
+  cr_expect(kn > 2917.895 && kn < 2917.905, "kn_pp = %.6f", kn);
+  static const char *keys[] = {"kn_pw", "kt_pp", "gamma_n_pp", "m_star_pp", "t_contact", "dt", "omega_n", "n_grains"};
+  for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+    cr_expect(strstr(out, keys[k]) != NULL, "info lacks %s", keys[k]);
+}
