@@ -41,7 +41,7 @@ $(BIN)/jetsim: $(BUILD)/engine/main.o $(BUILD)/libjetsim.a
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(BUILD)/tests/%.o: CFLAGS += -Iengine
+$(BUILD)/tests/%.o: CFLAGS += -Iengine -Itests
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
 
@@ -54,8 +54,12 @@ asan:
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 	  LDFLAGS="-fsanitize=address,undefined" test-unit
 
-validate: $(BIN)/jetsim
-	bash tests/validate/run.sh $(BIN)/jetsim
+VALIDATE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/validate/test_*.c)) $(BUILD)/tests/helpers.o
+$(BUILD)/validate_tests: $(VALIDATE_OBJ) $(BUILD)/libjetsim.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
+
+validate: $(BIN)/jetsim $(BUILD)/validate_tests
+	$(BUILD)/validate_tests --jobs 2 --verbose
 
 test: deps
 	$(MAKE) all
@@ -79,4 +83,4 @@ format-check:
 clean:
 	rm -rf build build-asan bin
 
--include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BUILD)/engine/main.d
+-include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(VALIDATE_OBJ:.o=.d) $(BUILD)/engine/main.d
