@@ -1,11 +1,11 @@
 # jetsim (engine/) and, later, jetsweep (runner/). `make help` lists the targets.
 CC      := gcc
 PKGS    := hdf5 inih gsl
-CFLAGS  ?= -O2 -g
-CFLAGS  += -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -fopenmp \
+CFLAGS  ?= -O3 -g -fno-math-errno
+override CFLAGS += -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -fopenmp \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null) -I/usr/include/hdf5/serial
 LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
-LDFLAGS += -fopenmp
+override LDFLAGS += -fopenmp
 BUILD   ?= build
 BIN     ?= bin
 
@@ -41,7 +41,7 @@ $(BIN)/jetsim: $(BUILD)/engine/main.o $(BUILD)/libjetsim.a
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(BUILD)/tests/%.o: CFLAGS += -Iengine -Itests
+$(BUILD)/tests/%.o: override CFLAGS += -Iengine -Itests
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
 
@@ -68,8 +68,14 @@ test: deps
 	$(MAKE) asan
 	$(MAKE) validate
 
-bench: deps $(BIN)/jetsim
-	bash tests/bench/run.sh $(BIN)/jetsim
+$(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/libjetsim.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+# BENCH_STEPS and BENCH_ROUNDS set the length of each measurement and their number.
+BENCH_STEPS ?= 2000
+BENCH_ROUNDS ?= 3
+bench: deps $(BUILD)/bench
+	$(BUILD)/bench studies/scenes/bench-tube.scene $(BENCH_STEPS) $(BENCH_ROUNDS)
 
 demo: deps $(BIN)/jetsim
 	bash tests/demo.sh $(BIN)/jetsim

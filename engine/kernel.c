@@ -35,15 +35,20 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
       const double r2 = dx * dx + dy * dy + dz * dz;
       const double rsum = rad[i] + rad[j];
       if (r2 >= rsum * rsum) {
-        memset(nb->force[k], 0, sizeof(js_vec3));
-        memset(nb->torque_i[k], 0, sizeof(js_vec3));
-        memset(nb->torque_j[k], 0, sizeof(js_vec3));
+        nb->touch[k] = 0;
         if (nb->with_history) {
           js_pair_history *h = &nb->hist[k];
+          if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
+            continue; /* apart now and at the last step: nothing to write */
           if (correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
             const double r = sqrt(r2);
             const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
             nb->force[k][0] = fc * dx, nb->force[k][1] = fc * dy, nb->force[k][2] = fc * dz;
+            if (tang || roll) {
+              memset(nb->torque_i[k], 0, sizeof(js_vec3));
+              memset(nb->torque_j[k], 0, sizeof(js_vec3));
+            }
+            nb->touch[k] = 1;
           }
           memset(h, 0, sizeof *h);
         }
@@ -78,9 +83,12 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
         h->delta_prev = g.delta;
         h->fd_prev = out.fd;
       }
+      nb->touch[k] = 1;
       memcpy(nb->force[k], out.f, sizeof(js_vec3));
-      memcpy(nb->torque_i[k], out.ti, sizeof(js_vec3));
-      memcpy(nb->torque_j[k], out.tj, sizeof(js_vec3));
+      if (tang || roll) {
+        memcpy(nb->torque_i[k], out.ti, sizeof(js_vec3));
+        memcpy(nb->torque_j[k], out.tj, sizeof(js_vec3));
+      }
       n_contacts++;
       const double ov = g.delta / (g.ri < g.rj ? g.ri : g.rj);
       if (ov > max_ov) max_ov = ov;
@@ -118,24 +126,34 @@ js_pair_kernel js_pair_kernel_select(js_effects e) {
   return PAIR_KERNELS[e.poly][e.tangential][e.rolling][e.cohesion];
 }
 
-void js_gather(const js_neighbors *nb, js_particles *p, double gravity) {
+/* One grain's sum over its pairs, rows then columns; torques only when pairs have them. */
+static inline __attribute__((always_inline)) void gather_loop(const bool torques, const js_neighbors *nb,
+                                                              js_particles *p, double gravity) {
   const int n = p->n;
 #pragma omp parallel for schedule(static) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
     double f[3] = {0.0, 0.0, -p->mass[i] * gravity}, t[3] = {0.0, 0.0, 0.0};
-    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++)
-      for (int d = 0; d < 3; d++) {
-        f[d] += nb->force[k][d];
-        t[d] += nb->torque_i[k][d];
-      }
+    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+      if (!nb->touch[k]) continue;
+      for (int d = 0; d < 3; d++) f[d] += nb->force[k][d];
+      if (torques)
+        for (int d = 0; d < 3; d++) t[d] += nb->torque_i[k][d];
+    }
     for (int c = nb->col_start[i]; c < nb->col_start[i + 1]; c++) {
       const int k = nb->col_pair[c];
-      for (int d = 0; d < 3; d++) {
-        f[d] -= nb->force[k][d];
-        t[d] += nb->torque_j[k][d];
-      }
+      if (!nb->touch[k]) continue;
+      for (int d = 0; d < 3; d++) f[d] -= nb->force[k][d];
+      if (torques)
+        for (int d = 0; d < 3; d++) t[d] += nb->torque_j[k][d];
     }
     memcpy(p->f[i], f, sizeof f);
     memcpy(p->t[i], t, sizeof t);
   }
+}
+
+void js_gather(const js_neighbors *nb, js_particles *p, double gravity, bool torques) {
+  if (torques)
+    gather_loop(true, nb, p, gravity);
+  else
+    gather_loop(false, nb, p, gravity);
 }

@@ -23,5 +23,6 @@ js_effects js_effects_of(const js_config *cfg, const js_derived *d);
 /* The kernel compiled for exactly these effects. */
 js_pair_kernel js_pair_kernel_select(js_effects e);
 
-/* f_i = m_i g + sum of pair forces on i; t_i likewise; in pair-index order. */
-void js_gather(const js_neighbors *nb, js_particles *p, double gravity);
+/* f_i = m_i g + sum of pair forces on i; t_i likewise (torques: whether pairs carry any);
+ * in pair-index order. */
+void js_gather(const js_neighbors *nb, js_particles *p, double gravity, bool torques);

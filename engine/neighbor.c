@@ -29,6 +29,7 @@ void js_neighbors_free(js_neighbors *nb) {
   free(nb->col_start);
   free(nb->col_pair);
   free(nb->hist);
+  free(nb->touch);
   free(nb->force);
   free(nb->torque_i);
   free(nb->torque_j);
@@ -52,8 +53,9 @@ static js_status reserve_pairs(js_neighbors *nb, int need, js_error *err) {
   int *partner = js_alloc(iz), *col_pair = js_alloc(iz), *old_partner = js_alloc(iz);
   js_vec3 *force = js_alloc(v3), *ti = js_alloc(v3), *tj = js_alloc(v3);
   js_pair_history *sh = with ? js_alloc(hz) : NULL, *old_sh = with ? js_alloc(hz) : NULL;
-  if (!partner || !col_pair || !old_partner || !force || !ti || !tj || (with && (!sh || !old_sh))) {
-    free(partner), free(col_pair), free(old_partner), free(force), free(ti), free(tj);
+  unsigned char *touch = js_alloc((size_t)cap);
+  if (!partner || !col_pair || !old_partner || !force || !ti || !tj || !touch || (with && (!sh || !old_sh))) {
+    free(partner), free(col_pair), free(old_partner), free(force), free(ti), free(tj), free(touch);
     free(sh), free(old_sh);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory for %d neighbour pairs", cap);
   }
@@ -63,11 +65,11 @@ static js_status reserve_pairs(js_neighbors *nb, int need, js_error *err) {
     if (with) memcpy(old_sh, nb->old_hist, (size_t)nb->cap_pairs * sizeof(js_pair_history));
   }
   free(nb->partner), free(nb->col_pair), free(nb->old_partner);
-  free(nb->force), free(nb->torque_i), free(nb->torque_j);
+  free(nb->force), free(nb->torque_i), free(nb->torque_j), free(nb->touch);
   free(nb->hist);
   free(nb->old_hist);
   nb->partner = partner, nb->col_pair = col_pair, nb->old_partner = old_partner;
-  nb->force = force, nb->torque_i = ti, nb->torque_j = tj;
+  nb->force = force, nb->torque_i = ti, nb->torque_j = tj, nb->touch = touch;
   nb->hist = sh;
   nb->old_hist = old_sh;
   nb->cap_pairs = cap;

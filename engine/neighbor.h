@@ -17,8 +17,9 @@ typedef struct {
   int *col_start;       /* n_grains + 1: pairs in which grain j is the partner ... */
   int *col_pair;        /* cap_pairs: ... listed by pair index */
   js_pair_history *hist; /* cap_pairs (with_history) */
+  unsigned char *touch; /* cap_pairs: 1 if force/torques of the pair hold this step's values */
   js_vec3 *force;       /* cap_pairs: force on i of each pair (on j: minus) */
-  js_vec3 *torque_i;    /* cap_pairs */
+  js_vec3 *torque_i;    /* cap_pairs, written only with tangential or rolling forces */
   js_vec3 *torque_j;    /* cap_pairs */
   /* the previous list, kept for the history transfer */
   int *old_row_start, *old_partner;

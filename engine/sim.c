@@ -97,7 +97,7 @@ void js_sim_forces(js_sim *sim) {
   if (sim->nb.n_pairs > 0)
     sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
                      sim->cfg.numerics.impact_correction, sim->dt, &stats);
-  js_gather(&sim->nb, &sim->p, sim->cfg.gravity);
+  js_gather(&sim->nb, &sim->p, sim->cfg.gravity, sim->eff.tangential || sim->eff.rolling);
   js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
   sim->stats = stats;
 }
