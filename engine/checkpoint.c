@@ -155,7 +155,7 @@ static int list_checkpoints(const char *dir, char names[][64], int max) {
 enum { MAX_LISTED = 1024 };
 
 static void prune(const char *dir, int keep) {
-  char (*names)[64] = malloc(MAX_LISTED * sizeof *names);
+  char(*names)[64] = malloc(MAX_LISTED * sizeof *names);
   if (!names) return;
   int n = list_checkpoints(dir, names, MAX_LISTED);
   for (int i = keep; i < n; i++) {
@@ -169,7 +169,7 @@ static void prune(const char *dir, int keep) {
 void js_checkpoint_remove_all(const char *dir) { prune(dir, 0); }
 
 js_status js_checkpoint_newest(const char *dir, char *path, size_t len, js_error *err) {
-  char (*names)[64] = malloc(MAX_LISTED * sizeof *names);
+  char(*names)[64] = malloc(MAX_LISTED * sizeof *names);
   if (!names) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
   int n = list_checkpoints(dir, names, MAX_LISTED);
   js_status st = js_error_set(err, JS_ERR_IO, "%s: no checkpoint to resume from", dir);
@@ -276,8 +276,8 @@ static js_status read_series(hid_t f, js_series *series, js_error *err) {
   return st;
 }
 
-js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim,
-                             js_series *series, js_run_progress *progress, js_error *err) {
+js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim, js_series *series,
+                             js_run_progress *progress, js_error *err) {
   memset(sim, 0, sizeof *sim);
   hid_t f = js_h5_open(path, err);
   if (f < 0) return JS_ERR_IO;

@@ -25,8 +25,8 @@ js_status js_checkpoint_newest(const char *dir, char *path, size_t len, js_error
 
 /* Restores sim (created here for cfg; free with js_sim_free) and series from path. Fails
  * with JS_ERR_INPUT when the checkpoint was written for other keys. */
-js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim,
-                             js_series *series, js_run_progress *progress, js_error *err);
+js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim, js_series *series,
+                             js_run_progress *progress, js_error *err);
 
 /* Removes every checkpoint in dir (after a completed run). */
 void js_checkpoint_remove_all(const char *dir);

@@ -31,9 +31,9 @@ typedef struct {
 } js_grain_config;
 
 typedef struct {
-  double kt_to_kn;          /* k_t / k_n */
-  bool tangential_damping;  /* gamma_t = gamma_n (true) or 0 */
-  bool limit_force;         /* clip attractive normal force to 0 */
+  double kt_to_kn;         /* k_t / k_n */
+  bool tangential_damping; /* gamma_t = gamma_n (true) or 0 */
+  bool limit_force;        /* clip attractive normal force to 0 */
   js_cohesion_model cohesion_model;
 } js_contact_config;
 
@@ -81,13 +81,13 @@ typedef struct {
 } js_init_config;
 
 typedef struct {
-  double dt_fraction;  /* dt = dt_fraction * shortest contact time */
-  double skin;         /* neighbour skin in largest diameters */
-  int sort_every;      /* spatial re-sort every this many rebuilds */
-  double max_overlap;  /* guard: delta / R above this stops the run */
-  double energy_guard; /* guard: energy gain beyond this fraction of what is available */
+  double dt_fraction;                   /* dt = dt_fraction * shortest contact time */
+  double skin;                          /* neighbour skin in largest diameters */
+  int sort_every;                       /* spatial re-sort every this many rebuilds */
+  double max_overlap;                   /* guard: delta / R above this stops the run */
+  double energy_guard;                  /* guard: energy gain beyond this fraction of what is available */
   js_damping_velocity damping_velocity; /* velocity the contact forces see (see integrate) */
-  bool impact_correction; /* sub-step impulse of the dashpot at contact onset/separation */
+  bool impact_correction;               /* sub-step impulse of the dashpot at contact onset/separation */
 } js_numerics_config;
 
 typedef struct {

@@ -39,8 +39,7 @@ js_contact_pair js_contact_law_eval(const js_contact_law *law, double r_star, do
 static double sphere_mass(double r, double rho) { return 4.0 / 3.0 * M_PI * r * r * r * rho; }
 
 /* Refuses a law whose cohesion stiffness reaches k_n; names the k_CED limit. */
-static js_status check_cohesion(const js_contact_pair *p, double k_ced, const char *kind,
-                                js_error *err) {
+static js_status check_cohesion(const js_contact_pair *p, double k_ced, const char *kind, js_error *err) {
   if (p->k_cohesion < p->kn) return JS_OK;
   return js_error_set(err, JS_ERR_INPUT,
                       "grain.cohesion: %s cohesion stiffness %.4g N/m >= k_n = %.4g N/m: every "
@@ -58,21 +57,25 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   out->r_max = out->r_mean * (1 + g->radius_spread);
   out->has_walls = cfg->box.enabled || cfg->plane.enabled || cfg->tube.enabled || cfg->ball.enabled;
 
-  double e_pp = js_effective_modulus(g->mat.youngs_modulus, g->mat.poisson_ratio,
-                                     g->mat.youngs_modulus, g->mat.poisson_ratio);
-  double e_pw = js_effective_modulus(g->mat.youngs_modulus, g->mat.poisson_ratio,
-                                     wm.youngs_modulus, wm.poisson_ratio);
-  out->pp = (js_contact_law){.e_star = e_pp, .kn_coef = kn_coef(e_pp, v),
+  double e_pp = js_effective_modulus(g->mat.youngs_modulus, g->mat.poisson_ratio, g->mat.youngs_modulus,
+                                     g->mat.poisson_ratio);
+  double e_pw =
+      js_effective_modulus(g->mat.youngs_modulus, g->mat.poisson_ratio, wm.youngs_modulus, wm.poisson_ratio);
+  out->pp = (js_contact_law){.e_star = e_pp,
+                             .kn_coef = kn_coef(e_pp, v),
                              .zeta = damping_ratio(g->mat.restitution),
                              .kt_to_kn = cfg->contact.kt_to_kn,
                              .tangential_damping = cfg->contact.tangential_damping,
-                             .mu_s = g->mat.friction, .mu_r = g->mat.rolling_friction,
+                             .mu_s = g->mat.friction,
+                             .mu_r = g->mat.rolling_friction,
                              .k_ced = g->mat.cohesion};
-  out->pw = (js_contact_law){.e_star = e_pw, .kn_coef = kn_coef(e_pw, v),
+  out->pw = (js_contact_law){.e_star = e_pw,
+                             .kn_coef = kn_coef(e_pw, v),
                              .zeta = damping_ratio(wm.restitution),
                              .kt_to_kn = cfg->contact.kt_to_kn,
                              .tangential_damping = cfg->contact.tangential_damping,
-                             .mu_s = wm.friction, .mu_r = wm.rolling_friction,
+                             .mu_s = wm.friction,
+                             .mu_r = wm.rolling_friction,
                              .k_ced = wm.cohesion};
   js_cohesion_model cm = cfg->contact.cohesion_model;
   double m_mean = sphere_mass(out->r_mean, rho), m_min = sphere_mass(out->r_min, rho);
@@ -92,8 +95,7 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   if (st != JS_OK) return st;
 
   out->t_contact = out->pp_min.t_contact;
-  if (out->has_walls && out->pw_min.t_contact < out->t_contact)
-    out->t_contact = out->pw_min.t_contact;
+  if (out->has_walls && out->pw_min.t_contact < out->t_contact) out->t_contact = out->pw_min.t_contact;
   out->dt = cfg->numerics.dt_fraction * out->t_contact;
   double nu = g->mat.poisson_ratio;
   double shear = g->mat.youngs_modulus / (2 * (1 + nu));

@@ -26,8 +26,8 @@ typedef struct {
 typedef struct {
   double r_star, m_star;
   double kn, kt, gamma_n, gamma_t;
-  double t_contact;   /* s, pi / sqrt(kn/m* - (gamma_n/2m*)^2) */
-  double k_cohesion;  /* N/m, the cohesion's negative stiffness (dA/ddelta * k_CED) */
+  double t_contact;  /* s, pi / sqrt(kn/m* - (gamma_n/2m*)^2) */
+  double k_cohesion; /* N/m, the cohesion's negative stiffness (dA/ddelta * k_CED) */
 } js_contact_pair;
 
 typedef struct {

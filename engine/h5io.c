@@ -17,8 +17,8 @@ hid_t js_h5_open(const char *path, js_error *err) {
   return f;
 }
 
-static js_status write_any(hid_t loc, const char *name, hid_t type, const void *data, long rows,
-                           int cols, js_error *err) {
+static js_status write_any(hid_t loc, const char *name, hid_t type, const void *data, long rows, int cols,
+                           js_error *err) {
   hsize_t dims[2] = {(hsize_t)rows, (hsize_t)cols};
   hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, NULL);
   hid_t set = space < 0 ? -1 : H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -29,16 +29,14 @@ static js_status write_any(hid_t loc, const char *name, hid_t type, const void *
   return JS_OK;
 }
 
-js_status js_h5_write_doubles(hid_t loc, const char *name, const double *data, long rows,
-                              int cols, js_error *err) {
+js_status js_h5_write_doubles(hid_t loc, const char *name, const double *data, long rows, int cols,
+                              js_error *err) {
   return write_any(loc, name, H5T_NATIVE_DOUBLE, data, rows, cols, err);
 }
-js_status js_h5_write_ints(hid_t loc, const char *name, const int *data, long rows, int cols,
-                           js_error *err) {
+js_status js_h5_write_ints(hid_t loc, const char *name, const int *data, long rows, int cols, js_error *err) {
   return write_any(loc, name, H5T_NATIVE_INT, data, rows, cols, err);
 }
-js_status js_h5_write_longs(hid_t loc, const char *name, const long *data, long rows,
-                            js_error *err) {
+js_status js_h5_write_longs(hid_t loc, const char *name, const long *data, long rows, js_error *err) {
   return write_any(loc, name, H5T_NATIVE_LONG, data, rows, 1, err);
 }
 
@@ -54,8 +52,8 @@ long js_h5_rows(hid_t loc, const char *name) {
   return nd < 1 ? -1 : (long)dims[0];
 }
 
-static js_status read_any(hid_t loc, const char *name, hid_t type, void *data, long rows,
-                          int cols, js_error *err) {
+static js_status read_any(hid_t loc, const char *name, hid_t type, void *data, long rows, int cols,
+                          js_error *err) {
   if (H5Lexists(loc, name, H5P_DEFAULT) <= 0)
     return js_error_set(err, JS_ERR_IO, "HDF5: dataset '%s' is missing", name);
   hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
@@ -74,12 +72,10 @@ static js_status read_any(hid_t loc, const char *name, hid_t type, void *data, l
   return JS_OK;
 }
 
-js_status js_h5_read_doubles(hid_t loc, const char *name, double *data, long rows, int cols,
-                             js_error *err) {
+js_status js_h5_read_doubles(hid_t loc, const char *name, double *data, long rows, int cols, js_error *err) {
   return read_any(loc, name, H5T_NATIVE_DOUBLE, data, rows, cols, err);
 }
-js_status js_h5_read_ints(hid_t loc, const char *name, int *data, long rows, int cols,
-                          js_error *err) {
+js_status js_h5_read_ints(hid_t loc, const char *name, int *data, long rows, int cols, js_error *err) {
   return read_any(loc, name, H5T_NATIVE_INT, data, rows, cols, err);
 }
 js_status js_h5_read_longs(hid_t loc, const char *name, long *data, long rows, js_error *err) {
@@ -112,8 +108,7 @@ js_status js_h5_attr_string(hid_t loc, const char *name, const char *v, js_error
 }
 
 static js_status get_attr(hid_t loc, const char *name, hid_t type, void *v, js_error *err) {
-  if (H5Aexists(loc, name) <= 0)
-    return js_error_set(err, JS_ERR_IO, "HDF5: attribute '%s' is missing", name);
+  if (H5Aexists(loc, name) <= 0) return js_error_set(err, JS_ERR_IO, "HDF5: attribute '%s' is missing", name);
   hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
   herr_t rc = a < 0 ? -1 : H5Aread(a, type, v);
   if (a >= 0) H5Aclose(a);
@@ -129,8 +124,7 @@ js_status js_h5_get_attr_long(hid_t loc, const char *name, long *v, js_error *er
 }
 
 js_status js_h5_get_attr_string(hid_t loc, const char *name, char **v, js_error *err) {
-  if (H5Aexists(loc, name) <= 0)
-    return js_error_set(err, JS_ERR_IO, "HDF5: attribute '%s' is missing", name);
+  if (H5Aexists(loc, name) <= 0) return js_error_set(err, JS_ERR_IO, "HDF5: attribute '%s' is missing", name);
   hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
   hid_t ftype = H5Aget_type(a);
   size_t size = H5Tget_size(ftype);

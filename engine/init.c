@@ -54,9 +54,8 @@ static js_status read_file(const js_config *cfg, js_particles *p, int *count, js
     int k = parse_csv_line(line, v);
     if (k == 0) continue;
     if (k < 0) {
-      st = js_error_set(err, JS_ERR_INPUT,
-                        "%s:%d: expected x,y,z,vx,vy,vz[,wx,wy,wz[,radius]] (SI numbers)", path,
-                        lineno);
+      st = js_error_set(err, JS_ERR_INPUT, "%s:%d: expected x,y,z,vx,vy,vz[,wx,wy,wz[,radius]] (SI numbers)",
+                        path, lineno);
       break;
     }
     double r = k == 10 ? v[9] : 0.5 * cfg->grain.diameter;
@@ -122,10 +121,8 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
   for (int layer = 0; p->n < want; layer++) {
     double z = lo[2] + margin + layer * a;
     if (z + margin > hi[2])
-      return js_error_set(err, JS_ERR_INPUT,
-                          "init: %d grains at spacing %g do not fit in the %s (placed %d)", want,
-                          cfg->init.spacing, cfg->init.region == JS_REGION_TUBE ? "tube" : "box",
-                          p->n);
+      return js_error_set(err, JS_ERR_INPUT, "init: %d grains at spacing %g do not fit in the %s (placed %d)",
+                          want, cfg->init.spacing, cfg->init.region == JS_REGION_TUBE ? "tube" : "box", p->n);
     for (int iy = 0; iy < ny && p->n < want; iy++)
       for (int ix = 0; ix < nx && p->n < want; ix++) {
         double x[3] = {lo[0] + margin + ix * a, lo[1] + margin + iy * a, z};

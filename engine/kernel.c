@@ -20,8 +20,8 @@ js_effects js_effects_of(const js_config *cfg, const js_derived *d) {
  * the same bits. Pairs out of contact get zero force and lose their history. */
 static inline __attribute__((always_inline)) void
 pair_loop(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
-          const js_particles *p, const js_contact_law *law, const js_contact_pair *mono,
-          bool limit_force, bool correct, double dt, js_contact_stats *stats) {
+          const js_particles *p, const js_contact_law *law, const js_contact_pair *mono, bool limit_force,
+          bool correct, double dt, js_contact_stats *stats) {
   const int n = p->n;
   long n_contacts = 0;
   double max_ov = 0.0;
@@ -39,7 +39,7 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
         if (nb->with_history) {
           js_pair_history *h = &nb->hist[k];
           if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
-            continue; /* apart now and at the last step: nothing to write */
+            continue;                           /* apart now and at the last step: nothing to write */
           if (correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
             const double r = sqrt(r2);
             const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
@@ -69,8 +69,8 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
         js_contact_pair pr = js_contact_law_eval(law, r_star, m_star, JS_COHESION_SJKR2, false);
         c = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, r_star};
       } else {
-        c = (js_coeffs){mono->kn, mono->kt, mono->gamma_n, mono->gamma_t, law->mu_s, law->mu_r,
-                        law->k_ced, mono->r_star};
+        c = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
+                        law->mu_s, law->mu_r, law->k_ced,    mono->r_star};
       }
       js_contact_out out;
       js_contact_force(tang, roll, coh, limit_force, &g, &c, tang ? nb->hist[k].shear : NULL, dt, &out);
@@ -101,14 +101,14 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
   }
 }
 
-#define PAIR_VARIANT(T, R, C, P)                                                                 \
-  static void pair_##T##R##C##P(js_neighbors *nb, const js_particles *p,                         \
-                                const js_contact_law *law, const js_contact_pair *mono, bool lf, \
-                                bool cor, double dt, js_contact_stats *st) {                    \
-    pair_loop(T, R, C, P, nb, p, law, mono, lf, cor, dt, st);                                    \
+#define PAIR_VARIANT(T, R, C, P)                                                                             \
+  static void pair_##T##R##C##P(js_neighbors *nb, const js_particles *p, const js_contact_law *law,          \
+                                const js_contact_pair *mono, bool lf, bool cor, double dt,                   \
+                                js_contact_stats *st) {                                                      \
+    pair_loop(T, R, C, P, nb, p, law, mono, lf, cor, dt, st);                                                \
   }
 #define PAIR_VARIANTS_C(T, R, P) PAIR_VARIANT(T, R, 0, P) PAIR_VARIANT(T, R, 1, P) PAIR_VARIANT(T, R, 2, P)
-#define PAIR_VARIANTS_R(T, P) PAIR_VARIANTS_C(T, 0, P) PAIR_VARIANTS_C(T, 1, P)
+#define PAIR_VARIANTS_R(T, P)    PAIR_VARIANTS_C(T, 0, P) PAIR_VARIANTS_C(T, 1, P)
 PAIR_VARIANTS_R(0, 0)
 PAIR_VARIANTS_R(1, 0)
 PAIR_VARIANTS_R(0, 1)

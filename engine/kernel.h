@@ -14,8 +14,8 @@ typedef struct {
 } js_effects;
 
 typedef void (*js_pair_kernel)(js_neighbors *nb, const js_particles *p, const js_contact_law *law,
-                               const js_contact_pair *mono, bool limit_force, bool correct,
-                               double dt, js_contact_stats *stats);
+                               const js_contact_pair *mono, bool limit_force, bool correct, double dt,
+                               js_contact_stats *stats);
 
 /* The effects a configuration calls for (grain-grain law). */
 js_effects js_effects_of(const js_config *cfg, const js_derived *d);

@@ -8,51 +8,51 @@
 #include <strings.h>
 
 #define OFF(field) offsetof(js_config, field)
-#define INF HUGE_VAL
+#define INF        HUGE_VAL
 
 /* Numbers: {name, alias, type, unit, default, lo, hi, lo_open, hi_open, choices, offset, help} */
 static const js_key KEYS[] = {
     /* grain */
     {"grain.diameter", "D", JS_KEY_DOUBLE, "m", "200e-6", 0, INF, 1, 1, NULL, OFF(grain.diameter),
      "mean grain diameter D_g"},
-    {"grain.radius_spread", NULL, JS_KEY_DOUBLE, "1", "0", 0, 0.9, 0, 0, NULL,
-     OFF(grain.radius_spread), "polydispersity: radii uniform in R*(1-s .. 1+s); 0 = monodisperse"},
-    {"grain.density", "rho", JS_KEY_DOUBLE, "kg/m^3", "2500", 0, INF, 1, 1, NULL,
-     OFF(grain.density), "grain density rho"},
+    {"grain.radius_spread", NULL, JS_KEY_DOUBLE, "1", "0", 0, 0.9, 0, 0, NULL, OFF(grain.radius_spread),
+     "polydispersity: radii uniform in R*(1-s .. 1+s); 0 = monodisperse"},
+    {"grain.density", "rho", JS_KEY_DOUBLE, "kg/m^3", "2500", 0, INF, 1, 1, NULL, OFF(grain.density),
+     "grain density rho"},
     {"grain.youngs_modulus", "E", JS_KEY_DOUBLE, "Pa", "100e6", 0, INF, 1, 1, NULL,
      OFF(grain.mat.youngs_modulus), "Young's modulus E"},
     {"grain.poisson_ratio", "nu", JS_KEY_DOUBLE, "1", "0.24", -1, 0.5, 1, 1, NULL,
      OFF(grain.mat.poisson_ratio), "Poisson's ratio nu"},
-    {"grain.restitution", "e", JS_KEY_DOUBLE, "1", "0.7", 0, 1, 1, 0, NULL,
-     OFF(grain.mat.restitution), "coefficient of restitution e (grain-grain)"},
-    {"grain.friction", "mu_s", JS_KEY_DOUBLE, "1", "0.5", 0, INF, 0, 1, NULL,
-     OFF(grain.mat.friction), "sliding friction mu_s; 0 switches tangential forces off"},
+    {"grain.restitution", "e", JS_KEY_DOUBLE, "1", "0.7", 0, 1, 1, 0, NULL, OFF(grain.mat.restitution),
+     "coefficient of restitution e (grain-grain)"},
+    {"grain.friction", "mu_s", JS_KEY_DOUBLE, "1", "0.5", 0, INF, 0, 1, NULL, OFF(grain.mat.friction),
+     "sliding friction mu_s; 0 switches tangential forces off"},
     {"grain.rolling_friction", "mu_r", JS_KEY_DOUBLE, "1", "0.01", 0, INF, 0, 1, NULL,
      OFF(grain.mat.rolling_friction), "CDT rolling friction mu_r; 0 switches rolling friction off"},
-    {"grain.cohesion", "k_CED", JS_KEY_DOUBLE, "J/m^3", "0", 0, INF, 0, 1, NULL,
-     OFF(grain.mat.cohesion), "SJKR cohesion energy density k_CED; 0 switches cohesion off"},
-    {"grain.char_velocity", "V", JS_KEY_DOUBLE, "m/s", "0.62", 0, INF, 1, 1, NULL,
-     OFF(grain.char_velocity), "characteristic velocity V of the Hooke stiffness k_n"},
+    {"grain.cohesion", "k_CED", JS_KEY_DOUBLE, "J/m^3", "0", 0, INF, 0, 1, NULL, OFF(grain.mat.cohesion),
+     "SJKR cohesion energy density k_CED; 0 switches cohesion off"},
+    {"grain.char_velocity", "V", JS_KEY_DOUBLE, "m/s", "0.62", 0, INF, 1, 1, NULL, OFF(grain.char_velocity),
+     "characteristic velocity V of the Hooke stiffness k_n"},
     /* wall material */
     {"wall.youngs_modulus", NULL, JS_KEY_MATERIAL, "Pa", "grain", 0, INF, 1, 1, NULL,
      OFF(wall.youngs_modulus), "wall Young's modulus; 'grain' = same as the grain"},
-    {"wall.poisson_ratio", NULL, JS_KEY_MATERIAL, "1", "grain", -1, 0.5, 1, 1, NULL,
-     OFF(wall.poisson_ratio), "wall Poisson's ratio; 'grain' = same as the grain"},
-    {"wall.restitution", NULL, JS_KEY_MATERIAL, "1", "grain", 0, 1, 1, 0, NULL,
-     OFF(wall.restitution), "grain-wall restitution; 'grain' = the grain's"},
-    {"wall.friction", NULL, JS_KEY_MATERIAL, "1", "grain", 0, INF, 0, 1, NULL,
-     OFF(wall.friction), "grain-wall sliding friction; 'grain' = the grain's"},
+    {"wall.poisson_ratio", NULL, JS_KEY_MATERIAL, "1", "grain", -1, 0.5, 1, 1, NULL, OFF(wall.poisson_ratio),
+     "wall Poisson's ratio; 'grain' = same as the grain"},
+    {"wall.restitution", NULL, JS_KEY_MATERIAL, "1", "grain", 0, 1, 1, 0, NULL, OFF(wall.restitution),
+     "grain-wall restitution; 'grain' = the grain's"},
+    {"wall.friction", NULL, JS_KEY_MATERIAL, "1", "grain", 0, INF, 0, 1, NULL, OFF(wall.friction),
+     "grain-wall sliding friction; 'grain' = the grain's"},
     {"wall.rolling_friction", NULL, JS_KEY_MATERIAL, "1", "grain", 0, INF, 0, 1, NULL,
      OFF(wall.rolling_friction), "grain-wall rolling friction; 'grain' = the grain's"},
-    {"wall.cohesion", NULL, JS_KEY_MATERIAL, "J/m^3", "grain", 0, INF, 0, 1, NULL,
-     OFF(wall.cohesion), "grain-wall cohesion energy density; 'grain' = the grain's"},
+    {"wall.cohesion", NULL, JS_KEY_MATERIAL, "J/m^3", "grain", 0, INF, 0, 1, NULL, OFF(wall.cohesion),
+     "grain-wall cohesion energy density; 'grain' = the grain's"},
     /* contact model */
     {"contact.kt_to_kn", NULL, JS_KEY_DOUBLE, "1", "0.2857142857142857", 0, 10, 1, 0, NULL,
      OFF(contact.kt_to_kn), "tangential stiffness k_t/k_n (paper 2/7; LIGGGHTS default 1)"},
     {"contact.tangential_damping", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL,
      OFF(contact.tangential_damping), "gamma_t = gamma_n (on) or 0 (off)"},
-    {"contact.limit_force", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL,
-     OFF(contact.limit_force), "clip an attractive total normal force to 0 (LIGGGHTS limitForce)"},
+    {"contact.limit_force", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(contact.limit_force),
+     "clip an attractive total normal force to 0 (LIGGGHTS limitForce)"},
     {"contact.cohesion_model", NULL, JS_KEY_ENUM, "-", "sjkr2", 0, 0, 0, 0, "sjkr2|sjkr",
      OFF(contact.cohesion_model), "SJKR2 (A = 4 pi R* delta) or SJKR (lens area)"},
     /* forces and run */
@@ -81,10 +81,8 @@ static const js_key KEYS[] = {
     {"plane.nz", NULL, JS_KEY_DOUBLE, "1", "1", -INF, INF, 1, 1, NULL, OFF(plane.normal[2]), "z"},
     {"plane.vx", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[0]),
      "plane velocity, x"},
-    {"plane.vy", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[1]),
-     "y"},
-    {"plane.vz", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[2]),
-     "z"},
+    {"plane.vy", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[1]), "y"},
+    {"plane.vz", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(plane.velocity[2]), "z"},
     {"plane.t_off", NULL, JS_KEY_DOUBLE, "s", "inf", 0, INF, 0, 0, NULL, OFF(plane.t_off),
      "the plane is removed at this time"},
     {"tube.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(tube.enabled),
@@ -97,18 +95,18 @@ static const js_key KEYS[] = {
      "tube length L_t"},
     {"tube.bottom", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL, OFF(tube.bottom),
      "closed at the lower end by a plane"},
-    {"tube.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL,
-     OFF(tube.velocity_z), "tube velocity along z"},
+    {"tube.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(tube.velocity_z),
+     "tube velocity along z"},
     {"tube.t_off", NULL, JS_KEY_DOUBLE, "s", "inf", 0, INF, 0, 0, NULL, OFF(tube.t_off),
      "the tube is removed at this time"},
     {"ball.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(ball.enabled),
      "the meniscus ball: outer sphere surface on the axis"},
     {"ball.radius", NULL, JS_KEY_DOUBLE, "m", "3.9e-3", 0, INF, 1, 1, NULL, OFF(ball.radius),
      "ball radius R_m"},
-    {"ball.center_z", NULL, JS_KEY_DOUBLE, "m", "20e-3", -INF, INF, 1, 1, NULL,
-     OFF(ball.center_z), "height of the ball's centre at t = 0"},
-    {"ball.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL,
-     OFF(ball.velocity_z), "ball velocity along z"},
+    {"ball.center_z", NULL, JS_KEY_DOUBLE, "m", "20e-3", -INF, INF, 1, 1, NULL, OFF(ball.center_z),
+     "height of the ball's centre at t = 0"},
+    {"ball.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(ball.velocity_z),
+     "ball velocity along z"},
     {"ball.t_off", NULL, JS_KEY_DOUBLE, "s", "inf", 0, INF, 0, 0, NULL, OFF(ball.t_off),
      "the ball is removed at this time"},
     /* initial state */
@@ -122,25 +120,24 @@ static const js_key KEYS[] = {
      "lattice spacing in largest grain diameters"},
     {"init.jitter", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, 1, 0, 0, NULL, OFF(init.jitter),
      "random shift of each grain as a fraction of the lattice gap"},
-    {"init.velocity_sigma", NULL, JS_KEY_DOUBLE, "m/s", "0", 0, INF, 0, 1, NULL,
-     OFF(init.velocity_sigma), "standard deviation of random initial velocity components"},
-    {"init.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL,
-     OFF(init.velocity_z), "initial velocity along z added to every grain"},
+    {"init.velocity_sigma", NULL, JS_KEY_DOUBLE, "m/s", "0", 0, INF, 0, 1, NULL, OFF(init.velocity_sigma),
+     "standard deviation of random initial velocity components"},
+    {"init.velocity_z", NULL, JS_KEY_DOUBLE, "m/s", "0", -INF, INF, 1, 1, NULL, OFF(init.velocity_z),
+     "initial velocity along z added to every grain"},
     {"init.file", NULL, JS_KEY_STRING, "-", "", 0, 0, 0, 0, NULL, OFF(init.file),
      "CSV (file mode): x,y,z,vx,vy,vz[,wx,wy,wz[,radius]] per line, SI; relative to the scene"},
     {"init.seed", NULL, JS_KEY_LONG, "1", "1", 0, 4294967295.0, 0, 0, NULL, OFF(init.seed),
      "seed of the random generator (GSL mt19937)"},
     /* numerics */
-    {"numerics.dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.02", 0, 0.5, 1, 0, NULL,
-     OFF(numerics.dt_fraction), "time step as a fraction of the shortest contact time t_c"},
+    {"numerics.dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.02", 0, 0.5, 1, 0, NULL, OFF(numerics.dt_fraction),
+     "time step as a fraction of the shortest contact time t_c"},
     {"numerics.skin", NULL, JS_KEY_DOUBLE, "1", "0.15", 0.001, 5, 0, 0, NULL, OFF(numerics.skin),
      "neighbour-list skin in largest grain diameters"},
-    {"numerics.sort_every", NULL, JS_KEY_INT, "1", "4", 0, 1e6, 0, 0, NULL,
-     OFF(numerics.sort_every), "spatial re-sort of grains every this many list rebuilds (0 never)"},
-    {"numerics.max_overlap", NULL, JS_KEY_DOUBLE, "1", "0.25", 0, 1, 1, 0, NULL,
-     OFF(numerics.max_overlap), "guard: stop (exit 3) when an overlap exceeds this fraction of R"},
-    {"numerics.energy_guard", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, INF, 1, 1, NULL,
-     OFF(numerics.energy_guard),
+    {"numerics.sort_every", NULL, JS_KEY_INT, "1", "4", 0, 1e6, 0, 0, NULL, OFF(numerics.sort_every),
+     "spatial re-sort of grains every this many list rebuilds (0 never)"},
+    {"numerics.max_overlap", NULL, JS_KEY_DOUBLE, "1", "0.25", 0, 1, 1, 0, NULL, OFF(numerics.max_overlap),
+     "guard: stop (exit 3) when an overlap exceeds this fraction of R"},
+    {"numerics.energy_guard", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, INF, 1, 1, NULL, OFF(numerics.energy_guard),
      "guard: stop (exit 3) when energy grows by more than this fraction of what is available"},
     {"numerics.damping_velocity", NULL, JS_KEY_ENUM, "-", "predicted", 0, 0, 0, 0, "predicted|half",
      OFF(numerics.damping_velocity),
@@ -157,8 +154,8 @@ static const js_key KEYS[] = {
      OFF(output.checkpoint_interval), "simulated time between checkpoints; 0 = off"},
     {"output.checkpoint_wall", NULL, JS_KEY_DOUBLE, "s", "300", 0, INF, 0, 1, NULL,
      OFF(output.checkpoint_wall), "wall-clock time between checkpoints; 0 = off"},
-    {"output.keep_checkpoints", NULL, JS_KEY_INT, "1", "2", 1, 1000, 0, 0, NULL,
-     OFF(output.keep_checkpoints), "how many of the newest checkpoints are kept"},
+    {"output.keep_checkpoints", NULL, JS_KEY_INT, "1", "2", 1, 1000, 0, 0, NULL, OFF(output.keep_checkpoints),
+     "how many of the newest checkpoints are kept"},
 };
 
 const js_key *js_keys(size_t *n_keys) {
@@ -178,8 +175,8 @@ static js_status range_error(const js_key *key, const char *text, js_error *err)
   char lo[32], hi[32];
   snprintf(lo, sizeof lo, "%g", key->lo);
   snprintf(hi, sizeof hi, "%g", key->hi);
-  return js_error_set(err, JS_ERR_INPUT, "key '%s': value '%s' is outside %s%s, %s%s", key->name,
-                      text, key->lo_open ? "(" : "[", lo, hi, key->hi_open ? ")" : "]");
+  return js_error_set(err, JS_ERR_INPUT, "key '%s': value '%s' is outside %s%s, %s%s", key->name, text,
+                      key->lo_open ? "(" : "[", lo, hi, key->hi_open ? ")" : "]");
 }
 
 static int in_range(const js_key *key, double v) {
@@ -212,16 +209,15 @@ js_status js_key_set(js_config *cfg, const js_key *key, const char *text, js_err
     /* fall through */
   case JS_KEY_DOUBLE:
     if (!parse_double(text, &v))
-      return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not a number (unit %s)",
-                          key->name, text, key->unit);
+      return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not a number (unit %s)", key->name, text,
+                          key->unit);
     if (!in_range(key, v)) return range_error(key, text, err);
     *(double *)field = v;
     return JS_OK;
   case JS_KEY_INT:
   case JS_KEY_LONG:
     if (!parse_double(text, &v) || v != floor(v))
-      return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not a whole number", key->name,
-                          text);
+      return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not a whole number", key->name, text);
     if (!in_range(key, v)) return range_error(key, text, err);
     if (key->type == JS_KEY_INT)
       *(int *)field = (int)v;
@@ -251,8 +247,7 @@ js_status js_key_set(js_config *cfg, const js_key *key, const char *text, js_err
       if (!bar) break;
       c = bar + 1;
     }
-    return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not one of %s", key->name, text,
-                        key->choices);
+    return js_error_set(err, JS_ERR_INPUT, "key '%s': '%s' is not one of %s", key->name, text, key->choices);
   }
   case JS_KEY_STRING:
     if (strlen(text) >= JS_PATH_MAX)

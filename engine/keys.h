@@ -23,11 +23,11 @@ typedef struct {
   const char *alias; /* short name, or NULL */
   js_key_type type;
   const char *unit;
-  const char *def;     /* default, as it would be written in a scene */
-  double lo, hi;       /* allowed range for numbers */
+  const char *def;      /* default, as it would be written in a scene */
+  double lo, hi;        /* allowed range for numbers */
   int lo_open, hi_open; /* 1: bound excluded */
-  const char *choices; /* JS_KEY_ENUM */
-  size_t offset;       /* into js_config */
+  const char *choices;  /* JS_KEY_ENUM */
+  size_t offset;        /* into js_config */
   const char *help;
 } js_key;
 

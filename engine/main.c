@@ -119,12 +119,14 @@ static int cmd_keys(void) {
     char range[64] = "-";
     if (k->type == JS_KEY_DOUBLE || k->type == JS_KEY_INT || k->type == JS_KEY_LONG ||
         k->type == JS_KEY_MATERIAL)
-      snprintf(range, sizeof range, "%s%g, %g%s", k->lo_open ? "(" : "[", k->lo, k->hi, k->hi_open ? ")" : "]");
+      snprintf(range, sizeof range, "%s%g, %g%s", k->lo_open ? "(" : "[", k->lo, k->hi,
+               k->hi_open ? ")" : "]");
     else if (k->type == JS_KEY_ENUM)
       snprintf(range, sizeof range, "%s", k->choices);
     else if (k->type == JS_KEY_BOOL)
       snprintf(range, sizeof range, "on|off");
-    printf("%-28s %-6s %-7s %-20s %-22s %s\n", k->name, k->alias ? k->alias : "-", k->unit, k->def[0] ? k->def : "\"\"", range, k->help);
+    printf("%-28s %-6s %-7s %-20s %-22s %s\n", k->name, k->alias ? k->alias : "-", k->unit,
+           k->def[0] ? k->def : "\"\"", range, k->help);
   }
   return 0;
 }
@@ -161,13 +163,15 @@ static int cmd_run(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
-  js_run_options opt = {.out_dir = dir, .resume = a.resume != NULL, .quiet = a.quiet, .stop = &stop_requested};
+  js_run_options opt = {
+      .out_dir = dir, .resume = a.resume != NULL, .quiet = a.quiet, .stop = &stop_requested};
   js_run_summary sum;
   js_status st = js_run(&scene, &opt, &sum, &err);
   js_scene_free(&scene);
   if (st != JS_OK) return fail(&err);
   if (sum.interrupted) {
-    fprintf(stderr, "jetsim: interrupted at step %ld (t = %.6g s); checkpoint written in %s\n", sum.steps, sum.t_end, dir);
+    fprintf(stderr, "jetsim: interrupted at step %ld (t = %.6g s); checkpoint written in %s\n", sum.steps,
+            sum.t_end, dir);
     return 128 + stop_signal;
   }
   printf("jetsim: done: %d grains, %ld steps, t = %.6g s, %.2f s wall, %.3g particle-steps/s, %s/run.h5\n",

@@ -40,7 +40,7 @@ typedef struct {
 } js_pair_history;
 
 typedef struct {
-  double f[3];       /* force on i (on j: -f) */
+  double f[3];         /* force on i (on j: -f) */
   double ti[3], tj[3]; /* torques on i and on j */
   double vn;           /* normal relative velocity, negative while approaching */
   double fd;           /* the dashpot's part of the normal force, along n */
@@ -69,8 +69,7 @@ static inline double js_cohesion_area(const int coh, const js_contact_geom *g, d
  * tang, roll, coh are compile-time constants at every call site. */
 static inline __attribute__((always_inline)) void
 js_contact_force(const int tang, const int roll, const int coh, const bool limit_force,
-                 const js_contact_geom *g, const js_coeffs *c, double *s, double dt,
-                 js_contact_out *out) {
+                 const js_contact_geom *g, const js_coeffs *c, double *s, double dt, js_contact_out *out) {
   const double *n = g->n;
   const double vn = js_dot(g->vr, n);
   out->vn = vn;

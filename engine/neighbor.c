@@ -15,8 +15,7 @@ js_status js_neighbors_alloc(js_neighbors *nb, int n_grains, bool with_history, 
   nb->order = js_alloc(ni);
   nb->scratch = js_alloc((size_t)(n_grains + 1) * sizeof(js_pair_history));
   nb->with_history = with_history;
-  if (!nb->row_start || !nb->col_start || !nb->old_row_start || !nb->cell_of || !nb->order ||
-      !nb->scratch) {
+  if (!nb->row_start || !nb->col_start || !nb->old_row_start || !nb->cell_of || !nb->order || !nb->scratch) {
     js_neighbors_free(nb);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory for the neighbour list");
   }
@@ -78,8 +77,7 @@ static js_status reserve_pairs(js_neighbors *nb, int need, js_error *err) {
 
 /* Lays the grid over the bounding box of pos; cells at least cell_min wide, and no more
  * than about 4 cells a grain (a dilute spray then gets coarser cells, never a huge grid). */
-static js_status setup_grid(js_neighbors *nb, const js_vec3 *pos, int n, double cell_min,
-                            js_error *err) {
+static js_status setup_grid(js_neighbors *nb, const js_vec3 *pos, int n, double cell_min, js_error *err) {
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (int i = 0; i < n; i++)
     for (int d = 0; d < 3; d++) {
@@ -141,8 +139,8 @@ static void bin_grains(js_neighbors *nb, const js_vec3 *pos, int n) {
 
 /* Visits, for grain i, every j > i of the 27 surrounding cells within cutoff; count-only
  * when out is NULL. Returns the number found. Order: cells by (z, y, x), grains ascending. */
-static int scan_row(const js_neighbors *nb, const js_vec3 *pos, const double *radius, int i,
-                    double skin, int *out) {
+static int scan_row(const js_neighbors *nb, const js_vec3 *pos, const double *radius, int i, double skin,
+                    int *out) {
   const double *xi = pos[i];
   int cx = cell_coord(nb, xi[0], 0), cy = cell_coord(nb, xi[1], 1), cz = cell_coord(nb, xi[2], 2);
   int found = 0;
@@ -169,8 +167,8 @@ static int scan_row(const js_neighbors *nb, const js_vec3 *pos, const double *ra
   return found;
 }
 
-static js_status build_list(js_neighbors *nb, const js_vec3 *pos, const double *radius, int n,
-                            double skin, double r_max, js_error *err) {
+static js_status build_list(js_neighbors *nb, const js_vec3 *pos, const double *radius, int n, double skin,
+                            double r_max, js_error *err) {
   js_status st = setup_grid(nb, pos, n, 2 * r_max + skin, err);
   if (st != JS_OK) return st;
   bin_grains(nb, pos, n);
@@ -190,8 +188,7 @@ static js_status build_list(js_neighbors *nb, const js_vec3 *pos, const double *
   int *fill = nb->order; /* reuse: the grid is not needed any more */
   memcpy(fill, nb->col_start, (size_t)n * sizeof(int));
   for (int i = 0; i < n; i++)
-    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++)
-      nb->col_pair[fill[nb->partner[k]]++] = k;
+    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) nb->col_pair[fill[nb->partner[k]]++] = k;
   nb->rebuilds++;
   return JS_OK;
 }
@@ -221,9 +218,9 @@ static void save_old(js_neighbors *nb) {
   }
 }
 
-js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max,
-                             bool sort, void **extra, const size_t *extra_size, int n_extra,
-                             int *old_of_new, js_error *err) {
+js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max, bool sort,
+                             void **extra, const size_t *extra_size, int n_extra, int *old_of_new,
+                             js_error *err) {
   int n = p->n;
   bool had_list = nb->rebuilds > 0;
   if (had_list) save_old(nb);
@@ -240,7 +237,7 @@ js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, dou
   js_status st = build_list(nb, p->x, p->radius, n, skin, r_max, err);
   if (st != JS_OK) return st;
   if (!nb->with_history) return JS_OK;
-  /* carry each history over to the same two grains in the new list */
+    /* carry each history over to the same two grains in the new list */
 #pragma omp parallel for schedule(dynamic, 256) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
@@ -258,8 +255,8 @@ js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, dou
   return JS_OK;
 }
 
-js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double skin,
-                                      double r_max, js_error *err) {
+js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double skin, double r_max,
+                                      js_error *err) {
   js_status st = build_list(nb, p->x_ref, p->radius, p->n, skin, r_max, err);
   if (st == JS_OK && nb->with_history && nb->n_pairs > 0)
     memset(nb->hist, 0, (size_t)nb->n_pairs * sizeof(js_pair_history));

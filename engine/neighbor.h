@@ -11,16 +11,16 @@
 
 typedef struct {
   int n_grains, n_pairs, cap_pairs;
-  bool with_history;    /* contacts keep a js_pair_history */
-  int *row_start;       /* n_grains + 1: pairs of grain i are row_start[i] .. row_start[i+1] */
-  int *partner;         /* cap_pairs: j of each pair */
-  int *col_start;       /* n_grains + 1: pairs in which grain j is the partner ... */
-  int *col_pair;        /* cap_pairs: ... listed by pair index */
+  bool with_history;     /* contacts keep a js_pair_history */
+  int *row_start;        /* n_grains + 1: pairs of grain i are row_start[i] .. row_start[i+1] */
+  int *partner;          /* cap_pairs: j of each pair */
+  int *col_start;        /* n_grains + 1: pairs in which grain j is the partner ... */
+  int *col_pair;         /* cap_pairs: ... listed by pair index */
   js_pair_history *hist; /* cap_pairs (with_history) */
-  unsigned char *touch; /* cap_pairs: 1 if force/torques of the pair hold this step's values */
-  js_vec3 *force;       /* cap_pairs: force on i of each pair (on j: minus) */
-  js_vec3 *torque_i;    /* cap_pairs, written only with tangential or rolling forces */
-  js_vec3 *torque_j;    /* cap_pairs */
+  unsigned char *touch;  /* cap_pairs: 1 if force/torques of the pair hold this step's values */
+  js_vec3 *force;        /* cap_pairs: force on i of each pair (on j: minus) */
+  js_vec3 *torque_i;     /* cap_pairs, written only with tangential or rolling forces */
+  js_vec3 *torque_j;     /* cap_pairs */
   /* the previous list, kept for the history transfer */
   int *old_row_start, *old_partner;
   js_pair_history *old_hist;
@@ -43,14 +43,14 @@ void js_neighbors_free(js_neighbors *nb);
  * by cell, and old_of_new (n_grains) receives the permutation, else it is the identity.
  * Contact histories move to the new pairs. Sets x_ref = x. extra[e] holds per-grain
  * records of extra_size[e] bytes. */
-js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max,
-                             bool sort, void **extra, const size_t *extra_size, int n_extra, int *old_of_new,
+js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max, bool sort,
+                             void **extra, const size_t *extra_size, int n_extra, int *old_of_new,
                              js_error *err);
 
 /* Builds the list from x_ref without sorting, histories zeroed (used after a restart so that
  * the list is the one the interrupted run had). */
-js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double skin,
-                                      double r_max, js_error *err);
+js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double skin, double r_max,
+                                      js_error *err);
 
 /* Finds the pair (i, j) in the current list: its index, or -1. *flipped is set when the list
  * holds it as (j, i). */

@@ -58,7 +58,8 @@ static int derived_rows(const js_sim *sim, derived_row *rows) {
 void js_output_info(FILE *out, const js_sim *sim) {
   derived_row rows[64];
   int n = derived_rows(sim, rows);
-  for (int i = 0; i < n; i++) fprintf(out, "%-20s = %.10g  # %s\n", rows[i].name, rows[i].value, rows[i].unit);
+  for (int i = 0; i < n; i++)
+    fprintf(out, "%-20s = %.10g  # %s\n", rows[i].name, rows[i].value, rows[i].unit);
   for (int k = 0; k < sim->walls.n; k++) fprintf(out, "%-20s = %s\n", "wall", sim->walls.w[k].name);
 }
 
@@ -159,18 +160,25 @@ static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const
     snprintf(h5, sizeof h5, "snapshots/snap_%06d.h5", k);
     fprintf(f, "   <Grid Name=\"t%d\" GridType=\"Uniform\">\n    <Time Value=\"%.9g\"/>\n", k, times[k]);
     fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%d\"/>\n", n);
-    fprintf(f, "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%d 3\" NumberType=\"Float\" "
-               "Precision=\"8\" Format=\"HDF\">%s:/position</DataItem></Geometry>\n", n, h5);
+    fprintf(f,
+            "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%d 3\" NumberType=\"Float\" "
+            "Precision=\"8\" Format=\"HDF\">%s:/position</DataItem></Geometry>\n",
+            n, h5);
     static const char *vec[] = {"velocity", "omega"};
     for (int a = 0; a < 2; a++)
-      fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Vector\" Center=\"Node\"><DataItem "
-                 "Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/%s"
-                 "</DataItem></Attribute>\n", vec[a], n, h5, vec[a]);
-    fprintf(f, "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem "
-               "Dimensions=\"%d\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/radius"
-               "</DataItem></Attribute>\n", n, h5);
-    fprintf(f, "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem "
-               "Dimensions=\"%d\" NumberType=\"Int\" Format=\"HDF\">%s:/id</DataItem></Attribute>\n",
+      fprintf(f,
+              "    <Attribute Name=\"%s\" AttributeType=\"Vector\" Center=\"Node\"><DataItem "
+              "Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/%s"
+              "</DataItem></Attribute>\n",
+              vec[a], n, h5, vec[a]);
+    fprintf(f,
+            "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem "
+            "Dimensions=\"%d\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/radius"
+            "</DataItem></Attribute>\n",
+            n, h5);
+    fprintf(f,
+            "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem "
+            "Dimensions=\"%d\" NumberType=\"Int\" Format=\"HDF\">%s:/id</DataItem></Attribute>\n",
             n, h5);
     fprintf(f, "   </Grid>\n");
   }
@@ -196,8 +204,8 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
   return st;
 }
 
-js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim,
-                        const js_series *series, int n_snapshots, double wall_s, js_error *err) {
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, const js_series *series,
+                        int n_snapshots, double wall_s, js_error *err) {
   char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
   snprintf(path, sizeof path, "%s/run.h5", dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -217,7 +225,9 @@ js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *si
   if (st == JS_OK) st = js_h5_attr_double(f, "wall_seconds", wall_s, err);
   if (st == JS_OK) st = js_h5_attr_string(f, "status", "complete", err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
-  if (st == JS_OK) st = finish_atomic(tmp, path, err);
-  else unlink(tmp);
+  if (st == JS_OK)
+    st = finish_atomic(tmp, path, err);
+  else
+    unlink(tmp);
   return st;
 }

@@ -22,8 +22,8 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
                              js_error *err);
 
 /* Writes dir/run.h5 atomically. wall_s is the wall-clock time of the run. */
-js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim,
-                        const js_series *series, int n_snapshots, double wall_s, js_error *err);
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, const js_series *series,
+                        int n_snapshots, double wall_s, js_error *err);
 
 /* Writes the resolved keys as attributes of a /keys group (and the derived quantities as
  * root attributes). */

@@ -10,14 +10,14 @@ typedef double js_vec3[3];
 
 typedef struct {
   int n, cap;
-  js_vec3 *x, *v, *w;   /* position m, velocity m/s, angular velocity rad/s */
-  js_vec3 *f, *t;       /* force N, torque N m (of the last force evaluation) */
-  js_vec3 *x_ref;       /* position at the last neighbour-list build */
-  js_vec3 *vp, *wp;     /* velocities the contact forces see this step (integrate in sim.c) */
-  double *radius;       /* m */
-  double *mass;         /* kg */
-  double *inv_mass;     /* 1/kg */
-  double *inv_inertia;  /* 1/(kg m^2), I = 2/5 m R^2 */
+  js_vec3 *x, *v, *w;  /* position m, velocity m/s, angular velocity rad/s */
+  js_vec3 *f, *t;      /* force N, torque N m (of the last force evaluation) */
+  js_vec3 *x_ref;      /* position at the last neighbour-list build */
+  js_vec3 *vp, *wp;    /* velocities the contact forces see this step (integrate in sim.c) */
+  double *radius;      /* m */
+  double *mass;        /* kg */
+  double *inv_mass;    /* 1/kg */
+  double *inv_inertia; /* 1/(kg m^2), I = 2/5 m R^2 */
   int *id;
 } js_particles;
 

@@ -35,13 +35,11 @@ static js_status make_dir(const char *dir, js_error *err) {
 static void progress_line(const js_sim *sim, long total, double elapsed) {
   double frac = (double)sim->step / (double)total;
   double rate = elapsed > 0 ? (double)sim->step / elapsed : 0;
-  fprintf(stderr, "jetsim: t = %.4g s, step %ld/%ld (%.1f%%), %.3g steps/s, ETA %.0f s\n",
-          js_sim_time(sim), sim->step, total, 100 * frac, rate,
-          rate > 0 ? (double)(total - sim->step) / rate : 0.0);
+  fprintf(stderr, "jetsim: t = %.4g s, step %ld/%ld (%.1f%%), %.3g steps/s, ETA %.0f s\n", js_sim_time(sim),
+          sim->step, total, 100 * frac, rate, rate > 0 ? (double)(total - sim->step) / rate : 0.0);
 }
 
-js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
-                 js_error *err) {
+js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary, js_error *err) {
   memset(summary, 0, sizeof *summary);
   const js_config *cfg = &scene->cfg;
   js_sim sim;
@@ -78,8 +76,8 @@ js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summar
     js_sim_free(&sim);
     js_series_free(&series);
     free(progress_mem);
-    return js_error_set(err, JS_ERR_INPUT,
-                        "output.snapshot_interval: %ld snapshots requested, at most %ld", total / every_snap + 1, max_snaps);
+    return js_error_set(err, JS_ERR_INPUT, "output.snapshot_interval: %ld snapshots requested, at most %ld",
+                        total / every_snap + 1, max_snaps);
   }
   const double t0 = now_s();
   double last_ckpt = t0, last_progress = t0;

@@ -10,8 +10,8 @@
 
 typedef struct {
   const char *out_dir;
-  bool resume;  /* continue from the newest checkpoint in out_dir */
-  bool quiet;   /* no progress lines */
+  bool resume;                       /* continue from the newest checkpoint in out_dir */
+  bool quiet;                        /* no progress lines */
   const volatile sig_atomic_t *stop; /* set by a signal handler: checkpoint and stop */
 } js_run_options;
 
@@ -22,5 +22,4 @@ typedef struct {
   bool interrupted; /* stopped by *stop after writing a checkpoint */
 } js_run_summary;
 
-js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
-                 js_error *err);
+js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary, js_error *err);

@@ -52,8 +52,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
   int line = ctx->reader->line;
   const js_key *key = lookup(section, name);
   if (!key) {
-    js_error_set(ctx->err, JS_ERR_INPUT, "%s:%d: unknown key '%s%s%s' (see `jetsim keys`)",
-                 file, line, section, section[0] ? "." : "", name);
+    js_error_set(ctx->err, JS_ERR_INPUT, "%s:%d: unknown key '%s%s%s' (see `jetsim keys`)", file, line,
+                 section, section[0] ? "." : "", name);
     ctx->failed = 1;
     return 1;
   }
@@ -86,8 +86,7 @@ static js_status read_text(const char *path, char **out, js_error *err) {
   fclose(f);
   if (bad || n > JS_SCENE_TEXT_MAX) {
     free(buf);
-    return js_error_set(err, JS_ERR_IO, "%s: %s", path,
-                        bad ? "read error" : "scene file larger than 1 MiB");
+    return js_error_set(err, JS_ERR_IO, "%s: %s", path, bad ? "read error" : "scene file larger than 1 MiB");
   }
   buf[n] = '\0';
   *out = buf;
@@ -97,8 +96,7 @@ static js_status read_text(const char *path, char **out, js_error *err) {
 js_status js_scene_load(js_scene *scene, const char *path, js_error *err) {
   memset(scene, 0, sizeof *scene);
   js_config_defaults(&scene->cfg);
-  if (strlen(path) >= JS_PATH_MAX)
-    return js_error_set(err, JS_ERR_INPUT, "scene path too long");
+  if (strlen(path) >= JS_PATH_MAX) return js_error_set(err, JS_ERR_INPUT, "scene path too long");
   strcpy(scene->path, path);
   char dir[JS_PATH_MAX];
   strcpy(dir, path);
@@ -125,8 +123,8 @@ js_status js_scene_load(js_scene *scene, const char *path, js_error *err) {
   free(seen);
   if (ctx.failed) return JS_ERR_INPUT;
   if (rc > 0)
-    return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)",
-                        path, rc);
+    return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path,
+                        rc);
   if (rc < 0) return js_error_set(err, JS_ERR_IO, "%s: cannot parse scene file", path);
   return JS_OK;
 }
@@ -137,14 +135,13 @@ js_status js_scene_set(js_scene *scene, const char *assignment, js_error *err) {
     return js_error_set(err, JS_ERR_INPUT, "--set '%s': expected key=value", assignment);
   char name[256];
   size_t nlen = (size_t)(eq - assignment);
-  if (nlen >= sizeof name)
-    return js_error_set(err, JS_ERR_INPUT, "--set '%s': key too long", assignment);
+  if (nlen >= sizeof name) return js_error_set(err, JS_ERR_INPUT, "--set '%s': key too long", assignment);
   memcpy(name, assignment, nlen);
   name[nlen] = '\0';
   const js_key *key = js_key_find(name);
   if (!key)
-    return js_error_set(err, JS_ERR_INPUT, "--set '%s': unknown key '%s' (see `jetsim keys`)",
-                        assignment, name);
+    return js_error_set(err, JS_ERR_INPUT, "--set '%s': unknown key '%s' (see `jetsim keys`)", assignment,
+                        name);
   js_status st = js_key_set(&scene->cfg, key, eq + 1, err);
   if (st != JS_OK) {
     js_error_prefix(err, "--set %s", assignment);
@@ -165,8 +162,7 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
   if (c->box.enabled)
     for (int d = 0; d < 3; d++)
       if (!(c->box.hi[d] - c->box.lo[d] > 2 * rmax))
-        return js_error_set(err, JS_ERR_INPUT,
-                            "%s: box.%clo/%chi: the box must be wider than one grain", p,
+        return js_error_set(err, JS_ERR_INPUT, "%s: box.%clo/%chi: the box must be wider than one grain", p,
                             "xyz"[d], "xyz"[d]);
   if (c->plane.enabled) {
     const double *n = c->plane.normal;
@@ -174,8 +170,7 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
       return js_error_set(err, JS_ERR_INPUT, "%s: plane.nx/ny/nz: the normal must not be zero", p);
   }
   if (c->tube.enabled && !(c->tube.diameter > 2 * rmax))
-    return js_error_set(err, JS_ERR_INPUT,
-                        "%s: tube.diameter: %g m is not wider than one grain (%g m)", p,
+    return js_error_set(err, JS_ERR_INPUT, "%s: tube.diameter: %g m is not wider than one grain (%g m)", p,
                         c->tube.diameter, 2 * rmax);
   if (c->init.mode == JS_INIT_LATTICE) {
     if (c->init.region == JS_REGION_TUBE && !c->tube.enabled)
@@ -186,9 +181,8 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
     return js_error_set(err, JS_ERR_INPUT, "%s: init.mode = file needs init.file", p);
   }
   if (!(c->output.series_interval <= c->run_time))
-    return js_error_set(err, JS_ERR_INPUT,
-                        "%s: output.series_interval (%g s) is longer than run.time (%g s)", p,
-                        c->output.series_interval, c->run_time);
+    return js_error_set(err, JS_ERR_INPUT, "%s: output.series_interval (%g s) is longer than run.time (%g s)",
+                        p, c->output.series_interval, c->run_time);
   return JS_OK;
 }
 

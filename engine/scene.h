@@ -8,12 +8,12 @@
 typedef struct {
   js_config cfg;
   char path[JS_PATH_MAX];
-  char *text;       /* the scene file's bytes, NUL-terminated (owned) */
-  char *overrides;  /* the --set overrides as "k=v\n" lines, in order (owned) */
+  char *text;      /* the scene file's bytes, NUL-terminated (owned) */
+  char *overrides; /* the --set overrides as "k=v\n" lines, in order (owned) */
 } js_scene;
 
-/* Loads path (no cross-key validation: call js_scene_validate after the overrides). Errors (JS_ERR_INPUT, JS_ERR_IO) name file:line and key.
- * On success the caller owns *scene and frees it with js_scene_free. */
+/* Loads path (no cross-key validation: call js_scene_validate after the overrides). Errors (JS_ERR_INPUT,
+ * JS_ERR_IO) name file:line and key. On success the caller owns *scene and frees it with js_scene_free. */
 js_status js_scene_load(js_scene *scene, const char *path, js_error *err);
 
 /* Applies one "key=value" override (section.key or alias); err names the override. */

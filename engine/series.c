@@ -3,9 +3,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *NAMES[JS_N_COLS] = {"t", "step", "e_kin", "e_rot", "e_pot", "e_elastic",
-                                       "e_total", "wall_work", "n_contacts", "max_overlap",
-                                       "rebuilds"};
+static const char *NAMES[JS_N_COLS] = {"t",          "step",        "e_kin",   "e_rot",
+                                       "e_pot",      "e_elastic",   "e_total", "wall_work",
+                                       "n_contacts", "max_overlap", "rebuilds"};
 static const char *UNITS[JS_N_COLS] = {"s", "1", "J", "J", "J", "J", "J", "J", "1", "1 (of R)", "1"};
 
 const char *js_series_name(js_series_col c) { return NAMES[c]; }
@@ -30,11 +30,17 @@ js_status js_series_sample(js_series *s, const js_sim *sim, js_error *err) {
   double work = 0.0;
   for (int k = 0; k < sim->walls.n; k++) work += sim->walls.w[k].work;
   double row[JS_N_COLS] = {
-      [JS_COL_T] = js_sim_time(sim), [JS_COL_STEP] = (double)sim->step,
-      [JS_COL_E_KIN] = e.kinetic, [JS_COL_E_ROT] = e.rotational, [JS_COL_E_POT] = e.potential,
-      [JS_COL_E_ELASTIC] = e.elastic, [JS_COL_E_TOTAL] = e.total, [JS_COL_WALL_WORK] = work,
+      [JS_COL_T] = js_sim_time(sim),
+      [JS_COL_STEP] = (double)sim->step,
+      [JS_COL_E_KIN] = e.kinetic,
+      [JS_COL_E_ROT] = e.rotational,
+      [JS_COL_E_POT] = e.potential,
+      [JS_COL_E_ELASTIC] = e.elastic,
+      [JS_COL_E_TOTAL] = e.total,
+      [JS_COL_WALL_WORK] = work,
       [JS_COL_CONTACTS] = (double)sim->stats.n_contacts,
-      [JS_COL_MAX_OVERLAP] = sim->stats.max_overlap, [JS_COL_REBUILDS] = (double)sim->nb.rebuilds,
+      [JS_COL_MAX_OVERLAP] = sim->stats.max_overlap,
+      [JS_COL_REBUILDS] = (double)sim->nb.rebuilds,
   };
   for (int c = 0; c < JS_N_COLS; c++) s->col[c][s->n] = row[c];
   s->n++;

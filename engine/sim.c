@@ -86,8 +86,8 @@ js_status js_sim_rebuild(js_sim *sim, js_error *err) {
       extra_size[n_extra] = sizeof(js_pair_history);
       extra[n_extra++] = sim->walls.w[k].hist;
     }
-  js_status st = js_neighbors_build(&sim->nb, &sim->p, sim->skin, sim->d.r_max, sort, extra,
-                                    extra_size, n_extra, sim->old_of_new, err);
+  js_status st = js_neighbors_build(&sim->nb, &sim->p, sim->skin, sim->d.r_max, sort, extra, extra_size,
+                                    n_extra, sim->old_of_new, err);
   if (st == JS_OK) js_walls_build(&sim->walls, sim->p.x, sim->p.radius, sim->p.n, sim->skin, false);
   return st;
 }
@@ -212,19 +212,22 @@ js_energy js_sim_energy(const js_sim *sim) {
   return e;
 }
 
-
 js_status js_sim_check(const js_sim *sim, js_error *err) {
   const js_particles *p = &sim->p;
   for (int i = 0; i < p->n; i++)
     for (int d = 0; d < 3; d++) {
       const char *what = NULL;
-      if (!isfinite(p->x[i][d])) what = "position";
-      else if (!isfinite(p->v[i][d])) what = "velocity";
-      else if (!isfinite(p->w[i][d])) what = "angular velocity";
+      if (!isfinite(p->x[i][d]))
+        what = "position";
+      else if (!isfinite(p->v[i][d]))
+        what = "velocity";
+      else if (!isfinite(p->w[i][d]))
+        what = "angular velocity";
       if (what)
-        return js_error_set(err, JS_ERR_NUMERIC, "step %ld (t = %.6g s): grain %d: %s is %g",
-                            sim->step, js_sim_time(sim), p->id[i], what,
-                            !isfinite(p->x[i][d]) ? p->x[i][d] : (!isfinite(p->v[i][d]) ? p->v[i][d] : p->w[i][d]));
+        return js_error_set(err, JS_ERR_NUMERIC, "step %ld (t = %.6g s): grain %d: %s is %g", sim->step,
+                            js_sim_time(sim), p->id[i], what,
+                            !isfinite(p->x[i][d]) ? p->x[i][d]
+                                                  : (!isfinite(p->v[i][d]) ? p->v[i][d] : p->w[i][d]));
     }
   double work = 0.0;
   for (int k = 0; k < sim->walls.n; k++) work += sim->walls.w[k].work;

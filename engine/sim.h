@@ -27,12 +27,12 @@ typedef struct {
   js_walls walls;
   double dt;
   long step;
-  double skin;       /* m */
-  int *old_of_new;   /* scratch for rebuilds */
+  double skin;            /* m */
+  int *old_of_new;        /* scratch for rebuilds */
   js_contact_stats stats; /* of the last force evaluation */
   /* energy bookkeeping for the guard */
-  double energy0;    /* total energy at the start */
-  double available;  /* energy the scene can release: kinetic, elastic, potential above the floor */
+  double energy0;   /* total energy at the start */
+  double available; /* energy the scene can release: kinetic, elastic, potential above the floor */
   double energy_floor;
 } js_sim;
 

@@ -17,8 +17,8 @@ static js_wall *add_wall(js_walls *walls, js_wall_kind kind, const char *name) {
   return w;
 }
 
-static void add_plane(js_walls *walls, const char *name, const double point[3],
-                      const double normal[3], const double velocity[3], double t_off) {
+static void add_plane(js_walls *walls, const char *name, const double point[3], const double normal[3],
+                      const double velocity[3], double t_off) {
   js_wall *w = add_wall(walls, JS_WALL_PLANE, name);
   double len = sqrt(js_dot(normal, normal));
   for (int d = 0; d < 3; d++) {
@@ -32,8 +32,7 @@ static void add_plane(js_walls *walls, const char *name, const double point[3],
 void js_walls_from_config(js_walls *walls, const js_config *cfg) {
   memset(walls, 0, sizeof *walls);
   if (cfg->box.enabled) {
-    static const char *names[3][2] = {{"box_xlo", "box_xhi"}, {"box_ylo", "box_yhi"},
-                                      {"box_zlo", "box_zhi"}};
+    static const char *names[3][2] = {{"box_xlo", "box_xhi"}, {"box_ylo", "box_yhi"}, {"box_zlo", "box_zhi"}};
     for (int d = 0; d < 3; d++)
       for (int side = 0; side < 2; side++) {
         double p[3] = {0, 0, 0}, n[3] = {0, 0, 0};
@@ -43,8 +42,7 @@ void js_walls_from_config(js_walls *walls, const js_config *cfg) {
       }
   }
   if (cfg->plane.enabled)
-    add_plane(walls, "plane", cfg->plane.point, cfg->plane.normal, cfg->plane.velocity,
-              cfg->plane.t_off);
+    add_plane(walls, "plane", cfg->plane.point, cfg->plane.normal, cfg->plane.velocity, cfg->plane.t_off);
   if (cfg->tube.enabled) {
     js_wall *w = add_wall(walls, JS_WALL_CYLINDER, "tube");
     w->origin[2] = cfg->tube.bottom_z;
@@ -126,8 +124,8 @@ bool js_wall_gap(const js_wall *w, const double x[3], double radius, double *gap
   return false;
 }
 
-void js_walls_build(js_walls *walls, const js_vec3 *pos, const double *radius, int n,
-                    double skin, bool restart) {
+void js_walls_build(js_walls *walls, const js_vec3 *pos, const double *radius, int n, double skin,
+                    bool restart) {
   for (int k = 0; k < walls->n; k++) {
     js_wall *w = &walls->w[k];
     w->n_cand = 0;
@@ -183,9 +181,9 @@ double js_walls_max_moved(const js_walls *walls) {
  * distinct, so the loop writes each grain once; per-candidate force goes to fbuf for the
  * wall's total, summed in list order (deterministic). */
 static inline __attribute__((always_inline)) void
-wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wall *w,
-          js_particles *p, const js_contact_law *law, const js_contact_pair *mono,
-          bool limit_force, bool correct, double dt, js_contact_stats *stats) {
+wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wall *w, js_particles *p,
+          const js_contact_law *law, const js_contact_pair *mono, bool limit_force, bool correct, double dt,
+          js_contact_stats *stats) {
   static const double zero[3] = {0, 0, 0};
   double fsum[3] = {0, 0, 0}, power = 0.0;
   long n_contacts = 0;
@@ -223,8 +221,8 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
       js_contact_pair pr = js_contact_law_eval(law, g.ri, p->mass[i], JS_COHESION_SJKR2, true);
       co = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, g.ri};
     } else {
-      co = (js_coeffs){mono->kn, mono->kt, mono->gamma_n, mono->gamma_t, law->mu_s, law->mu_r,
-                       law->k_ced, g.ri};
+      co = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
+                       law->mu_s, law->mu_r, law->k_ced,    g.ri};
     }
     js_contact_out out;
     js_contact_force(tang, roll, coh, limit_force, &g, &co, tang ? w->hist[i].shear : NULL, dt, &out);
@@ -254,21 +252,21 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
   stats->max_overlap_grain = max_i;
 }
 
-#define WALL_VARIANT(T, R, C, P)                                                                \
-  static void wall_##T##R##C##P(js_wall *w, js_particles *p, const js_contact_law *law,         \
-                                const js_contact_pair *mono, bool lf, bool cor, double dt,      \
-                                js_contact_stats *st) {                                        \
-    wall_loop(T, R, C, P, w, p, law, mono, lf, cor, dt, st);                                    \
+#define WALL_VARIANT(T, R, C, P)                                                                             \
+  static void wall_##T##R##C##P(js_wall *w, js_particles *p, const js_contact_law *law,                      \
+                                const js_contact_pair *mono, bool lf, bool cor, double dt,                   \
+                                js_contact_stats *st) {                                                      \
+    wall_loop(T, R, C, P, w, p, law, mono, lf, cor, dt, st);                                                 \
   }
 #define WALL_VARIANTS_C(T, R, P) WALL_VARIANT(T, R, 0, P) WALL_VARIANT(T, R, 1, P) WALL_VARIANT(T, R, 2, P)
-#define WALL_VARIANTS_R(T, P) WALL_VARIANTS_C(T, 0, P) WALL_VARIANTS_C(T, 1, P)
+#define WALL_VARIANTS_R(T, P)    WALL_VARIANTS_C(T, 0, P) WALL_VARIANTS_C(T, 1, P)
 WALL_VARIANTS_R(0, 0)
 WALL_VARIANTS_R(1, 0)
 WALL_VARIANTS_R(0, 1)
 WALL_VARIANTS_R(1, 1)
 
-typedef void (*wall_fn)(js_wall *, js_particles *, const js_contact_law *, const js_contact_pair *,
-                        bool, bool, double, js_contact_stats *);
+typedef void (*wall_fn)(js_wall *, js_particles *, const js_contact_law *, const js_contact_pair *, bool,
+                        bool, double, js_contact_stats *);
 /* indexed [poly][tang][roll][coh] */
 static const wall_fn WALL_KERNELS[2][2][2][3] = {
     {{{wall_0000, wall_0010, wall_0020}, {wall_0100, wall_0110, wall_0120}},
@@ -277,8 +275,8 @@ static const wall_fn WALL_KERNELS[2][2][2][3] = {
      {{wall_1001, wall_1011, wall_1021}, {wall_1101, wall_1111, wall_1121}}},
 };
 
-void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg,
-                    double dt, js_contact_stats *stats) {
+void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg, double dt,
+                    js_contact_stats *stats) {
   const js_contact_law *law = &d->pw;
   int tang = law->mu_s > 0.0, roll = law->mu_r > 0.0;
   int coh = law->k_ced > 0.0 ? (cfg->contact.cohesion_model == JS_COHESION_SJKR ? 2 : 1) : 0;

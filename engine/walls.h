@@ -29,9 +29,9 @@ typedef struct {
   int n_cand, cap_cand;
   int *cand;
   js_pair_history *hist; /* per grain (storage order), or NULL without contact history */
-  double moved[3];     /* displacement since the last list build */
-  double force[3];     /* total force of the grains on the wall, this step */
-  double work;         /* J, work done by the wall on the grains so far */
+  double moved[3];       /* displacement since the last list build */
+  double force[3];       /* total force of the grains on the wall, this step */
+  double work;           /* J, work done by the wall on the grains so far */
 } js_wall;
 
 typedef struct {
@@ -48,15 +48,14 @@ void js_walls_free(js_walls *walls);
 
 /* Gap between a grain surface and the wall (negative when overlapping) and the unit normal
  * from the wall to the grain centre. Returns false when the wall cannot touch the grain. */
-bool js_wall_gap(const js_wall *wall, const double x[3], double radius, double *gap,
-                 double n[3]);
+bool js_wall_gap(const js_wall *wall, const double x[3], double radius, double *gap, double n[3]);
 
 /* Lists, for every active wall, the grains at pos whose gap is below skin. With
  * restart = false the walls' displacement since the last build is reset first (a regular
  * rebuild); with restart = true the list is built for the walls where they stood at the last
  * build (origin - moved), as the run that wrote a checkpoint had it. */
-void js_walls_build(js_walls *walls, const js_vec3 *pos, const double *radius, int n,
-                    double skin, bool restart);
+void js_walls_build(js_walls *walls, const js_vec3 *pos, const double *radius, int n, double skin,
+                    bool restart);
 
 /* Moves the walls by dt and switches off those whose t_off has come (time t after the move). */
 void js_walls_advance(js_walls *walls, double t, double dt);
@@ -67,14 +66,14 @@ double js_walls_max_moved(const js_walls *walls);
 /* Contact statistics of one force evaluation. */
 typedef struct {
   long n_contacts;
-  double max_overlap;  /* delta / R */
+  double max_overlap;    /* delta / R */
   int max_overlap_grain; /* storage index, -1 if none */
 } js_contact_stats;
 
 /* Adds every active wall's contact forces and torques to p->f and p->t (walls in order),
  * fills wall->force, adds to wall->work, and updates stats. */
-void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg,
-                    double dt, js_contact_stats *stats);
+void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg, double dt,
+                    js_contact_stats *stats);
 
 /* Whether contacts need a js_pair_history (tangential spring or impact correction). */
 bool js_walls_need_history(const js_derived *d, const js_config *cfg);

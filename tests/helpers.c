@@ -23,8 +23,8 @@ void th_config_bare(js_config *cfg) {
   cfg->run_time = 1.0;
 }
 
-void th_sim_with(js_sim *sim, const js_config *cfg, int n, const double (*x)[3],
-                 const double (*v)[3], const double (*w)[3]) {
+void th_sim_with(js_sim *sim, const js_config *cfg, int n, const double (*x)[3], const double (*v)[3],
+                 const double (*w)[3]) {
   js_error err = {0};
   js_status st = js_sim_create_empty(sim, cfg, n, &err);
   cr_assert_eq(st, JS_OK, "sim set-up: %s", err.msg);

@@ -11,15 +11,15 @@
 void th_config_bare(js_config *cfg);
 
 /* Creates a sim with the given grains (pos, vel, omega per grain; omega may be NULL). */
-void th_sim_with(js_sim *sim, const js_config *cfg, int n, const double (*x)[3],
-                 const double (*v)[3], const double (*w)[3]);
+void th_sim_with(js_sim *sim, const js_config *cfg, int n, const double (*x)[3], const double (*v)[3],
+                 const double (*w)[3]);
 
 /* Overlap and normal relative velocity of the contact an impact test watches. */
 typedef void (*th_probe)(const js_sim *sim, double *overlap, double *v_normal);
 
 typedef struct {
-  double v_in, v_out;   /* normal relative speed before and after the contact */
-  double duration;      /* s, between the interpolated zero crossings of the overlap */
+  double v_in, v_out; /* normal relative speed before and after the contact */
+  double duration;    /* s, between the interpolated zero crossings of the overlap */
   long steps;
 } th_impact;
 

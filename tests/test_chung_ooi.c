@@ -67,8 +67,8 @@ static void probe_plane(const js_sim *sim, double *ov, double *vn) {
 }
 
 typedef struct {
-  double vt, vn, wy;    /* after the impact */
-  double impulse_abs;   /* expected integral of |F_n| */
+  double vt, vn, wy;  /* after the impact */
+  double impulse_abs; /* expected integral of |F_n| */
   double mass, radius;
 } plane_result;
 
@@ -87,8 +87,8 @@ static plane_result plane_impact(js_config *cfg, double vt, double vn, double wy
   return r;
 }
 
-#define ASSERT_REL(value, expected, rel, ...)                                                   \
-  cr_expect(fabs((value) - (expected)) <= (rel) * fabs(expected), __VA_ARGS__)
+#define ASSERT_REL(value, expected, rel, ...)                                                                \
+  cr_expect(fabs((value) - (expected)) <= (rel)*fabs(expected), __VA_ARGS__)
 
 TestSuite(chung_ooi, .init = th_fp_traps, .timeout = 120);
 
@@ -117,10 +117,10 @@ Test(chung_ooi, test4_oblique_sliding) {
     double dv = mu * r.impulse_abs / r.mass; /* tangential speed lost */
     /* for e = 0.98 the dashpot's tension is tiny: I is m(1+e)V_n within 0.2 % */
     ASSERT_REL(r.impulse_abs, r.mass * (1 + e) * vn, 0.002, "impulse %g", r.impulse_abs);
-    ASSERT_REL(r.vt / vt, 1 - dv / vt, 0.01, "theta = %.0f: V_t'/V_t = %.5f, expected %.5f", deg,
-               r.vt / vt, 1 - dv / vt);
-    ASSERT_REL(r.wy * r.radius, 2.5 * dv, 0.01, "theta = %.0f: omega R = %.5f, expected %.5f",
-               deg, r.wy * r.radius, 2.5 * dv);
+    ASSERT_REL(r.vt / vt, 1 - dv / vt, 0.01, "theta = %.0f: V_t'/V_t = %.5f, expected %.5f", deg, r.vt / vt,
+               1 - dv / vt);
+    ASSERT_REL(r.wy * r.radius, 2.5 * dv, 0.01, "theta = %.0f: omega R = %.5f, expected %.5f", deg,
+               r.wy * r.radius, 2.5 * dv);
     ASSERT_REL(r.vn, e * vn, 0.01, "theta = %.0f: normal rebound %.5f, expected %.5f", deg, r.vn, e * vn);
   }
 }
@@ -154,8 +154,8 @@ Test(chung_ooi, test6_spin_on_plane) {
     /* slip = -omega R < 0: friction pushes the sphere to -x... no: slip at the contact is
      * vt - R wy = -R w0 < 0, so the tangential impulse is along +x */
     ASSERT_REL(r.vt, dv, 0.01, "w0 = %.1f: V_t' = %.6f, expected %.6f", w0, r.vt, dv);
-    ASSERT_REL(r.wy * R, w0 * R - 2.5 * dv, 0.01, "w0 = %.1f: omega' R = %.6f, expected %.6f", w0,
-               r.wy * R, w0 * R - 2.5 * dv);
+    ASSERT_REL(r.wy * R, w0 * R - 2.5 * dv, 0.01, "w0 = %.1f: omega' R = %.6f, expected %.6f", w0, r.wy * R,
+               w0 * R - 2.5 * dv);
   }
 }
 
@@ -202,8 +202,8 @@ static void run_test7(bool tangential_damping, double *measured_over_expected) {
     }
     ASSERT_REL(sim.p.v[a][1], -dv, 0.01, "w0 = %.3f: V_A,y = %.6f, expected %.6f", w0, sim.p.v[a][1], -dv);
     ASSERT_REL(sim.p.v[b][1], dv, 0.01, "w0 = %.3f: V_B,y = %.6f, expected %.6f", w0, sim.p.v[b][1], dv);
-    ASSERT_REL(sim.p.w[a][2] * R, w0 * R - 2.5 * dv, 0.01, "w0 = %.3f: omega_A R = %.6f, expected %.6f",
-               w0, sim.p.w[a][2] * R, w0 * R - 2.5 * dv);
+    ASSERT_REL(sim.p.w[a][2] * R, w0 * R - 2.5 * dv, 0.01, "w0 = %.3f: omega_A R = %.6f, expected %.6f", w0,
+               sim.p.w[a][2] * R, w0 * R - 2.5 * dv);
     ASSERT_REL(sim.p.w[b][2] * R, w0 * R - 2.5 * dv, 0.01, "omega_B R = %.6f", sim.p.w[b][2] * R);
     /* normal rebound: e of the approach speed */
     ASSERT_REL(sim.p.v[b][0] - sim.p.v[a][0], 0.5 * 2 * vn, 0.01, "normal rebound %.6f",
@@ -228,4 +228,3 @@ Test(chung_ooi, test7_tangential_damping_exceeds_coulomb) {
     cr_expect(ratio[k] > 1.1, "ratio %.4f", ratio[k]);
   }
 }
-

@@ -22,9 +22,9 @@ static js_derived derive_table2(double E, double V) {
   return d;
 }
 
-#define ASSERT_REL(value, expected, rel)                                                        \
-  cr_assert(fabs((value) - (expected)) <= (rel) * fabs(expected), "%s = %.8g, expected %.8g (rel %g)", \
-            #value, (double)(value), (double)(expected), (double)(rel))
+#define ASSERT_REL(value, expected, rel)                                                                     \
+  cr_assert(fabs((value) - (expected)) <= (rel)*fabs(expected), "%s = %.8g, expected %.8g (rel %g)", #value, \
+            (double)(value), (double)(expected), (double)(rel))
 
 Test(derive, kn_table2_case_a) {
   js_derived d = derive_table2(100e6, 0.62);

@@ -90,7 +90,8 @@ Test(determinism, in_memory_checkpoint_restore_is_bit_identical) {
   js_sim restored;
   js_series series2 = {0};
   cr_assert_eq(js_checkpoint_newest(dir, path, sizeof path, &err), JS_OK, "%s", err.msg);
-  cr_assert_eq(js_checkpoint_read(path, &scene.cfg, &restored, &series2, progress, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(js_checkpoint_read(path, &scene.cfg, &restored, &series2, progress, &err), JS_OK, "%s",
+               err.msg);
   cr_expect_eq(restored.step, 1700);
   for (long s = 0; s < 1300; s++) cr_assert_eq(js_sim_step(&restored, &err), JS_OK);
   double *b = state_by_id(&restored);
@@ -142,8 +143,8 @@ Test(determinism, kill_and_resume_is_bit_identical) {
   /* the same run, checkpointing every 1e-4 s, killed once a checkpoint exists */
   pid_t pid = fork();
   if (pid == 0) {
-    execl(jetsim, jetsim, "run", SCENE, "--out", cut, "--quiet", "--set",
-          "output.checkpoint_interval=1e-4", (char *)NULL);
+    execl(jetsim, jetsim, "run", SCENE, "--out", cut, "--quiet", "--set", "output.checkpoint_interval=1e-4",
+          (char *)NULL);
     _exit(127);
   }
   for (int i = 0; i < 20000 && !has_checkpoint(cut); i++) usleep(1000);
@@ -156,8 +157,15 @@ Test(determinism, kill_and_resume_is_bit_identical) {
   snprintf(run_h5, sizeof run_h5, "%s/run.h5", cut);
   cr_assert(WIFSIGNALED(status) && access(run_h5, F_OK) != 0, "the run finished before it was killed");
 
-  char *resume_argv[] = {(char *)jetsim, "run", (char *)SCENE, "--resume", cut, "--quiet", "--set",
-                         "output.checkpoint_interval=1e-4", NULL};
+  char *resume_argv[] = {(char *)jetsim,
+                         "run",
+                         (char *)SCENE,
+                         "--resume",
+                         cut,
+                         "--quiet",
+                         "--set",
+                         "output.checkpoint_interval=1e-4",
+                         NULL};
   cr_assert_eq(th_spawn(resume_argv, msg, sizeof msg), 0, "resume failed: %s", msg);
   long n1, r1, n2, r2;
   double *a = read_run(ref, &n1, &r1), *b = read_run(cut, &n2, &r2);
@@ -176,8 +184,8 @@ Test(determinism, resume_refuses_other_keys) {
    * checkpoint with a short run that keeps it: run with run.time short and kill */
   pid_t pid = fork();
   if (pid == 0) {
-    execl(jetsim, jetsim, "run", SCENE, "--out", dir, "--quiet", "--set",
-          "output.checkpoint_interval=5e-5", (char *)NULL);
+    execl(jetsim, jetsim, "run", SCENE, "--out", dir, "--quiet", "--set", "output.checkpoint_interval=5e-5",
+          (char *)NULL);
     _exit(127);
   }
   for (int i = 0; i < 20000 && !has_checkpoint(dir); i++) usleep(1000);

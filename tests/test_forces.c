@@ -27,7 +27,8 @@ Test(forces, free_fall_is_exact) {
   cr_expect(fabs(sim.p.x[0][2] - z) <= 1e-12 * fabs(z), "z = %.17g, exact %.17g", sim.p.x[0][2], z);
   cr_expect(fabs(sim.p.v[0][2] - vz) <= 1e-11 * fabs(vz), "vz = %.17g, exact %.17g", sim.p.v[0][2], vz);
   /* x = sum of 20,000 equal increments: rounding of order 1e-12 */
-  cr_expect(fabs(sim.p.x[0][0] - 0.3 * t) <= 1e-11 * 0.3 * t, "x = %.17g, exact %.17g", sim.p.x[0][0], 0.3 * t);
+  cr_expect(fabs(sim.p.x[0][0] - 0.3 * t) <= 1e-11 * 0.3 * t, "x = %.17g, exact %.17g", sim.p.x[0][0],
+            0.3 * t);
   js_sim_free(&sim);
 }
 

@@ -23,7 +23,8 @@ static void probe_pair(const js_sim *sim, double *ov, double *vn) {
   double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   *ov = sim->p.radius[a] + sim->p.radius[b] - r;
   *vn = ((sim->p.v[a][0] - sim->p.v[b][0]) * d[0] + (sim->p.v[a][1] - sim->p.v[b][1]) * d[1] +
-         (sim->p.v[a][2] - sim->p.v[b][2]) * d[2]) / r;
+         (sim->p.v[a][2] - sim->p.v[b][2]) * d[2]) /
+        r;
 }
 
 static void probe_wall(const js_sim *sim, double *ov, double *vn) {

@@ -36,8 +36,10 @@ static const bad_case CASES[] = {
 
 /* A valid scene is "[tube]\nenabled = on\n" plus the case's lines (tube cases bring their own). */
 static const char *with_tube(char *buf, size_t len, const char *text) {
-  if (strstr(text, "[tube]") || strstr(text, "region")) snprintf(buf, len, "%s", text);
-  else snprintf(buf, len, "%s[tube]\nenabled = on\n", text);
+  if (strstr(text, "[tube]") || strstr(text, "region"))
+    snprintf(buf, len, "%s", text);
+  else
+    snprintf(buf, len, "%s[tube]\nenabled = on\n", text);
   return buf;
 }
 
@@ -63,8 +65,10 @@ Test(scene, each_bad_scene_exits_2_naming_file_line_key) {
 Test(scene, bad_overrides_exit_2) {
   char path[1024], msg[4096];
   th_write_file(path, sizeof path, "ok.scene", "[grain]\ndensity = 2500\n[tube]\nenabled = on\n");
-  static const char *sets[][2] = {{"grain.nope=1", "unknown key"}, {"e=2", "grain.restitution"},
-                                  {"rho", "expected key=value"}, {"mu_s=-0.1", "grain.friction"}};
+  static const char *sets[][2] = {{"grain.nope=1", "unknown key"},
+                                  {"e=2", "grain.restitution"},
+                                  {"rho", "expected key=value"},
+                                  {"mu_s=-0.1", "grain.friction"}};
   for (int i = 0; i < 4; i++) {
     int rc = run_info(path, sets[i][0], msg, sizeof msg);
     cr_expect_eq(rc, 2, "--set %s: exit %d", sets[i][0], rc);
@@ -82,8 +86,8 @@ Test(scene, aliases_and_overrides_apply) {
   th_write_file(path, sizeof path, "a.scene", "E = 630e6\n[grain]\nV = 1\n[tube]\nenabled = on\n");
   js_scene scene;
   js_error err = {0};
-  const char *sets[] = {"rho=3000", "grain.friction=0.3", "D=100e-6", "nu=0.3", "mu_r=0.02",
-                        "k_CED=1000", "e=0.5"};
+  const char *sets[] = {"rho=3000",  "grain.friction=0.3", "D=100e-6", "nu=0.3",
+                        "mu_r=0.02", "k_CED=1000",         "e=0.5"};
   cr_assert_eq(js_scene_open(&scene, path, sets, 7, &err), JS_OK, "%s", err.msg);
   const js_grain_config *g = &scene.cfg.grain;
   cr_expect(g->mat.youngs_modulus == 630e6 && g->char_velocity == 1.0 && g->density == 3000);
@@ -105,7 +109,8 @@ Test(scene, info_prints_the_paper_check_values) {
   cr_assert_not_null(line, "%s", out);
   cr_assert_eq(sscanf(line, "kn_pp = %lf", &kn), 1);
   cr_expect(kn > 2917.895 && kn < 2917.905, "kn_pp = %.6f", kn);
-  static const char *keys[] = {"kn_pw", "kt_pp", "gamma_n_pp", "m_star_pp", "t_contact", "dt", "omega_n", "n_grains"};
+  static const char *keys[] = {"kn_pw",     "kt_pp", "gamma_n_pp", "m_star_pp",
+                               "t_contact", "dt",    "omega_n",    "n_grains"};
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
     cr_expect(strstr(out, keys[k]) != NULL, "info lacks %s", keys[k]);
 }

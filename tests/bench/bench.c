@@ -78,6 +78,7 @@ static void write_lammps_input(const js_sim *sim, const char *data, const char *
 static double run_lammps(const char *in, int ranks, const char *dir) {
   char log[1024];
   snprintf(log, sizeof log, "%s/lammps-%d.out", dir, ranks);
+  fflush(stdout); /* or the child would write our buffered lines again */
   pid_t pid = fork();
   if (pid == 0) {
     FILE *o = freopen(log, "w", stdout);
