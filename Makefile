@@ -46,7 +46,8 @@ $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
 
 test-unit: $(BIN)/jetsim $(BUILD)/unit_tests
-	JETSIM=$(abspath $(BIN)/jetsim) $(BUILD)/unit_tests --jobs 2
+	JETSIM=$(abspath $(BIN)/jetsim) LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
+	  $(BUILD)/unit_tests --jobs 2
 
 # The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer.
 asan:

@@ -10,6 +10,8 @@ echo "== jetsim info $scene"
 echo "== jetsim run $scene --out $out --threads 2"
 rm -rf "$out"
 "$jetsim" run "$scene" --out "$out" --threads 2
-echo "== $out/run.h5: time series (t, kinetic energy, contacts, max overlap / R), every 10th sample"
-h5dump -d /series/t -d /series/e_kin -d /series/n_contacts -d /series/max_overlap -y -w 0 "$out/run.h5" \
-  | awk '/DATA \{/{getline; print}' | tr -s ' ' | cut -c1-200
+echo "== what $out/run.h5 holds"
+h5ls -r "$out/run.h5"
+for a in kn_pp t_contact dt n_grains steps t_end wall_seconds status; do
+  printf '%-14s %s\n' "$a" "$(h5dump -a "/$a" "$out/run.h5" | awk '/\(0\)/{sub(/.*\(0\): */, ""); print}')"
+done

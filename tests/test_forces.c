@@ -11,7 +11,7 @@
 
 #include "helpers.h"
 
-TestSuite(forces, .init = th_fp_traps, .timeout = 60);
+TestSuite(forces, .init = th_fp_traps, .timeout = 300); /* generous: also run under ASan */
 
 Test(forces, free_fall_is_exact) {
   js_config cfg;

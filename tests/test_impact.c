@@ -97,7 +97,7 @@ static void check(target tg, double dt_fraction, double tol_ratio, double tol_ti
               names[tg], dt_fraction, 100 * worst_ratio, 100 * worst_time);
 }
 
-TestSuite(impact, .init = th_fp_traps, .timeout = 60);
+TestSuite(impact, .init = th_fp_traps, .timeout = 300); /* generous: also run under ASan */
 
 Test(impact, pair_fine) { check(PAIR, 1.0 / 200, 0.005, 0.01); }
 Test(impact, pair_default) { check(PAIR, 1.0 / 50, 0.02, 0.02); }
