@@ -23,20 +23,19 @@ js_status js_series_reserve(js_series *s, long rows, js_error *err) {
   return JS_OK;
 }
 
-js_status js_series_sample(js_series *s, const js_sim *sim, js_error *err) {
+js_status js_series_sample(js_series *s, const js_sim *sim, const js_energy *e, js_error *err) {
   js_status st = js_series_reserve(s, s->n + 1, err);
   if (st != JS_OK) return st;
-  js_energy e = js_sim_energy(sim);
   double work = 0.0;
   for (int k = 0; k < sim->walls.n; k++) work += sim->walls.w[k].work;
   double row[JS_N_COLS] = {
       [JS_COL_T] = js_sim_time(sim),
       [JS_COL_STEP] = (double)sim->step,
-      [JS_COL_E_KIN] = e.kinetic,
-      [JS_COL_E_ROT] = e.rotational,
-      [JS_COL_E_POT] = e.potential,
-      [JS_COL_E_ELASTIC] = e.elastic,
-      [JS_COL_E_TOTAL] = e.total,
+      [JS_COL_E_KIN] = e->kinetic,
+      [JS_COL_E_ROT] = e->rotational,
+      [JS_COL_E_POT] = e->potential,
+      [JS_COL_E_ELASTIC] = e->elastic,
+      [JS_COL_E_TOTAL] = e->total,
       [JS_COL_WALL_WORK] = work,
       [JS_COL_CONTACTS] = (double)sim->stats.n_contacts,
       [JS_COL_MAX_OVERLAP] = sim->stats.max_overlap,

@@ -30,6 +30,6 @@ const char *js_series_name(js_series_col c);
 const char *js_series_unit(js_series_col c);
 
 js_status js_series_reserve(js_series *s, long rows, js_error *err);
-/* Appends a row for the sim's current state. */
-js_status js_series_sample(js_series *s, const js_sim *sim, js_error *err);
+/* Appends a row for the sim's current state and its energy e (js_sim_energy). */
+js_status js_series_sample(js_series *s, const js_sim *sim, const js_energy *e, js_error *err);
 void js_series_free(js_series *s);

@@ -212,7 +212,7 @@ js_energy js_sim_energy(const js_sim *sim) {
   return e;
 }
 
-js_status js_sim_check(const js_sim *sim, js_error *err) {
+js_status js_sim_check(const js_sim *sim, const js_energy *e, js_error *err) {
   const js_particles *p = &sim->p;
   for (int i = 0; i < p->n; i++)
     for (int d = 0; d < 3; d++) {
@@ -231,8 +231,7 @@ js_status js_sim_check(const js_sim *sim, js_error *err) {
     }
   double work = 0.0;
   for (int k = 0; k < sim->walls.n; k++) work += sim->walls.w[k].work;
-  js_energy e = js_sim_energy(sim);
-  double gain = e.total - sim->energy0 - work;
+  double gain = e->total - sim->energy0 - work;
   double scale = fmax(sim->available + fabs(work), sim->energy_floor);
   if (gain > sim->cfg.numerics.energy_guard * scale)
     return js_error_set(err, JS_ERR_NUMERIC,

@@ -60,8 +60,8 @@ void js_sim_forces(js_sim *sim);
 
 js_energy js_sim_energy(const js_sim *sim);
 
-/* Guards run at every sample: finite state, energy gain. */
-js_status js_sim_check(const js_sim *sim, js_error *err);
+/* Guards run at every sample: finite state, and energy gain (e: js_sim_energy now). */
+js_status js_sim_check(const js_sim *sim, const js_energy *e, js_error *err);
 
 /* Index (storage order) of the grain with id, or -1. */
 int js_sim_find_id(const js_sim *sim, int id);

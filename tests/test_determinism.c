@@ -79,7 +79,8 @@ Test(determinism, in_memory_checkpoint_restore_is_bit_identical) {
   js_run_progress *progress = calloc(1, sizeof *progress);
   cr_assert_eq(js_sim_create(&sim, &scene.cfg, &err), JS_OK, "%s", err.msg);
   for (long s = 0; s < 1700; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK);
-  cr_assert_eq(js_series_sample(&series, &sim, &err), JS_OK);
+  js_energy e = js_sim_energy(&sim);
+  cr_assert_eq(js_series_sample(&series, &sim, &e, &err), JS_OK);
   cr_assert_eq(js_checkpoint_write(dir, &sim, &series, progress, 2, &err), JS_OK, "%s", err.msg);
   for (long s = 0; s < 1300; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK);
   double *a = state_by_id(&sim);
@@ -128,6 +129,26 @@ static int has_checkpoint(const char *dir) {
   char path[2048];
   js_error err;
   return js_checkpoint_newest(dir, path, sizeof path, &err) == JS_OK;
+}
+
+/* Starts `jetsim run SCENE --out dir` checkpointing every `interval` (text, s), waits until a
+ * checkpoint exists (and linger_us more), kills it with SIGKILL. Returns its wait status. */
+static int run_and_kill(const char *dir, const char *interval, useconds_t linger_us) {
+  const char *jetsim = th_jetsim();
+  char set[64];
+  snprintf(set, sizeof set, "output.checkpoint_interval=%s", interval);
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl(jetsim, jetsim, "run", SCENE, "--out", dir, "--quiet", "--set", set, (char *)NULL);
+    _exit(127);
+  }
+  for (int i = 0; i < 20000 && !has_checkpoint(dir); i++) usleep(1000);
+  cr_assert(has_checkpoint(dir), "no checkpoint appeared in %s", dir);
+  usleep(linger_us);
+  kill(pid, SIGKILL);
+  int status;
+  waitpid(pid, &status, 0);
+  return status;
 }
 
 Test(determinism, kill_and_resume_is_bit_identical) {
@@ -179,21 +200,9 @@ Test(determinism, kill_and_resume_is_bit_identical) {
 Test(determinism, resume_refuses_other_keys) {
   char dir[] = "/tmp/jetsim-other-XXXXXX";
   cr_assert_not_null(mkdtemp(dir));
-  const char *jetsim = th_jetsim();
-  /* stop at once via a tiny wall-clock checkpoint interval and SIGTERM is racy; instead make a
-   * checkpoint with a short run that keeps it: run with run.time short and kill */
-  pid_t pid = fork();
-  if (pid == 0) {
-    execl(jetsim, jetsim, "run", SCENE, "--out", dir, "--quiet", "--set", "output.checkpoint_interval=5e-5",
-          (char *)NULL);
-    _exit(127);
-  }
-  for (int i = 0; i < 20000 && !has_checkpoint(dir); i++) usleep(1000);
-  kill(pid, SIGKILL);
-  waitpid(pid, NULL, 0);
-  cr_assert(has_checkpoint(dir));
+  run_and_kill(dir, "5e-5", 0);
   char msg[4096];
-  char *argv[] = {(char *)jetsim, "run", (char *)SCENE, "--resume", dir, "--set", "E=200e6", NULL};
+  char *argv[] = {(char *)th_jetsim(), "run", (char *)SCENE, "--resume", dir, "--set", "E=200e6", NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "other scene keys") != NULL, "message: %s", msg);
 }
