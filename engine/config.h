@@ -9,6 +9,8 @@ enum { JS_PATH_MAX = 1024, JS_SCENE_TEXT_MAX = 1 << 20 };
 typedef enum { JS_COHESION_SJKR2 = 0, JS_COHESION_SJKR = 1 } js_cohesion_model;
 typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1 } js_init_mode;
 typedef enum { JS_DAMPING_PREDICTED = 0, JS_DAMPING_HALF = 1 } js_damping_velocity;
+typedef enum { JS_PRESS_DEPTH = 0, JS_PRESS_FORCE = 1 } js_press_mode;
+typedef enum { JS_FALL_FULL = 0, JS_FALL_SHORT = 1, JS_FALL_SKIP = 2 } js_fall_mode;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
 /* Material of one body; for walls a NaN field means "same as the grain" (resolved by
@@ -98,6 +100,30 @@ typedef struct {
   int keep_checkpoints;
 } js_output_config;
 
+/* The paper's process (fill, settle, press, hold, fall, release, jet); see process.c. */
+typedef struct {
+  bool enabled;
+  double height;          /* m, free-fall height H; V_0 = sqrt(2 g H) */
+  double settle_ke;       /* a settle ends when kinetic energy per grain < this * m g D */
+  double settle_min_time; /* s */
+  double settle_max_time; /* s, reaching it is an error */
+  js_press_mode press_mode;
+  double press_speed;    /* m/s */
+  double press_gap;      /* ball bottom above the surface at the start, in grain diameters */
+  double press_depth;    /* depth mode: beyond the first full load, in grain diameters */
+  double press_force;    /* force mode: ball load, in pile weights */
+  double press_max_time; /* s, reaching it is an error */
+  js_fall_mode fall_mode;
+  double fall_fraction; /* short: this fraction of sqrt(2H/g) */
+  double jet_time;      /* s after release */
+  double jet_interval;  /* s between jet samples */
+  double jet_window;    /* s, the early stage for the maximum of V_jet */
+  double dbscan_eps;    /* in grain diameters */
+  int dbscan_min_pts;
+  double axis_radius;          /* tip search: within this fraction of the tube radius of the axis */
+  char cache_dir[JS_PATH_MAX]; /* prepared states by preparation fingerprint; "" = off */
+} js_process_config;
+
 typedef struct {
   js_grain_config grain;
   js_material wall;
@@ -111,6 +137,7 @@ typedef struct {
   js_init_config init;
   js_numerics_config numerics;
   js_output_config output;
+  js_process_config process;
   char scene_dir[JS_PATH_MAX]; /* directory of the scene file (relative paths) */
 } js_config;
 

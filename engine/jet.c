@@ -1,0 +1,151 @@
+#include "jet.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+  double lo[3], size;
+  int dims[3];
+  int *start, *order; /* cells: points of cell c are order[start[c] .. start[c+1]) */
+} point_grid;
+
+static int coord(const point_grid *g, double v, int d) {
+  int c = (int)((v - g->lo[d]) / g->size);
+  return c < 0 ? 0 : (c >= g->dims[d] ? g->dims[d] - 1 : c);
+}
+
+/* Cells at least eps wide and no more than about 4 a point (a sparse spray gets larger
+ * cells; the distance test keeps the result exact). */
+static int grid_build(point_grid *g, const js_vec3 *x, int n, double eps) {
+  double hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (int d = 0; d < 3; d++) g->lo[d] = HUGE_VAL;
+  for (int i = 0; i < n; i++)
+    for (int d = 0; d < 3; d++) g->lo[d] = fmin(g->lo[d], x[i][d]), hi[d] = fmax(hi[d], x[i][d]);
+  g->size = eps;
+  for (;;) {
+    double cells = 1;
+    for (int d = 0; d < 3; d++) cells *= floor((hi[d] - g->lo[d]) / g->size) + 1;
+    if (cells <= 4.0 * n + 1000) break;
+    g->size *= cbrt(cells / (4.0 * n + 1000)) * 1.01;
+  }
+  long total = 1;
+  for (int d = 0; d < 3; d++) total *= g->dims[d] = (int)floor((hi[d] - g->lo[d]) / g->size) + 1;
+  g->start = calloc((size_t)total + 1, sizeof(int));
+  g->order = malloc((size_t)n * sizeof(int));
+  int *cell = malloc((size_t)n * sizeof(int));
+  if (!g->start || !g->order || !cell) {
+    free(cell);
+    return -1;
+  }
+  for (int i = 0; i < n; i++) {
+    cell[i] = (coord(g, x[i][2], 2) * g->dims[1] + coord(g, x[i][1], 1)) * g->dims[0] + coord(g, x[i][0], 0);
+    g->start[cell[i] + 1]++;
+  }
+  for (long c = 0; c < total; c++) g->start[c + 1] += g->start[c];
+  for (int i = 0; i < n; i++) g->order[g->start[cell[i]]++] = i;
+  for (long c = total; c > 0; c--) g->start[c] = g->start[c - 1];
+  g->start[0] = 0;
+  free(cell);
+  return 0;
+}
+
+/* Runs body for every point j within eps of point i (i itself included). */
+#define FOR_NEIGHBOURS(g, x, i, eps2, j, body)                                                               \
+  do {                                                                                                       \
+    int cx_ = coord(g, x[i][0], 0), cy_ = coord(g, x[i][1], 1), cz_ = coord(g, x[i][2], 2);                  \
+    for (int z_ = cz_ - 1; z_ <= cz_ + 1; z_++)                                                              \
+      for (int y_ = cy_ - 1; y_ <= cy_ + 1; y_++)                                                            \
+        for (int x_ = cx_ - 1; x_ <= cx_ + 1; x_++) {                                                        \
+          if (x_ < 0 || y_ < 0 || z_ < 0 || x_ >= (g)->dims[0] || y_ >= (g)->dims[1] || z_ >= (g)->dims[2])  \
+            continue;                                                                                        \
+          int c_ = (z_ * (g)->dims[1] + y_) * (g)->dims[0] + x_;                                             \
+          for (int k_ = (g)->start[c_]; k_ < (g)->start[c_ + 1]; k_++) {                                     \
+            int j = (g)->order[k_];                                                                          \
+            double dx_ = x[i][0] - x[j][0], dy_ = x[i][1] - x[j][1], dz_ = x[i][2] - x[j][2];                \
+            if (dx_ * dx_ + dy_ * dy_ + dz_ * dz_ <= (eps2)) body;                                           \
+          }                                                                                                  \
+        }                                                                                                    \
+  } while (0)
+
+int js_dbscan(const js_vec3 *x, int n, double eps, int min_pts, int *labels, js_error *err) {
+  if (n == 0) return 0;
+  point_grid g = {0};
+  unsigned char *core = malloc((size_t)n);
+  int *stack = malloc((size_t)n * sizeof(int));
+  if (!core || !stack || grid_build(&g, x, n, eps) != 0) {
+    free(core), free(stack), free(g.start), free(g.order);
+    js_error_set(err, JS_ERR_NOMEM, "out of memory for DBSCAN of %d points", n);
+    return -1;
+  }
+  const double eps2 = eps * eps;
+  for (int i = 0; i < n; i++) {
+    int count = 0;
+    FOR_NEIGHBOURS(&g, x, i, eps2, j, {
+      (void)j;
+      count++;
+    });
+    core[i] = count >= min_pts;
+    labels[i] = -1;
+  }
+  int clusters = 0;
+  for (int seed = 0; seed < n; seed++) {
+    if (labels[seed] != -1 || !core[seed]) continue;
+    int top = 0;
+    labels[seed] = clusters;
+    stack[top++] = seed;
+    while (top > 0) {
+      int p = stack[--top];
+      FOR_NEIGHBOURS(&g, x, p, eps2, q, {
+        if (labels[q] == -1) {
+          labels[q] = clusters;
+          if (core[q]) stack[top++] = q; /* each point is pushed once: when it is labelled */
+        }
+      });
+    }
+    clusters++;
+  }
+  free(core), free(stack), free(g.start), free(g.order);
+  return clusters;
+}
+
+js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int min_pts, double axis_radius,
+                          js_jet_tip *tip, js_error *err) {
+  memset(tip, 0, sizeof *tip);
+  tip->tip_z = z_ref;
+  int m = 0;
+  js_vec3 *pts = malloc((size_t)(p->n + 1) * sizeof(js_vec3));
+  int *labels = malloc((size_t)(p->n + 1) * sizeof(int));
+  if (!pts || !labels) {
+    free(pts), free(labels);
+    return js_error_set(err, JS_ERR_NOMEM, "out of memory for the jet tip");
+  }
+  for (int i = 0; i < p->n; i++)
+    if (p->x[i][2] > z_ref - 3 * eps) memcpy(pts[m++], p->x[i], sizeof(js_vec3));
+  int clusters = js_dbscan(pts, m, eps, min_pts, labels, err);
+  js_status st = clusters < 0 ? JS_ERR_NOMEM : JS_OK;
+  int *on_axis = st == JS_OK ? calloc((size_t)clusters + 1, sizeof(int)) : NULL;
+  if (st == JS_OK && !on_axis) st = js_error_set(err, JS_ERR_NOMEM, "out of memory for the jet tip");
+  if (st == JS_OK) {
+    tip->clusters = clusters;
+    double r2 = axis_radius * axis_radius;
+    for (int k = 0; k < m; k++) {
+      if (labels[k] < 0) {
+        tip->noise++;
+        continue;
+      }
+      if (pts[k][2] > z_ref && pts[k][0] * pts[k][0] + pts[k][1] * pts[k][1] <= r2) on_axis[labels[k]]++;
+    }
+    int jet = -1;
+    for (int c = 0; c < clusters; c++)
+      if (on_axis[c] > 0 && (jet < 0 || on_axis[c] > on_axis[jet])) jet = c;
+    if (jet >= 0) {
+      tip->jet_grains = on_axis[jet];
+      for (int k = 0; k < m; k++)
+        if (labels[k] == jet && pts[k][0] * pts[k][0] + pts[k][1] * pts[k][1] <= r2)
+          tip->tip_z = fmax(tip->tip_z, pts[k][2]);
+    }
+  }
+  free(pts), free(labels), free(on_axis);
+  return st;
+}

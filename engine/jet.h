@@ -1,0 +1,26 @@
+#pragma once
+/* Measuring the jet (paper, Section 2.2 and Fig. 1c): DBSCAN (Ester et al. 1996) over grain
+ * centres, accelerated by a cell grid of size eps; the tip is the top of the cluster that
+ * forms the jet, on the axis; L = tip - initial free surface, V_jet = L / t. */
+
+#include "error.h"
+#include "particles.h"
+
+/* DBSCAN of n points: labels[i] = cluster (0, 1, ...) or -1 (noise). A point is core when at
+ * least min_pts points (itself included) lie within eps (distance <= eps). Clusters are
+ * seeded in index order and grown completely one after the other, so a border point takes
+ * the first cluster that reaches it: the labels of scikit-learn's DBSCAN, up to renumbering.
+ * Returns the number of clusters, or -1 (err set) when out of memory. */
+int js_dbscan(const js_vec3 *x, int n, double eps, int min_pts, int *labels, js_error *err);
+
+typedef struct {
+  double tip_z;   /* m, top of the jet cluster on the axis (grain centre); z_ref if none */
+  int jet_grains; /* grains of the jet cluster above z_ref and near the axis */
+  int clusters;   /* clusters among the grains looked at */
+  int noise;      /* noise grains among them (dispersed, "atomized") */
+} js_jet_tip;
+
+/* Finds the tip among grains above z_ref - 3 eps: the jet cluster is the cluster with the
+ * most grains above z_ref within axis_radius of the axis (x = y = 0). */
+js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int min_pts, double axis_radius,
+                          js_jet_tip *tip, js_error *err);
