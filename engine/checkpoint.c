@@ -13,8 +13,10 @@
 
 static const char PREFIX[] = "checkpoint_";
 
-/* The keys that decide the physics: a checkpoint only resumes under the same ones. */
-static char *fingerprint(const js_config *cfg) { return js_config_text(cfg, true); }
+/* Attribute names of the two fingerprints a checkpoint carries. */
+static const char *fingerprint_name(js_keys_filter f) {
+  return f == JS_KEYS_PREPARATION ? "fingerprint_preparation" : "fingerprint";
+}
 
 enum { HIST_DOUBLES = sizeof(js_pair_history) / sizeof(double) };
 
@@ -91,42 +93,51 @@ static js_status write_grains(hid_t f, const js_sim *sim, js_error *err) {
 /* Deletes all but the newest keep checkpoints. */
 static void prune(const char *dir, int keep);
 
-js_status js_checkpoint_write(const char *dir, const js_sim *sim, const js_series *series,
-                              const js_run_progress *progress, int keep, js_error *err) {
-  char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
-  snprintf(path, sizeof path, "%s/%s%012ld.h5", dir, PREFIX, sim->step);
+js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_series *const *series,
+                                   int n_series, const js_run_progress *progress, js_error *err) {
+  char tmp[2 * JS_PATH_MAX + 8];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  char *fp = fingerprint(&sim->cfg);
-  if (!fp) return js_error_set(err, JS_ERR_NOMEM, "out of memory writing a checkpoint");
-  hid_t f = js_h5_create(tmp, err);
+  char *fp = js_config_text(&sim->cfg, JS_KEYS_PHYSICS),
+       *fp_prep = js_config_text(&sim->cfg, JS_KEYS_PREPARATION);
+  hid_t f = fp && fp_prep ? js_h5_create(tmp, err) : H5I_INVALID_HID;
   if (f < 0) {
-    free(fp);
-    return JS_ERR_IO;
+    free(fp), free(fp_prep);
+    return fp && fp_prep ? JS_ERR_IO : js_error_set(err, JS_ERR_NOMEM, "out of memory writing a checkpoint");
   }
-  js_status st = js_h5_attr_string(f, "fingerprint", fp, err);
-  free(fp);
+  js_status st = js_h5_attr_string(f, fingerprint_name(JS_KEYS_PHYSICS), fp, err);
+  if (st == JS_OK) st = js_h5_attr_string(f, fingerprint_name(JS_KEYS_PREPARATION), fp_prep, err);
+  free(fp), free(fp_prep);
   if (st == JS_OK) st = js_h5_attr_long(f, "step", sim->step, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "n_grains", sim->p.n, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "rebuilds", sim->nb.rebuilds, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "energy0", sim->energy0, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "available", sim->available, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "energy_floor", sim->energy_floor, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "gravity", sim->gravity, err);
+  if (st == JS_OK)
+    st =
+        js_h5_write_doubles(f, "process_state", (const double *)&sim->proc, JS_PROCESS_STATE_DOUBLES, 1, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", progress->n_snapshots, err);
   if (st == JS_OK)
     st = js_h5_write_doubles(f, "snapshot_times", progress->snapshot_times, progress->n_snapshots, 1, err);
   if (st == JS_OK) st = write_grains(f, sim, err);
   if (st == JS_OK) st = write_pairs(f, sim, err);
   if (st == JS_OK) st = write_walls(f, sim, err);
-  if (st == JS_OK) st = js_output_series(f, series, err);
+  for (int k = 0; st == JS_OK && k < n_series; k++) st = js_output_series(f, series[k], err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
   if (st == JS_OK && rename(tmp, path) != 0)
     st = js_error_set(err, JS_ERR_IO, "%s: cannot rename: %s", tmp, strerror(errno));
-  if (st != JS_OK) {
-    unlink(tmp);
-    return st;
-  }
-  prune(dir, keep);
-  return JS_OK;
+  if (st != JS_OK) unlink(tmp);
+  return st;
+}
+
+js_status js_checkpoint_write(const char *dir, const js_sim *sim, js_series *const *series, int n_series,
+                              const js_run_progress *progress, int keep, js_error *err) {
+  char path[2 * JS_PATH_MAX];
+  snprintf(path, sizeof path, "%s/%s%012ld.h5", dir, PREFIX, sim->step);
+  js_status st = js_checkpoint_write_path(path, sim, series, n_series, progress, err);
+  if (st == JS_OK) prune(dir, keep);
+  return st;
 }
 
 /* Checkpoint file names in dir, newest (highest step) first. Returns the count (<= max). */
@@ -264,32 +275,35 @@ static js_status read_wall_history(hid_t f, js_sim *sim, js_error *err) {
 }
 
 static js_status read_series(hid_t f, js_series *series, js_error *err) {
-  hid_t g = H5Gopen2(f, "series", H5P_DEFAULT);
-  if (g < 0) return js_error_set(err, JS_ERR_IO, "checkpoint: /series missing");
-  long rows = js_h5_rows(g, js_series_name(JS_COL_T));
-  js_status st = rows < 0 ? js_error_set(err, JS_ERR_IO, "checkpoint: /series/t missing")
-                          : js_series_reserve(series, rows, err);
-  for (int c = 0; st == JS_OK && c < JS_N_COLS; c++)
-    st = js_h5_read_doubles(g, js_series_name(c), series->col[c], rows, 1, err);
+  if (H5Lexists(f, series->group, H5P_DEFAULT) <= 0) return JS_OK; /* not started yet */
+  hid_t g = H5Gopen2(f, series->group, H5P_DEFAULT);
+  if (g < 0) return js_error_set(err, JS_ERR_IO, "checkpoint: /%s unreadable", series->group);
+  long rows = js_h5_rows(g, series->names[0]);
+  js_status st =
+      rows < 0 ? js_error_set(err, JS_ERR_IO, "checkpoint: /%s/%s missing", series->group, series->names[0])
+               : js_series_reserve(series, rows, err);
+  for (int c = 0; st == JS_OK && c < series->n_cols; c++)
+    st = js_h5_read_doubles(g, series->names[c], series->col[c], rows, 1, err);
   if (st == JS_OK) series->n = rows;
   H5Gclose(g);
   return st;
 }
 
-js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim, js_series *series,
-                             js_run_progress *progress, js_error *err) {
+js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_filter must_match, js_sim *sim,
+                             js_series *const *series, int n_series, js_run_progress *progress,
+                             js_error *err) {
   memset(sim, 0, sizeof *sim);
   hid_t f = js_h5_open(path, err);
   if (f < 0) return JS_ERR_IO;
-  char *saved = NULL, *fp = fingerprint(cfg);
+  char *saved = NULL, *fp = js_config_text(cfg, must_match);
   long n = 0, step = 0, rebuilds = 0, n_snap = 0;
-  js_status st = fp ? js_h5_get_attr_string(f, "fingerprint", &saved, err)
+  js_status st = fp ? js_h5_get_attr_string(f, fingerprint_name(must_match), &saved, err)
                     : js_error_set(err, JS_ERR_NOMEM, "out of memory");
   if (st == JS_OK && strcmp(saved, fp) != 0)
-    st = js_error_set(err, JS_ERR_INPUT,
-                      "%s was written for other scene keys than these (only run.time and "
-                      "output.* may change on --resume)",
-                      path);
+    st = js_error_set(err, JS_ERR_INPUT, "%s was written for other scene keys than these (%s)", path,
+                      must_match == JS_KEYS_PREPARATION
+                          ? "a prepared state is reused only under the same preparation keys"
+                          : "only run.time and output.* may change on --resume");
   free(saved), free(fp);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "n_grains", &n, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "step", &step, err);
@@ -314,6 +328,9 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim
   if (st == JS_OK) st = js_h5_get_attr_double(f, "energy0", &sim->energy0, err);
   if (st == JS_OK) st = js_h5_get_attr_double(f, "available", &sim->available, err);
   if (st == JS_OK) st = js_h5_get_attr_double(f, "energy_floor", &sim->energy_floor, err);
+  if (st == JS_OK) st = js_h5_get_attr_double(f, "gravity", &sim->gravity, err);
+  if (st == JS_OK)
+    st = js_h5_read_doubles(f, "process_state", (double *)&sim->proc, JS_PROCESS_STATE_DOUBLES, 1, err);
   if (st == JS_OK) st = read_walls(f, sim, err);
   if (st == JS_OK) {
     sim->step = step;
@@ -325,7 +342,7 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim
     st = read_wall_history(f, sim, err);
   }
   if (st == JS_OK) st = read_pairs(f, sim, err);
-  if (st == JS_OK) st = read_series(f, series, err);
+  for (int k = 0; st == JS_OK && k < n_series; k++) st = read_series(f, series[k], err);
   if (st == JS_OK) {
     progress->n_snapshots = (int)n_snap;
     st = js_h5_read_doubles(f, "snapshot_times", progress->snapshot_times, n_snap, 1, err);

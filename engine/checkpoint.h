@@ -1,12 +1,14 @@
 #pragma once
 /* Checkpoints: the full state of a run at a step boundary (grains in storage order with the
  * forces of the last evaluation and the positions of the last list build, pair and wall
- * histories, walls, energy bookkeeping, the time series), written atomically as
- * DIR/checkpoint_<step>.h5. A run restored from one continues bit for bit as the run that
- * wrote it: the neighbour list is rebuilt from the saved build positions, so pairs, their
- * order and every sum come out the same. */
+ * histories, walls, the process state, energy bookkeeping, the time series), written
+ * atomically as DIR/checkpoint_<step>.h5. A run restored from one continues bit for bit as
+ * the run that wrote it: the neighbour list is rebuilt from the saved build positions, so
+ * pairs, their order and every sum come out the same. Each carries two fingerprints: of the
+ * physics keys (to resume) and of the preparation keys (to reuse a prepared state). */
 
 #include "error.h"
+#include "keys.h"
 #include "scene.h"
 #include "series.h"
 #include "sim.h"
@@ -17,16 +19,25 @@ typedef struct {
   double snapshot_times[4096];
 } js_run_progress;
 
-js_status js_checkpoint_write(const char *dir, const js_sim *sim, const js_series *series,
+/* Writes dir/checkpoint_<step>.h5 with the sim, the series of the list and progress; keeps
+ * the newest `keep`. */
+js_status js_checkpoint_write(const char *dir, const js_sim *sim, js_series *const *series, int n_series,
                               const js_run_progress *progress, int keep, js_error *err);
+
+/* The same into an explicit path (written as path.tmp and renamed). */
+js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_series *const *series,
+                                   int n_series, const js_run_progress *progress, js_error *err);
 
 /* Path of the newest readable checkpoint in dir (fails with JS_ERR_IO if none). */
 js_status js_checkpoint_newest(const char *dir, char *path, size_t len, js_error *err);
 
-/* Restores sim (created here for cfg; free with js_sim_free) and series from path. Fails
- * with JS_ERR_INPUT when the checkpoint was written for other keys. */
-js_status js_checkpoint_read(const char *path, const js_config *cfg, js_sim *sim, js_series *series,
-                             js_run_progress *progress, js_error *err);
+/* Restores sim (created here for cfg; free with js_sim_free) and the series of the list
+ * (initialised with their columns; a group the file lacks stays empty) from path. The keys
+ * of `must_match` (JS_KEYS_PHYSICS to resume, JS_KEYS_PREPARATION to reuse a prepared
+ * state) must have the values they had; else JS_ERR_INPUT. */
+js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_filter must_match, js_sim *sim,
+                             js_series *const *series, int n_series, js_run_progress *progress,
+                             js_error *err);
 
 /* Removes every checkpoint in dir (after a completed run). */
 void js_checkpoint_remove_all(const char *dir);

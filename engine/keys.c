@@ -346,7 +346,18 @@ void js_config_defaults(js_config *cfg) {
   }
 }
 
-char *js_config_text(const js_config *cfg, bool physics_only) {
+static bool has_prefix(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
+
+bool js_key_in(const js_key *key, js_keys_filter filter) {
+  const char *n = key->name;
+  if (filter == JS_KEYS_ALL) return true;
+  if (has_prefix(n, "output.") || !strcmp(n, "run.time")) return false;
+  if (filter == JS_KEYS_PHYSICS) return true;
+  return !has_prefix(n, "fall.") && !has_prefix(n, "jet.") && strcmp(n, "process.height") != 0 &&
+         strcmp(n, "process.cache_dir") != 0;
+}
+
+char *js_config_text(const js_config *cfg, js_keys_filter filter) {
   size_t n_keys = sizeof KEYS / sizeof KEYS[0];
   size_t cap = n_keys * 96 + 64, len = 0;
   char *text = malloc(cap);
@@ -354,7 +365,7 @@ char *js_config_text(const js_config *cfg, bool physics_only) {
   text[0] = '\0';
   for (size_t i = 0; i < n_keys; i++) {
     const char *name = KEYS[i].name;
-    if (physics_only && (!strncmp(name, "output.", 7) || !strcmp(name, "run.time"))) continue;
+    if (!js_key_in(&KEYS[i], filter)) continue;
     char value[JS_PATH_MAX + 32];
     js_key_format(cfg, &KEYS[i], value, sizeof value);
     size_t need = strlen(name) + strlen(value) + 5;

@@ -44,10 +44,19 @@ js_status js_key_set(js_config *cfg, const js_key *key, const char *text, js_err
 /* Writes the key's current value in cfg as scene text (round-trip for doubles). */
 void js_key_format(const js_config *cfg, const js_key *key, char *buf, size_t len);
 
-/* Every key's value as "name = value" lines, in table order; with physics_only, without
- * run.time and output.* (what a checkpoint may differ in). Caller frees; NULL if out of
- * memory. */
-char *js_config_text(const js_config *cfg, bool physics_only);
+typedef enum {
+  JS_KEYS_ALL,         /* every key */
+  JS_KEYS_PHYSICS,     /* all but run.time and output.*: what a resumed run must share */
+  JS_KEYS_PREPARATION, /* what fill, settle, press and hold depend on: the physics keys but
+                        * process.height, process.cache_dir, fall.* and jet.* */
+} js_keys_filter;
+
+/* Whether a key belongs to the filter's set. */
+bool js_key_in(const js_key *key, js_keys_filter filter);
+
+/* The keys of the filter's set as "name = value" lines, in table order. Caller frees; NULL
+ * if out of memory. */
+char *js_config_text(const js_config *cfg, js_keys_filter filter);
 
 /* Fills cfg with every key's default. */
 void js_config_defaults(js_config *cfg);

@@ -4,6 +4,7 @@
 #include <gsl/gsl_errno.h>
 #include <omp.h>
 #include <signal.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -167,6 +168,7 @@ static int cmd_run(int argc, char **argv) {
       .out_dir = dir, .resume = a.resume != NULL, .quiet = a.quiet, .stop = &stop_requested};
   js_run_summary sum;
   js_status st = js_run(&scene, &opt, &sum, &err);
+  bool scene_process_enabled = scene.cfg.process.enabled;
   js_scene_free(&scene);
   if (st != JS_OK) return fail(&err);
   if (sum.interrupted) {
@@ -174,8 +176,14 @@ static int cmd_run(int argc, char **argv) {
             sum.t_end, dir);
     return 128 + stop_signal;
   }
-  printf("jetsim: done: %d grains, %ld steps, t = %.6g s, %.2f s wall, %.3g particle-steps/s, %s/run.h5\n",
-         sum.n_grains, sum.steps, sum.t_end, sum.wall_s, sum.particle_steps_per_s, dir);
+  if (scene_process_enabled)
+    printf("jetsim: done: %d grains, %ld steps, t = %.6g s, early V_jet = %.4g m/s at %.4g ms after release, "
+           "%.2f s wall, %.3g particle-steps/s, %s/run.h5\n",
+           sum.n_grains, sum.steps, sum.t_end, sum.v_jet_early, 1e3 * sum.t_v_jet_early, sum.wall_s,
+           sum.particle_steps_per_s, dir);
+  else
+    printf("jetsim: done: %d grains, %ld steps, t = %.6g s, %.2f s wall, %.3g particle-steps/s, %s/run.h5\n",
+           sum.n_grains, sum.steps, sum.t_end, sum.wall_s, sum.particle_steps_per_s, dir);
   return 0;
 }
 

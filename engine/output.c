@@ -96,14 +96,14 @@ js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, j
 }
 
 js_status js_output_series(hid_t file, const js_series *series, js_error *err) {
-  hid_t g = H5Gcreate2(file, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /series");
+  hid_t g = H5Gcreate2(file, series->group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /%s", series->group);
   js_status st = JS_OK;
-  for (int c = 0; st == JS_OK && c < JS_N_COLS; c++) {
-    st = js_h5_write_doubles(g, js_series_name(c), series->col[c], series->n, 1, err);
+  for (int c = 0; st == JS_OK && c < series->n_cols; c++) {
+    st = js_h5_write_doubles(g, series->names[c], series->col[c], series->n, 1, err);
     if (st == JS_OK) {
-      hid_t set = H5Dopen2(g, js_series_name(c), H5P_DEFAULT);
-      st = js_h5_attr_string(set, "unit", js_series_unit(c), err);
+      hid_t set = H5Dopen2(g, series->names[c], H5P_DEFAULT);
+      st = js_h5_attr_string(set, "unit", series->units[c], err);
       H5Dclose(set);
     }
   }
@@ -204,15 +204,17 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
   return st;
 }
 
-js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, const js_series *series,
-                        int n_snapshots, double wall_s, js_error *err) {
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, js_series *const *series,
+                        int n_series, int n_snapshots, double wall_s, js_output_extra extra,
+                        const void *extra_ctx, js_error *err) {
   char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
   snprintf(path, sizeof path, "%s/run.h5", dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   hid_t f = js_h5_create(tmp, err);
   if (f < 0) return JS_ERR_IO;
   js_status st = js_output_keys(f, scene, sim, err);
-  if (st == JS_OK) st = js_output_series(f, series, err);
+  for (int k = 0; st == JS_OK && k < n_series; k++) st = js_output_series(f, series[k], err);
+  if (st == JS_OK && extra) st = extra(f, extra_ctx, err);
   if (st == JS_OK) {
     hid_t g = H5Gcreate2(f, "final", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     st = g < 0 ? js_error_set(err, JS_ERR_IO, "HDF5: cannot create /final") : js_output_state(g, sim, err);

@@ -21,15 +21,18 @@ js_status js_output_state(hid_t loc, const js_sim *sim, js_error *err);
 js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
                              js_error *err);
 
-/* Writes dir/run.h5 atomically. wall_s is the wall-clock time of the run. */
-js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, const js_series *series,
-                        int n_snapshots, double wall_s, js_error *err);
+/* Writes dir/run.h5 atomically: every series of the list, and `extra` (may be NULL) adds
+ * attributes to the root (the jet's summary). wall_s is the wall-clock time of the run. */
+typedef js_status (*js_output_extra)(hid_t file, const void *ctx, js_error *err);
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, js_series *const *series,
+                        int n_series, int n_snapshots, double wall_s, js_output_extra extra,
+                        const void *extra_ctx, js_error *err);
 
 /* Writes the resolved keys as attributes of a /keys group (and the derived quantities as
  * root attributes). */
 js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, js_error *err);
 
-/* Writes the series datasets into group /series. */
+/* Writes the series' columns into group /<series->group>. */
 js_status js_output_series(hid_t file, const js_series *series, js_error *err);
 
 /* The derived quantities as `key = value` lines (jetsim info). */

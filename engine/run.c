@@ -8,10 +8,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "checkpoint.h"
-#include "output.h"
-#include "series.h"
-#include "sim.h"
+#include "process.h"
 
 static double now_s(void) {
   struct timespec ts;
@@ -26,112 +23,122 @@ static long steps_per(double interval, double dt) {
   return k < 1 ? 1 : k;
 }
 
-static js_status make_dir(const char *dir, js_error *err) {
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-    return js_error_set(err, JS_ERR_IO, "%s: cannot create output directory: %s", dir, strerror(errno));
-  return JS_OK;
+static js_status sample(js_runner *r, js_error *err) {
+  js_energy e = js_sim_energy(&r->sim);
+  js_status st = js_series_sample(&r->main, &r->sim, &e, err);
+  return st == JS_OK ? js_sim_check(&r->sim, &e, err) : st;
 }
 
-static void progress_line(const js_sim *sim, long total, double elapsed) {
-  double frac = (double)sim->step / (double)total;
-  double rate = elapsed > 0 ? (double)sim->step / elapsed : 0;
-  fprintf(stderr, "jetsim: t = %.4g s, step %ld/%ld (%.1f%%), %.3g steps/s, ETA %.0f s\n", js_sim_time(sim),
-          sim->step, total, 100 * frac, rate, rate > 0 ? (double)(total - sim->step) / rate : 0.0);
+js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_options *opt, const char *from,
+                         js_error *err) {
+  memset(r, 0, sizeof *r);
+  r->scene = scene;
+  r->opt = opt;
+  js_series_init_main(&r->main);
+  js_process_jet_series_init(&r->jet);
+  r->all[0] = &r->main, r->all[1] = &r->jet;
+  r->progress = calloc(1, sizeof *r->progress); /* 32 KiB: not on the stack */
+  if (!r->progress) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  if (mkdir(opt->out_dir, 0777) != 0 && errno != EEXIST)
+    return js_error_set(err, JS_ERR_IO, "%s: cannot create output directory: %s", opt->out_dir,
+                        strerror(errno));
+  js_status st;
+  if (opt->resume || from) {
+    char path[2 * JS_PATH_MAX];
+    st = from ? (snprintf(path, sizeof path, "%s", from), JS_OK)
+              : js_checkpoint_newest(opt->out_dir, path, sizeof path, err);
+    if (st == JS_OK)
+      st = js_checkpoint_read(path, &scene->cfg, from ? JS_KEYS_PREPARATION : JS_KEYS_PHYSICS, &r->sim,
+                              r->all, from ? 0 : 2, r->progress, err);
+    if (st == JS_OK && !opt->quiet)
+      fprintf(stderr, "jetsim: %s %s\n", from ? "starting from the prepared state" : "resuming from", path);
+  } else {
+    st = js_sim_create(&r->sim, &scene->cfg, err);
+    if (st == JS_OK) st = sample(r, err);
+  }
+  if (st != JS_OK) return st;
+  const js_output_config *out = &scene->cfg.output;
+  r->every_sample = steps_per(out->series_interval, r->sim.dt);
+  r->every_snap = steps_per(out->snapshot_interval, r->sim.dt);
+  r->every_ckpt = steps_per(out->checkpoint_interval, r->sim.dt);
+  r->t0 = r->last_ckpt = r->last_progress = now_s();
+  r->start_step = r->sim.step;
+  if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
+    r->progress->snapshot_times[0] = 0.0;
+    st = js_output_snapshot(opt->out_dir, &r->sim, 0, r->progress->snapshot_times, err);
+    r->progress->n_snapshots = 1;
+  }
+  return st;
+}
+
+js_status js_runner_checkpoint(js_runner *r, js_error *err) {
+  r->last_ckpt = now_s();
+  return js_checkpoint_write(r->opt->out_dir, &r->sim, r->all, 2, r->progress,
+                             r->scene->cfg.output.keep_checkpoints, err);
+}
+
+js_status js_runner_step(js_runner *r, js_error *err) {
+  js_sim *sim = &r->sim;
+  js_status st = js_sim_step(sim, err);
+  if (st != JS_OK) return st;
+  if (sim->step % r->every_sample == 0) st = sample(r, err);
+  if (st == JS_OK && r->every_snap > 0 && sim->step % r->every_snap == 0) {
+    const long max_snaps = (long)(sizeof r->progress->snapshot_times / sizeof(double));
+    if (r->progress->n_snapshots >= max_snaps)
+      return js_error_set(err, JS_ERR_INPUT, "output.snapshot_interval: more than %ld snapshots", max_snaps);
+    r->progress->snapshot_times[r->progress->n_snapshots] = js_sim_time(sim);
+    st = js_output_snapshot(r->opt->out_dir, sim, r->progress->n_snapshots, r->progress->snapshot_times, err);
+    r->progress->n_snapshots++;
+  }
+  if (st != JS_OK) return st;
+  double t = now_s(), wall_every = r->scene->cfg.output.checkpoint_wall;
+  bool stop = r->opt->stop && *r->opt->stop;
+  if ((r->every_ckpt > 0 && sim->step % r->every_ckpt == 0) ||
+      (wall_every > 0 && t - r->last_ckpt >= wall_every) || stop)
+    st = js_runner_checkpoint(r, err);
+  if (st == JS_OK && stop) r->interrupted = true;
+  if (!r->opt->quiet && t - r->last_progress >= 2.0) {
+    double rate = (double)(sim->step - r->start_step) / (t - r->t0);
+    fprintf(stderr, "jetsim: %s t = %.5g s, step %ld, %.3g steps/s\n", r->stage_name ? r->stage_name : "",
+            js_sim_time(sim), sim->step, rate);
+    r->last_progress = t;
+  }
+  return st;
+}
+
+js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx, js_error *err) {
+  js_status st = JS_OK;
+  if (r->main.n == 0 || r->main.col[1][r->main.n - 1] != (double)r->sim.step) st = sample(r, err);
+  if (st == JS_OK)
+    st = js_output_run(r->opt->out_dir, r->scene, &r->sim, r->all, r->jet.n > 0 ? 2 : 1,
+                       r->progress->n_snapshots, now_s() - r->t0, extra, ctx, err);
+  if (st == JS_OK) js_checkpoint_remove_all(r->opt->out_dir);
+  return st;
+}
+
+void js_runner_close(js_runner *r) {
+  js_sim_free(&r->sim);
+  js_series_free(&r->main);
+  js_series_free(&r->jet);
+  free(r->progress);
+  r->progress = NULL;
 }
 
 js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary, js_error *err) {
   memset(summary, 0, sizeof *summary);
-  const js_config *cfg = &scene->cfg;
-  js_sim sim;
-  js_series series = {0};
-  js_run_progress *progress = calloc(1, sizeof *progress); /* 32 KiB: not on the stack */
-  if (!progress) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
-  js_status st = make_dir(opt->out_dir, err);
-  if (st != JS_OK) {
-    free(progress);
-    return st;
-  }
-  if (opt->resume) {
-    char path[2 * JS_PATH_MAX];
-    st = js_checkpoint_newest(opt->out_dir, path, sizeof path, err);
-    if (st == JS_OK) st = js_checkpoint_read(path, cfg, &sim, &series, progress, err);
-    if (st == JS_OK && !opt->quiet) fprintf(stderr, "jetsim: resuming from %s\n", path);
-  } else {
-    st = js_sim_create(&sim, cfg, err);
-    if (st == JS_OK) {
-      js_energy e = js_sim_energy(&sim);
-      st = js_series_sample(&series, &sim, &e, err);
-    }
-  }
-  if (st != JS_OK) {
-    js_sim_free(&sim);
-    js_series_free(&series);
-    free(progress);
-    return st;
-  }
-  const long total = (long)ceil(cfg->run_time / sim.dt - 1e-9);
-  const long every_sample = steps_per(cfg->output.series_interval, sim.dt);
-  const long every_snap = steps_per(cfg->output.snapshot_interval, sim.dt);
-  const long every_ckpt = steps_per(cfg->output.checkpoint_interval, sim.dt);
-  const long max_snaps = (long)(sizeof progress->snapshot_times / sizeof(double));
-  if (every_snap > 0 && total / every_snap + 1 > max_snaps) {
-    js_sim_free(&sim);
-    js_series_free(&series);
-    free(progress);
-    return js_error_set(err, JS_ERR_INPUT, "output.snapshot_interval: %ld snapshots requested, at most %ld",
-                        total / every_snap + 1, max_snaps);
-  }
-  const double t0 = now_s();
-  double last_ckpt = t0, last_progress = t0;
-  const long start_step = sim.step;
-  if (every_snap > 0 && sim.step == 0 && progress->n_snapshots == 0) {
-    progress->snapshot_times[0] = 0.0;
-    st = js_output_snapshot(opt->out_dir, &sim, 0, progress->snapshot_times, err);
-    progress->n_snapshots = 1;
-  }
-  while (st == JS_OK && sim.step < total) {
-    st = js_sim_step(&sim, err);
-    if (st != JS_OK) break;
-    bool last = sim.step == total;
-    if (last || sim.step % every_sample == 0) {
-      js_energy e = js_sim_energy(&sim);
-      st = js_series_sample(&series, &sim, &e, err);
-      if (st == JS_OK) st = js_sim_check(&sim, &e, err);
-    }
-    if (st == JS_OK && every_snap > 0 && sim.step % every_snap == 0) {
-      progress->snapshot_times[progress->n_snapshots] = js_sim_time(&sim);
-      st = js_output_snapshot(opt->out_dir, &sim, progress->n_snapshots, progress->snapshot_times, err);
-      progress->n_snapshots++;
-    }
-    double t = now_s();
-    bool stop = opt->stop && *opt->stop;
-    bool ckpt = (every_ckpt > 0 && sim.step % every_ckpt == 0) ||
-                (cfg->output.checkpoint_wall > 0 && t - last_ckpt >= cfg->output.checkpoint_wall) || stop;
-    if (st == JS_OK && ckpt && !last) {
-      st = js_checkpoint_write(opt->out_dir, &sim, &series, progress, cfg->output.keep_checkpoints, err);
-      last_ckpt = t;
-    }
-    if (st == JS_OK && stop && !last) {
-      summary->interrupted = true;
-      break;
-    }
-    if (!opt->quiet && t - last_progress >= 2.0) {
-      progress_line(&sim, total, t - t0);
-      last_progress = t;
-    }
-  }
-  double wall = now_s() - t0;
-  summary->steps = sim.step;
-  summary->t_end = js_sim_time(&sim);
-  summary->wall_s = wall;
-  summary->n_grains = sim.p.n;
-  summary->particle_steps_per_s = wall > 0 ? (double)(sim.step - start_step) * sim.p.n / wall : 0;
-  if (st == JS_OK && !summary->interrupted) {
-    st = js_output_run(opt->out_dir, scene, &sim, &series, progress->n_snapshots, wall, err);
-    if (st == JS_OK) js_checkpoint_remove_all(opt->out_dir);
-  }
-  js_sim_free(&sim);
-  js_series_free(&series);
-  free(progress);
+  if (scene->cfg.process.enabled) return js_process_run(scene, opt, summary, err);
+  js_runner r;
+  js_status st = js_runner_open(&r, scene, opt, NULL, err);
+  const long total = st == JS_OK ? (long)ceil(scene->cfg.run_time / r.sim.dt - 1e-9) : 0;
+  while (st == JS_OK && r.sim.step < total && !r.interrupted) st = js_runner_step(&r, err);
+  summary->steps = r.sim.step;
+  summary->t_end = js_sim_time(&r.sim);
+  summary->n_grains = r.sim.p.n;
+  summary->wall_s = now_s() - r.t0;
+  summary->particle_steps_per_s =
+      (double)(r.sim.step - r.start_step) * r.sim.p.n / fmax(summary->wall_s, 1e-9);
+  summary->interrupted = r.interrupted;
+  if (st == JS_OK && !r.interrupted) st = js_runner_finish(&r, NULL, NULL, err);
+  js_runner_close(&r);
   return st;
 }

@@ -1,12 +1,17 @@
 #pragma once
-/* One `jetsim run`: integrates the scene to run.time, sampling the time series, writing
- * snapshots and checkpoints as the output keys say, then run.h5. */
+/* One `jetsim run`: a runner integrates the scene, sampling the time series, writing
+ * snapshots and checkpoints as the output keys say, then run.h5. A plain scene runs for
+ * run.time; a scene with process.enabled runs the paper's process (process.c). */
 
 #include <signal.h>
 #include <stdbool.h>
 
+#include "checkpoint.h"
 #include "error.h"
+#include "output.h"
 #include "scene.h"
+#include "series.h"
+#include "sim.h"
 
 typedef struct {
   const char *out_dir;
@@ -19,7 +24,40 @@ typedef struct {
   long steps;
   double t_end, wall_s, particle_steps_per_s;
   int n_grains;
-  bool interrupted; /* stopped by *stop after writing a checkpoint */
+  bool interrupted;                  /* stopped by *stop after writing a checkpoint */
+  double v_jet_early, t_v_jet_early; /* process runs: the early jet velocity and its time */
 } js_run_summary;
+
+/* The state of a run in progress, shared by the plain run and the process. */
+typedef struct {
+  const js_scene *scene;
+  const js_run_options *opt;
+  js_sim sim;
+  js_series main, jet;
+  js_series *all[2];
+  js_run_progress *progress;
+  long every_sample, every_snap, every_ckpt;
+  double t0, last_ckpt, last_progress;
+  long start_step;
+  const char *stage_name; /* for progress lines */
+  bool interrupted;
+} js_runner;
+
+/* Creates the sim (or restores it from the newest checkpoint with opt->resume, or from
+ * `from` when not NULL: a prepared state, see process.c). */
+js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_options *opt, const char *from,
+                         js_error *err);
+
+/* One step with sampling, guards, snapshots, periodic checkpoints, progress and the stop
+ * request (r->interrupted is set after the checkpoint is written). */
+js_status js_runner_step(js_runner *r, js_error *err);
+
+/* A checkpoint now. */
+js_status js_runner_checkpoint(js_runner *r, js_error *err);
+
+/* Writes run.h5 (with `extra` root attributes) and removes the checkpoints. */
+js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx, js_error *err);
+
+void js_runner_close(js_runner *r);
 
 js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary, js_error *err);

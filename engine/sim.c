@@ -15,6 +15,8 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   sim->eff = js_effects_of(cfg, &sim->d);
   sim->pair_kernel = js_pair_kernel_select(sim->eff);
   sim->dt = sim->d.dt;
+  sim->gravity = cfg->gravity;
+  sim->proc.full_load_z = NAN;
   sim->skin = cfg->numerics.skin * 2 * sim->d.r_max;
   js_walls_from_config(&sim->walls, cfg);
   st = js_particles_alloc(&sim->p, n, err);
@@ -52,7 +54,7 @@ static void energy_reference(js_sim *sim) {
   }
   if (sim->p.n == 0) zmin = 0.0;
   sim->energy0 = e.total;
-  sim->available = e.kinetic + e.rotational + e.elastic + e.potential - mass * sim->cfg.gravity * zmin;
+  sim->available = e.kinetic + e.rotational + e.elastic + e.potential - mass * sim->gravity * zmin;
   sim->energy_floor = 0.01 * mass * (sim->cfg.gravity + 1.0) * 2.0 * sim->d.r_mean;
 }
 
@@ -97,7 +99,7 @@ void js_sim_forces(js_sim *sim) {
   if (sim->nb.n_pairs > 0)
     sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
                      sim->cfg.numerics.impact_correction, sim->dt, &stats);
-  js_gather(&sim->nb, &sim->p, sim->cfg.gravity, sim->eff.tangential || sim->eff.rolling);
+  js_gather(&sim->nb, &sim->p, sim->gravity, sim->eff.tangential || sim->eff.rolling);
   js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
   sim->stats = stats;
 }
@@ -182,7 +184,7 @@ js_energy js_sim_energy(const js_sim *sim) {
     double m = p->mass[i], inertia = 1.0 / p->inv_inertia[i];
     e.kinetic += 0.5 * m * js_dot(p->v[i], p->v[i]);
     e.rotational += 0.5 * inertia * js_dot(p->w[i], p->w[i]);
-    e.potential += m * sim->cfg.gravity * p->x[i][2];
+    e.potential += m * sim->gravity * p->x[i][2];
   }
   /* elastic energy of the normal springs, 1/2 k_n delta^2 */
   const js_neighbors *nb = &sim->nb;

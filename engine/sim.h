@@ -17,6 +17,23 @@ typedef struct {
   double total;
 } js_energy;
 
+/* Where the paper's process stands (process.c). Only doubles: a checkpoint stores it whole. */
+typedef struct {
+  double stage;             /* js_stage (process.h) */
+  double stage_start;       /* s, when the stage began */
+  double z_surface;         /* m, settled free surface on the axis (top of the grains) */
+  double pile_weight;       /* N */
+  double full_load_z;       /* m, ball centre when its load first reached the pile weight; NaN before */
+  double release_time;      /* s */
+  double z_meniscus;        /* m, grain-centre height on the axis at release: the reference of L */
+  double ball_load_release; /* N, load on the ball just before release */
+  double overlap_mean_release, overlap_max_release; /* delta / R of grain contacts at release */
+  double v0;                                        /* m/s, speed given at release */
+  double v_jet_max, t_v_jet_max; /* early maximum of V_jet so far, and its time after release */
+} js_process_state;
+
+enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };
+
 typedef struct {
   js_config cfg;
   js_derived d;
@@ -27,6 +44,8 @@ typedef struct {
   js_walls walls;
   double dt;
   long step;
+  double gravity; /* m/s^2 now: the falling frame has none */
+  js_process_state proc;
   double skin;            /* m */
   int *old_of_new;        /* scratch for rebuilds */
   js_contact_stats stats; /* of the last force evaluation */

@@ -75,13 +75,16 @@ Test(determinism, in_memory_checkpoint_restore_is_bit_identical) {
   omp_set_num_threads(1);
   js_sim sim;
   js_error err = {0};
-  js_series series = {0};
+  js_series series, series2;
+  js_series_init_main(&series);
+  js_series_init_main(&series2);
+  js_series *list[1] = {&series}, *list2[1] = {&series2};
   js_run_progress *progress = calloc(1, sizeof *progress);
   cr_assert_eq(js_sim_create(&sim, &scene.cfg, &err), JS_OK, "%s", err.msg);
   for (long s = 0; s < 1700; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK);
   js_energy e = js_sim_energy(&sim);
   cr_assert_eq(js_series_sample(&series, &sim, &e, &err), JS_OK);
-  cr_assert_eq(js_checkpoint_write(dir, &sim, &series, progress, 2, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(js_checkpoint_write(dir, &sim, list, 1, progress, 2, &err), JS_OK, "%s", err.msg);
   for (long s = 0; s < 1300; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK);
   double *a = state_by_id(&sim);
   long n_pairs = sim.nb.n_pairs;
@@ -89,10 +92,9 @@ Test(determinism, in_memory_checkpoint_restore_is_bit_identical) {
 
   char path[2 * JS_PATH_MAX];
   js_sim restored;
-  js_series series2 = {0};
   cr_assert_eq(js_checkpoint_newest(dir, path, sizeof path, &err), JS_OK, "%s", err.msg);
-  cr_assert_eq(js_checkpoint_read(path, &scene.cfg, &restored, &series2, progress, &err), JS_OK, "%s",
-               err.msg);
+  cr_assert_eq(js_checkpoint_read(path, &scene.cfg, JS_KEYS_PHYSICS, &restored, list2, 1, progress, &err),
+               JS_OK, "%s", err.msg);
   cr_expect_eq(restored.step, 1700);
   for (long s = 0; s < 1300; s++) cr_assert_eq(js_sim_step(&restored, &err), JS_OK);
   double *b = state_by_id(&restored);

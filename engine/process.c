@@ -1,0 +1,309 @@
+#include "process.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "jet.h"
+#include "keys.h"
+
+/* Stage end conditions on kinetic energy are checked every this many steps. */
+enum { CHECK_EVERY = 10 };
+
+const char *js_stage_name(js_stage stage) {
+  static const char *names[] = {"settle", "press", "hold", "fall", "jet", "done"};
+  return stage >= JS_STAGE_SETTLE && stage <= JS_STAGE_DONE ? names[stage] : "?";
+}
+
+enum { JET_COLS = 7 };
+static const char *const JET_NAMES[JET_COLS] = {"t",     "tip_z",      "L",         "v_jet",
+                                                "e_kin", "n_contacts", "jet_grains"};
+static const char *const JET_UNITS[JET_COLS] = {"s (after release)", "m", "m", "m/s", "J", "1", "1"};
+
+void js_process_jet_series_init(js_series *s) { js_series_init(s, "jet", JET_COLS, JET_NAMES, JET_UNITS); }
+
+static js_wall *find_wall(js_sim *sim, const char *name) {
+  for (int k = 0; k < sim->walls.n; k++)
+    if (!strcmp(sim->walls.w[k].name, name)) return &sim->walls.w[k];
+  return NULL;
+}
+
+static double kinetic_per_grain(const js_sim *sim) {
+  double e = 0.0;
+  for (int i = 0; i < sim->p.n; i++) e += 0.5 * sim->p.mass[i] * js_dot(sim->p.v[i], sim->p.v[i]);
+  return e / (sim->p.n > 0 ? sim->p.n : 1);
+}
+
+/* Highest grain centre within radius of the axis, or -inf. */
+static double top_near_axis(const js_sim *sim, double radius) {
+  double top = -HUGE_VAL, r2 = radius * radius;
+  for (int i = 0; i < sim->p.n; i++)
+    if (sim->p.x[i][0] * sim->p.x[i][0] + sim->p.x[i][1] * sim->p.x[i][1] <= r2)
+      top = fmax(top, sim->p.x[i][2]);
+  return top;
+}
+
+/* Gravity or a velocity kick changes the total energy by design: the guard's reference
+ * follows, and a gain counts as energy the scene supplied. */
+static void rebase_energy(js_sim *sim, double before) {
+  double after = js_sim_energy(sim).total;
+  sim->energy0 += after - before;
+  if (after > before) sim->available += after - before;
+}
+
+static void set_gravity(js_sim *sim, double g) {
+  double before = js_sim_energy(sim).total;
+  sim->gravity = g;
+  rebase_energy(sim, before);
+}
+
+/* Mean and largest delta / R of the grain-grain contacts. */
+static void overlap_stats(const js_sim *sim, double *mean, double *max) {
+  const js_particles *p = &sim->p;
+  double sum = 0, top = 0;
+  long n = 0;
+  for (int i = 0; i < p->n; i++)
+    for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
+      int j = sim->nb.partner[k];
+      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
+      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta <= 0) continue;
+      double ov = delta / fmin(p->radius[i], p->radius[j]);
+      sum += ov, top = fmax(top, ov), n++;
+    }
+  *mean = n ? sum / n : 0.0;
+  *max = top;
+}
+
+void js_process_release(js_sim *sim) {
+  js_process_state *ps = &sim->proc;
+  js_wall *ball = find_wall(sim, "ball");
+  const js_config *cfg = &sim->cfg;
+  ps->ball_load_release = ball ? ball->force[2] : 0.0;
+  overlap_stats(sim, &ps->overlap_mean_release, &ps->overlap_max_release);
+  ps->z_meniscus = top_near_axis(sim, 1.5 * cfg->grain.diameter);
+  if (ball) {
+    ball->active = false;
+    ball->n_cand = 0;
+    ball->force[0] = ball->force[1] = ball->force[2] = 0.0;
+  }
+  double before = js_sim_energy(sim).total;
+  ps->v0 = sqrt(2.0 * cfg->gravity * cfg->process.height);
+  for (int i = 0; i < sim->p.n; i++) sim->p.v[i][2] -= ps->v0;
+  sim->gravity = cfg->gravity;
+  rebase_energy(sim, before);
+  ps->release_time = js_sim_time(sim);
+  ps->stage = JS_STAGE_JET;
+  ps->stage_start = ps->release_time;
+  ps->v_jet_max = 0.0;
+  ps->t_v_jet_max = 0.0;
+}
+
+static js_status jet_sample(js_runner *r, js_error *err) {
+  js_sim *sim = &r->sim;
+  js_process_state *ps = &sim->proc;
+  const js_config *cfg = &sim->cfg;
+  double D = cfg->grain.diameter;
+  js_jet_tip tip;
+  js_status st =
+      js_jet_find_tip(&sim->p, ps->z_meniscus, cfg->process.dbscan_eps * D, cfg->process.dbscan_min_pts,
+                      cfg->process.axis_radius * 0.5 * cfg->tube.diameter, &tip, err);
+  if (st != JS_OK) return st;
+  double t = js_sim_time(sim) - ps->release_time, L = tip.tip_z - ps->z_meniscus;
+  double v_jet = t > 0 ? L / t : 0.0;
+  if (t > 0 && t <= cfg->process.jet_window * (1 + 1e-9) && v_jet > ps->v_jet_max)
+    ps->v_jet_max = v_jet, ps->t_v_jet_max = t;
+  double row[JET_COLS] = {t,
+                          tip.tip_z,
+                          L,
+                          v_jet,
+                          kinetic_per_grain(sim) * sim->p.n,
+                          (double)sim->stats.n_contacts,
+                          (double)tip.jet_grains};
+  return js_series_append(&r->jet, row, err);
+}
+
+/* Starts the press: the ball above the settled surface, coming down. */
+static js_status start_press(js_runner *r, js_error *err) {
+  js_sim *sim = &r->sim;
+  const js_config *cfg = &sim->cfg;
+  js_process_state *ps = &sim->proc;
+  double D = cfg->grain.diameter;
+  ps->z_surface = top_near_axis(sim, cfg->process.axis_radius * 0.5 * cfg->tube.diameter) + 0.5 * D;
+  ps->pile_weight = 0;
+  for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * cfg->gravity;
+  js_wall *ball = find_wall(sim, "ball");
+  ball->origin[0] = ball->origin[1] = 0.0;
+  ball->origin[2] = ps->z_surface + cfg->process.press_gap * D + ball->radius;
+  ball->velocity[2] = -cfg->process.press_speed;
+  ball->active = true;
+  return js_sim_rebuild(sim, err); /* the ball appeared: new wall lists */
+}
+
+static bool press_done(js_sim *sim) {
+  const js_config *cfg = &sim->cfg;
+  js_process_state *ps = &sim->proc;
+  js_wall *ball = find_wall(sim, "ball");
+  double load = ball->force[2];
+  if (isnan(ps->full_load_z) && load >= ps->pile_weight) ps->full_load_z = ball->origin[2];
+  if (cfg->process.press_mode == JS_PRESS_FORCE) return load >= cfg->process.press_force * ps->pile_weight;
+  return !isnan(ps->full_load_z) &&
+         ball->origin[2] <= ps->full_load_z - cfg->process.press_depth * cfg->grain.diameter;
+}
+
+static double fall_duration(const js_config *cfg) {
+  if (cfg->process.fall_mode == JS_FALL_SKIP || cfg->process.height <= 0) return 0.0;
+  double full = sqrt(2.0 * cfg->process.height / cfg->gravity);
+  return cfg->process.fall_mode == JS_FALL_SHORT ? cfg->process.fall_fraction * full : full;
+}
+
+/* Moves to the next stage at the current step; checkpoints the end of the last one. */
+static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
+  js_sim *sim = &r->sim;
+  js_process_state *ps = &sim->proc;
+  js_status st = JS_OK;
+  if (!r->opt->quiet)
+    fprintf(stderr, "jetsim: %s ended at t = %.6g s (step %ld)\n", js_stage_name((js_stage)ps->stage),
+            js_sim_time(sim), sim->step);
+  ps->stage = next;
+  ps->stage_start = js_sim_time(sim);
+  r->stage_name = js_stage_name(next);
+  if (next == JS_STAGE_PRESS) st = start_press(r, err);
+  if (next == JS_STAGE_HOLD) find_wall(sim, "ball")->velocity[2] = 0.0;
+  if (next == JS_STAGE_FALL) set_gravity(sim, 0.0);
+  if (next == JS_STAGE_JET) {
+    js_process_release(sim);
+    st = js_sim_rebuild(sim, err);
+    if (st == JS_OK) st = jet_sample(r, err);
+  }
+  if (st == JS_OK && next != JS_STAGE_DONE) st = js_runner_checkpoint(r, err);
+  return st;
+}
+
+/* FNV-1a, for the cache file name of a preparation fingerprint. */
+static unsigned long long fnv1a(const char *s) {
+  unsigned long long h = 1469598103934665603ULL;
+  for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211ULL;
+  return h;
+}
+
+static js_status cache_path(const js_config *cfg, char *path, size_t len, js_error *err) {
+  char *fp = js_config_text(cfg, JS_KEYS_PREPARATION);
+  if (!fp) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  snprintf(path, len, "%s/prepared-%016llx.h5", cfg->process.cache_dir, fnv1a(fp));
+  free(fp);
+  return JS_OK;
+}
+
+typedef struct {
+  const js_process_state *ps;
+} jet_summary;
+
+static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
+  const js_process_state *ps = ((const jet_summary *)ctx)->ps;
+  struct {
+    const char *name;
+    double v;
+  } a[] = {{"v_jet_early", ps->v_jet_max},
+           {"t_v_jet_early", ps->t_v_jet_max},
+           {"v0", ps->v0},
+           {"z_surface", ps->z_surface},
+           {"z_meniscus", ps->z_meniscus},
+           {"pile_weight", ps->pile_weight},
+           {"ball_load_release", ps->ball_load_release},
+           {"overlap_mean_release", ps->overlap_mean_release},
+           {"overlap_max_release", ps->overlap_max_release},
+           {"release_time", ps->release_time},
+           {"press_full_load_z", ps->full_load_z}};
+  js_status st = JS_OK;
+  for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
+    st = js_h5_attr_double(f, a[k].name, a[k].v, err);
+  return st;
+}
+
+js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
+                         js_error *err) {
+  const js_config *cfg = &scene->cfg;
+  if (!cfg->tube.enabled || !cfg->ball.enabled)
+    return js_error_set(err, JS_ERR_INPUT, "%s: process.enabled needs tube.enabled and ball.enabled",
+                        scene->path);
+  char cache[2 * JS_PATH_MAX] = "";
+  bool cached = false;
+  js_status st = JS_OK;
+  if (cfg->process.cache_dir[0] && !opt->resume) {
+    st = cache_path(cfg, cache, sizeof cache, err);
+    cached = st == JS_OK && access(cache, R_OK) == 0;
+  }
+  if (st != JS_OK) return st;
+  js_runner r;
+  st = js_runner_open(&r, scene, opt, cached ? cache : NULL, err);
+  js_sim *sim = &r.sim;
+  js_process_state *ps = &sim->proc;
+  if (st == JS_OK && !opt->resume && !cached) {
+    find_wall(sim, "ball")->active = false; /* the ball exists from the press on */
+    ps->stage = JS_STAGE_SETTLE;
+  }
+  r.stage_name = js_stage_name((js_stage)ps->stage);
+  const js_process_config *pc = &cfg->process;
+  double m_g_d = cfg->gravity * cfg->grain.diameter * 4.0 / 3.0 * M_PI * pow(0.5 * cfg->grain.diameter, 3) *
+                 cfg->grain.density;
+  long every_jet = (long)fmax(1.0, round(pc->jet_interval / sim->dt));
+  while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r.interrupted) {
+    js_stage stage = (js_stage)ps->stage;
+    double t_stage = js_sim_time(sim) - ps->stage_start;
+    if (stage == JS_STAGE_SETTLE || stage == JS_STAGE_HOLD) {
+      if (sim->step % CHECK_EVERY == 0 && t_stage >= pc->settle_min_time &&
+          kinetic_per_grain(sim) < pc->settle_ke * m_g_d) {
+        st = next_stage(&r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
+        if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0])
+          st = js_checkpoint_write_path(cache, sim, r.all, 1, r.progress, err);
+        continue;
+      }
+      if (t_stage > pc->settle_max_time)
+        st = js_error_set(
+            err, JS_ERR_NUMERIC,
+            "%s did not come to rest within settle.max_time = %g s (kinetic energy per grain %.3g "
+            "x m g D, threshold %g)",
+            js_stage_name(stage), pc->settle_max_time, kinetic_per_grain(sim) / m_g_d, pc->settle_ke);
+    } else if (stage == JS_STAGE_PRESS) {
+      if (press_done(sim)) {
+        st = next_stage(&r, JS_STAGE_HOLD, err);
+        continue;
+      }
+      if (t_stage > pc->press_max_time)
+        st = js_error_set(err, JS_ERR_NUMERIC,
+                          "press not done within press.max_time = %g s (ball load %.3g pile weights)",
+                          pc->press_max_time, find_wall(sim, "ball")->force[2] / ps->pile_weight);
+    } else if (stage == JS_STAGE_FALL) {
+      if (t_stage >= fall_duration(cfg) - 0.5 * sim->dt) {
+        st = next_stage(&r, JS_STAGE_JET, err);
+        continue;
+      }
+    } else if (stage == JS_STAGE_JET) {
+      long since = lround(t_stage / sim->dt);
+      if (since > 0 && since % every_jet == 0) st = jet_sample(&r, err);
+      if (st == JS_OK && t_stage >= pc->jet_time - 0.5 * sim->dt) {
+        st = next_stage(&r, JS_STAGE_DONE, err);
+        continue;
+      }
+    }
+    if (st == JS_OK) st = js_runner_step(&r, err);
+  }
+  summary->steps = sim->step;
+  summary->t_end = js_sim_time(sim);
+  summary->n_grains = sim->p.n;
+  summary->interrupted = r.interrupted;
+  summary->v_jet_early = ps->v_jet_max;
+  summary->t_v_jet_early = ps->t_v_jet_max;
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  summary->wall_s = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec - r.t0;
+  summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
+  jet_summary js = {ps};
+  if (st == JS_OK && !r.interrupted) st = js_runner_finish(&r, write_summary, &js, err);
+  js_runner_close(&r);
+  return st;
+}

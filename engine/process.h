@@ -1,0 +1,39 @@
+#pragma once
+/* The paper's process (Section 2.2; shared/PHYSICS.md) in one run:
+ *   fill    grains on a seeded lattice in the tube (init.*), at rest
+ *   settle  gravity until kinetic energy per grain < settle.ke_per_grain x m g D
+ *   press   the ball comes down at press.speed; ends press.depth grain diameters after its
+ *           load first reaches the pile's weight (depth mode) or at press.force pile weights
+ *   hold    the ball stays; settle again
+ *   fall    the falling frame: no gravity, for sqrt(2H/g) (fall.mode full|short|skip)
+ *   release at one instant: the ball is removed, every grain gets -sqrt(2 g H) along z (the
+ *           tube stops), gravity returns
+ *   jet     jet.time after release, measuring the tip (DBSCAN), L, V_jet = L/t, E_k
+ * Each stage ends with a checkpoint. Keys each stage depends on: fill: init.*, tube.*, grain
+ * size; settle: every grain, wall and contact key, gravity.g, numerics.*, settle.*; press and
+ * hold: the same and ball.*, press.*; fall: process.height, fall.*; jet: jet.*. The state after
+ * hold depends on JS_KEYS_PREPARATION (keys.h) and is reused from process.cache_dir. */
+
+#include "error.h"
+#include "run.h"
+#include "series.h"
+
+typedef enum {
+  JS_STAGE_SETTLE = 0,
+  JS_STAGE_PRESS = 1,
+  JS_STAGE_HOLD = 2,
+  JS_STAGE_FALL = 3,
+  JS_STAGE_JET = 4,
+  JS_STAGE_DONE = 5,
+} js_stage;
+
+const char *js_stage_name(js_stage stage);
+
+/* The jet's table: t after release, tip height, L, V_jet, E_k, contacts, grains in the jet. */
+void js_process_jet_series_init(js_series *s);
+
+/* The release: ball removed, -V_0 along z for every grain, gravity back. Exposed for tests. */
+void js_process_release(js_sim *sim);
+
+js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
+                         js_error *err);
