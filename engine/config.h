@@ -9,7 +9,7 @@ enum { JS_PATH_MAX = 1024, JS_SCENE_TEXT_MAX = 1 << 20 };
 typedef enum { JS_COHESION_SJKR2 = 0, JS_COHESION_SJKR = 1 } js_cohesion_model;
 typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1 } js_init_mode;
 typedef enum { JS_DAMPING_PREDICTED = 0, JS_DAMPING_HALF = 1 } js_damping_velocity;
-typedef enum { JS_PRESS_DEPTH = 0, JS_PRESS_FORCE = 1 } js_press_mode;
+typedef enum { JS_PRESS_CONTACT = 0, JS_PRESS_DEPTH = 1, JS_PRESS_FORCE = 2 } js_press_mode;
 typedef enum { JS_FALL_FULL = 0, JS_FALL_SHORT = 1, JS_FALL_SKIP = 2 } js_fall_mode;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
@@ -110,7 +110,8 @@ typedef struct {
   js_press_mode press_mode;
   double press_speed;    /* m/s */
   double press_gap;      /* ball bottom above the surface at the start, in grain diameters */
-  double press_depth;    /* depth mode: beyond the first full load, in grain diameters */
+  double press_depth;     /* depth mode: ball bottom below the settled surface, in ball radii, */
+  double press_beyond;    /* plus this many grain diameters */
   double press_force;    /* force mode: ball load, in pile weights */
   double press_max_time; /* s, reaching it is an error */
   js_fall_mode fall_mode;

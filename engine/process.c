@@ -150,8 +150,23 @@ static bool press_done(js_sim *sim) {
   double load = ball->force[2];
   if (isnan(ps->full_load_z) && load >= ps->pile_weight) ps->full_load_z = ball->origin[2];
   if (cfg->process.press_mode == JS_PRESS_FORCE) return load >= cfg->process.press_force * ps->pile_weight;
-  return !isnan(ps->full_load_z) &&
-         ball->origin[2] <= ps->full_load_z - cfg->process.press_depth * cfg->grain.diameter;
+  double beyond = cfg->process.press_beyond * cfg->grain.diameter;
+  if (cfg->process.press_mode == JS_PRESS_DEPTH)
+    return ball->origin[2] - ball->radius <= ps->z_surface - cfg->process.press_depth * ball->radius - beyond;
+  /* contact: the first time the ball touches a grain of the outer ring (at the tube wall), the grains
+   * fill its lower hemisphere out to the wall; then press.beyond further */
+  if (isnan(ps->full_contact_z)) {
+    double r_wall = 0.5 * cfg->tube.diameter - 0.75 * cfg->grain.diameter; /* the outer ring */
+    for (int c = 0; c < ball->n_cand; c++) {
+      int i = ball->cand[c];
+      double gap, n[3], r2 = sim->p.x[i][0] * sim->p.x[i][0] + sim->p.x[i][1] * sim->p.x[i][1];
+      if (r2 >= r_wall * r_wall && js_wall_gap(ball, sim->p.x[i], sim->p.radius[i], &gap, n) && gap < 0) {
+        ps->full_contact_z = ball->origin[2];
+        break;
+      }
+    }
+  }
+  return !isnan(ps->full_contact_z) && ball->origin[2] <= ps->full_contact_z - beyond;
 }
 
 static double fall_duration(const js_config *cfg) {
@@ -217,7 +232,8 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"overlap_mean_release", ps->overlap_mean_release},
            {"overlap_max_release", ps->overlap_max_release},
            {"release_time", ps->release_time},
-           {"press_full_load_z", ps->full_load_z}};
+           {"press_full_load_z", ps->full_load_z},
+           {"press_full_contact_z", ps->full_contact_z}};
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
     st = js_h5_attr_double(f, a[k].name, a[k].v, err);

@@ -17,6 +17,7 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   sim->dt = sim->d.dt;
   sim->gravity = cfg->gravity;
   sim->proc.full_load_z = NAN;
+  sim->proc.full_contact_z = NAN;
   sim->skin = cfg->numerics.skin * 2 * sim->d.r_max;
   js_walls_from_config(&sim->walls, cfg);
   st = js_particles_alloc(&sim->p, n, err);

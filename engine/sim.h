@@ -24,6 +24,7 @@ typedef struct {
   double z_surface;         /* m, settled free surface on the axis (top of the grains) */
   double pile_weight;       /* N */
   double full_load_z;       /* m, ball centre when its load first reached the pile weight; NaN before */
+  double full_contact_z;    /* m, ball centre at the first full contact (press.mode contact); NaN before */
   double release_time;      /* s */
   double z_meniscus;        /* m, grain-centre height on the axis at release: the reference of L */
   double ball_load_release; /* N, load on the ball just before release */
