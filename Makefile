@@ -16,7 +16,7 @@ TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
 .PHONY: all deps test test-unit asan validate bench demo format format-check clean help
 
-all: $(BIN)/jetsim
+all: $(BIN)/jetsim $(BIN)/jetplot
 
 help:
 	@echo "make            build bin/jetsim"
@@ -41,19 +41,26 @@ $(BIN)/jetsim: $(BUILD)/engine/main.o $(BUILD)/libjetsim.a
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+$(BIN)/jetplot: $(BUILD)/engine/tools/jetplot.o $(BUILD)/libjetsim.a
+	@mkdir -p $(BIN)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/engine/tools/%.o: override CFLAGS += -Iengine
+
 $(BUILD)/tests/%.o: override CFLAGS += -Iengine -Itests
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
 
 test-unit: $(BIN)/jetsim $(BUILD)/unit_tests
-	JETSIM=$(abspath $(BIN)/jetsim) LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
+	JETSIM=$(abspath $(BIN)/jetsim) JETSIM_SANITIZED=$(JETSIM_SANITIZED) \
+	  LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
 	  $(BUILD)/unit_tests --jobs 2
 
 # The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer.
 asan:
 	$(MAKE) BUILD=build-asan BIN=build-asan/bin \
 	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
-	  LDFLAGS="-fsanitize=address,undefined" test-unit
+	  LDFLAGS="-fsanitize=address,undefined" JETSIM_SANITIZED=1 test-unit
 
 VALIDATE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/validate/test_*.c)) $(BUILD)/tests/helpers.o
 $(BUILD)/validate_tests: $(VALIDATE_OBJ) $(BUILD)/libjetsim.a
@@ -82,10 +89,10 @@ demo: deps $(BIN)/jetsim
 	bash tests/demo.sh $(BIN)/jetsim
 
 format:
-	clang-format -i engine/*.c engine/*.h tests/*.c tests/*.h
+	clang-format -i engine/*.c engine/*.h engine/tools/*.c tests/*.c tests/*.h tests/*/*.c
 
 format-check:
-	@clang-format --dry-run --Werror engine/*.c engine/*.h tests/*.c tests/*.h && echo "format: ok"
+	@clang-format --dry-run --Werror engine/*.c engine/*.h engine/tools/*.c tests/*.c tests/*.h tests/*/*.c && echo "format: ok"
 
 clean:
 	rm -rf build build-asan bin

@@ -110,8 +110,8 @@ typedef struct {
   js_press_mode press_mode;
   double press_speed;    /* m/s */
   double press_gap;      /* ball bottom above the surface at the start, in grain diameters */
-  double press_depth;     /* depth mode: ball bottom below the settled surface, in ball radii, */
-  double press_beyond;    /* plus this many grain diameters */
+  double press_depth;    /* depth mode: ball bottom below the settled surface, in ball radii, */
+  double press_beyond;   /* plus this many grain diameters */
   double press_force;    /* force mode: ball load, in pile weights */
   double press_max_time; /* s, reaching it is an error */
   js_fall_mode fall_mode;
@@ -119,6 +119,7 @@ typedef struct {
   double jet_time;      /* s after release */
   double jet_interval;  /* s between jet samples */
   double jet_window;    /* s, the early stage for the maximum of V_jet */
+  double jet_snapshots; /* s between particle snapshots after release; 0 = none */
   double dbscan_eps;    /* in grain diameters */
   int dbscan_min_pts;
   double axis_radius;          /* tip search: within this fraction of the tube radius of the axis */

@@ -158,7 +158,8 @@ static const js_key KEYS[] = {
      "shortest settle"},
     {"settle.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.settle_max_time),
      "a settle still moving after this is an error (exit 3)"},
-    {"press.mode", NULL, JS_KEY_ENUM, "-", "contact", 0, 0, 0, 0, "contact|depth|force", OFF(process.press_mode),
+    {"press.mode", NULL, JS_KEY_ENUM, "-", "contact", 0, 0, 0, 0, "contact|depth|force",
+     OFF(process.press_mode),
      "contact: press.beyond D past the first full contact (the ball touching grains at the wall); "
      "depth: ball bottom press.depth R_m + press.beyond D below the settled surface; "
      "force: ball load press.force pile weights"},
@@ -184,6 +185,8 @@ static const js_key KEYS[] = {
      "time between jet samples (tip, L, V_jet, E_k)"},
     {"jet.window", NULL, JS_KEY_DOUBLE, "s", "10e-3", 0, INF, 1, 1, NULL, OFF(process.jet_window),
      "early stage: the early jet velocity is the maximum of V_jet for t <= window"},
+    {"jet.snapshot_interval", NULL, JS_KEY_DOUBLE, "s", "0", 0, INF, 0, 1, NULL, OFF(process.jet_snapshots),
+     "particle snapshots (snapshots/, run.xdmf) every this long after release, for pictures; 0 = none"},
     {"jet.eps", NULL, JS_KEY_DOUBLE, "D", "1.5", 0, INF, 1, 1, NULL, OFF(process.dbscan_eps),
      "DBSCAN neighbourhood radius, in grain diameters"},
     {"jet.min_pts", NULL, JS_KEY_INT, "1", "5", 1, 1000, 0, 0, NULL, OFF(process.dbscan_min_pts),

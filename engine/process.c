@@ -126,6 +126,17 @@ static js_status jet_sample(js_runner *r, js_error *err) {
   return js_series_append(&r->jet, row, err);
 }
 
+/* A particle snapshot in the jet stage (at release too): snapshots/ and run.xdmf. */
+static js_status jet_snapshot(js_runner *r, js_error *err) {
+  js_run_progress *pr = r->progress;
+  if (pr->n_snapshots >= (int)(sizeof pr->snapshot_times / sizeof(double)))
+    return js_error_set(err, JS_ERR_INPUT, "jet.snapshot_interval: too many snapshots");
+  pr->snapshot_times[pr->n_snapshots] = js_sim_time(&r->sim);
+  js_status st = js_output_snapshot(r->opt->out_dir, &r->sim, pr->n_snapshots, pr->snapshot_times, err);
+  pr->n_snapshots++;
+  return st;
+}
+
 /* Starts the press: the ball above the settled surface, coming down. */
 static js_status start_press(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
@@ -175,6 +186,12 @@ static double fall_duration(const js_config *cfg) {
   return cfg->process.fall_mode == JS_FALL_SHORT ? cfg->process.fall_fraction * full : full;
 }
 
+/* m g D of a grain of the mean diameter: the unit of the settle threshold. */
+static double mgd(const js_config *cfg) {
+  double r = 0.5 * cfg->grain.diameter;
+  return cfg->gravity * cfg->grain.diameter * 4.0 / 3.0 * M_PI * r * r * r * cfg->grain.density;
+}
+
 /* Moves to the next stage at the current step; checkpoints the end of the last one. */
 static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
@@ -183,8 +200,15 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   if (!r->opt->quiet)
     fprintf(stderr, "jetsim: %s ended at t = %.6g s (step %ld)\n", js_stage_name((js_stage)ps->stage),
             js_sim_time(sim), sim->step);
+  js_stage done = (js_stage)ps->stage;
+  double t = js_sim_time(sim), ke = kinetic_per_grain(sim) / mgd(&sim->cfg);
+  js_wall *ball = find_wall(sim, "ball");
+  if (done == JS_STAGE_SETTLE) ps->settle_end_t = t, ps->settle_end_ke = ke;
+  if (done == JS_STAGE_PRESS)
+    ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
+  if (done == JS_STAGE_HOLD) ps->hold_end_t = t, ps->hold_end_ke = ke;
   ps->stage = next;
-  ps->stage_start = js_sim_time(sim);
+  ps->stage_start = t;
   r->stage_name = js_stage_name(next);
   if (next == JS_STAGE_PRESS) st = start_press(r, err);
   if (next == JS_STAGE_HOLD) find_wall(sim, "ball")->velocity[2] = 0.0;
@@ -193,6 +217,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
     js_process_release(sim);
     st = js_sim_rebuild(sim, err);
     if (st == JS_OK) st = jet_sample(r, err);
+    if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
   }
   if (st == JS_OK && next != JS_STAGE_DONE) st = js_runner_checkpoint(r, err);
   return st;
@@ -233,7 +258,14 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"overlap_max_release", ps->overlap_max_release},
            {"release_time", ps->release_time},
            {"press_full_load_z", ps->full_load_z},
-           {"press_full_contact_z", ps->full_contact_z}};
+           {"press_full_contact_z", ps->full_contact_z},
+           {"settle_end_t", ps->settle_end_t},
+           {"settle_end_ke", ps->settle_end_ke},
+           {"press_end_t", ps->press_end_t},
+           {"press_end_z", ps->press_end_z},
+           {"press_end_load", ps->press_end_load},
+           {"hold_end_t", ps->hold_end_t},
+           {"hold_end_ke", ps->hold_end_ke}};
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
     st = js_h5_attr_double(f, a[k].name, a[k].v, err);
@@ -264,9 +296,9 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   }
   r.stage_name = js_stage_name((js_stage)ps->stage);
   const js_process_config *pc = &cfg->process;
-  double m_g_d = cfg->gravity * cfg->grain.diameter * 4.0 / 3.0 * M_PI * pow(0.5 * cfg->grain.diameter, 3) *
-                 cfg->grain.density;
+  double m_g_d = mgd(cfg);
   long every_jet = (long)fmax(1.0, round(pc->jet_interval / sim->dt));
+  long every_jet_snap = pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / sim->dt)) : 0;
   while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r.interrupted) {
     js_stage stage = (js_stage)ps->stage;
     double t_stage = js_sim_time(sim) - ps->stage_start;
@@ -301,6 +333,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     } else if (stage == JS_STAGE_JET) {
       long since = lround(t_stage / sim->dt);
       if (since > 0 && since % every_jet == 0) st = jet_sample(&r, err);
+      if (st == JS_OK && every_jet_snap > 0 && since % every_jet_snap == 0) st = jet_snapshot(&r, err);
       if (st == JS_OK && t_stage >= pc->jet_time - 0.5 * sim->dt) {
         st = next_stage(&r, JS_STAGE_DONE, err);
         continue;

@@ -30,7 +30,10 @@ typedef struct {
   double ball_load_release; /* N, load on the ball just before release */
   double overlap_mean_release, overlap_max_release; /* delta / R of grain contacts at release */
   double v0;                                        /* m/s, speed given at release */
-  double v_jet_max, t_v_jet_max; /* early maximum of V_jet so far, and its time after release */
+  double v_jet_max, t_v_jet_max;      /* early maximum of V_jet so far, and its time after release */
+  double settle_end_t, settle_end_ke; /* s; kinetic energy per grain / (m g D) at the end */
+  double press_end_t, press_end_z, press_end_load; /* s, m (ball centre), N */
+  double hold_end_t, hold_end_ke;
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

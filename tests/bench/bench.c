@@ -38,18 +38,18 @@ static void write_packing(const js_sim *sim, const char *csv, const char *data) 
   for (int i = 0; i < p->n; i++) zmax = fmax(zmax, p->x[i][2]);
   double rt = 0.5 * sim->cfg.tube.diameter + 1e-4;
   fprintf(d, "jetsim bench packing\n\n%d atoms\n1 atom types\n\n", p->n);
-  fprintf(d, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n", -rt, rt, -rt, rt,
-          sim->cfg.tube.bottom_z - 1e-4, zmax + 2e-3);
+  fprintf(d, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n", -rt, rt,
+          -rt, rt, sim->cfg.tube.bottom_z - 1e-4, zmax + 2e-3);
   for (int i = 0; i < p->n; i++) {
-    fprintf(c, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p->x[i][0], p->x[i][1], p->x[i][2],
-            p->v[i][0], p->v[i][1], p->v[i][2], p->w[i][0], p->w[i][1], p->w[i][2], p->radius[i]);
-    fprintf(d, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * p->radius[i], sim->cfg.grain.density, p->x[i][0],
-            p->x[i][1], p->x[i][2]);
+    fprintf(c, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p->x[i][0], p->x[i][1],
+            p->x[i][2], p->v[i][0], p->v[i][1], p->v[i][2], p->w[i][0], p->w[i][1], p->w[i][2], p->radius[i]);
+    fprintf(d, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * p->radius[i], sim->cfg.grain.density,
+            p->x[i][0], p->x[i][1], p->x[i][2]);
   }
   fprintf(d, "\nVelocities\n\n");
   for (int i = 0; i < p->n; i++)
-    fprintf(d, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, p->v[i][0], p->v[i][1], p->v[i][2], p->w[i][0],
-            p->w[i][1], p->w[i][2]);
+    fprintf(d, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, p->v[i][0], p->v[i][1], p->v[i][2],
+            p->w[i][0], p->w[i][1], p->w[i][2]);
   fclose(c);
   fclose(d);
 }
@@ -60,16 +60,17 @@ static void write_lammps_input(const js_sim *sim, const char *data, const char *
   const js_contact_pair *pp = &sim->d.pp_mean, *pw = &sim->d.pw_mean;
   double mu = sim->d.pp.mu_s;
   /* LAMMPS' damping coefficients are per effective mass: gamma / m* */
-  fprintf(f, "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\nunits si\n");
+  fprintf(f, "atom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel "
+             "yes\nunits si\n");
   fprintf(f, "read_data %s\n", data);
-  fprintf(f, "pair_style gran/hooke/history %.17g %.17g %.17g %.17g %.17g 1\npair_coeff * *\n", pp->kn, pp->kt,
-          pp->gamma_n / pp->m_star, pp->gamma_t / pp->m_star, mu);
+  fprintf(f, "pair_style gran/hooke/history %.17g %.17g %.17g %.17g %.17g 1\npair_coeff * *\n", pp->kn,
+          pp->kt, pp->gamma_n / pp->m_star, pp->gamma_t / pp->m_star, mu);
   fprintf(f, "neighbor %.17g bin\nneigh_modify delay 0 every 1 check yes\n", sim->skin);
   fprintf(f, "fix 1 all nve/sphere\nfix 2 all gravity %.17g vector 0 0 -1\n", sim->cfg.gravity);
-  fprintf(f, "fix 3 all wall/gran hooke/history %.17g %.17g %.17g %.17g %.17g 1 zcylinder %.17g\n", pw->kn, pw->kt,
-          pw->gamma_n / pw->m_star, pw->gamma_t / pw->m_star, mu, 0.5 * sim->cfg.tube.diameter);
-  fprintf(f, "fix 4 all wall/gran hooke/history %.17g %.17g %.17g %.17g %.17g 1 zplane %.17g NULL\n", pw->kn, pw->kt,
-          pw->gamma_n / pw->m_star, pw->gamma_t / pw->m_star, mu, sim->cfg.tube.bottom_z);
+  fprintf(f, "fix 3 all wall/gran hooke/history %.17g %.17g %.17g %.17g %.17g 1 zcylinder %.17g\n", pw->kn,
+          pw->kt, pw->gamma_n / pw->m_star, pw->gamma_t / pw->m_star, mu, 0.5 * sim->cfg.tube.diameter);
+  fprintf(f, "fix 4 all wall/gran hooke/history %.17g %.17g %.17g %.17g %.17g 1 zplane %.17g NULL\n", pw->kn,
+          pw->kt, pw->gamma_n / pw->m_star, pw->gamma_t / pw->m_star, mu, sim->cfg.tube.bottom_z);
   fprintf(f, "timestep %.17g\nthermo %ld\nrun %ld\n", sim->dt, steps, steps);
   fclose(f);
 }
@@ -83,9 +84,11 @@ static double run_lammps(const char *in, int ranks, const char *dir) {
   if (pid == 0) {
     FILE *o = freopen(log, "w", stdout);
     (void)o;
-    if (ranks == 1) execlp("lmp", "lmp", "-in", in, "-log", "none", "-nocite", (char *)NULL);
-    else execlp("mpirun", "mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "lmp", "-in", in, "-log", "none",
-                "-nocite", (char *)NULL);
+    if (ranks == 1)
+      execlp("lmp", "lmp", "-in", in, "-log", "none", "-nocite", (char *)NULL);
+    else
+      execlp("mpirun", "mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "lmp", "-in", in,
+             "-log", "none", "-nocite", (char *)NULL);
     _exit(127);
   }
   int status;
@@ -100,8 +103,8 @@ static double run_lammps(const char *in, int ranks, const char *dir) {
 }
 
 /* Times `steps` steps of the scene loaded from the packing CSV, with the given overrides. */
-static double run_jetsim(const char *scene_path, const char *csv, int threads, long steps, const char *const *extra,
-                         int n_extra, long *contacts) {
+static double run_jetsim(const char *scene_path, const char *csv, int threads, long steps,
+                         const char *const *extra, int n_extra, long *contacts) {
   const char *sets[16] = {"init.mode=file"};
   char file_set[1100];
   snprintf(file_set, sizeof file_set, "init.file=%s", csv);
@@ -162,8 +165,9 @@ int main(int argc, char **argv) {
     if (js_sim_step(&sim, &err) != JS_OK) die("preparation", &err);
   double zmax = 0;
   for (int i = 0; i < sim.p.n; i++) zmax = fmax(zmax, sim.p.x[i][2]);
-  printf("packing: %d grains, prepared in %ld steps (%.1f s), %ld contacts (%.2f per grain), top at %.2f mm\n",
-         sim.p.n, prep, now_s() - t0, sim.stats.n_contacts, 2.0 * sim.stats.n_contacts / sim.p.n, 1e3 * zmax);
+  printf(
+      "packing: %d grains, prepared in %ld steps (%.1f s), %ld contacts (%.2f per grain), top at %.2f mm\n",
+      sim.p.n, prep, now_s() - t0, sim.stats.n_contacts, 2.0 * sim.stats.n_contacts / sim.p.n, 1e3 * zmax);
   printf("dt = %.4g s (t_c/%.0f), skin = %.3g m, %ld steps per measurement, %d rounds\n", sim.dt,
          sim.d.t_contact / sim.dt, sim.skin, steps, rounds);
   write_packing(&sim, csv, data);
@@ -178,16 +182,17 @@ int main(int argc, char **argv) {
     l1[r] = run_lammps(in, 1, dir);
     j2[r] = run_jetsim(scene_path, csv, 2, steps, NULL, 0, NULL);
     l2[r] = run_lammps(in, 2, dir);
-    printf("round %d: jetsim 1t %.3f s, lmp 1 rank %.3f s, jetsim 2t %.3f s, lmp 2 ranks %.3f s\n", r + 1, j1[r],
-           l1[r], j2[r], l2[r]);
+    printf("round %d: jetsim 1t %.3f s, lmp 1 rank %.3f s, jetsim 2t %.3f s, lmp 2 ranks %.3f s\n", r + 1,
+           j1[r], l1[r], j2[r], l2[r]);
     fflush(stdout);
   }
   double ps = (double)n * (double)steps;
-  double mj1 = median(j1, rounds), mj2 = median(j2, rounds), ml1 = median(l1, rounds), ml2 = median(l2, rounds);
+  double mj1 = median(j1, rounds), mj2 = median(j2, rounds), ml1 = median(l1, rounds),
+         ml2 = median(l2, rounds);
   printf("\n| code | particle-steps/s | ratio |\n|---|---|---|\n");
   printf("| jetsim, 1 thread | %.3g | %.2f x LAMMPS 1 rank |\n", ps / mj1, ml1 / mj1);
-  printf("| jetsim, 2 threads | %.3g | %.2f x jetsim 1 thread, %.2f x LAMMPS 2 ranks |\n", ps / mj2, mj1 / mj2,
-         ml2 / mj2);
+  printf("| jetsim, 2 threads | %.3g | %.2f x jetsim 1 thread, %.2f x LAMMPS 2 ranks |\n", ps / mj2,
+         mj1 / mj2, ml2 / mj2);
   printf("| LAMMPS, 1 rank | %.3g | |\n", ml1 > 0 ? ps / ml1 : 0);
   printf("| LAMMPS, 2 ranks (mpirun) | %.3g | |\n", ml2 > 0 ? ps / ml2 : 0);
 
@@ -213,7 +218,8 @@ int main(int argc, char **argv) {
   double base = 0;
   for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
     double t[16];
-    for (int r = 0; r < rounds && r < 16; r++) t[r] = run_jetsim(scene_path, csv, 1, steps, rows[k].sets, rows[k].n, NULL);
+    for (int r = 0; r < rounds && r < 16; r++)
+      t[r] = run_jetsim(scene_path, csv, 1, steps, rows[k].sets, rows[k].n, NULL);
     double m = median(t, rounds);
     if (k == 0) base = m;
     printf("| %s | %.3g | %.2f |\n", rows[k].name, ps / m, m / base);

@@ -60,8 +60,9 @@ static measured run_liggghts(bool plane, double e, double dt, long steps, double
     fprintf(f, "set atom 2 diameter %.17g density 2500 vx %.17g\n", 2 * R, -V0 / 2);
     fprintf(f, "variable d equal %.17g-(x[2]-x[1])\nvariable v equal vx[2]-vx[1]\n", 2 * R);
   }
-  fprintf(f, "variable t equal time\nfix out all print 1 \"${t} ${d} ${v}\" file %s/out.txt screen no\nrun %ld\n",
-          dir, steps);
+  fprintf(
+      f, "variable t equal time\nfix out all print 1 \"${t} ${d} ${v}\" file %s/out.txt screen no\nrun %ld\n",
+      dir, steps);
   fclose(f);
   char msg[8192];
   char *argv[] = {"/usr/bin/liggghts", "-in", path, "-log", "none", "-screen", "none", NULL};
@@ -73,8 +74,10 @@ static measured run_liggghts(bool plane, double e, double dt, long steps, double
   double t, d, v, pt = 0, pd = -gap, t0 = -1, t1 = -1, v_last = 0;
   while (fgets(line, sizeof line, f)) {
     if (line[0] == '#' || sscanf(line, "%lf %lf %lf", &t, &d, &v) != 3) continue;
-    if (t0 < 0 && pd <= 0 && d > 0) t0 = pt + (t - pt) * (0 - pd) / (d - pd);
-    else if (t0 >= 0 && t1 < 0 && pd > 0 && d <= 0) t1 = pt + (t - pt) * pd / (pd - d);
+    if (t0 < 0 && pd <= 0 && d > 0)
+      t0 = pt + (t - pt) * (0 - pd) / (d - pd);
+    else if (t0 >= 0 && t1 < 0 && pd > 0 && d <= 0)
+      t1 = pt + (t - pt) * pd / (pd - d);
     pt = t, pd = d, v_last = v;
   }
   fclose(f);
@@ -131,14 +134,17 @@ static void compare(bool plane) {
       long steps = (long)(3 * tc / dt) + 100;
       measured lg = run_liggghts(plane, e, dt, steps, gap);
       measured ours = run_jetsim(plane, e, frac, false, gap, &dt, &tc);
-      cr_expect(fabs(ours_lg.ratio - lg.ratio) <= 1e-6 * lg.ratio && fabs(ours_lg.duration - lg.duration) <= 1e-6 * lg.duration,
+      cr_expect(fabs(ours_lg.ratio - lg.ratio) <= 1e-6 * lg.ratio &&
+                    fabs(ours_lg.duration - lg.duration) <= 1e-6 * lg.duration,
                 "%s e=%.1f dt=t_c/%.0f: jetsim in LIGGGHTS' scheme %.9f / %.9g s, LIGGGHTS %.9f / %.9g s",
                 name, e, 1 / frac, ours_lg.ratio, ours_lg.duration, lg.ratio, lg.duration);
       if (fine)
-        cr_expect(fabs(ours.ratio - lg.ratio) <= 0.01 * lg.ratio && fabs(ours.duration - lg.duration) <= 0.01 * lg.duration,
+        cr_expect(fabs(ours.ratio - lg.ratio) <= 0.01 * lg.ratio &&
+                      fabs(ours.duration - lg.duration) <= 0.01 * lg.duration,
                   "%s e=%.1f dt=t_c/200: jetsim %.6f / %.6g s, LIGGGHTS %.6f / %.6g s", name, e, ours.ratio,
                   ours.duration, lg.ratio, lg.duration);
-      cr_log_info("%s e=%.1f dt=t_c/%.0f: ratio-e: LIGGGHTS %+.3f %%, jetsim %+.3f %%; t_c: LIGGGHTS %+.3f %%, jetsim %+.3f %%",
+      cr_log_info("%s e=%.1f dt=t_c/%.0f: ratio-e: LIGGGHTS %+.3f %%, jetsim %+.3f %%; t_c: LIGGGHTS %+.3f "
+                  "%%, jetsim %+.3f %%",
                   name, e, 1 / frac, 100 * (lg.ratio - e) / e, 100 * (ours.ratio - e) / e,
                   100 * (lg.duration - tc) / tc, 100 * (ours.duration - tc) / tc);
     }

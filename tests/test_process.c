@@ -1,0 +1,253 @@
+/* The paper's process (engine/process.c), run through `jetsim run` on a small scene:
+ * - every stage's end condition, read back from run.h5;
+ * - the release: ball gone, -V_0 = -sqrt(2 g H) along z given exactly once, gravity back;
+ * - a run killed in each stage and resumed ends bit for bit as the uninterrupted run;
+ * - a prepared state from process.cache_dir gives the same result as preparing again;
+ * - the quick scene forms a jet (V_jet > 0, a cluster above the initial surface). */
+
+#include <criterion/criterion.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "checkpoint.h"
+#include "h5io.h"
+#include "helpers.h"
+#include "process.h"
+#include "scene.h"
+
+static const char *SCENE = "studies/scenes/test-process.scene";
+
+static double attr(const char *dir, const char *name) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  js_error err = {0};
+  hid_t f = js_h5_open(path, &err);
+  cr_assert(f >= 0, "%s", err.msg);
+  double v = NAN;
+  cr_assert_eq(js_h5_get_attr_double(f, name, &v, &err), JS_OK, "%s", err.msg);
+  H5Fclose(f);
+  return v;
+}
+
+/* A whole column of a run.h5 dataset (1-D or n x 3), malloc'd. */
+static double *column(const char *dir, const char *name, long *n, int cols) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  js_error err = {0};
+  hid_t f = js_h5_open(path, &err);
+  cr_assert(f >= 0);
+  *n = js_h5_rows(f, name);
+  cr_assert(*n > 0, "%s: no %s", path, name);
+  double *v = malloc((size_t)*n * cols * sizeof(double));
+  cr_assert_eq(js_h5_read_doubles(f, name, v, *n, cols, &err), JS_OK, "%s", err.msg);
+  H5Fclose(f);
+  return v;
+}
+
+static void run(const char *dir, const char *set1, const char *set2, char *msg, int len) {
+  char *argv[12] = {(char *)th_jetsim(), "run", (char *)SCENE, "--out", (char *)dir, "--quiet"};
+  int k = 6;
+  if (set1) argv[k++] = "--set", argv[k++] = (char *)set1;
+  if (set2) argv[k++] = "--set", argv[k++] = (char *)set2;
+  argv[k] = NULL;
+  cr_assert_eq(th_spawn(argv, msg, len), 0, "jetsim failed: %s", msg);
+}
+
+static char *fresh_dir(char *buf) {
+  strcpy(buf, "/tmp/jetsim-proc-XXXXXX");
+  cr_assert_not_null(mkdtemp(buf));
+  return buf;
+}
+
+TestSuite(process, .timeout = 600);
+
+Test(process, stage_end_conditions) {
+  char dir[64], msg[8192];
+  run(fresh_dir(dir), NULL, NULL, msg, sizeof msg);
+  js_scene scene;
+  js_error err = {0};
+  cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK);
+  const js_process_config *pc = &scene.cfg.process;
+  double D = scene.cfg.grain.diameter, dt = attr(dir, "dt");
+  /* settle and hold: at rest (kinetic energy per grain below the threshold), not before min_time */
+  cr_expect(attr(dir, "settle_end_ke") < pc->settle_ke && attr(dir, "settle_end_t") >= pc->settle_min_time);
+  cr_expect(attr(dir, "hold_end_ke") < pc->settle_ke);
+  cr_expect(attr(dir, "hold_end_t") - attr(dir, "press_end_t") >= pc->settle_min_time - dt);
+  /* press (contact mode): ended press.beyond D below the first full contact, within one step of travel */
+  double travel = pc->press_speed * dt;
+  double want = attr(dir, "press_full_contact_z") - pc->press_beyond * D;
+  cr_expect(fabs(attr(dir, "press_end_z") - want) <= travel * 1.001, "press ended at %.9g, expected %.9g",
+            attr(dir, "press_end_z"), want);
+  cr_expect(attr(dir, "press_end_load") > 0, "the ball must carry a load at the end of the press");
+  /* fall: fall.fraction of sqrt(2H/g), within a step */
+  double fall = pc->fall_fraction * sqrt(2 * pc->height / scene.cfg.gravity);
+  cr_expect(fabs(attr(dir, "release_time") - attr(dir, "hold_end_t") - fall) <= dt,
+            "fall lasted %.6g s, expected %.6g s", attr(dir, "release_time") - attr(dir, "hold_end_t"), fall);
+  /* jet: jet.time after release */
+  cr_expect(fabs(attr(dir, "t_end") - attr(dir, "release_time") - pc->jet_time) <= dt);
+  js_scene_free(&scene);
+}
+
+Test(process, force_mode_ends_at_the_set_load) {
+  char dir[64], msg[8192];
+  run(fresh_dir(dir), "press.mode=force", "press.force=50", msg, sizeof msg);
+  double load = attr(dir, "press_end_load"), w = attr(dir, "pile_weight");
+  cr_expect(load >= 50 * w, "load %.4g N, 50 W = %.4g N", load, 50 * w);
+}
+
+Test(process, release_gives_minus_v0_once) {
+  js_scene scene;
+  js_error err = {0};
+  cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK);
+  js_sim sim;
+  cr_assert_eq(js_sim_create(&sim, &scene.cfg, &err), JS_OK, "%s", err.msg);
+  for (int s = 0; s < 200; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK);
+  sim.gravity = 0.0; /* as in the falling frame */
+  js_wall *ball = NULL;
+  for (int k = 0; k < sim.walls.n; k++)
+    if (!strcmp(sim.walls.w[k].name, "ball")) ball = &sim.walls.w[k];
+  cr_assert_not_null(ball);
+  ball->active = true;
+  double *vz = malloc((size_t)sim.p.n * sizeof(double));
+  for (int i = 0; i < sim.p.n; i++) vz[i] = sim.p.v[i][2];
+  js_process_release(&sim);
+  double v0 = sqrt(2 * scene.cfg.gravity * scene.cfg.process.height);
+  cr_expect(!ball->active, "the ball must be gone");
+  cr_expect_eq(sim.gravity, scene.cfg.gravity, "gravity must be back");
+  cr_expect_eq(sim.proc.stage, JS_STAGE_JET);
+  cr_expect(fabs(sim.proc.v0 - v0) < 1e-15);
+  for (int i = 0; i < sim.p.n; i++) cr_expect_eq(sim.p.v[i][2], vz[i] - v0, "grain %d: not exactly -V_0", i);
+  free(vz);
+  js_sim_free(&sim);
+  js_scene_free(&scene);
+}
+
+Test(process, release_kick_appears_once_in_a_run) {
+  /* grains at rest before release: the jet's first E_k is (1/2) M V_0^2, within 1 % */
+  char dir[64], msg[8192];
+  run(fresh_dir(dir), NULL, NULL, msg, sizeof msg);
+  long n;
+  double *ek = column(dir, "jet/e_kin", &n, 1), *m_r = column(dir, "final/radius", &n, 1);
+  double mass = 0;
+  for (long i = 0; i < n; i++) mass += 4.0 / 3.0 * M_PI * pow(m_r[i], 3) * 2500;
+  double v0 = attr(dir, "v0");
+  cr_expect(fabs(ek[0] - 0.5 * mass * v0 * v0) <= 0.01 * 0.5 * mass * v0 * v0,
+            "E_k at release %.4g J, M V0^2/2 = %.4g J", ek[0], 0.5 * mass * v0 * v0);
+  free(ek), free(m_r);
+}
+
+/* The stage recorded in the newest checkpoint of dir, or -1. */
+static int newest_stage(const char *dir) {
+  char path[2048];
+  js_error err;
+  if (js_checkpoint_newest(dir, path, sizeof path, &err) != JS_OK) return -1;
+  hid_t f = js_h5_open(path, &err);
+  if (f < 0) return -1;
+  double state[JS_PROCESS_STATE_DOUBLES];
+  js_status st = js_h5_read_doubles(f, "process_state", state, JS_PROCESS_STATE_DOUBLES, 1, &err);
+  H5Fclose(f);
+  return st == JS_OK ? (int)state[0] : -1;
+}
+
+Test(process, kill_in_each_stage_and_resume_is_bit_identical) {
+  js_h5_quiet();
+  char ref[64], msg[8192];
+  run(fresh_dir(ref), "output.checkpoint_interval=2e-4", NULL, msg, sizeof msg);
+  long n, n_jet;
+  double *a = column(ref, "final/position", &n, 3), *aj = column(ref, "jet/tip_z", &n_jet, 1);
+  for (int stage = JS_STAGE_SETTLE; stage <= JS_STAGE_JET; stage++) {
+    char cut[64];
+    fresh_dir(cut);
+    const char *jetsim = th_jetsim();
+    pid_t pid = fork();
+    if (pid == 0) {
+      execl(jetsim, jetsim, "run", SCENE, "--out", cut, "--quiet", "--set", "output.checkpoint_interval=2e-4",
+            (char *)NULL);
+      _exit(127);
+    }
+    int seen = -1;
+    for (int i = 0; i < 120000 && seen < stage; i++) {
+      usleep(500);
+      seen = newest_stage(cut);
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, NULL, 0);
+    char run_h5[128];
+    snprintf(run_h5, sizeof run_h5, "%s/run.h5", cut);
+    if (access(run_h5, F_OK) == 0) continue; /* finished before the kill: nothing to resume */
+    cr_assert(seen >= stage, "no checkpoint of stage %s appeared", js_stage_name((js_stage)stage));
+    char *argv[] = {(char *)jetsim,
+                    "run",
+                    (char *)SCENE,
+                    "--resume",
+                    cut,
+                    "--quiet",
+                    "--set",
+                    "output.checkpoint_interval=2e-4",
+                    NULL};
+    cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "resume in %s failed: %s",
+                 js_stage_name((js_stage)stage), msg);
+    long n2, nj2;
+    double *b = column(cut, "final/position", &n2, 3), *bj = column(cut, "jet/tip_z", &nj2, 1);
+    cr_expect(n2 == n && memcmp(a, b, (size_t)n * 3 * sizeof(double)) == 0,
+              "killed in %s: final states differ", js_stage_name((js_stage)seen));
+    cr_expect(nj2 == n_jet && memcmp(aj, bj, (size_t)n_jet * sizeof(double)) == 0,
+              "killed in %s: jet series differ", js_stage_name((js_stage)seen));
+    free(b), free(bj);
+  }
+  free(a), free(aj);
+}
+
+Test(process, prepared_state_from_the_cache_gives_the_same_jet) {
+  char cache[64], one[64], two[64], msg[8192], set[128];
+  fresh_dir(cache);
+  snprintf(set, sizeof set, "process.cache_dir=%s", cache);
+  run(fresh_dir(one), set, NULL, msg, sizeof msg);
+  char *argv[] = {(char *)th_jetsim(), "run", (char *)SCENE, "--out", fresh_dir(two), "--set", set, NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "starting from the prepared state") != NULL, "the second run must use the cache: %s",
+            msg);
+  long n1, n2;
+  double *a = column(one, "final/position", &n1, 3), *b = column(two, "final/position", &n2, 3);
+  cr_expect(n1 == n2 && memcmp(a, b, (size_t)n1 * 3 * sizeof(double)) == 0,
+            "cached and prepared runs differ");
+  /* another height shares the preparation; another modulus does not */
+  char three[64];
+  char *argv3[] = {(char *)th_jetsim(), "run",   (char *)SCENE, "--out",
+                   fresh_dir(three),    "--set", set,           "--set",
+                   "H=10e-3",           NULL};
+  cr_assert_eq(th_spawn(argv3, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "starting from the prepared state") != NULL, "H does not change the preparation: %s",
+            msg);
+  free(a), free(b);
+}
+
+Test(process, quick_scene_forms_a_jet) {
+  const char *sanitized = getenv("JETSIM_SANITIZED");
+  if (sanitized && *sanitized) cr_skip_test("the quick scene takes minutes under the sanitizers");
+  char dir[64], msg[8192];
+  char *argv[] = {(char *)th_jetsim(),
+                  "run",
+                  "studies/scenes/quick.scene",
+                  "--out",
+                  fresh_dir(dir),
+                  "--quiet",
+                  "--threads",
+                  "2",
+                  NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  long n;
+  double v = attr(dir, "v_jet_early"), *grains = column(dir, "jet/jet_grains", &n, 1);
+  double most = 0;
+  for (long i = 0; i < n; i++) most = fmax(most, grains[i]);
+  cr_log_info("quick scene: early V_jet %.4g m/s at %.4g ms; up to %.0f grains in the jet", v,
+              1e3 * attr(dir, "t_v_jet_early"), most);
+  cr_expect(v > 0.0, "no jet: V_jet = %g", v);
+  cr_expect(most >= 10, "no cluster above the initial surface (%.0f grains)", most);
+  free(grains);
+}
