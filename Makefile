@@ -51,7 +51,7 @@ $(BUILD)/tests/%.o: override CFLAGS += -Iengine -Itests
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
 
-test-unit: $(BIN)/jetsim $(BUILD)/unit_tests
+test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BUILD)/unit_tests
 	JETSIM=$(abspath $(BIN)/jetsim) JETSIM_SANITIZED=$(JETSIM_SANITIZED) \
 	  LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
 	  $(BUILD)/unit_tests --jobs 2
@@ -85,8 +85,8 @@ BENCH_ROUNDS ?= 3
 bench: deps $(BUILD)/bench
 	$(BUILD)/bench studies/scenes/bench-tube.scene $(BENCH_STEPS) $(BENCH_ROUNDS)
 
-demo: deps $(BIN)/jetsim
-	bash tests/demo.sh $(BIN)/jetsim
+demo: deps $(BIN)/jetsim $(BIN)/jetplot
+	bash tests/demo.sh $(BIN)
 
 format:
 	clang-format -i engine/*.c engine/*.h engine/tools/*.c tests/*.c tests/*.h tests/*/*.c

@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# make demo: the engine on its default scene: derived quantities, a run, and what run.h5 holds.
+# make demo: the paper's whole process on the quick scene (fill, settle, press, hold,
+# release, jet), its early jet velocity, and pictures of the jet.
 # (The sweep runner, jetsweep, and its quick study come with a later issue.)
 set -euo pipefail
-jetsim=${1:-bin/jetsim}
-scene=studies/scenes/tube-packing.scene
+bin=${1:-bin}
+scene=studies/scenes/quick.scene
 out=results/demo
-echo "== jetsim info $scene"
-"$jetsim" info "$scene"
-echo "== jetsim run $scene --out $out --threads 2"
+echo "== jetsim info $scene (derived quantities)"
+"$bin/jetsim" info "$scene" | grep -E "kn_pp|m_star_pp|omega_n|t_contact |dt |n_grains"
+echo "== jetsim run $scene --out $out --threads 2 --set jet.snapshot_interval=5e-4"
 rm -rf "$out"
-"$jetsim" run "$scene" --out "$out" --threads 2
-echo "== what $out/run.h5 holds"
-h5ls -r "$out/run.h5"
-for a in kn_pp t_contact dt n_grains steps t_end wall_seconds status; do
-  printf '%-14s %s\n' "$a" "$(h5dump -a "/$a" "$out/run.h5" | awk '/\(0\)/{sub(/.*\(0\): */, ""); print}')"
+"$bin/jetsim" run "$scene" --out "$out" --threads 2 --set jet.snapshot_interval=5e-4
+echo "== the jet in $out/run.h5"
+for a in v_jet_early t_v_jet_early v0 ball_load_release pile_weight overlap_max_release wall_seconds; do
+  printf '%-22s %s\n' "$a" "$(h5dump -a "/$a" "$out/run.h5" | awk '/\(0\)/{sub(/.*\(0\): */, ""); print}')"
 done
+echo "== pictures"
+"$bin/jetplot" "$out"

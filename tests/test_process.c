@@ -239,8 +239,21 @@ Test(process, quick_scene_forms_a_jet) {
                   "--quiet",
                   "--threads",
                   "2",
+                  "--set",
+                  "jet.snapshot_interval=1e-3",
                   NULL};
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  /* and its pictures: jetplot (next to jetsim) draws them with gnuplot */
+  char jetplot[1024], png[1100];
+  snprintf(jetplot, sizeof jetplot, "%s", th_jetsim());
+  strcpy(strrchr(jetplot, '/') + 1, "jetplot");
+  char *plot_argv[] = {jetplot, dir, NULL};
+  cr_assert_eq(th_spawn(plot_argv, msg, sizeof msg), 0, "jetplot: %s", msg);
+  static const char *pngs[] = {"v_jet.png", "e_kin.png", "frame_000.png", "frame_003.png"};
+  for (int k = 0; k < 4; k++) {
+    snprintf(png, sizeof png, "%s/plots/%s", dir, pngs[k]);
+    cr_expect(access(png, R_OK) == 0, "jetplot did not write %s", png);
+  }
   long n;
   double v = attr(dir, "v_jet_early"), *grains = column(dir, "jet/jet_grains", &n, 1);
   double most = 0;
