@@ -1,6 +1,6 @@
 # jetsim (engine/) and, later, jetsweep (runner/). `make help` lists the targets.
 CC      := gcc
-PKGS    := hdf5 inih gsl
+PKGS    := hdf5 inih gsl sqlite3
 CFLAGS  ?= -O3 -g -fno-math-errno
 override CFLAGS += -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -fopenmp \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null) -I/usr/include/hdf5/serial
@@ -16,7 +16,7 @@ TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
 .PHONY: all deps test test-unit asan validate bench demo format format-check clean help
 
-all: $(BIN)/jetsim $(BIN)/jetplot
+all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
 help:
 	@echo "make            build bin/jetsim"
@@ -41,17 +41,35 @@ $(BIN)/jetsim: $(BUILD)/engine/main.o $(BUILD)/libjetsim.a
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+RUNNER_SRC := $(wildcard runner/*.c)
+RUNNER_OBJ := $(RUNNER_SRC:%.c=$(BUILD)/%.o)
+
+# results/schema.sql compiled in as a C string, so the database and its documentation agree
+$(BUILD)/schema_sql.h: results/schema.sql
+	@mkdir -p $(dir $@)
+	{ printf '#define SW_SCHEMA_SQL \\\n'; sed -e 's/\\/\\\\/g' -e 's/"/\\"/g' -e 's/^/  "/' -e 's/$$/\\n" \\/' $<; echo '  ""'; } > $@
+
+$(BUILD)/runner/%.o: override CFLAGS += -Iengine -I$(BUILD)
+$(BUILD)/runner/db.o: $(BUILD)/schema_sql.h
+
+$(BUILD)/librunner.a: $(filter-out $(BUILD)/runner/main.o,$(RUNNER_OBJ))
+	ar rcs $@ $^
+
+$(BIN)/jetsweep: $(BUILD)/runner/main.o $(BUILD)/librunner.a $(BUILD)/libjetsim.a
+	@mkdir -p $(BIN)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lsqlite3
+
 $(BIN)/jetplot: $(BUILD)/engine/tools/jetplot.o $(BUILD)/libjetsim.a
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/engine/tools/%.o: override CFLAGS += -Iengine
 
-$(BUILD)/tests/%.o: override CFLAGS += -Iengine -Itests
-$(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libjetsim.a
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
+$(BUILD)/tests/%.o: override CFLAGS += -Iengine -Irunner -Itests
+$(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/librunner.a $(BUILD)/libjetsim.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lsqlite3 -lcriterion
 
-test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BUILD)/unit_tests
+test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep $(BUILD)/unit_tests
 	JETSIM=$(abspath $(BIN)/jetsim) JETSIM_SANITIZED=$(JETSIM_SANITIZED) \
 	  LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
 	  $(BUILD)/unit_tests --jobs 2

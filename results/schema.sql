@@ -1,0 +1,61 @@
+-- jetsweep's results database (results/results.db), schema version 1 (PRAGMA user_version).
+-- Written only by jetsweep (one writer, WAL); engines never open it.
+
+CREATE TABLE studies (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE,
+  file TEXT NOT NULL,           -- the study file
+  scene TEXT NOT NULL,          -- the scene file it uses
+  created REAL NOT NULL         -- unix time
+);
+
+CREATE TABLE runs (
+  id TEXT PRIMARY KEY,          -- hash of the canonical point, the replicate and the scene's bytes
+  study_id INTEGER NOT NULL REFERENCES studies(id),
+  point TEXT NOT NULL,          -- canonical overrides, "key=value" lines, keys sorted
+  replicate INTEGER NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('pending', 'running', 'done', 'failed', 'interrupted')),
+  attempts INTEGER NOT NULL DEFAULT 0,
+  pid INTEGER, host TEXT, lease_start REAL,   -- the lease of a running run
+  started REAL, finished REAL, wall_s REAL, cpu_s REAL,
+  exit_code INTEGER,
+  failure TEXT CHECK (failure IS NULL OR failure IN ('input', 'numerical', 'io', 'crash', 'timeout', 'artifact')),
+  error TEXT,                   -- the engine's last stderr lines
+  artifact TEXT,                -- results/<study>/<run id>/run.h5
+  engine_version TEXT
+);
+CREATE INDEX runs_by_study ON runs(study_id, status);
+
+CREATE TABLE params (           -- every override of a run, typed for SQL
+  run_id TEXT NOT NULL REFERENCES runs(id),
+  key TEXT NOT NULL,
+  value_real REAL,              -- the number, or NULL for text
+  value_text TEXT NOT NULL,
+  PRIMARY KEY (run_id, key)
+);
+
+CREATE TABLE results (
+  run_id TEXT PRIMARY KEY REFERENCES runs(id),
+  v_jet_early REAL, t_v_jet_early REAL,   -- m/s, s after release
+  kn REAL, m_star REAL, omega_n REAL,     -- N/m, kg, 1/s (sqrt(k_n/m*))
+  n_grains INTEGER, steps INTEGER
+);
+
+CREATE TABLE fits (             -- V_jet = beta sqrt(k_n/m*) (+ intercept for 'linear')
+  study_id INTEGER NOT NULL REFERENCES studies(id),
+  kind TEXT NOT NULL CHECK (kind IN ('origin', 'linear')),
+  beta REAL, beta_se REAL, intercept REAL, intercept_se REAL, r2 REAL, n INTEGER,
+  fitted REAL NOT NULL,
+  PRIMARY KEY (study_id, kind)
+);
+
+-- one row per run: its study, status, parameters (as text) and V_jet
+CREATE VIEW run_view AS
+  SELECT s.name AS study, r.id AS run, r.status, r.replicate, r.point, r.attempts, r.failure,
+         x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, r.artifact
+  FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = r.id;
+
+-- one row per fit
+CREATE VIEW fit_view AS
+  SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, f.intercept_se, f.r2, f.n, f.fitted
+  FROM fits f JOIN studies s ON s.id = f.study_id;

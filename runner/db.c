@@ -1,0 +1,126 @@
+#include "db.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
+
+enum { SCHEMA_VERSION = 1 };
+
+js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
+  char *msg = NULL;
+  if (sqlite3_exec(db, sql, NULL, NULL, &msg) != SQLITE_OK) {
+    js_status st = js_error_set(err, JS_ERR_IO, "database: %s", msg ? msg : sqlite3_errmsg(db));
+    sqlite3_free(msg);
+    return st;
+  }
+  return JS_OK;
+}
+
+static int user_version(sqlite3 *db) {
+  sqlite3_stmt *s;
+  int v = -1;
+  if (sqlite3_prepare_v2(db, "PRAGMA user_version", -1, &s, NULL) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW)
+    v = sqlite3_column_int(s, 0);
+  sqlite3_finalize(s);
+  return v;
+}
+
+js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
+  if (sqlite3_open(path, db) != SQLITE_OK) {
+    js_error_set(err, JS_ERR_IO, "%s: cannot open database: %s", path, sqlite3_errmsg(*db));
+    sqlite3_close(*db);
+    *db = NULL;
+    return JS_ERR_IO;
+  }
+  sqlite3_busy_timeout(*db, 10000);
+  js_status st = sw_db_exec(*db, "PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON;", err);
+  int v = st == JS_OK ? user_version(*db) : -1;
+  if (st == JS_OK && v == 0) {
+    /* a new database: the whole schema in one transaction (migrations start here) */
+    st = sw_db_exec(*db, "BEGIN IMMEDIATE", err);
+    bool began = st == JS_OK;
+    if (st == JS_OK && user_version(*db) == 0) { /* another runner may have created it meanwhile */
+      st = sw_db_exec(*db, SW_SCHEMA_SQL, err);
+      if (st == JS_OK) st = sw_db_exec(*db, "PRAGMA user_version = 1", err);
+    }
+    if (began) {
+      if (st == JS_OK) st = sw_db_exec(*db, "COMMIT", err);
+      else sw_db_exec(*db, "ROLLBACK", NULL);
+    }
+  } else if (st == JS_OK && v > SCHEMA_VERSION) {
+    st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v, SCHEMA_VERSION);
+  }
+  if (st != JS_OK) {
+    if (err && !err->msg[0]) js_error_set(err, JS_ERR_IO, "%s: cannot set up the schema", path);
+    sqlite3_close(*db);
+    *db = NULL;
+  }
+  return st;
+}
+
+void sw_db_close(sqlite3 *db) { sqlite3_close(db); }
+
+js_status sw_db_study(sqlite3 *db, const sw_study *study, long long *study_id, js_error *err) {
+  sqlite3_stmt *s;
+  const char *sql = "INSERT INTO studies(name, file, scene, created) VALUES (?1, ?2, ?3, ?4) "
+                    "ON CONFLICT(name) DO UPDATE SET file = ?2, scene = ?3 RETURNING id";
+  if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
+    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  sqlite3_bind_text(s, 1, study->name, -1, SQLITE_STATIC);
+  sqlite3_bind_text(s, 2, study->path, -1, SQLITE_STATIC);
+  sqlite3_bind_text(s, 3, study->scene, -1, SQLITE_STATIC);
+  sqlite3_bind_double(s, 4, (double)time(NULL));
+  js_status st = JS_OK;
+  if (sqlite3_step(s) == SQLITE_ROW) *study_id = sqlite3_column_int64(s, 0);
+  else st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  sqlite3_finalize(s);
+  return st;
+}
+
+js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *points, int n, int *added,
+                           js_error *err) {
+  *added = 0;
+  js_status st = sw_db_exec(db, "BEGIN IMMEDIATE", err);
+  if (st != JS_OK) return st;
+  sqlite3_stmt *run = NULL, *param = NULL;
+  if (sqlite3_prepare_v2(db,
+                         "INSERT INTO runs(id, study_id, point, replicate, status) VALUES (?1, ?2, ?3, ?4, 'pending') "
+                         "ON CONFLICT(id) DO NOTHING",
+                         -1, &run, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(db, "INSERT OR IGNORE INTO params(run_id, key, value_real, value_text) VALUES (?1, ?2, ?3, ?4)",
+                         -1, &param, NULL) != SQLITE_OK)
+    st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  for (int i = 0; st == JS_OK && i < n; i++) {
+    sqlite3_bind_text(run, 1, points[i].id, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(run, 2, study_id);
+    sqlite3_bind_text(run, 3, points[i].canonical, -1, SQLITE_STATIC);
+    sqlite3_bind_int(run, 4, points[i].replicate);
+    if (sqlite3_step(run) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    *added += sqlite3_changes(db) > 0;
+    sqlite3_reset(run);
+    /* parameters, typed: one row per "key=value" line */
+    char *copy = strdup(points[i].canonical);
+    for (char *line = strtok(copy, "\n"); st == JS_OK && line; line = strtok(NULL, "\n")) {
+      char *eq = strchr(line, '=');
+      if (!eq) continue;
+      *eq = '\0';
+      char *end;
+      double v = strtod(eq + 1, &end);
+      sqlite3_bind_text(param, 1, points[i].id, -1, SQLITE_STATIC);
+      sqlite3_bind_text(param, 2, line, -1, SQLITE_TRANSIENT);
+      if (end != eq + 1 && *end == '\0') sqlite3_bind_double(param, 3, v);
+      else sqlite3_bind_null(param, 3);
+      sqlite3_bind_text(param, 4, eq + 1, -1, SQLITE_TRANSIENT);
+      if (sqlite3_step(param) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+      sqlite3_reset(param);
+    }
+    free(copy);
+  }
+  sqlite3_finalize(run);
+  sqlite3_finalize(param);
+  js_status end = sw_db_exec(db, st == JS_OK ? "COMMIT" : "ROLLBACK", NULL);
+  return st != JS_OK ? st : (end == JS_OK ? JS_OK : js_error_set(err, JS_ERR_IO, "database: commit failed"));
+}

@@ -1,0 +1,69 @@
+#include "fit.h"
+
+#include <gsl/gsl_fit.h>
+#include <math.h>
+#include <stdlib.h>
+#include <time.h>
+
+static double r_squared(const double *y, int n, double ss_res) {
+  double mean = 0, ss_tot = 0;
+  for (int i = 0; i < n; i++) mean += y[i] / n;
+  for (int i = 0; i < n; i++) ss_tot += (y[i] - mean) * (y[i] - mean);
+  return ss_tot > 0 ? 1 - ss_res / ss_tot : NAN;
+}
+
+js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, js_error *err) {
+  fit->n = n;
+  if (n < 2) return js_error_set(err, JS_ERR_INPUT, "a fit needs at least 2 done runs, have %d", n);
+  double c1, cov11, sumsq;
+  if (gsl_fit_mul(x, 1, y, 1, (size_t)n, &c1, &cov11, &sumsq) != 0)
+    return js_error_set(err, JS_ERR_NUMERIC, "gsl_fit_mul failed");
+  fit->beta = c1, fit->beta_se = sqrt(cov11), fit->r2_origin = r_squared(y, n, sumsq);
+  double c0, cov00, cov01;
+  if (gsl_fit_linear(x, 1, y, 1, (size_t)n, &c0, &c1, &cov00, &cov01, &cov11, &sumsq) != 0)
+    return js_error_set(err, JS_ERR_NUMERIC, "gsl_fit_linear failed");
+  fit->a = c0, fit->b = c1, fit->a_se = sqrt(cov00), fit->b_se = sqrt(cov11), fit->r2_linear = r_squared(y, n, sumsq);
+  return JS_OK;
+}
+
+js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err) {
+  sqlite3_stmt *s;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT x.omega_n, x.v_jet_early FROM runs r JOIN results x ON x.run_id = r.id "
+                         "WHERE r.study_id = ?1 AND r.status = 'done' AND x.v_jet_early IS NOT NULL ORDER BY r.id",
+                         -1, &s, NULL) != SQLITE_OK)
+    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  sqlite3_bind_int64(s, 1, study_id);
+  int n = 0, cap = 64;
+  double *x = malloc(cap * sizeof(double)), *y = malloc(cap * sizeof(double));
+  while (x && y && sqlite3_step(s) == SQLITE_ROW) {
+    if (n == cap) {
+      cap *= 2;
+      x = realloc(x, cap * sizeof(double)), y = realloc(y, cap * sizeof(double));
+      if (!x || !y) break;
+    }
+    x[n] = sqlite3_column_double(s, 0), y[n] = sqlite3_column_double(s, 1);
+    n++;
+  }
+  sqlite3_finalize(s);
+  js_status st = x && y ? sw_fit_compute(x, y, n, fit, err) : js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  free(x), free(y);
+  if (st != JS_OK) return st;
+  const char *sql = "INSERT OR REPLACE INTO fits(study_id, kind, beta, beta_se, intercept, intercept_se, r2, n, fitted) "
+                    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)";
+  for (int k = 0; k < 2 && st == JS_OK; k++) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
+      return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    sqlite3_bind_int64(s, 1, study_id);
+    sqlite3_bind_text(s, 2, k ? "linear" : "origin", -1, SQLITE_STATIC);
+    sqlite3_bind_double(s, 3, k ? fit->b : fit->beta);
+    sqlite3_bind_double(s, 4, k ? fit->b_se : fit->beta_se);
+    if (k) sqlite3_bind_double(s, 5, fit->a), sqlite3_bind_double(s, 6, fit->a_se);
+    sqlite3_bind_double(s, 7, k ? fit->r2_linear : fit->r2_origin);
+    sqlite3_bind_int(s, 8, fit->n);
+    sqlite3_bind_double(s, 9, (double)time(NULL));
+    if (sqlite3_step(s) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    sqlite3_finalize(s);
+  }
+  return st;
+}

@@ -1,0 +1,21 @@
+#pragma once
+/* The beta fit of the paper's Fig. 3(d): V_jet = beta * sqrt(k_n/m*) through the origin
+ * (gsl_fit_mul), and the free-intercept line V_jet = a + b sqrt(k_n/m*) (gsl_fit_linear).
+ * R^2 = 1 - SS_res / SS_tot with SS_tot about the mean of V_jet, for both. */
+
+#include <sqlite3.h>
+
+#include "error.h"
+
+typedef struct {
+  int n;
+  double beta, beta_se;           /* through the origin */
+  double r2_origin;
+  double a, a_se, b, b_se, r2_linear;
+} sw_fit;
+
+/* Fits y = beta x and y = a + b x to n points (n >= 2; the linear fit needs n >= 3 for its errors). */
+js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, js_error *err);
+
+/* Fits the study's done runs and stores both fits in `fits`. */
+js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err);

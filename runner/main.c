@@ -1,0 +1,321 @@
+/* jetsweep: the study runner's command line. Errors end as one line on stderr and exit 2
+ * (bad input), 3 (runs failed), 4 (I/O, database). */
+
+#include <errno.h>
+#include <gsl/gsl_errno.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "db.h"
+#include "fit.h"
+#include "h5io.h"
+#include "sched.h"
+#include "study.h"
+
+static const char USAGE[] =
+    "usage:\n"
+    "  jetsweep plan STUDY [--db FILE]\n"
+    "  jetsweep run STUDY [-j N] [--threads T] [--timeout S] [--retries N] [--db FILE] [--out DIR] [--jetsim PATH]\n"
+    "  jetsweep status [STUDY] [--db FILE]\n"
+    "  jetsweep results STUDY [--csv] [--db FILE]\n"
+    "  jetsweep fit STUDY [--db FILE]\n"
+    "\n"
+    "  plan     print the study's expanded points (id, replicate, overrides); with a database,\n"
+    "           say which are new, unchanged, or in the database but no longer in the file (kept)\n"
+    "  run      run every point not done yet, -j N engines at once (default 1; -j x --threads must\n"
+    "           not exceed the cores); resumes interrupted runs from their checkpoints; records the\n"
+    "           results, then fits V_jet = beta sqrt(k_n/m*). Ctrl-C stops the engines (they\n"
+    "           checkpoint) and marks their runs interrupted: the same command resumes.\n"
+    "  status   runs per status, per study\n"
+    "  results  one row per run: id, status, overrides, V_jet, sqrt(k_n/m*); --csv for scripts\n"
+    "  fit      recompute and print the beta fits\n"
+    "\n"
+    "defaults: --db results/results.db, --out results, --jetsim = jetsim beside jetsweep,\n"
+    "          --timeout 0 (none), --retries 2 (crash, timeout, io, artifact failures)\n";
+
+static volatile sig_atomic_t stop_requested; /* set by on_signal only */
+
+static void on_signal(int sig) {
+  (void)sig;
+  stop_requested = 1;
+}
+
+static int fail(const js_error *err) {
+  fprintf(stderr, "jetsweep: error: %s\n", err->msg);
+  return err->status == JS_ERR_INPUT ? 2 : 4;
+}
+
+static int usage_error(const char *msg, const char *arg) {
+  fprintf(stderr, "jetsweep: error: %s%s%s (see jetsweep --help)\n", msg, arg ? ": " : "", arg ? arg : "");
+  return 2;
+}
+
+typedef struct {
+  const char *study, *db, *out, *jetsim;
+  int jobs, threads, retries, csv;
+  double timeout;
+} args;
+
+static int parse(int argc, char **argv, args *a, int need_study) {
+  *a = (args){.db = "results/results.db", .out = "results", .jobs = 1, .threads = 1, .retries = 2};
+  for (int i = 0; i < argc; i++) {
+    const char *s = argv[i];
+    int next = i + 1 < argc;
+    char *end;
+    if (!strcmp(s, "--db") && next) a->db = argv[++i];
+    else if (!strcmp(s, "--out") && next) a->out = argv[++i];
+    else if (!strcmp(s, "--jetsim") && next) a->jetsim = argv[++i];
+    else if (!strcmp(s, "--csv")) a->csv = 1;
+    else if ((!strcmp(s, "-j") || !strcmp(s, "--jobs")) && next) {
+      a->jobs = (int)strtol(argv[++i], &end, 10);
+      if (*end || a->jobs < 1 || a->jobs > 64) return usage_error("-j must be 1..64", argv[i]);
+    } else if (!strcmp(s, "--threads") && next) {
+      a->threads = (int)strtol(argv[++i], &end, 10);
+      if (*end || a->threads < 1 || a->threads > 1024) return usage_error("--threads must be 1..1024", argv[i]);
+    } else if (!strcmp(s, "--retries") && next) {
+      a->retries = (int)strtol(argv[++i], &end, 10);
+      if (*end || a->retries < 0 || a->retries > 100) return usage_error("--retries must be 0..100", argv[i]);
+    } else if (!strcmp(s, "--timeout") && next) {
+      a->timeout = strtod(argv[++i], &end);
+      if (*end || !(a->timeout >= 0)) return usage_error("--timeout must be seconds >= 0", argv[i]);
+    } else if (s[0] == '-') return usage_error("unknown option (or missing value)", s);
+    else if (!a->study) a->study = s;
+    else return usage_error("unexpected argument", s);
+  }
+  if (need_study && !a->study) return usage_error("missing STUDY", NULL);
+  return 0;
+}
+
+/* The jetsim beside this executable (/proc/self/exe). */
+static void default_jetsim(char *buf, size_t len) {
+  char self[PATH_MAX];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    snprintf(buf, len, "bin/jetsim");
+    return;
+  }
+  self[n] = '\0';
+  char *slash = strrchr(self, '/');
+  if (slash && (size_t)(slash - self) + 8 < len) {
+    memcpy(buf, self, (size_t)(slash - self));
+    strcpy(buf + (slash - self), "/jetsim");
+  } else {
+    snprintf(buf, len, "bin/jetsim");
+  }
+}
+
+static long long study_row(sqlite3 *db, const char *name) {
+  sqlite3_stmt *s;
+  long long id = -1;
+  if (sqlite3_prepare_v2(db, "SELECT id FROM studies WHERE name = ?1", -1, &s, NULL) == SQLITE_OK) {
+    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+    if (sqlite3_step(s) == SQLITE_ROW) id = sqlite3_column_int64(s, 0);
+  }
+  sqlite3_finalize(s);
+  return id;
+}
+
+static void one_line(const char *point, char *out, size_t len) {
+  snprintf(out, len, "%s", point);
+  for (char *p = out; *p; p++)
+    if (*p == '\n') *p = p[1] ? ' ' : '\0';
+}
+
+static int cmd_plan(args *a) {
+  sw_study study;
+  js_error err = {0};
+  sw_point *pts;
+  int n;
+  if (sw_study_load(&study, a->study, &err) != JS_OK || sw_study_expand(&study, &pts, &n, &err) != JS_OK)
+    return fail(&err);
+  sqlite3 *db = NULL;
+  long long sid = -1;
+  if (access(a->db, R_OK) == 0 && sw_db_open(&db, a->db, &err) == JS_OK) sid = study_row(db, study.name);
+  printf("study %s: %d points on %s\n", study.name, n, study.scene);
+  for (int i = 0; i < n; i++) {
+    char line[2048];
+    one_line(pts[i].canonical, line, sizeof line);
+    const char *state = "";
+    if (sid >= 0) {
+      sqlite3_stmt *s;
+      sqlite3_prepare_v2(db, "SELECT status FROM runs WHERE id = ?1", -1, &s, NULL);
+      sqlite3_bind_text(s, 1, pts[i].id, -1, SQLITE_STATIC);
+      state = sqlite3_step(s) == SQLITE_ROW ? "unchanged" : "new";
+      sqlite3_finalize(s);
+    }
+    printf("%s  r%-3d %-9s %s\n", pts[i].id, pts[i].replicate, state, line);
+  }
+  if (sid >= 0) { /* runs of the study no longer in the file: kept, never deleted */
+    sqlite3_stmt *s;
+    sqlite3_prepare_v2(db, "SELECT id, point FROM runs WHERE study_id = ?1 ORDER BY rowid", -1, &s, NULL);
+    sqlite3_bind_int64(s, 1, sid);
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      const char *id = (const char *)sqlite3_column_text(s, 0);
+      int in_file = 0;
+      for (int i = 0; i < n && !in_file; i++) in_file = !strcmp(pts[i].id, id);
+      if (!in_file) {
+        char line[2048];
+        one_line((const char *)sqlite3_column_text(s, 1), line, sizeof line);
+        printf("%s  --   %-9s %s\n", id, "not in file (kept)", line);
+      }
+    }
+    sqlite3_finalize(s);
+  }
+  if (db) sw_db_close(db);
+  sw_points_free(pts, n);
+  sw_study_free(&study);
+  return 0;
+}
+
+static void print_fit(const sw_fit *f) {
+  printf("fit V_jet = beta sqrt(k_n/m*): beta = %.6g +- %.3g m (R^2 = %.4f, n = %d)\n", f->beta, f->beta_se, f->r2_origin, f->n);
+  printf("fit V_jet = a + b sqrt(k_n/m*): a = %.4g +- %.3g m/s, b = %.6g +- %.3g m (R^2 = %.4f)\n", f->a, f->a_se, f->b,
+         f->b_se, f->r2_linear);
+}
+
+static int cmd_run(args *a) {
+  long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if ((long)a->jobs * a->threads > cores) {
+    char msg[96];
+    snprintf(msg, sizeof msg, "-j %d x --threads %d exceeds the %ld cores", a->jobs, a->threads, cores);
+    return usage_error(msg, NULL);
+  }
+  sw_study study;
+  js_error err = {0};
+  sw_point *pts;
+  int n, added, recovered;
+  if (sw_study_load(&study, a->study, &err) != JS_OK || sw_study_expand(&study, &pts, &n, &err) != JS_OK)
+    return fail(&err);
+  sqlite3 *db;
+  long long sid;
+  if (sw_db_open(&db, a->db, &err) != JS_OK || sw_db_study(db, &study, &sid, &err) != JS_OK ||
+      sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK || sw_sched_recover(db, sid, &recovered, &err) != JS_OK)
+    return fail(&err);
+  fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study.name, n, added,
+          recovered);
+  char jetsim[PATH_MAX];
+  if (a->jetsim) snprintf(jetsim, sizeof jetsim, "%s", a->jetsim);
+  else default_jetsim(jetsim, sizeof jetsim);
+  struct sigaction sa = {0};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sw_run_options opt = {.jetsim = jetsim, .out_root = a->out, .jobs = a->jobs, .threads = a->threads,
+                        .retries = a->retries, .timeout_s = a->timeout, .stop = &stop_requested};
+  sw_run_counts c;
+  js_status st = sw_sched_run(db, &study, sid, &opt, &c, &err);
+  int rc = st == JS_OK ? 0 : fail(&err);
+  if (st == JS_OK && study.fit_beta && !stop_requested) {
+    sw_fit f;
+    js_error ferr = {0};
+    if (sw_fit_study(db, sid, &f, &ferr) == JS_OK) print_fit(&f);
+    else fprintf(stderr, "jetsweep: no fit: %s\n", ferr.msg);
+  }
+  if (rc == 0 && stop_requested) rc = 130;
+  if (rc == 0 && c.failed > 0) rc = 3;
+  fprintf(stderr, "jetsweep: %s: ran %d, done %d, failed %d, interrupted %d\n", study.name, c.ran, c.done, c.failed,
+          c.interrupted);
+  sw_db_close(db);
+  sw_points_free(pts, n);
+  sw_study_free(&study);
+  return rc;
+}
+
+static int open_existing(args *a, sqlite3 **db, js_error *err) {
+  if (access(a->db, R_OK) != 0) {
+    js_error_set(err, JS_ERR_IO, "%s: no database yet (run a study first)", a->db);
+    return 0;
+  }
+  return sw_db_open(db, a->db, err) == JS_OK;
+}
+
+static int cmd_status(args *a) {
+  sqlite3 *db;
+  js_error err = {0};
+  if (!open_existing(a, &db, &err)) return fail(&err);
+  sqlite3_stmt *s;
+  sqlite3_prepare_v2(db,
+                     "SELECT s.name, sum(r.status = 'done'), sum(r.status = 'failed'), sum(r.status = 'running'), "
+                     "sum(r.status = 'pending'), sum(r.status = 'interrupted'), count(r.id) FROM studies s "
+                     "LEFT JOIN runs r ON r.study_id = s.id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.id ORDER BY s.name",
+                     -1, &s, NULL);
+  if (a->study) sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
+  printf("%-24s %6s %6s %8s %8s %12s %6s\n", "study", "done", "failed", "running", "pending", "interrupted", "total");
+  while (sqlite3_step(s) == SQLITE_ROW)
+    printf("%-24s %6d %6d %8d %8d %12d %6d\n", sqlite3_column_text(s, 0), sqlite3_column_int(s, 1),
+           sqlite3_column_int(s, 2), sqlite3_column_int(s, 3), sqlite3_column_int(s, 4), sqlite3_column_int(s, 5),
+           sqlite3_column_int(s, 6));
+  sqlite3_finalize(s);
+  sw_db_close(db);
+  return 0;
+}
+
+static int cmd_results(args *a) {
+  sqlite3 *db;
+  js_error err = {0};
+  if (!open_existing(a, &db, &err)) return fail(&err);
+  sqlite3_stmt *s;
+  sqlite3_prepare_v2(db,
+                     "SELECT run, status, point, v_jet_early, t_v_jet_early, omega_n, failure FROM run_view "
+                     "WHERE study = ?1 ORDER BY point, replicate",
+                     -1, &s, NULL);
+  sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
+  if (a->csv) printf("run,status,overrides,v_jet_early_m_s,t_v_jet_early_s,sqrt_kn_over_mstar_1_s,failure\n");
+  else printf("%-16s %-11s %12s %12s %14s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)", "overrides");
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    char line[2048];
+    one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
+    double v = sqlite3_column_double(s, 3), t = sqlite3_column_double(s, 4), w = sqlite3_column_double(s, 5);
+    bool has = sqlite3_column_type(s, 3) != SQLITE_NULL;
+    const char *failure = sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
+    if (a->csv)
+      printf("%s,%s,\"%s\",%s%.9g,%.9g,%.9g,%s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), line,
+             "", has ? v : NAN, has ? t : NAN, w, failure);
+    else if (has)
+      printf("%-16s %-11s %12.5g %12.4g %14.6g  %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), v, 1e3 * t, w,
+             line);
+    else
+      printf("%-16s %-11s %12s %12s %14s  %s %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), "-", "-", "-",
+             line, failure);
+  }
+  sqlite3_finalize(s);
+  sw_db_close(db);
+  return 0;
+}
+
+static int cmd_fit(args *a) {
+  sqlite3 *db;
+  js_error err = {0};
+  if (!open_existing(a, &db, &err)) return fail(&err);
+  long long sid = study_row(db, a->study);
+  if (sid < 0) {
+    js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", a->study, a->db);
+    sw_db_close(db);
+    return fail(&err);
+  }
+  sw_fit f;
+  int rc = sw_fit_study(db, sid, &f, &err) == JS_OK ? (print_fit(&f), 0) : fail(&err);
+  sw_db_close(db);
+  return rc;
+}
+
+int main(int argc, char **argv) {
+  gsl_set_error_handler_off();
+  js_h5_quiet();
+  if (argc < 2) return fputs(USAGE, stderr), 2;
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) return fputs(USAGE, stdout), 0;
+  args a;
+  int rc;
+  if (!strcmp(cmd, "plan")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plan(&a);
+  if (!strcmp(cmd, "run")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_run(&a);
+  if (!strcmp(cmd, "status")) return (rc = parse(argc - 2, argv + 2, &a, 0)) ? rc : cmd_status(&a);
+  if (!strcmp(cmd, "results")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_results(&a);
+  if (!strcmp(cmd, "fit")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_fit(&a);
+  return usage_error("unknown command", cmd);
+}

@@ -1,0 +1,317 @@
+#include "study.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <libgen.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "keys.h"
+
+unsigned long long sw_fnv1a(unsigned long long h, const void *data, unsigned long len) {
+  const unsigned char *p = data;
+  for (unsigned long i = 0; i < len; i++) h = (h ^ p[i]) * 1099511628211ULL;
+  return h;
+}
+
+typedef struct {
+  FILE *file;
+  int line;
+} reader;
+
+static char *read_line(char *buf, int size, void *stream) {
+  reader *r = stream;
+  char *s = fgets(buf, size, r->file);
+  if (s) r->line++;
+  return s;
+}
+
+typedef struct {
+  sw_study *study;
+  reader *rd;
+  js_error *err;
+  int failed;
+} ctx;
+
+static int fail(ctx *c, const char *fmt, const char *a, const char *b) {
+  char msg[1200];
+  snprintf(msg, sizeof msg, fmt, a, b);
+  js_error_set(c->err, JS_ERR_INPUT, "%s:%d: %.900s", c->study->path, c->rd->line, msg);
+  c->failed = 1;
+  return 1;
+}
+
+/* A number in round-trip text form (so that 1e8 and 100000000 give the same id). */
+static int canonical_number(const char *text, char out[64]) {
+  char *end;
+  errno = 0;
+  double v = strtod(text, &end);
+  while (*end == ' ' || *end == '\t') end++;
+  if (end == text || *end || errno == ERANGE || !isfinite(v)) return 0;
+  snprintf(out, 64, "%.17g", v);
+  return 1;
+}
+
+/* Splits a value list: `a, b, c`, `linspace(a, b, n)` or `logspace(a, b, n)`. */
+static int parse_values(ctx *c, const char *key, const char *text, sw_axis *axis) {
+  axis->values = malloc(SW_MAX_VALUES * sizeof *axis->values);
+  if (!axis->values) return fail(c, "out of memory%s%s", "", "");
+  axis->n = 0;
+  while (isspace((unsigned char)*text)) text++;
+  int log = !strncmp(text, "logspace(", 9), lin = !strncmp(text, "linspace(", 9);
+  if (log || lin) {
+    double a, b;
+    int n;
+    char tail;
+    if (sscanf(text + 9, " %lf , %lf , %d ) %c", &a, &b, &n, &tail) != 3 || n < 1 || n > SW_MAX_VALUES)
+      return fail(c, "key '%s': expected %s(a, b, n) with 1 <= n <= 1024", key, log ? "logspace" : "linspace");
+    if (log && !(a > 0 && b > 0)) return fail(c, "key '%s': logspace needs a, b > 0%s", key, "");
+    for (int i = 0; i < n; i++) {
+      double f = n == 1 ? 0.0 : (double)i / (n - 1);
+      double v = log ? exp(log10(a) * M_LN10 * (1 - f) + log10(b) * M_LN10 * f) : a + (b - a) * f;
+      if (i == 0) v = a; /* both ends are exact */
+      if (i == n - 1) v = b;
+      snprintf(axis->values[axis->n++], 64, "%.17g", v);
+    }
+    return 0;
+  }
+  char buf[SW_TEXT];
+  snprintf(buf, sizeof buf, "%s", text);
+  if (!strncmp(buf, "list(", 5)) {
+    char *close = strrchr(buf, ')');
+    if (!close) return fail(c, "key '%s': list( without ')'%s", key, "");
+    *close = '\0';
+    memmove(buf, buf + 5, strlen(buf + 5) + 1);
+  }
+  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    while (isspace((unsigned char)*tok)) tok++;
+    char *e = tok + strlen(tok);
+    while (e > tok && isspace((unsigned char)e[-1])) *--e = '\0';
+    if (!*tok) return fail(c, "key '%s': empty value in the list%s", key, "");
+    if (axis->n == SW_MAX_VALUES) return fail(c, "key '%s': more than 1024 values%s", key, "");
+    char num[64];
+    if (canonical_number(tok, num)) strcpy(axis->values[axis->n++], num);
+    else snprintf(axis->values[axis->n++], 64, "%s", tok);
+  }
+  if (axis->n == 0) return fail(c, "key '%s': no values%s", key, "");
+  return 0;
+}
+
+/* Resolves a scene key or alias; checks every value with the engine's own table. */
+static int scene_key(ctx *c, const char *name, char full[128]) {
+  const js_key *k = js_key_find(name);
+  if (!k) return fail(c, "unknown scene key '%s' (see `jetsim keys`)%s", name, "");
+  snprintf(full, 128, "%s", k->name);
+  return 0;
+}
+
+static int check_value(ctx *c, const char *key, const char *value) {
+  js_config cfg;
+  js_config_defaults(&cfg);
+  js_error e;
+  if (js_key_set(&cfg, js_key_find(key), value, &e) != JS_OK) return fail(c, "%s%s", e.msg, "");
+  return 0;
+}
+
+static int on_key(void *user, const char *section, const char *name, const char *value) {
+  ctx *c = user;
+  if (c->failed) return 1;
+  sw_study *s = c->study;
+  if (!strcmp(section, "study")) {
+    if (!strcmp(name, "name")) snprintf(s->name, sizeof s->name, "%s", value);
+    else if (!strcmp(name, "scene")) {
+      char dir[SW_TEXT];
+      snprintf(dir, sizeof dir, "%s", s->path);
+      if (value[0] == '/') snprintf(s->scene, sizeof s->scene, "%s", value);
+      else snprintf(s->scene, sizeof s->scene, "%s/%s", dirname(dir), value);
+    } else if (!strcmp(name, "replicates")) {
+      char *end;
+      long r = strtol(value, &end, 10);
+      if (*end || r < 1 || r > 1000) return fail(c, "key 'study.replicates': '%s' is not 1..1000%s", value, "");
+      s->replicates = (int)r;
+    } else
+      return fail(c, "unknown key 'study.%s'%s", name, "");
+    return 1;
+  }
+  if (!strcmp(section, "fit")) {
+    if (strcmp(name, "beta") != 0) return fail(c, "unknown key 'fit.%s'%s", name, "");
+    if (!strcmp(value, "on")) s->fit_beta = true;
+    else if (!strcmp(value, "off")) s->fit_beta = false;
+    else return fail(c, "key 'fit.beta': '%s' is not on/off%s", value, "");
+    return 1;
+  }
+  char full[128];
+  if (!strcmp(section, "fixed")) {
+    if (scene_key(c, name, full) || check_value(c, full, value)) return 1;
+    if (s->n_fixed == SW_MAX_AXES) return fail(c, "too many [fixed] keys%s%s", "", "");
+    snprintf(s->fixed[s->n_fixed][0], 128, "%s", full);
+    char num[64];
+    snprintf(s->fixed[s->n_fixed][1], 128, "%s", canonical_number(value, num) ? num : value);
+    s->n_fixed++;
+    return 1;
+  }
+  int zip = !strncmp(section, "zip.", 4) && section[4];
+  if (strcmp(section, "sweep") != 0 && !zip) return fail(c, "unknown section [%s]%s", section, "");
+  if (scene_key(c, name, full)) return 1;
+  if (s->n_axes == SW_MAX_AXES) return fail(c, "too many swept keys%s%s", "", "");
+  for (int a = 0; a < s->n_axes; a++)
+    if (!strcmp(s->axes[a].key, full)) return fail(c, "key '%s' is swept twice%s", full, "");
+  sw_axis *axis = &s->axes[s->n_axes];
+  memset(axis, 0, sizeof *axis);
+  snprintf(axis->key, sizeof axis->key, "%s", full);
+  snprintf(axis->group, sizeof axis->group, "%s", zip ? section + 4 : "");
+  s->n_axes++;
+  if (parse_values(c, full, value, axis)) return 1;
+  for (int v = 0; v < axis->n; v++)
+    if (check_value(c, full, axis->values[v])) return 1;
+  return 1;
+}
+
+js_status sw_study_load(sw_study *study, const char *path, js_error *err) {
+  memset(study, 0, sizeof *study);
+  study->replicates = 1;
+  study->fit_beta = true;
+  snprintf(study->path, sizeof study->path, "%s", path);
+  FILE *f = fopen(path, "r");
+  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open study file", path);
+  reader rd = {f, 0};
+  ctx c = {study, &rd, err, 0};
+  int rc = ini_parse_stream(read_line, &rd, on_key, &c);
+  fclose(f);
+  if (c.failed) return JS_ERR_INPUT;
+  if (rc > 0) return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path, rc);
+  if (!study->name[0]) return js_error_set(err, JS_ERR_INPUT, "%s: [study] name is missing", path);
+  for (const char *p = study->name; *p; p++)
+    if (!isalnum((unsigned char)*p) && *p != '-' && *p != '_')
+      return js_error_set(err, JS_ERR_INPUT, "%s: study.name '%s': use letters, digits, '-' and '_'", path, study->name);
+  if (!study->scene[0]) return js_error_set(err, JS_ERR_INPUT, "%s: [study] scene is missing", path);
+  for (int a = 0; a < study->n_axes; a++)
+    for (int f = 0; f < study->n_fixed; f++)
+      if (!strcmp(study->axes[a].key, study->fixed[f][0]))
+        return js_error_set(err, JS_ERR_INPUT, "%s: key '%s' is both fixed and swept", path, study->axes[a].key);
+  /* a zip group's keys advance together: equal lengths */
+  for (int a = 0; a < study->n_axes; a++)
+    for (int b = a + 1; b < study->n_axes; b++)
+      if (study->axes[a].group[0] && !strcmp(study->axes[a].group, study->axes[b].group) &&
+          study->axes[a].n != study->axes[b].n)
+        return js_error_set(err, JS_ERR_INPUT, "%s: [zip.%s]: '%s' has %d values, '%s' %d", path, study->axes[a].group,
+                            study->axes[a].key, study->axes[a].n, study->axes[b].key, study->axes[b].n);
+  return JS_OK;
+}
+
+void sw_study_free(sw_study *study) {
+  for (int a = 0; a < study->n_axes; a++) free(study->axes[a].values);
+  study->n_axes = 0;
+}
+
+typedef struct {
+  char key[128];
+  const char *value;
+} kv;
+
+static int cmp_kv(const void *a, const void *b) { return strcmp(((const kv *)a)->key, ((const kv *)b)->key); }
+
+static js_status read_all(const char *path, char **out, long *len, js_error *err) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open scene file", path);
+  fseek(f, 0, SEEK_END);
+  *len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  *out = malloc((size_t)*len + 1);
+  if (!*out || fread(*out, 1, (size_t)*len, f) != (size_t)*len) {
+    fclose(f);
+    free(*out);
+    return js_error_set(err, JS_ERR_IO, "%s: cannot read scene file", path);
+  }
+  fclose(f);
+  return JS_OK;
+}
+
+js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_points, js_error *err) {
+  /* dimensions: each grid axis, and each zip group once (its first axis stands for it) */
+  int dim_axis[SW_MAX_AXES], n_dims = 0;
+  for (int a = 0; a < study->n_axes; a++) {
+    int first = 1;
+    for (int b = 0; b < a && study->axes[a].group[0]; b++)
+      if (!strcmp(study->axes[a].group, study->axes[b].group)) first = 0;
+    if (first) dim_axis[n_dims++] = a;
+  }
+  long total = study->replicates;
+  for (int d = 0; d < n_dims; d++) total *= study->axes[dim_axis[d]].n;
+  if (total > 100000) return js_error_set(err, JS_ERR_INPUT, "%s: %ld points: more than 100,000", study->path, total);
+  char *scene_text = NULL;
+  long scene_len = 0;
+  js_status st = read_all(study->scene, &scene_text, &scene_len, err);
+  if (st != JS_OK) return st;
+  unsigned long long scene_hash = sw_fnv1a(SW_FNV_START, scene_text, (unsigned long)scene_len);
+  free(scene_text);
+  sw_point *pts = calloc((size_t)total, sizeof *pts);
+  if (!pts) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  int index[SW_MAX_AXES] = {0};
+  for (long p = 0; p < total; p++) {
+    /* mixed-radix counter over the dimensions, replicates last (fastest) */
+    long rest = p;
+    int replicate = (int)(rest % study->replicates);
+    rest /= study->replicates;
+    for (int d = n_dims - 1; d >= 0; d--) {
+      int n = study->axes[dim_axis[d]].n;
+      index[d] = (int)(rest % n);
+      rest /= n;
+    }
+    kv items[2 * SW_MAX_AXES];
+    int k = 0;
+    for (int f = 0; f < study->n_fixed; f++) {
+      snprintf(items[k].key, 128, "%s", study->fixed[f][0]);
+      items[k++].value = study->fixed[f][1];
+    }
+    for (int a = 0; a < study->n_axes; a++) {
+      int d = 0;
+      for (; d < n_dims; d++)
+        if (dim_axis[d] == a || (study->axes[a].group[0] && !strcmp(study->axes[dim_axis[d]].group, study->axes[a].group)))
+          break;
+      snprintf(items[k].key, 128, "%s", study->axes[a].key);
+      items[k++].value = study->axes[a].values[index[d]];
+    }
+    /* replicates: a seed derived from the point, unless the study sets init.seed itself */
+    char seed[32];
+    bool has_seed = false;
+    for (int i = 0; i < k; i++) has_seed |= !strcmp(items[i].key, "init.seed");
+    if (study->replicates > 1 && !has_seed) {
+      unsigned long long h = SW_FNV_START;
+      for (int i = 0; i < k; i++) {
+        h = sw_fnv1a(h, items[i].key, (unsigned long)strlen(items[i].key));
+        h = sw_fnv1a(h, items[i].value, (unsigned long)strlen(items[i].value));
+      }
+      snprintf(seed, sizeof seed, "%llu", (h + (unsigned long long)replicate) % 4294967296ULL);
+      snprintf(items[k].key, 128, "init.seed");
+      items[k++].value = seed;
+    }
+    qsort(items, (size_t)k, sizeof items[0], cmp_kv);
+    size_t cap = 64;
+    for (int i = 0; i < k; i++) cap += strlen(items[i].key) + strlen(items[i].value) + 2;
+    char *text = malloc(cap), *w = text;
+    if (!text) {
+      sw_points_free(pts, (int)p);
+      return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+    }
+    *w = '\0';
+    for (int i = 0; i < k; i++) w += sprintf(w, "%s=%s\n", items[i].key, items[i].value);
+    pts[p].canonical = text;
+    pts[p].replicate = replicate;
+    unsigned long long h = sw_fnv1a(SW_FNV_START, text, (unsigned long)strlen(text));
+    h = sw_fnv1a(h, &replicate, sizeof replicate);
+    h = sw_fnv1a(h, &scene_hash, sizeof scene_hash);
+    snprintf(pts[p].id, sizeof pts[p].id, "%016llx", h);
+  }
+  *points = pts;
+  *n_points = (int)total;
+  return JS_OK;
+}
+
+void sw_points_free(sw_point *points, int n_points) {
+  for (int i = 0; i < n_points; i++) free(points[i].canonical);
+  free(points);
+}

@@ -1,0 +1,56 @@
+#pragma once
+/* Study files (INI, libinih): a scene, fixed overrides, and the keys to sweep.
+ *   [study]  name, scene (relative to the study file), replicates (default 1)
+ *   [fixed]  key = value      every point gets it (any scene key or alias)
+ *   [sweep]  key = values     a grid axis: every combination with the other axes
+ *   [zip.G]  key = values     a zipped group G: its keys advance together (equal lengths),
+ *                             the group is one grid axis
+ *   [fit]    beta = on|off    fit V_jet = beta sqrt(k_n/m*) (default on)
+ * values: `a, b, c` (a list), `linspace(a, b, n)`, `logspace(a, b, n)` (n values from a to b
+ * evenly spaced on a log scale; a, b > 0). Errors name the file, line and key. */
+
+#include <stdbool.h>
+
+#include "error.h"
+
+enum { SW_MAX_AXES = 32, SW_MAX_VALUES = 1024, SW_TEXT = 1024 };
+
+typedef struct {
+  char key[128];      /* the scene key's full name (aliases resolved) */
+  char group[64];     /* "" for a grid axis, else the zip group */
+  int n;
+  char (*values)[64]; /* n values as text */
+} sw_axis;
+
+typedef struct {
+  char path[SW_TEXT];
+  char name[128];
+  char scene[SW_TEXT];  /* resolved path of the scene file */
+  int replicates;
+  bool fit_beta;
+  int n_fixed;
+  char fixed[SW_MAX_AXES][2][128]; /* key, value */
+  int n_axes;
+  sw_axis axes[SW_MAX_AXES];
+} sw_study;
+
+/* Parses path into study (caller frees with sw_study_free). */
+js_status sw_study_load(sw_study *study, const char *path, js_error *err);
+void sw_study_free(sw_study *study);
+
+/* One expanded run point: its overrides as canonical "key=value" lines (keys sorted, numbers
+ * in round-trip form) and the replicate index. */
+typedef struct {
+  char *canonical; /* owned; e.g. "grain.density=1000\ngrain.youngs_modulus=1e8\n" */
+  int replicate;
+  char id[17];     /* hex hash of canonical + replicate + the scene file's bytes */
+} sw_point;
+
+/* Expands the study into points (grid of axes and zip groups, times replicates), in a
+ * deterministic order. *points is malloc'd; free with sw_points_free. */
+js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_points, js_error *err);
+void sw_points_free(sw_point *points, int n_points);
+
+/* FNV-1a 64 over bytes, continuing from h (start with SW_FNV_START). */
+unsigned long long sw_fnv1a(unsigned long long h, const void *data, unsigned long len);
+#define SW_FNV_START 1469598103934665603ULL

@@ -1,0 +1,201 @@
+/* jetsweep: study expansion and ids, bad study files, the beta fit, and whole sweeps through
+ * the command line (results recorded once, nothing run twice, a killed runner resumed, a
+ * failing point recorded with its class while the others finish). */
+
+#include <criterion/criterion.h>
+#include <math.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "fit.h"
+#include "helpers.h"
+#include "study.h"
+
+static const char *bin(const char *name, char *buf, size_t len) {
+  snprintf(buf, len, "%s", th_jetsim());
+  strcpy(strrchr(buf, '/') + 1, name);
+  return buf;
+}
+
+static void expand(const char *text, sw_point **pts, int *n) {
+  char path[1024];
+  th_write_file(path, sizeof path, "s.study", text);
+  /* the scene must exist: point to a real one */
+  sw_study study;
+  js_error err = {0};
+  cr_assert_eq(sw_study_load(&study, path, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(sw_study_expand(&study, pts, n, &err), JS_OK, "%s", err.msg);
+  sw_study_free(&study);
+}
+
+#define SCENE_LINE "scene = /work/main/studies/scenes/quick.scene\n"
+
+static char *study_text(const char *body, char *buf, size_t len) {
+  char cwd[1024];
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  snprintf(buf, len, "[study]\nname = t\nscene = %s/studies/scenes/quick.scene\n%s", cwd, body);
+  return buf;
+}
+
+Test(runner, grid_zip_lists_ranges_replicates) {
+  char text[2048];
+  sw_point *p;
+  int n;
+  expand(study_text("replicates = 2\n[sweep]\nrho = 1000, 2000, 3000\nmu_s = linspace(0.1, 0.5, 3)\n"
+                    "[zip.case]\nE = 100e6, 630e6\nV = 0.62, 1\n[fixed]\ne = 0.5\n",
+                    text, sizeof text),
+         &p, &n);
+  cr_expect_eq(n, 3 * 3 * 2 * 2, "grid 3 x 3, zip of 2, 2 replicates: %d points", n);
+  /* zipped keys advance together: E = 630e6 always with V = 1 */
+  for (int i = 0; i < n; i++) {
+    int e630 = strstr(p[i].canonical, "grain.youngs_modulus=630000000") != NULL;
+    int v1 = strstr(p[i].canonical, "grain.char_velocity=1\n") != NULL;
+    cr_expect_eq(e630, v1, "zip broken: %s", p[i].canonical);
+    cr_expect(strstr(p[i].canonical, "grain.restitution=0.5\n") != NULL, "fixed key missing");
+    cr_expect(strstr(p[i].canonical, "init.seed=") != NULL, "replicates need derived seeds");
+  }
+  for (int i = 0; i < n; i++) /* every id distinct */
+    for (int j = i + 1; j < n; j++) cr_expect(strcmp(p[i].id, p[j].id) != 0, "duplicate id %s", p[i].id);
+  sw_points_free(p, n);
+  expand(study_text("[sweep]\nE = logspace(1e7, 1e9, 3)\n", text, sizeof text), &p, &n);
+  cr_expect(n == 3 && strstr(p[1].canonical, "=100000000") && strstr(p[0].canonical, "=10000000\n") &&
+                strstr(p[2].canonical, "=1000000000\n"),
+            "logspace(1e7, 1e9, 3): %s / %s / %s", p[0].canonical, p[1].canonical, p[2].canonical);
+  sw_points_free(p, n);
+}
+
+Test(runner, ids_are_stable_across_reordering_and_spelling) {
+  char a[2048], b[2048];
+  sw_point *p, *q;
+  int n, m;
+  expand(study_text("[sweep]\nrho = 1000, 2000\nmu_s = 0.1, 0.5\n", a, sizeof a), &p, &n);
+  /* the same points: keys in another order, aliases for full names, numbers spelt otherwise */
+  expand(study_text("[sweep]\ngrain.friction = 5e-1, 0.1\ngrain.density = 2e3, 1000.0\n", b, sizeof b), &q,
+         &m);
+  cr_assert_eq(n, m);
+  for (int i = 0; i < n; i++) {
+    int found = 0;
+    for (int j = 0; j < m; j++) found |= !strcmp(p[i].id, q[j].id);
+    cr_expect(found, "point %s has no twin", p[i].canonical);
+  }
+  sw_points_free(p, n);
+  sw_points_free(q, m);
+}
+
+Test(runner, bad_study_files_name_file_line_key) {
+  static const char *cases[][2] = {
+      {"[sweep]\nrho = 1000, heavy\n", "grain.density"},
+      {"[sweep]\nnope = 1, 2\n", "unknown scene key 'nope'"},
+      {"[sweep]\ne = 0.5, 1.5\n", "grain.restitution"},
+      {"[zip.a]\nE = 1e8, 2e8\nV = 1\n", "[zip.a]"},
+      {"[sweep]\nE = linspace(1, 2)\n", "linspace(a, b, n)"},
+      {"[fixed]\nrho = 1000\n[sweep]\nrho = 2000, 3000\n", "both fixed and swept"},
+      {"[sweeps]\nrho = 1\n", "unknown section [sweeps]"},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    char text[2048], path[1024], msg[4096], jetsweep[1024];
+    th_write_file(path, sizeof path, "bad.study", study_text(cases[k][0], text, sizeof text));
+    char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
+    cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "case %zu: %s", k, msg);
+    cr_expect(strstr(msg, "bad.study") && strstr(msg, cases[k][1]), "case %zu: message lacks '%s': %s", k,
+              cases[k][1], msg);
+  }
+}
+
+Test(runner, beta_fit_recovers_a_known_slope) {
+  /* y = 2e-6 x with small deterministic noise: beta from gsl_fit_mul equals sum(xy)/sum(x^2) */
+  double x[8], y[8], sxy = 0, sxx = 0;
+  for (int i = 0; i < 8; i++) {
+    x[i] = 1e5 * (1 + i);
+    y[i] = 2e-6 * x[i] * (1 + 0.01 * ((i % 3) - 1));
+    sxy += x[i] * y[i], sxx += x[i] * x[i];
+  }
+  sw_fit f;
+  js_error err;
+  cr_assert_eq(sw_fit_compute(x, y, 8, &f, &err), JS_OK);
+  cr_expect(fabs(f.beta - sxy / sxx) <= 1e-12 * fabs(f.beta), "beta %.12g, sum(xy)/sum(x^2) %.12g", f.beta,
+            sxy / sxx);
+  cr_expect(fabs(f.beta - 2e-6) < 3 * f.beta_se + 1e-9, "beta %.6g +- %.3g, true 2e-6", f.beta, f.beta_se);
+  cr_expect(f.r2_origin > 0.99 && fabs(f.b - 2e-6) < 0.05 * 2e-6 && fabs(f.a) < 0.05 * y[7]);
+}
+
+/* One integer from the database, opened read-only (never created here); -1 when there is no
+ * answer yet (no database, no table). */
+static long long db_int(const char *db_path, const char *sql) {
+  sqlite3 *db;
+  long long v = -1;
+  if (sqlite3_open_v2(db_path, &db, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 5000);
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW)
+      v = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(db);
+  return v;
+}
+
+Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-test-XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char db[1100], out[1100], msg[8192], jetsweep[1024];
+  snprintf(db, sizeof db, "%s/r.db", dir);
+  snprintf(out, sizeof out, "%s/out", dir);
+  bin("jetsweep", jetsweep, sizeof jetsweep);
+  /* a runner killed with SIGKILL while its engines run; the next one resumes them */
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl(jetsweep, jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", db, "--out", out,
+          (char *)NULL);
+    _exit(127);
+  }
+  for (int i = 0; i < 400 && db_int(db, "SELECT count(*) FROM runs WHERE status = 'running'") < 1; i++)
+    usleep(25000);
+  usleep(1500000);
+  kill(pid, SIGKILL);
+  waitpid(pid, NULL, 0);
+  char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", db, "--out", out, NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "second runner: %s", msg);
+  cr_expect(strstr(msg, "2 interrupted runs to resume") != NULL, "the dead runner's runs must be found: %s",
+            msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE attempts = 2"), 2, "each run resumed once");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 2, "%s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM results WHERE v_jet_early > 0"), 2);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM fits"), 2);
+  /* once more: nothing left to run */
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "ran 0, done 0") != NULL, "a finished sweep must run nothing: %s", msg);
+  /* the results table of the CLI has both points */
+  char *res[] = {jetsweep, "results", "test-sweep", "--db", db, "--csv", NULL};
+  cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "grain.density=2000") && strstr(msg, "grain.density=4000"), "%s", msg);
+}
+
+Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-fault-XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char db[1100], out[1100], msg[8192], jetsweep[1024];
+  snprintf(db, sizeof db, "%s/r.db", dir);
+  snprintf(out, sizeof out, "%s/out", dir);
+  char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep),
+                  "run",
+                  "studies/test-faults.study",
+                  "-j",
+                  "2",
+                  "--db",
+                  db,
+                  "--out",
+                  out,
+                  NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 3, "a failed run makes the sweep exit 3: %s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 1);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'failed' AND failure = 'numerical' AND "
+                          "error LIKE '%press.max_time%' AND exit_code = 3"),
+               1, "the failure must be stored with its class and the engine's message");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM results"), 1, "a failed run is never ingested");
+}
