@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
-# make demo: the paper's whole process on the quick scene (fill, settle, press, hold,
-# release, jet), its early jet velocity, and pictures of the jet.
-# (The sweep runner, jetsweep, and its quick study come with a later issue.)
+# make demo: the quick study (three densities on the quick scene, the paper's whole process
+# each) through jetsweep: results, the beta fit, and pictures of one jet.
 set -euo pipefail
 bin=${1:-bin}
-scene=studies/scenes/quick.scene
+db=results/demo.db
+rm -f "$db" "$db"-wal "$db"-shm
+rm -rf results/quick
+echo "== jetsweep plan studies/quick.study"
+"$bin/jetsweep" plan studies/quick.study --db "$db"
+echo "== jetsweep run studies/quick.study -j 2"
+"$bin/jetsweep" run studies/quick.study -j 2 --db "$db"
+echo "== jetsweep results quick"
+"$bin/jetsweep" results quick --db "$db"
+echo "== jetsweep status"
+"$bin/jetsweep" status --db "$db"
+echo "== pictures of the rho = 2500 jet (jetsim run with snapshots, then jetplot)"
 out=results/demo
-echo "== jetsim info $scene (derived quantities)"
-"$bin/jetsim" info "$scene" | grep -E "kn_pp|m_star_pp|omega_n|t_contact |dt |n_grains"
-echo "== jetsim run $scene --out $out --threads 2 --set jet.snapshot_interval=5e-4"
 rm -rf "$out"
-"$bin/jetsim" run "$scene" --out "$out" --threads 2 --set jet.snapshot_interval=5e-4
-echo "== the jet in $out/run.h5"
-for a in v_jet_early t_v_jet_early v0 ball_load_release pile_weight overlap_max_release wall_seconds; do
-  printf '%-22s %s\n' "$a" "$(h5dump -a "/$a" "$out/run.h5" | awk '/\(0\)/{sub(/.*\(0\): */, ""); print}')"
-done
-echo "== pictures"
+"$bin/jetsim" run studies/scenes/quick.scene --out "$out" --threads 2 --quiet --set jet.snapshot_interval=5e-4
 "$bin/jetplot" "$out"
