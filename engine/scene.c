@@ -7,24 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ini_lines.h"
 #include "keys.h"
 
 typedef struct {
-  FILE *file;
-  int line; /* number of the line the reader returned last */
-} line_reader;
-
-/* fgets for inih that counts lines, so that the handler knows where it is. */
-static char *read_line(char *buf, int size, void *stream) {
-  line_reader *r = stream;
-  char *s = fgets(buf, size, r->file);
-  if (s) r->line++;
-  return s;
-}
-
-typedef struct {
   js_scene *scene;
-  line_reader *reader;
+  js_ini_file *reader;
   js_error *err;
   int failed;
   unsigned char *seen; /* per key of the table: set already in this file */
@@ -116,9 +104,9 @@ js_status js_scene_load(js_scene *scene, const char *path, js_error *err) {
     fclose(f);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory");
   }
-  line_reader reader = {.file = f, .line = 0};
+  js_ini_file reader = {.file = f, .line = 0};
   parse_ctx ctx = {.scene = scene, .reader = &reader, .err = err, .seen = seen};
-  int rc = ini_parse_stream(read_line, &reader, on_key, &ctx);
+  int rc = js_ini_parse_counting(&reader, on_key, &ctx);
   fclose(f);
   free(seen);
   if (ctx.failed) return JS_ERR_INPUT;

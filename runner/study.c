@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ini_lines.h"
 #include "keys.h"
 
 unsigned long long sw_fnv1a(unsigned long long h, const void *data, unsigned long len) {
@@ -18,20 +19,8 @@ unsigned long long sw_fnv1a(unsigned long long h, const void *data, unsigned lon
 }
 
 typedef struct {
-  FILE *file;
-  int line;
-} reader;
-
-static char *read_line(char *buf, int size, void *stream) {
-  reader *r = stream;
-  char *s = fgets(buf, size, r->file);
-  if (s) r->line++;
-  return s;
-}
-
-typedef struct {
   sw_study *study;
-  reader *rd;
+  js_ini_file *rd;
   js_error *err;
   int failed;
 } ctx;
@@ -177,9 +166,9 @@ js_status sw_study_load(sw_study *study, const char *path, js_error *err) {
   snprintf(study->path, sizeof study->path, "%s", path);
   FILE *f = fopen(path, "r");
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open study file", path);
-  reader rd = {f, 0};
+  js_ini_file rd = {f, 0};
   ctx c = {study, &rd, err, 0};
-  int rc = ini_parse_stream(read_line, &rd, on_key, &c);
+  int rc = js_ini_parse_counting(&rd, on_key, &c);
   fclose(f);
   if (c.failed) return JS_ERR_INPUT;
   if (rc > 0) return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path, rc);
