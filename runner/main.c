@@ -273,9 +273,12 @@ static int cmd_results(args *a) {
     double v = sqlite3_column_double(s, 3), t = sqlite3_column_double(s, 4), w = sqlite3_column_double(s, 5);
     bool has = sqlite3_column_type(s, 3) != SQLITE_NULL;
     const char *failure = sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
-    if (a->csv)
-      printf("%s,%s,\"%s\",%s%.9g,%.9g,%.9g,%s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), line,
-             "", has ? v : NAN, has ? t : NAN, w, failure);
+    if (a->csv) {
+      char vt[64] = "", tt[64] = "";
+      if (has) snprintf(vt, sizeof vt, "%.9g", v), snprintf(tt, sizeof tt, "%.9g", t);
+      printf("%s,%s,\"%s\",%s,%s,%.9g,%s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), line, vt, tt, w,
+             failure);
+    }
     else if (has)
       printf("%-16s %-11s %12.5g %12.4g %14.6g  %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), v, 1e3 * t, w,
              line);

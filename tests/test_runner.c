@@ -3,6 +3,7 @@
  * failing point recorded with its class while the others finish). */
 
 #include <criterion/criterion.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -174,6 +175,34 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
   char *res[] = {jetsweep, "results", "test-sweep", "--db", db, "--csv", NULL};
   cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "grain.density=2000") && strstr(msg, "grain.density=4000"), "%s", msg);
+}
+
+Test(runner, two_runners_at_once_share_the_work, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-two-XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char db[1100], out[1100], msg[8192], jetsweep[1024];
+  snprintf(db, sizeof db, "%s/r.db", dir);
+  snprintf(out, sizeof out, "%s/out", dir);
+  bin("jetsweep", jetsweep, sizeof jetsweep);
+  pid_t other = fork();
+  if (other == 0) {
+    int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 2);
+    execl(jetsweep, jetsweep, "run", "studies/test-sweep.study", "-j", "1", "--db", db, "--out", out,
+          (char *)NULL);
+    _exit(127);
+  }
+  char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "1", "--db", db, "--out", out, NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  int status;
+  waitpid(other, &status, 0);
+  cr_expect(WIFEXITED(status) && WEXITSTATUS(status) == 0, "the other runner failed");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs"), 2);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done' AND attempts = 1"), 2,
+               "each point must run exactly once between the two runners");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM results"), 2);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM pragma_integrity_check WHERE integrity_check = 'ok'"), 1,
+               "the database must be intact");
 }
 
 Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600) {
