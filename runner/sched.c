@@ -189,6 +189,7 @@ static js_status launch(const sw_study *study, const sw_run_options *opt, const 
     prctl(PR_SET_PDEATHSIG, SIGTERM); /* a runner that dies takes its engines down cleanly */
     int fd = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
     if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
+    for (int k = 3; k < 1024; k++) close(k); /* the database and anything else stay ours */
     execv(opt->jetsim, argv);
     fprintf(stderr, "jetsweep: cannot start %s: %s\n", opt->jetsim, strerror(errno));
     _exit(127);
@@ -323,10 +324,11 @@ static js_status finish(sqlite3 *db, job *j, int status, double cpu_s, sw_run_co
   return st;
 }
 
-static void progress(const sw_run_counts *c, int running, int total, double t0) {
+/* One progress line; the ETA assumes the runs left take as long as those finished so far. */
+static void progress(const sw_run_counts *c, int running, int left, int total, double t0) {
   double elapsed = now_s() - t0;
   int finished = c->done + c->failed;
-  double eta = finished > 0 ? elapsed / finished * (total - finished - c->interrupted) : NAN;
+  double eta = finished > 0 ? elapsed / finished * (left + running) : NAN;
   char eta_text[32] = "ETA ?";
   if (!isnan(eta)) snprintf(eta_text, sizeof eta_text, "ETA %.0f s", eta);
   fprintf(stderr, "jetsweep: %d/%d done, %d failed, %d running, %.0f s elapsed, %s\n", c->done, total, c->failed,
@@ -389,6 +391,7 @@ js_status sw_sched_run(sqlite3 *db, const sw_study *study, long long study_id, c
           js_status fs = finish(db, &jobs[k], status, cpu, counts, err);
           if (st == JS_OK) st = fs;
           jobs[k] = jobs[--running];
+          exhausted = false; /* a failure may have made a retry runnable */
           break;
         }
       continue;
@@ -407,11 +410,11 @@ js_status sw_sched_run(sqlite3 *db, const sw_study *study, long long study_id, c
       }
     }
     if (!opt->quiet && now - last >= 2.0) {
-      progress(counts, running, total, t0);
+      progress(counts, running, exhausted ? 0 : count_runnable(db, study_id, opt->retries), total, t0);
       last = now;
     }
     usleep(50000);
   }
-  if (!opt->quiet) progress(counts, running, total, t0);
+  if (!opt->quiet) progress(counts, running, 0, total, t0);
   return st;
 }

@@ -205,6 +205,66 @@ Test(runner, two_runners_at_once_share_the_work, .timeout = 600) {
                "the database must be intact");
 }
 
+Test(runner, crash_hang_failure_and_bad_artifact_are_classified, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-fake-XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char db[1100], out[1100], msg[8192], jetsweep[1024], cwd[1024], fake[1100], real[1100];
+  snprintf(db, sizeof db, "%s/r.db", dir);
+  snprintf(out, sizeof out, "%s/out", dir);
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  snprintf(fake, sizeof fake, "%s/tests/fake-engine.sh", cwd);
+  snprintf(real, sizeof real, "%s", th_jetsim());
+  setenv("JETSIM_REAL", real, 1);
+  char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep),
+                  "run",
+                  "studies/test-faults-all.study",
+                  "-j",
+                  "2",
+                  "--db",
+                  db,
+                  "--out",
+                  out,
+                  "--jetsim",
+                  fake,
+                  "--timeout",
+                  "5",
+                  "--retries",
+                  "1",
+                  NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 3, "failures make the sweep exit 3: %s", msg);
+  static const char *expect[][2] = {{"1", "crash"}, {"2", "timeout"}, {"3", "numerical"}, {"4", "artifact"}};
+  for (int k = 0; k < 4; k++) {
+    char sql[512];
+    snprintf(sql, sizeof sql,
+             "SELECT count(*) FROM runs r JOIN params p ON p.run_id = r.id WHERE p.key = 'run.time' AND "
+             "p.value_text = '%s' AND r.status = 'failed' AND r.failure = '%s'",
+             expect[k][0], expect[k][1]);
+    cr_expect_eq(db_int(db, sql), 1, "run.time = %s must fail as '%s'", expect[k][0], expect[k][1]);
+  }
+  /* crash, timeout and artifact are retried once (2 attempts), a numerical failure is not */
+  cr_expect_eq(
+      db_int(db,
+             "SELECT count(*) FROM runs WHERE failure IN ('crash', 'timeout', 'artifact') AND attempts = 2"),
+      3);
+  cr_expect_eq(db_int(db, "SELECT attempts FROM runs WHERE failure = 'numerical'"), 1);
+  cr_expect_eq(
+      db_int(db, "SELECT count(*) FROM runs WHERE failure = 'numerical' AND error LIKE '%overlaps by 0.3%'"),
+      1, "the engine's last stderr lines are kept");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 1,
+               "the good point still finishes");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM results"), 1, "failures are never ingested");
+}
+
+Test(runner, a_bad_study_leaves_the_database_untouched) {
+  char dir[] = "/tmp/jetsweep-bad-XXXXXX", text[2048], path[1024], db[1100], msg[4096], jetsweep[1024];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(db, sizeof db, "%s/r.db", dir);
+  th_write_file(path, sizeof path, "bad.study", study_text("[sweep]\nrho = -1\n", text, sizeof text));
+  char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep), "run", path, "--db", db, NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(access(db, F_OK) != 0, "a study that does not parse must not touch the database");
+}
+
 Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600) {
   char dir[] = "/tmp/jetsweep-fault-XXXXXX";
   cr_assert_not_null(mkdtemp(dir));
