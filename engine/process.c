@@ -216,6 +216,15 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   if (next == JS_STAGE_JET) {
     js_process_release(sim);
     st = js_sim_rebuild(sim, err);
+    /* L is measured from the tip as the same search finds it at release (so L(0) = 0): the
+     * highest grain near the axis alone sits on the meniscus' slope, below that tip */
+    js_jet_tip tip;
+    const js_config *cfg = &sim->cfg;
+    if (st == JS_OK)
+      st = js_jet_find_tip(&sim->p, ps->z_meniscus, cfg->process.dbscan_eps * cfg->grain.diameter,
+                           cfg->process.dbscan_min_pts, cfg->process.axis_radius * 0.5 * cfg->tube.diameter,
+                           &tip, err);
+    if (st == JS_OK) ps->z_meniscus = tip.tip_z;
     if (st == JS_OK) st = jet_sample(r, err);
     if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
   }

@@ -26,7 +26,7 @@ typedef struct {
   double full_load_z;       /* m, ball centre when its load first reached the pile weight; NaN before */
   double full_contact_z;    /* m, ball centre at the first full contact (press.mode contact); NaN before */
   double release_time;      /* s */
-  double z_meniscus;        /* m, grain-centre height on the axis at release: the reference of L */
+  double z_meniscus;        /* m, the jet tip at release (grain centre): the reference of L */
   double ball_load_release; /* N, load on the ball just before release */
   double overlap_mean_release, overlap_max_release; /* delta / R of grain contacts at release */
   double v0;                                        /* m/s, speed given at release */
