@@ -14,6 +14,7 @@
 #include "db.h"
 #include "fit.h"
 #include "h5io.h"
+#include "report.h"
 #include "sched.h"
 #include "study.h"
 
@@ -24,6 +25,8 @@ static const char USAGE[] =
     "  jetsweep status [STUDY] [--db FILE]\n"
     "  jetsweep results STUDY [--csv] [--db FILE]\n"
     "  jetsweep fit STUDY [--db FILE]\n"
+    "  jetsweep export STUDY --csv FILE [--db FILE]\n"
+    "  jetsweep plot STUDY [--plots DIR] [--db FILE]\n"
     "\n"
     "  plan     print the study's expanded points (id, replicate, overrides); with a database,\n"
     "           say which are new, unchanged, or in the database but no longer in the file (kept)\n"
@@ -34,6 +37,9 @@ static const char USAGE[] =
     "  status   runs per status, per study\n"
     "  results  one row per run: id, status, overrides, V_jet, sqrt(k_n/m*); --csv for scripts\n"
     "  fit      recompute and print the beta fits\n"
+    "  export   write the results table as CSV to FILE\n"
+    "  plot     PNG plots (gnuplot) in DIR (default results/plots): V_jet against each swept key,\n"
+    "           and V_jet against sqrt(k_n/m*) with the beta line (the paper's Fig. 3)\n"
     "\n"
     "defaults: --db results/results.db, --out results, --jetsim = jetsim beside jetsweep,\n"
     "          --timeout 0 (none), --retries 2 (crash, timeout, io, artifact failures)\n";
@@ -56,7 +62,7 @@ static int usage_error(const char *msg, const char *arg) {
 }
 
 typedef struct {
-  const char *study, *db, *out, *jetsim;
+  const char *study, *db, *out, *jetsim, *csv_file, *plots;
   int jobs, threads, retries, csv;
   double timeout;
 } args;
@@ -70,7 +76,9 @@ static int parse(int argc, char **argv, args *a, int need_study) {
     if (!strcmp(s, "--db") && next) a->db = argv[++i];
     else if (!strcmp(s, "--out") && next) a->out = argv[++i];
     else if (!strcmp(s, "--jetsim") && next) a->jetsim = argv[++i];
+    else if (!strcmp(s, "--csv") && next && argv[i + 1][0] != '-') a->csv = 1, a->csv_file = argv[++i];
     else if (!strcmp(s, "--csv")) a->csv = 1;
+    else if (!strcmp(s, "--plots") && next) a->plots = argv[++i];
     else if ((!strcmp(s, "-j") || !strcmp(s, "--jobs")) && next) {
       a->jobs = (int)strtol(argv[++i], &end, 10);
       if (*end || a->jobs < 1 || a->jobs > 64) return usage_error("-j must be 1..64", argv[i]);
@@ -259,29 +267,25 @@ static int cmd_results(args *a) {
   sqlite3 *db;
   js_error err = {0};
   if (!open_existing(a, &db, &err)) return fail(&err);
+  if (a->csv) {
+    sw_report_csv(db, a->study, stdout);
+    sw_db_close(db);
+    return 0;
+  }
   sqlite3_stmt *s;
   sqlite3_prepare_v2(db,
                      "SELECT run, status, point, v_jet_early, t_v_jet_early, omega_n, failure FROM run_view "
                      "WHERE study = ?1 ORDER BY point, replicate",
                      -1, &s, NULL);
   sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
-  if (a->csv) printf("run,status,overrides,v_jet_early_m_s,t_v_jet_early_s,sqrt_kn_over_mstar_1_s,failure\n");
-  else printf("%-16s %-11s %12s %12s %14s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)", "overrides");
+  printf("%-16s %-11s %12s %12s %14s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)", "overrides");
   while (sqlite3_step(s) == SQLITE_ROW) {
     char line[2048];
     one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
-    double v = sqlite3_column_double(s, 3), t = sqlite3_column_double(s, 4), w = sqlite3_column_double(s, 5);
-    bool has = sqlite3_column_type(s, 3) != SQLITE_NULL;
     const char *failure = sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
-    if (a->csv) {
-      char vt[64] = "", tt[64] = "";
-      if (has) snprintf(vt, sizeof vt, "%.9g", v), snprintf(tt, sizeof tt, "%.9g", t);
-      printf("%s,%s,\"%s\",%s,%s,%.9g,%s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), line, vt, tt, w,
-             failure);
-    }
-    else if (has)
-      printf("%-16s %-11s %12.5g %12.4g %14.6g  %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), v, 1e3 * t, w,
-             line);
+    if (sqlite3_column_type(s, 3) != SQLITE_NULL)
+      printf("%-16s %-11s %12.5g %12.4g %14.6g  %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1),
+             sqlite3_column_double(s, 3), 1e3 * sqlite3_column_double(s, 4), sqlite3_column_double(s, 5), line);
     else
       printf("%-16s %-11s %12s %12s %14s  %s %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), "-", "-", "-",
              line, failure);
@@ -289,6 +293,27 @@ static int cmd_results(args *a) {
   sqlite3_finalize(s);
   sw_db_close(db);
   return 0;
+}
+
+static int cmd_export(args *a) {
+  if (!a->csv_file) return usage_error("export needs --csv FILE", NULL);
+  sqlite3 *db;
+  js_error err = {0};
+  if (!open_existing(a, &db, &err)) return fail(&err);
+  int rc = sw_report_export(db, a->study, a->csv_file, &err) == JS_OK ? 0 : fail(&err);
+  sw_db_close(db);
+  return rc;
+}
+
+static int cmd_plot(args *a) {
+  sqlite3 *db;
+  js_error err = {0};
+  if (!open_existing(a, &db, &err)) return fail(&err);
+  const char *dir = a->plots ? a->plots : "results/plots";
+  int rc = sw_report_plot(db, a->study, dir, &err) == JS_OK ? 0 : fail(&err);
+  if (rc == 0) printf("jetsweep: plots of %s in %s\n", a->study, dir);
+  sw_db_close(db);
+  return rc;
 }
 
 static int cmd_fit(args *a) {
@@ -320,5 +345,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "status")) return (rc = parse(argc - 2, argv + 2, &a, 0)) ? rc : cmd_status(&a);
   if (!strcmp(cmd, "results")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_results(&a);
   if (!strcmp(cmd, "fit")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_fit(&a);
+  if (!strcmp(cmd, "export")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_export(&a);
+  if (!strcmp(cmd, "plot")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plot(&a);
   return usage_error("unknown command", cmd);
 }

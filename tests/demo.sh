@@ -14,6 +14,8 @@ echo "== jetsweep results quick"
 "$bin/jetsweep" results quick --db "$db"
 echo "== jetsweep status"
 "$bin/jetsweep" status --db "$db"
+echo "== jetsweep plot quick (V_jet against rho, and against sqrt(k_n/m*) with beta)"
+"$bin/jetsweep" plot quick --db "$db" --plots results/demo-plots
 echo "== pictures of the rho = 2500 jet (jetsim run with snapshots, then jetplot)"
 out=results/demo
 rm -rf "$out"

@@ -175,6 +175,23 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
   char *res[] = {jetsweep, "results", "test-sweep", "--db", db, "--csv", NULL};
   cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "grain.density=2000") && strstr(msg, "grain.density=4000"), "%s", msg);
+  /* export and plot */
+  char csv[1200], plots[1200], png[1300];
+  snprintf(csv, sizeof csv, "%s/r.csv", dir);
+  snprintf(plots, sizeof plots, "%s/plots", dir);
+  char *exp[] = {jetsweep, "export", "test-sweep", "--db", db, "--csv", csv, NULL};
+  cr_assert_eq(th_spawn(exp, msg, sizeof msg), 0, "%s", msg);
+  FILE *f = fopen(csv, "r");
+  int lines = 0;
+  for (int ch; f && (ch = fgetc(f)) != EOF;) lines += ch == '\n';
+  if (f) fclose(f);
+  cr_expect_eq(lines, 3, "export: a header and two runs");
+  char *plot[] = {jetsweep, "plot", "test-sweep", "--db", db, "--plots", plots, NULL};
+  cr_assert_eq(th_spawn(plot, msg, sizeof msg), 0, "%s", msg);
+  snprintf(png, sizeof png, "%s/test-sweep-beta.png", plots);
+  cr_expect(access(png, R_OK) == 0, "no %s", png);
+  snprintf(png, sizeof png, "%s/test-sweep-vjet-grain.density.png", plots);
+  cr_expect(access(png, R_OK) == 0, "no %s", png);
 }
 
 Test(runner, two_runners_at_once_share_the_work, .timeout = 600) {
