@@ -159,7 +159,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
   return 1;
 }
 
-js_status sw_study_load(sw_study *study, const char *path, js_error *err) {
+static js_status load(sw_study *study, const char *path, js_error *err) {
   memset(study, 0, sizeof *study);
   study->replicates = 1;
   study->fit_beta = true;
@@ -189,6 +189,13 @@ js_status sw_study_load(sw_study *study, const char *path, js_error *err) {
         return js_error_set(err, JS_ERR_INPUT, "%s: [zip.%s]: '%s' has %d values, '%s' %d", path, study->axes[a].group,
                             study->axes[a].key, study->axes[a].n, study->axes[b].key, study->axes[b].n);
   return JS_OK;
+}
+
+/* Loads the study; on failure frees what was allocated (the axes' values). */
+js_status sw_study_load(sw_study *study, const char *path, js_error *err) {
+  js_status st = load(study, path, err);
+  if (st != JS_OK) sw_study_free(study);
+  return st;
 }
 
 void sw_study_free(sw_study *study) {

@@ -160,7 +160,11 @@ Test(process, kill_in_each_stage_and_resume_is_bit_identical) {
   run(fresh_dir(ref), "output.checkpoint_interval=2e-4", NULL, msg, sizeof msg);
   long n, n_jet;
   double *a = column(ref, "final/position", &n, 3), *aj = column(ref, "jet/tip_z", &n_jet, 1);
-  for (int stage = JS_STAGE_SETTLE; stage <= JS_STAGE_JET; stage++) {
+  /* under the sanitizers (10x slower) only the jet stage, whose checkpoint carries the most
+   * state; the normal build kills the run in every stage */
+  const char *sanitized = getenv("JETSIM_SANITIZED");
+  int first = sanitized && *sanitized ? JS_STAGE_JET : JS_STAGE_SETTLE;
+  for (int stage = first; stage <= JS_STAGE_JET; stage++) {
     char cut[64];
     fresh_dir(cut);
     const char *jetsim = th_jetsim();
