@@ -19,10 +19,10 @@ TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
 help:
-	@echo "make            build bin/jetsim"
+	@echo "make            build bin/jetsim (engine), bin/jetsweep (runner), bin/jetplot (pictures)"
 	@echo "make test       install missing packages, build, run the unit tests, the"
 	@echo "                ASan+UBSan build of them, the LIGGGHTS cross-checks and the format check"
-	@echo "make demo       install missing packages, build, run the default demo scene"
+	@echo "make demo       install missing packages, build, run studies/quick.study with jetsweep"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS on a tube packing"
 	@echo "make format     clang-format the sources"
