@@ -128,11 +128,6 @@ static long long study_row(sqlite3 *db, const char *name) {
   return id;
 }
 
-static void one_line(const char *point, char *out, size_t len) {
-  snprintf(out, len, "%s", point);
-  for (char *p = out; *p; p++)
-    if (*p == '\n') *p = p[1] ? ' ' : '\0';
-}
 
 static int cmd_plan(args *a) {
   sw_study study;
@@ -147,7 +142,7 @@ static int cmd_plan(args *a) {
   printf("study %s: %d points on %s\n", study.name, n, study.scene);
   for (int i = 0; i < n; i++) {
     char line[2048];
-    one_line(pts[i].canonical, line, sizeof line);
+    sw_report_one_line(pts[i].canonical, line, sizeof line);
     const char *state = "";
     if (sid >= 0) {
       sqlite3_stmt *s;
@@ -168,7 +163,7 @@ static int cmd_plan(args *a) {
       for (int i = 0; i < n && !in_file; i++) in_file = !strcmp(pts[i].id, id);
       if (!in_file) {
         char line[2048];
-        one_line((const char *)sqlite3_column_text(s, 1), line, sizeof line);
+        sw_report_one_line((const char *)sqlite3_column_text(s, 1), line, sizeof line);
         printf("%s  --   %-9s %s\n", id, "not in file (kept)", line);
       }
     }
@@ -281,7 +276,7 @@ static int cmd_results(args *a) {
   printf("%-16s %-11s %12s %12s %14s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)", "overrides");
   while (sqlite3_step(s) == SQLITE_ROW) {
     char line[2048];
-    one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
+    sw_report_one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
     const char *failure = sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
     if (sqlite3_column_type(s, 3) != SQLITE_NULL)
       printf("%-16s %-11s %12.5g %12.4g %14.6g  %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1),

@@ -1,15 +1,16 @@
 #include "report.h"
 
+#include "spawn.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-static void one_line(const char *point, char *out, size_t len) {
+void sw_report_one_line(const char *point, char *out, size_t len) {
   snprintf(out, len, "%s", point);
   for (char *p = out; *p; p++)
     if (*p == '\n') *p = p[1] ? ' ' : '\0';
@@ -25,7 +26,7 @@ void sw_report_csv(sqlite3 *db, const char *study, FILE *out) {
   fprintf(out, "run,status,overrides,v_jet_early_m_s,t_v_jet_early_s,sqrt_kn_over_mstar_1_s,failure\n");
   while (sqlite3_step(s) == SQLITE_ROW) {
     char line[2048], v[64] = "", t[64] = "", w[64] = "";
-    one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
+    sw_report_one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
     if (sqlite3_column_type(s, 3) != SQLITE_NULL) snprintf(v, sizeof v, "%.9g", sqlite3_column_double(s, 3));
     if (sqlite3_column_type(s, 4) != SQLITE_NULL) snprintf(t, sizeof t, "%.9g", sqlite3_column_double(s, 4));
     if (sqlite3_column_type(s, 5) != SQLITE_NULL) snprintf(w, sizeof w, "%.9g", sqlite3_column_double(s, 5));
@@ -47,15 +48,8 @@ js_status sw_report_export(sqlite3 *db, const char *study, const char *path, js_
 }
 
 static int run_gnuplot(const char *script) {
-  pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    execlp("gnuplot", "gnuplot", script, (char *)NULL);
-    _exit(127);
-  }
-  int status;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  char *argv[] = {"gnuplot", (char *)script, NULL};
+  return js_run_program(argv);
 }
 
 js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_error *err) {

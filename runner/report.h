@@ -6,6 +6,9 @@
 
 #include "error.h"
 
+/* A point's "key=value" lines joined by spaces into out. */
+void sw_report_one_line(const char *point, char *out, size_t len);
+
 /* One row per run: id, status, overrides, V_jet, its time, sqrt(k_n/m*), failure. */
 void sw_report_csv(sqlite3 *db, const char *study, FILE *out);
 

@@ -34,7 +34,6 @@ static void expand(const char *text, sw_point **pts, int *n) {
   sw_study_free(&study);
 }
 
-
 static char *study_text(const char *body, char *buf, size_t len) {
   char cwd[1024];
   cr_assert_not_null(getcwd(cwd, sizeof cwd));

@@ -11,10 +11,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "h5io.h"
+#include "spawn.h"
 
 static int fail(const char *fmt, const char *arg) {
   fprintf(stderr, "jetplot: error: ");
@@ -34,15 +34,8 @@ static double *read_column(hid_t f, const char *path, long *n) {
 }
 
 static int run_gnuplot(const char *script) {
-  pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    execlp("gnuplot", "gnuplot", script, (char *)NULL);
-    _exit(127);
-  }
-  int status;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  char *argv[] = {"gnuplot", (char *)script, NULL};
+  return js_run_program(argv);
 }
 
 /* One frame: positions and speeds of a snapshot into a data file and a gnuplot command. */
