@@ -139,13 +139,18 @@ static long long db_int(const char *db_path, const char *sql) {
   return v;
 }
 
-Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) {
-  char dir[] = "/tmp/jetsweep-test-XXXXXX";
+/* A fresh directory from the mkdtemp template dir, with the database and output paths of a
+ * sweep in it, and the jetsweep under test. */
+static void sweep_dirs(char *dir, char db[1100], char out[1100], char jetsweep[1024]) {
   cr_assert_not_null(mkdtemp(dir));
-  char db[1100], out[1100], msg[8192], jetsweep[1024];
-  snprintf(db, sizeof db, "%s/r.db", dir);
-  snprintf(out, sizeof out, "%s/out", dir);
-  bin("jetsweep", jetsweep, sizeof jetsweep);
+  snprintf(db, 1100, "%s/r.db", dir);
+  snprintf(out, 1100, "%s/out", dir);
+  bin("jetsweep", jetsweep, 1024);
+}
+
+Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-test-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  sweep_dirs(dir, db, out, jetsweep);
   /* a runner killed with SIGKILL while its engines run; the next one resumes them */
   pid_t pid = fork();
   if (pid == 0) {
@@ -193,12 +198,8 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
 }
 
 Test(runner, two_runners_at_once_share_the_work, .timeout = 600) {
-  char dir[] = "/tmp/jetsweep-two-XXXXXX";
-  cr_assert_not_null(mkdtemp(dir));
-  char db[1100], out[1100], msg[8192], jetsweep[1024];
-  snprintf(db, sizeof db, "%s/r.db", dir);
-  snprintf(out, sizeof out, "%s/out", dir);
-  bin("jetsweep", jetsweep, sizeof jetsweep);
+  char dir[] = "/tmp/jetsweep-two-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  sweep_dirs(dir, db, out, jetsweep);
   pid_t other = fork();
   if (other == 0) {
     int devnull = open("/dev/null", O_WRONLY);
@@ -221,30 +222,18 @@ Test(runner, two_runners_at_once_share_the_work, .timeout = 600) {
 }
 
 Test(runner, crash_hang_failure_and_bad_artifact_are_classified, .timeout = 600) {
-  char dir[] = "/tmp/jetsweep-fake-XXXXXX";
-  cr_assert_not_null(mkdtemp(dir));
-  char db[1100], out[1100], msg[8192], jetsweep[1024], cwd[1024], fake[1100], real[1100];
-  snprintf(db, sizeof db, "%s/r.db", dir);
-  snprintf(out, sizeof out, "%s/out", dir);
+  char dir[] = "/tmp/jetsweep-fake-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  char cwd[1024], fake[1100], real[1100];
+  sweep_dirs(dir, db, out, jetsweep);
   cr_assert_not_null(getcwd(cwd, sizeof cwd));
   snprintf(fake, sizeof fake, "%s/tests/fake-engine.sh", cwd);
   snprintf(real, sizeof real, "%s", th_jetsim());
   setenv("JETSIM_REAL", real, 1);
-  char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep),
-                  "run",
-                  "studies/test-faults-all.study",
-                  "-j",
-                  "2",
-                  "--db",
-                  db,
-                  "--out",
-                  out,
-                  "--jetsim",
-                  fake,
-                  "--timeout",
-                  "5",
-                  "--retries",
-                  "1",
+  char *argv[] = {jetsweep,   "run",       "studies/test-faults-all.study",
+                  "-j",       "2",         "--db",
+                  db,         "--out",     out,
+                  "--jetsim", fake,        "--timeout",
+                  "5",        "--retries", "1",
                   NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 3, "failures make the sweep exit 3: %s", msg);
   static const char *expect[][2] = {{"1", "crash"}, {"2", "timeout"}, {"3", "numerical"}, {"4", "artifact"}};
@@ -281,21 +270,9 @@ Test(runner, a_bad_study_leaves_the_database_untouched) {
 }
 
 Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600) {
-  char dir[] = "/tmp/jetsweep-fault-XXXXXX";
-  cr_assert_not_null(mkdtemp(dir));
-  char db[1100], out[1100], msg[8192], jetsweep[1024];
-  snprintf(db, sizeof db, "%s/r.db", dir);
-  snprintf(out, sizeof out, "%s/out", dir);
-  char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep),
-                  "run",
-                  "studies/test-faults.study",
-                  "-j",
-                  "2",
-                  "--db",
-                  db,
-                  "--out",
-                  out,
-                  NULL};
+  char dir[] = "/tmp/jetsweep-fault-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  sweep_dirs(dir, db, out, jetsweep);
+  char *argv[] = {jetsweep, "run", "studies/test-faults.study", "-j", "2", "--db", db, "--out", out, NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 3, "a failed run makes the sweep exit 3: %s", msg);
   cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 1);
   cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'failed' AND failure = 'numerical' AND "
