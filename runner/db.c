@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
@@ -36,7 +37,15 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
     return JS_ERR_IO;
   }
   sqlite3_busy_timeout(*db, 10000);
-  js_status st = sw_db_exec(*db, "PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON;", err);
+  /* switching a new file to WAL needs an exclusive lock: a second runner starting at the same
+   * moment retries for up to 10 s */
+  int rc = SQLITE_BUSY;
+  for (int tries = 0; tries < 200 && (rc == SQLITE_BUSY || rc == SQLITE_LOCKED); tries++) {
+    rc = sqlite3_exec(*db, "PRAGMA journal_mode=WAL", NULL, NULL, NULL);
+    if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) usleep(50000);
+  }
+  js_status st = rc == SQLITE_OK ? sw_db_exec(*db, "PRAGMA foreign_keys=ON;", err)
+                                 : js_error_set(err, JS_ERR_IO, "%s: cannot switch to WAL: %s", path, sqlite3_errmsg(*db));
   int v = st == JS_OK ? user_version(*db) : -1;
   if (st == JS_OK && v == 0) {
     /* a new database: the whole schema in one transaction (migrations start here) */
@@ -63,27 +72,36 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
 
 void sw_db_close(sqlite3 *db) { sqlite3_close(db); }
 
+js_status sw_db_begin(sqlite3 *db, js_error *err) { return sw_db_exec(db, "BEGIN IMMEDIATE", err); }
+
+js_status sw_db_end(sqlite3 *db, js_status st, js_error *err) {
+  if (st == JS_OK) return sw_db_exec(db, "COMMIT", err);
+  sw_db_exec(db, "ROLLBACK", NULL);
+  return st;
+}
+
 js_status sw_db_study(sqlite3 *db, const sw_study *study, long long *study_id, js_error *err) {
   sqlite3_stmt *s;
   const char *sql = "INSERT INTO studies(name, file, scene, created) VALUES (?1, ?2, ?3, ?4) "
                     "ON CONFLICT(name) DO UPDATE SET file = ?2, scene = ?3 RETURNING id";
+  js_status st = sw_db_begin(db, err);
+  if (st != JS_OK) return st;
   if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
-    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    return sw_db_end(db, js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db)), err);
   sqlite3_bind_text(s, 1, study->name, -1, SQLITE_STATIC);
   sqlite3_bind_text(s, 2, study->path, -1, SQLITE_STATIC);
   sqlite3_bind_text(s, 3, study->scene, -1, SQLITE_STATIC);
   sqlite3_bind_double(s, 4, (double)time(NULL));
-  js_status st = JS_OK;
   if (sqlite3_step(s) == SQLITE_ROW) *study_id = sqlite3_column_int64(s, 0);
   else st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
   sqlite3_finalize(s);
-  return st;
+  return sw_db_end(db, st, err);
 }
 
 js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *points, int n, int *added,
                            js_error *err) {
   *added = 0;
-  js_status st = sw_db_exec(db, "BEGIN IMMEDIATE", err);
+  js_status st = sw_db_begin(db, err);
   if (st != JS_OK) return st;
   sqlite3_stmt *run = NULL, *param = NULL;
   if (sqlite3_prepare_v2(db,
@@ -121,6 +139,5 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
   }
   sqlite3_finalize(run);
   sqlite3_finalize(param);
-  js_status end = sw_db_exec(db, st == JS_OK ? "COMMIT" : "ROLLBACK", NULL);
-  return st != JS_OK ? st : (end == JS_OK ? JS_OK : js_error_set(err, JS_ERR_IO, "database: commit failed"));
+  return sw_db_end(db, st, err);
 }

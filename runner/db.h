@@ -15,6 +15,13 @@ void sw_db_close(sqlite3 *db);
 /* Runs SQL without results; err names the statement's failure. */
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err);
 
+/* Every write is one of these transactions: BEGIN IMMEDIATE takes the write lock first, so
+ * that a second runner waits in the busy handler (an autocommit read-then-write in WAL mode
+ * can fail at once with SQLITE_BUSY when another connection committed in between).
+ * sw_db_end commits when st is JS_OK, else rolls back; returns st or the commit's failure. */
+js_status sw_db_begin(sqlite3 *db, js_error *err);
+js_status sw_db_end(sqlite3 *db, js_status st, js_error *err);
+
 /* The study's row id, inserting it if new. */
 js_status sw_db_study(sqlite3 *db, const sw_study *study, long long *study_id, js_error *err);
 

@@ -1,5 +1,7 @@
 #include "fit.h"
 
+#include "db.h"
+
 #include <gsl/gsl_fit.h>
 #include <math.h>
 #include <stdlib.h>
@@ -49,11 +51,15 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
   js_status st = x && y ? sw_fit_compute(x, y, n, fit, err) : js_error_set(err, JS_ERR_NOMEM, "out of memory");
   free(x), free(y);
   if (st != JS_OK) return st;
+  st = sw_db_begin(db, err);
+  if (st != JS_OK) return st;
   const char *sql = "INSERT OR REPLACE INTO fits(study_id, kind, beta, beta_se, intercept, intercept_se, r2, n, fitted) "
                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)";
   for (int k = 0; k < 2 && st == JS_OK; k++) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
-      return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
+      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+      break;
+    }
     sqlite3_bind_int64(s, 1, study_id);
     sqlite3_bind_text(s, 2, k ? "linear" : "origin", -1, SQLITE_STATIC);
     sqlite3_bind_double(s, 3, k ? fit->b : fit->beta);
@@ -65,5 +71,5 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
     if (sqlite3_step(s) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
     sqlite3_finalize(s);
   }
-  return st;
+  return sw_db_end(db, st, err);
 }

@@ -55,6 +55,7 @@ js_status sw_sched_recover(sqlite3 *db, long long study_id, int *found, js_error
   *found = 0;
   char host[256];
   host_name(host, sizeof host);
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
   sqlite3_stmt *s, *u;
   if (sqlite3_prepare_v2(db, "SELECT id, pid, lease_start FROM runs WHERE study_id = ?1 AND status = 'running' AND host = ?2",
                          -1, &s, NULL) != SQLITE_OK ||
@@ -62,7 +63,7 @@ js_status sw_sched_recover(sqlite3 *db, long long study_id, int *found, js_error
                          "UPDATE runs SET status = 'interrupted', pid = NULL WHERE id = ?1 AND status = 'running' "
                          "AND pid = ?2 AND lease_start = ?3",
                          -1, &u, NULL) != SQLITE_OK)
-    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    return sw_db_end(db, js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db)), err);
   sqlite3_bind_int64(s, 1, study_id);
   sqlite3_bind_text(s, 2, host, -1, SQLITE_STATIC);
   while (sqlite3_step(s) == SQLITE_ROW) {
@@ -77,7 +78,7 @@ js_status sw_sched_recover(sqlite3 *db, long long study_id, int *found, js_error
   }
   sqlite3_finalize(s);
   sqlite3_finalize(u);
-  return JS_OK;
+  return sw_db_end(db, JS_OK, err);
 }
 
 typedef struct {
@@ -89,49 +90,50 @@ typedef struct {
 } job;
 
 /* Claims the next runnable point (pending, interrupted, or failed with a retryable class
- * and attempts left) with this runner's lease. Returns 1 with id/point filled, 0 if none. */
+ * and attempts left) with this runner's lease, picking and leasing in one write transaction
+ * so that two runners never claim the same point. Returns 1 with id/point filled, 0 if none,
+ * -1 on a database error. */
 static int claim(sqlite3 *db, long long study_id, int retries, const char *host, long long ticks, char id[17],
                  char **point, js_error *err) {
-  sqlite3_stmt *s;
-  const char *pick = "SELECT id, point FROM runs WHERE study_id = ?1 AND (status IN ('pending', 'interrupted') OR "
-                     "(status = 'failed' AND failure IN ('crash', 'timeout', 'io', 'artifact') AND attempts <= ?2)) "
-                     "ORDER BY rowid LIMIT 1";
-  for (;;) {
-    if (sqlite3_prepare_v2(db, pick, -1, &s, NULL) != SQLITE_OK) {
-      js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
-      return -1;
-    }
+  if (sw_db_begin(db, err) != JS_OK) return -1;
+  sqlite3_stmt *s = NULL, *u = NULL;
+  js_status st = JS_OK;
+  int found = 0;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT id, point FROM runs WHERE study_id = ?1 AND (status IN ('pending', 'interrupted') OR "
+                         "(status = 'failed' AND failure IN ('crash', 'timeout', 'io', 'artifact') AND attempts <= ?2)) "
+                         "ORDER BY rowid LIMIT 1",
+                         -1, &s, NULL) != SQLITE_OK)
+    st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
     sqlite3_bind_int(s, 2, retries);
-    if (sqlite3_step(s) != SQLITE_ROW) {
-      sqlite3_finalize(s);
-      return 0;
+    if (sqlite3_step(s) == SQLITE_ROW) {
+      snprintf(id, 17, "%s", (const char *)sqlite3_column_text(s, 0));
+      *point = strdup((const char *)sqlite3_column_text(s, 1));
+      found = 1;
     }
-    snprintf(id, 17, "%s", (const char *)sqlite3_column_text(s, 0));
-    *point = strdup((const char *)sqlite3_column_text(s, 1));
-    sqlite3_finalize(s);
-    /* the claim itself is one conditional update: another runner may have been faster */
-    sqlite3_stmt *u;
-    sqlite3_prepare_v2(db,
-                       "UPDATE runs SET status = 'running', pid = ?2, host = ?3, lease_start = ?4, started = ?5, "
-                       "attempts = attempts + 1 WHERE id = ?1 AND status IN ('pending', 'interrupted', 'failed')",
-                       -1, &u, NULL);
-    sqlite3_bind_text(u, 1, id, -1, SQLITE_STATIC);
-    sqlite3_bind_int(u, 2, (int)getpid());
-    sqlite3_bind_text(u, 3, host, -1, SQLITE_STATIC);
-    sqlite3_bind_double(u, 4, (double)ticks);
-    sqlite3_bind_double(u, 5, now_s());
-    int rc = sqlite3_step(u);
-    int changed = sqlite3_changes(db);
-    sqlite3_finalize(u);
-    if (rc != SQLITE_DONE) {
-      free(*point);
-      js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
-      return -1;
-    }
-    if (changed == 1) return 1;
-    free(*point);
   }
+  if (st == JS_OK && found) {
+    if (sqlite3_prepare_v2(db,
+                           "UPDATE runs SET status = 'running', pid = ?2, host = ?3, lease_start = ?4, started = ?5, "
+                           "attempts = attempts + 1 WHERE id = ?1",
+                           -1, &u, NULL) != SQLITE_OK)
+      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    else {
+      sqlite3_bind_text(u, 1, id, -1, SQLITE_STATIC);
+      sqlite3_bind_int(u, 2, (int)getpid());
+      sqlite3_bind_text(u, 3, host, -1, SQLITE_STATIC);
+      sqlite3_bind_double(u, 4, (double)ticks);
+      sqlite3_bind_double(u, 5, now_s());
+      if (sqlite3_step(u) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    }
+  }
+  sqlite3_finalize(s);
+  sqlite3_finalize(u);
+  st = sw_db_end(db, st, err);
+  if (st != JS_OK && found) free(*point);
+  return st != JS_OK ? -1 : found;
 }
 
 static bool has_checkpoint(const char *dir) {
@@ -269,7 +271,7 @@ static js_status finish(sqlite3 *db, job *j, int status, double cpu_s, sw_run_co
   else failure = "crash";
   js_status st = JS_OK;
   char tail[2048];
-  if (sw_db_exec(db, "BEGIN IMMEDIATE", err) != JS_OK) return JS_ERR_IO;
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
   sqlite3_stmt *s;
   if (!failure) {
     sqlite3_prepare_v2(db,
@@ -314,8 +316,7 @@ static js_status finish(sqlite3 *db, job *j, int status, double cpu_s, sw_run_co
     if (sqlite3_step(s) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
     sqlite3_finalize(s);
   }
-  if (st == JS_OK) st = sw_db_exec(db, "COMMIT", err);
-  else sw_db_exec(db, "ROLLBACK", NULL);
+  st = sw_db_end(db, st, err);
   if (st == JS_OK) {
     if (!failure) counts->done++;
     else if (!strcmp(failure, "stopped")) counts->interrupted++;
