@@ -1,4 +1,5 @@
--- jetsweep's results database (results/results.db), schema version 1 (PRAGMA user_version).
+-- jetsweep's results database (results/results.db), schema version 2 (PRAGMA user_version;
+-- runner/db.c migrates older files).
 -- Written only by jetsweep (one writer, WAL); engines never open it.
 
 CREATE TABLE studies (
@@ -16,7 +17,11 @@ CREATE TABLE runs (
   replicate INTEGER NOT NULL,
   status TEXT NOT NULL CHECK (status IN ('pending', 'running', 'done', 'failed', 'interrupted')),
   attempts INTEGER NOT NULL DEFAULT 0,
-  pid INTEGER, host TEXT, lease_start REAL,   -- the lease of a running run
+  pid INTEGER, host TEXT, lease_start REAL,   -- the lease of a running run: runner pid, its start
+                                              -- time (clock ticks since boot), its host
+  heartbeat REAL,               -- unix time the leasing runner last said it is alive
+  backend TEXT NOT NULL DEFAULT 'local' CHECK (backend IN ('local', 'slurm')),
+  slurm_job INTEGER, slurm_task INTEGER,      -- the Slurm array job and task running it
   started REAL, finished REAL, wall_s REAL, cpu_s REAL,
   exit_code INTEGER,
   failure TEXT CHECK (failure IS NULL OR failure IN ('input', 'numerical', 'io', 'crash', 'timeout', 'artifact')),

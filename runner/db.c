@@ -8,7 +8,7 @@
 
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
-enum { SCHEMA_VERSION = 1 };
+enum { SCHEMA_VERSION = 2 };
 
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
@@ -29,6 +29,37 @@ static int user_version(sqlite3 *db) {
   return v;
 }
 
+/* MIGRATIONS[v] takes a database from user_version v to v + 1. results/schema.sql is always
+ * the newest schema; a new file gets it whole. */
+static const char *const MIGRATIONS[SCHEMA_VERSION] = {
+    [1] = "ALTER TABLE runs ADD COLUMN heartbeat REAL;"
+          "ALTER TABLE runs ADD COLUMN backend TEXT NOT NULL DEFAULT 'local' CHECK (backend IN ('local', 'slurm'));"
+          "ALTER TABLE runs ADD COLUMN slurm_job INTEGER;"
+          "ALTER TABLE runs ADD COLUMN slurm_task INTEGER;",
+};
+
+/* Brings the database from version v to SCHEMA_VERSION in one transaction. */
+static js_status migrate(sqlite3 *db, const char *path, js_error *err) {
+  js_status st = sw_db_exec(db, "BEGIN IMMEDIATE", err);
+  if (st != JS_OK) return st;
+  int v = user_version(db); /* another runner may have migrated it meanwhile */
+  if (v == 0) {
+    st = sw_db_exec(db, SW_SCHEMA_SQL, err);
+    v = SCHEMA_VERSION;
+  }
+  for (; st == JS_OK && v < SCHEMA_VERSION; v++) {
+    js_error why = {0};
+    st = sw_db_exec(db, MIGRATIONS[v], &why);
+    if (st != JS_OK) js_error_set(err, JS_ERR_IO, "%s: migration from schema version %d failed: %s", path, v, why.msg);
+  }
+  char sql[64];
+  snprintf(sql, sizeof sql, "PRAGMA user_version = %d", SCHEMA_VERSION);
+  if (st == JS_OK) st = sw_db_exec(db, sql, err);
+  if (st == JS_OK) return sw_db_exec(db, "COMMIT", err);
+  sw_db_exec(db, "ROLLBACK", NULL);
+  return st;
+}
+
 js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
   if (sqlite3_open(path, db) != SQLITE_OK) {
     js_error_set(err, JS_ERR_IO, "%s: cannot open database: %s", path, sqlite3_errmsg(*db));
@@ -47,19 +78,8 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
   js_status st = rc == SQLITE_OK ? sw_db_exec(*db, "PRAGMA foreign_keys=ON;", err)
                                  : js_error_set(err, JS_ERR_IO, "%s: cannot switch to WAL: %s", path, sqlite3_errmsg(*db));
   int v = st == JS_OK ? user_version(*db) : -1;
-  if (st == JS_OK && v == 0) {
-    /* a new database: the whole schema in one transaction (migrations start here) */
-    st = sw_db_exec(*db, "BEGIN IMMEDIATE", err);
-    bool began = st == JS_OK;
-    if (st == JS_OK && user_version(*db) == 0) { /* another runner may have created it meanwhile */
-      st = sw_db_exec(*db, SW_SCHEMA_SQL, err);
-      if (st == JS_OK) st = sw_db_exec(*db, "PRAGMA user_version = 1", err);
-    }
-    if (began) {
-      if (st == JS_OK) st = sw_db_exec(*db, "COMMIT", err);
-      else sw_db_exec(*db, "ROLLBACK", NULL);
-    }
-  } else if (st == JS_OK && v > SCHEMA_VERSION) {
+  if (st == JS_OK && v >= 0 && v < SCHEMA_VERSION) st = migrate(*db, path, err);
+  else if (st == JS_OK && v > SCHEMA_VERSION) {
     st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v, SCHEMA_VERSION);
   }
   if (st != JS_OK) {

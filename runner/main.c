@@ -16,12 +16,18 @@
 #include "h5io.h"
 #include "report.h"
 #include "sched.h"
+#include "slurm.h"
 #include "study.h"
+#include "task.h"
 
 static const char USAGE[] =
     "usage:\n"
     "  jetsweep plan STUDY [--db FILE]\n"
     "  jetsweep run STUDY [-j N] [--threads T] [--timeout S] [--retries N] [--db FILE] [--out DIR] [--jetsim PATH]\n"
+    "  jetsweep run STUDY --backend slurm [--partition P] [--time T] [--cpus-per-run C] [--max-parallel K]\n"
+    "               [--detach] [--poll S] [--retries N] [--db FILE] [--out DIR] [--jetsim PATH]\n"
+    "  jetsweep sync STUDY [--partition P] [--time T] [--cpus-per-run C] [--max-parallel K] [...]\n"
+    "  jetsweep cancel STUDY [--db FILE]\n"
     "  jetsweep status [STUDY] [--db FILE]\n"
     "  jetsweep results STUDY [--csv] [--db FILE]\n"
     "  jetsweep fit STUDY [--db FILE]\n"
@@ -34,6 +40,15 @@ static const char USAGE[] =
     "           not exceed the cores); resumes interrupted runs from their checkpoints; records the\n"
     "           results, then fits V_jet = beta sqrt(k_n/m*). Ctrl-C stops the engines (they\n"
     "           checkpoint) and marks their runs interrupted: the same command resumes.\n"
+    "           --backend slurm submits the runnable runs as Slurm job arrays (split at the\n"
+    "           cluster's MaxArraySize, at most K tasks of an array at once, C cpus = engine\n"
+    "           threads per run) and polls squeue every S s (default 10, backed off up to 60 s\n"
+    "           while slurmctld does not answer) until every run has ended; --detach returns\n"
+    "           after submitting. results/ must be on a file system the nodes share, and jetsim\n"
+    "           and jetsweep at the same paths on every node.\n"
+    "  sync     slurm: ingest the runs that ended, mark lost or cancelled ones interrupted and\n"
+    "           resubmit what is runnable (they resume from their checkpoints); then return\n"
+    "  cancel   slurm: scancel the study's jobs; the next sync or run marks them interrupted\n"
     "  status   runs per status, per study\n"
     "  results  one row per run: id, status, overrides, V_jet, sqrt(k_n/m*); --csv for scripts\n"
     "  fit      recompute and print the beta fits\n"
@@ -42,7 +57,8 @@ static const char USAGE[] =
     "           and V_jet against sqrt(k_n/m*) with the beta line (the paper's Fig. 3)\n"
     "\n"
     "defaults: --db results/results.db, --out results, --jetsim = jetsim beside jetsweep,\n"
-    "          --timeout 0 (none), --retries 2 (crash, timeout, io, artifact failures)\n";
+    "          --timeout 0 (none), --retries 2 (crash, timeout, io, artifact failures),\n"
+    "          --backend local\n";
 
 static volatile sig_atomic_t stop_requested; /* set by on_signal only */
 
@@ -65,6 +81,9 @@ typedef struct {
   const char *study, *db, *out, *jetsim, *csv_file, *plots;
   int jobs, threads, retries, csv;
   double timeout;
+  const char *partition, *time_limit;
+  int slurm, detach, max_parallel;
+  double poll;
 } args;
 
 static int parse(int argc, char **argv, args *a, int need_study) {
@@ -91,6 +110,22 @@ static int parse(int argc, char **argv, args *a, int need_study) {
     } else if (!strcmp(s, "--timeout") && next) {
       a->timeout = strtod(argv[++i], &end);
       if (*end || !(a->timeout >= 0)) return usage_error("--timeout must be seconds >= 0", argv[i]);
+    } else if (!strcmp(s, "--backend") && next) {
+      const char *b = argv[++i];
+      if (strcmp(b, "local") && strcmp(b, "slurm")) return usage_error("--backend must be local or slurm", b);
+      a->slurm = !strcmp(b, "slurm");
+    } else if (!strcmp(s, "--partition") && next) a->partition = argv[++i];
+    else if (!strcmp(s, "--time") && next) a->time_limit = argv[++i];
+    else if (!strcmp(s, "--detach")) a->detach = 1;
+    else if (!strcmp(s, "--cpus-per-run") && next) {
+      a->threads = (int)strtol(argv[++i], &end, 10);
+      if (*end || a->threads < 1 || a->threads > 1024) return usage_error("--cpus-per-run must be 1..1024", argv[i]);
+    } else if (!strcmp(s, "--max-parallel") && next) {
+      a->max_parallel = (int)strtol(argv[++i], &end, 10);
+      if (*end || a->max_parallel < 1) return usage_error("--max-parallel must be >= 1", argv[i]);
+    } else if (!strcmp(s, "--poll") && next) {
+      a->poll = strtod(argv[++i], &end);
+      if (*end || !(a->poll > 0)) return usage_error("--poll must be seconds > 0", argv[i]);
     } else if (s[0] == '-') return usage_error("unknown option (or missing value)", s);
     else if (!a->study) a->study = s;
     else return usage_error("unexpected argument", s);
@@ -99,15 +134,20 @@ static int parse(int argc, char **argv, args *a, int need_study) {
   return 0;
 }
 
-/* The jetsim beside this executable (/proc/self/exe). */
+/* This executable's path (/proc/self/exe), or "" */
+static void self_path(char *buf, size_t len) {
+  ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+  buf[n > 0 ? n : 0] = '\0';
+}
+
+/* The jetsim beside this executable. */
 static void default_jetsim(char *buf, size_t len) {
   char self[PATH_MAX];
-  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n <= 0) {
+  self_path(self, sizeof self);
+  if (!self[0]) {
     snprintf(buf, len, "bin/jetsim");
     return;
   }
-  self[n] = '\0';
   char *slash = strrchr(self, '/');
   if (slash && (size_t)(slash - self) + 8 < len) {
     memcpy(buf, self, (size_t)(slash - self));
@@ -181,9 +221,12 @@ static void print_fit(const sw_fit *f) {
          f->b_se, f->r2_linear);
 }
 
+/* run and sync: sync is a detached Slurm run (ingest, resubmit, return) */
 static int cmd_run(args *a) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
-  if ((long)a->jobs * a->threads > cores) {
+  if (!a->slurm && (a->detach || a->partition || a->time_limit || a->max_parallel || a->poll))
+    return usage_error("--detach, --partition, --time, --max-parallel and --poll need --backend slurm", NULL);
+  if (!a->slurm && (long)a->jobs * a->threads > cores) {
     char msg[96];
     snprintf(msg, sizeof msg, "-j %d x --threads %d exceeds the %ld cores", a->jobs, a->threads, cores);
     return usage_error(msg, NULL);
@@ -197,7 +240,7 @@ static int cmd_run(args *a) {
   sqlite3 *db;
   long long sid;
   if (sw_db_open(&db, a->db, &err) != JS_OK || sw_db_study(db, &study, &sid, &err) != JS_OK ||
-      sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK || sw_sched_recover(db, sid, &recovered, &err) != JS_OK)
+      sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK || sw_ledger_recover(db, sid, &recovered, &err) != JS_OK)
     return fail(&err);
   fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study.name, n, added,
           recovered);
@@ -208,18 +251,27 @@ static int cmd_run(args *a) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  char self[PATH_MAX];
+  self_path(self, sizeof self);
   sw_run_options opt = {.jetsim = jetsim, .out_root = a->out, .jobs = a->jobs, .threads = a->threads,
-                        .retries = a->retries, .timeout_s = a->timeout, .stop = &stop_requested};
-  sw_run_counts c;
-  js_status st = sw_sched_run(db, &study, sid, &opt, &c, &err);
+                        .retries = a->retries, .timeout_s = a->timeout, .stop = &stop_requested,
+                        .detach = a->detach, .partition = a->partition, .time_limit = a->time_limit,
+                        .max_parallel = a->max_parallel, .poll_s = a->poll, .jetsweep = self};
+  sw_run_counts c = {0};
+  sw_sweep sweep = {db, &study, sid, &opt, &c};
+  sw_backend backend;
+  js_status st = a->slurm ? sw_slurm_backend(&backend, &sweep, &err) : sw_local_backend(&backend, &sweep, &err);
+  if (st == JS_OK) st = sw_sched_run(&sweep, &backend, &err);
   int rc = st == JS_OK ? 0 : fail(&err);
-  if (st == JS_OK && study.fit_beta && !stop_requested) {
+  if (st == JS_OK && study.fit_beta && !stop_requested && !a->detach) {
     sw_fit f;
     js_error ferr = {0};
     if (sw_fit_study(db, sid, &f, &ferr) == JS_OK) print_fit(&f);
     else fprintf(stderr, "jetsweep: no fit: %s\n", ferr.msg);
   }
   if (rc == 0 && stop_requested) rc = 130;
+  if (a->detach && st == JS_OK)
+    fprintf(stderr, "jetsweep: %s: submitted; `jetsweep sync %s` ingests what has ended\n", study.name, a->study);
   if (rc == 0 && c.failed > 0) rc = 3;
   fprintf(stderr, "jetsweep: %s: ran %d, done %d, failed %d, interrupted %d\n", study.name, c.ran, c.done, c.failed,
           c.interrupted);
@@ -327,6 +379,26 @@ static int cmd_fit(args *a) {
   return rc;
 }
 
+static int cmd_cancel(args *a) {
+  sw_study study;
+  js_error err = {0};
+  if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
+  sqlite3 *db;
+  if (!open_existing(a, &db, &err)) return sw_study_free(&study), fail(&err);
+  long long sid = study_row(db, study.name);
+  int cancelled = 0, rc = 0;
+  if (sid >= 0) {
+    sw_run_options opt = {.out_root = a->out};
+    sw_run_counts c = {0};
+    sw_sweep sweep = {db, &study, sid, &opt, &c};
+    rc = sw_slurm_cancel(&sweep, &cancelled, &err) == JS_OK ? 0 : fail(&err);
+  }
+  if (rc == 0) fprintf(stderr, "jetsweep: %s: cancelled %d Slurm jobs\n", study.name, cancelled);
+  sw_db_close(db);
+  sw_study_free(&study);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   gsl_set_error_handler_off();
   js_h5_quiet();
@@ -337,6 +409,13 @@ int main(int argc, char **argv) {
   int rc;
   if (!strcmp(cmd, "plan")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plan(&a);
   if (!strcmp(cmd, "run")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_run(&a);
+  if (!strcmp(cmd, "sync")) {
+    if ((rc = parse(argc - 2, argv + 2, &a, 1))) return rc;
+    a.slurm = a.detach = 1;
+    return cmd_run(&a);
+  }
+  if (!strcmp(cmd, "cancel")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_cancel(&a);
+  if (!strcmp(cmd, "task")) return argc == 3 ? sw_task_main(argv[2]) : usage_error("usage: jetsweep task MANIFEST", NULL);
   if (!strcmp(cmd, "status")) return (rc = parse(argc - 2, argv + 2, &a, 0)) ? rc : cmd_status(&a);
   if (!strcmp(cmd, "results")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_results(&a);
   if (!strcmp(cmd, "fit")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_fit(&a);

@@ -1,0 +1,302 @@
+#include "ledger.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "db.h"
+#include "h5io.h"
+
+/* which failure classes are tried again (up to --retries more attempts) */
+#define RUNNABLE_SQL                                                                                                  \
+  "study_id = ?1 AND (status IN ('pending', 'interrupted') OR (status = 'failed' AND failure IN ('crash', 'timeout', " \
+  "'io', 'artifact') AND attempts <= ?2))"
+
+double sw_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+long long sw_start_ticks(long long pid) {
+  char path[64], buf[1024];
+  snprintf(path, sizeof path, "/proc/%lld/stat", pid);
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  fclose(f);
+  buf[n] = '\0';
+  char *p = strrchr(buf, ')'); /* the command name may hold spaces */
+  if (!p) return -1;
+  long long v = -1;
+  int field = 2;
+  char *save = NULL;
+  for (char *tok = strtok_r(p + 1, " ", &save); tok; tok = strtok_r(NULL, " ", &save))
+    if (++field == 22) {
+      v = atoll(tok);
+      break;
+    }
+  return v;
+}
+
+void sw_lease_self(sw_lease *lease, const char *backend, char *host) {
+  if (gethostname(host, 256) != 0) snprintf(host, 256, "unknown");
+  host[255] = '\0';
+  *lease = (sw_lease){.backend = backend, .pid = getpid(), .ticks = sw_start_ticks(getpid()), .host = host};
+}
+
+static js_status db_fail(sqlite3 *db, js_error *err) {
+  return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+}
+
+js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_error *err) {
+  *found = 0;
+  char host[256];
+  sw_lease self;
+  sw_lease_self(&self, "local", host);
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
+  sqlite3_stmt *s = NULL, *u = NULL;
+  js_status st = JS_OK;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT id, pid, lease_start, host, heartbeat FROM runs WHERE study_id = ?1 AND "
+                         "status = 'running' AND backend = 'local'",
+                         -1, &s, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(db,
+                         "UPDATE runs SET status = 'interrupted', pid = NULL WHERE id = ?1 AND status = 'running' "
+                         "AND pid IS ?2 AND lease_start IS ?3",
+                         -1, &u, NULL) != SQLITE_OK)
+    st = db_fail(db, err);
+  if (st == JS_OK) sqlite3_bind_int64(s, 1, study_id);
+  while (st == JS_OK && sqlite3_step(s) == SQLITE_ROW) {
+    long long pid = sqlite3_column_int64(s, 1);
+    double lease = sqlite3_column_double(s, 2);
+    const char *run_host = (const char *)sqlite3_column_text(s, 3);
+    bool alive;
+    if (run_host && !strcmp(run_host, host)) alive = sw_start_ticks(pid) == (long long)lease;
+    else alive = sqlite3_column_type(s, 4) != SQLITE_NULL && sw_now() - sqlite3_column_double(s, 4) < SW_LEASE_TIMEOUT_S;
+    if (alive) continue;
+    sqlite3_bind_text(u, 1, (const char *)sqlite3_column_text(s, 0), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_value(u, 2, sqlite3_column_value(s, 1));
+    sqlite3_bind_value(u, 3, sqlite3_column_value(s, 2));
+    if (sqlite3_step(u) == SQLITE_DONE) *found += sqlite3_changes(db);
+    else st = db_fail(db, err);
+    sqlite3_reset(u);
+  }
+  sqlite3_finalize(s);
+  sqlite3_finalize(u);
+  return sw_db_end(db, st, err);
+}
+
+js_status sw_ledger_heartbeat(sqlite3 *db, const sw_lease *lease, js_error *err) {
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
+  sqlite3_stmt *s;
+  js_status st = JS_OK;
+  if (sqlite3_prepare_v2(db,
+                         "UPDATE runs SET heartbeat = ?4 WHERE status = 'running' AND pid = ?1 AND lease_start = ?2 "
+                         "AND host = ?3",
+                         -1, &s, NULL) != SQLITE_OK)
+    return sw_db_end(db, db_fail(db, err), err);
+  sqlite3_bind_int64(s, 1, lease->pid);
+  sqlite3_bind_double(s, 2, (double)lease->ticks);
+  sqlite3_bind_text(s, 3, lease->host, -1, SQLITE_STATIC);
+  sqlite3_bind_double(s, 4, sw_now());
+  if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+  sqlite3_finalize(s);
+  return sw_db_end(db, st, err);
+}
+
+js_status sw_ledger_claim(sqlite3 *db, long long study_id, int retries, const sw_lease *lease, int max,
+                          char (*ids)[17], char **points, int *n, js_error *err) {
+  *n = 0;
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
+  sqlite3_stmt *s = NULL, *u = NULL;
+  js_status st = JS_OK;
+  if (sqlite3_prepare_v2(db, "SELECT id, point FROM runs WHERE " RUNNABLE_SQL " ORDER BY rowid LIMIT ?3", -1, &s,
+                         NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(db,
+                         "UPDATE runs SET status = 'running', backend = ?2, pid = ?3, host = ?4, lease_start = ?5, "
+                         "started = ?6, heartbeat = ?6, slurm_job = NULL, slurm_task = NULL, attempts = attempts + 1 "
+                         "WHERE id = ?1",
+                         -1, &u, NULL) != SQLITE_OK)
+    st = db_fail(db, err);
+  if (st == JS_OK) {
+    sqlite3_bind_int64(s, 1, study_id);
+    sqlite3_bind_int(s, 2, retries);
+    sqlite3_bind_int(s, 3, max);
+  }
+  while (st == JS_OK && *n < max && sqlite3_step(s) == SQLITE_ROW) {
+    snprintf(ids[*n], 17, "%s", (const char *)sqlite3_column_text(s, 0));
+    points[*n] = strdup((const char *)sqlite3_column_text(s, 1));
+    sqlite3_bind_text(u, 1, ids[*n], -1, SQLITE_STATIC);
+    sqlite3_bind_text(u, 2, lease->backend, -1, SQLITE_STATIC);
+    sqlite3_bind_int64(u, 3, lease->pid);
+    sqlite3_bind_text(u, 4, lease->host, -1, SQLITE_STATIC);
+    sqlite3_bind_double(u, 5, (double)lease->ticks);
+    sqlite3_bind_double(u, 6, sw_now());
+    if (sqlite3_step(u) != SQLITE_DONE) st = db_fail(db, err);
+    sqlite3_reset(u);
+    ++*n;
+  }
+  sqlite3_finalize(s);
+  sqlite3_finalize(u);
+  st = sw_db_end(db, st, err);
+  if (st != JS_OK) {
+    for (int k = 0; k < *n; k++) free(points[k]);
+    *n = 0;
+  }
+  return st;
+}
+
+/* The last lines of the engine's log (its error message), at most len bytes. */
+static void log_tail(const char *dir, char *out, size_t len) {
+  char path[2100];
+  snprintf(path, sizeof path, "%s/engine.log", dir);
+  out[0] = '\0';
+  FILE *f = fopen(path, "r");
+  if (!f) return;
+  fseek(f, 0, SEEK_END);
+  long size = ftell(f), from = size > (long)len - 1 ? size - (long)len + 1 : 0;
+  fseek(f, from, SEEK_SET);
+  size_t n = fread(out, 1, len - 1, f);
+  out[n] = '\0';
+  fclose(f);
+}
+
+typedef struct {
+  double v_jet, t_v_jet, kn, m_star, omega, grains, steps;
+  char version[64];
+} artifact;
+
+/* Reads a complete run.h5's summary; false if missing, incomplete or unreadable. */
+static bool read_artifact(const char *dir, artifact *a) {
+  char path[2100];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  js_error err;
+  hid_t f = js_h5_open(path, &err);
+  if (f < 0) return false;
+  char *status = NULL, *version = NULL;
+  long steps = 0;
+  bool ok = js_h5_get_attr_string(f, "status", &status, &err) == JS_OK && !strcmp(status, "complete") &&
+            js_h5_get_attr_double(f, "kn_pp", &a->kn, &err) == JS_OK &&
+            js_h5_get_attr_double(f, "m_star_pp", &a->m_star, &err) == JS_OK &&
+            js_h5_get_attr_double(f, "omega_n", &a->omega, &err) == JS_OK &&
+            js_h5_get_attr_double(f, "n_grains", &a->grains, &err) == JS_OK &&
+            js_h5_get_attr_long(f, "steps", &steps, &err) == JS_OK;
+  a->steps = (double)steps;
+  /* plain runs have no jet: their V_jet stays NULL */
+  if (ok && js_h5_get_attr_double(f, "v_jet_early", &a->v_jet, &err) != JS_OK) a->v_jet = NAN;
+  if (ok && js_h5_get_attr_double(f, "t_v_jet_early", &a->t_v_jet, &err) != JS_OK) a->t_v_jet = NAN;
+  snprintf(a->version, sizeof a->version, "%s",
+           js_h5_get_attr_string(f, "jetsim_version", &version, &err) == JS_OK ? version : "?");
+  free(status), free(version);
+  H5Fclose(f);
+  return ok;
+}
+
+static void bind_or_null(sqlite3_stmt *s, int i, double v) {
+  if (isnan(v)) sqlite3_bind_null(s, i);
+  else sqlite3_bind_double(s, i, v);
+}
+
+static const char *classify(int code) {
+  switch (code) {
+  case 2: return "input";
+  case 3: return "numerical";
+  case 4: return "io";
+  default: return "crash";
+  }
+}
+
+js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o, sw_run_counts *counts,
+                           js_error *err) {
+  artifact a;
+  const char *failure = o->failure;
+  if (!failure && o->code == 0 && !read_artifact(dir, &a)) failure = "artifact";
+  else if (!failure && o->code != 0) failure = classify(o->code);
+  js_status st = JS_OK;
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
+  sqlite3_stmt *s;
+  if (!failure) {
+    sqlite3_prepare_v2(db,
+                       "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, omega_n, n_grains, steps) "
+                       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                       -1, &s, NULL);
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
+    bind_or_null(s, 2, a.v_jet);
+    bind_or_null(s, 3, a.t_v_jet);
+    sqlite3_bind_double(s, 4, a.kn);
+    sqlite3_bind_double(s, 5, a.m_star);
+    sqlite3_bind_double(s, 6, a.omega);
+    sqlite3_bind_int64(s, 7, (long long)a.grains);
+    sqlite3_bind_int64(s, 8, (long long)a.steps);
+    if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+    sqlite3_finalize(s);
+  }
+  if (st == JS_OK) {
+    char tail[2048] = "", artifact_path[2100];
+    if (failure) {
+      log_tail(dir, tail, 600);
+      if (o->note) {
+        size_t used = strlen(tail);
+        snprintf(tail + used, sizeof tail - used, "%s%s", used ? "\n" : "", o->note);
+      }
+    }
+    snprintf(artifact_path, sizeof artifact_path, "%s/run.h5", dir);
+    sqlite3_prepare_v2(db,
+                       "UPDATE runs SET status = ?5, pid = NULL, finished = ?6, exit_code = ?2, wall_s = ?3, "
+                       "cpu_s = ?4, failure = ?7, error = ?8, artifact = ?9, engine_version = ?10 WHERE id = ?1",
+                       -1, &s, NULL);
+    sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
+    sqlite3_bind_int(s, 2, o->code);
+    bind_or_null(s, 3, o->wall_s);
+    bind_or_null(s, 4, o->cpu_s);
+    sqlite3_bind_text(s, 5, failure ? "failed" : "done", -1, SQLITE_STATIC);
+    sqlite3_bind_double(s, 6, sw_now());
+    if (failure) {
+      sqlite3_bind_text(s, 7, failure, -1, SQLITE_STATIC);
+      sqlite3_bind_text(s, 8, tail, -1, SQLITE_TRANSIENT);
+    }
+    sqlite3_bind_text(s, 9, artifact_path, -1, SQLITE_TRANSIENT);
+    if (!failure) sqlite3_bind_text(s, 10, a.version, -1, SQLITE_TRANSIENT);
+    if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+    sqlite3_finalize(s);
+  }
+  st = sw_db_end(db, st, err);
+  if (st == JS_OK && !failure) counts->done++;
+  else if (st == JS_OK) counts->failed++;
+  return st;
+}
+
+js_status sw_ledger_interrupt(sqlite3 *db, const char *id, bool not_an_attempt, sw_run_counts *counts,
+                              js_error *err) {
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
+  sqlite3_stmt *s;
+  js_status st = JS_OK;
+  if (sqlite3_prepare_v2(db,
+                         "UPDATE runs SET status = 'interrupted', pid = NULL, attempts = attempts - ?2 "
+                         "WHERE id = ?1 AND status = 'running'",
+                         -1, &s, NULL) != SQLITE_OK)
+    return sw_db_end(db, db_fail(db, err), err);
+  sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
+  sqlite3_bind_int(s, 2, not_an_attempt ? 1 : 0);
+  if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+  sqlite3_finalize(s);
+  st = sw_db_end(db, st, err);
+  if (st == JS_OK && !not_an_attempt) counts->interrupted++;
+  return st;
+}
+
+int sw_ledger_runnable(sqlite3 *db, long long study_id, int retries) {
+  sqlite3_stmt *s;
+  int n = 0;
+  if (sqlite3_prepare_v2(db, "SELECT count(*) FROM runs WHERE " RUNNABLE_SQL, -1, &s, NULL) == SQLITE_OK) {
+    sqlite3_bind_int64(s, 1, study_id);
+    sqlite3_bind_int(s, 2, retries);
+    if (sqlite3_step(s) == SQLITE_ROW) n = sqlite3_column_int(s, 0);
+  }
+  sqlite3_finalize(s);
+  return n;
+}

@@ -1,0 +1,71 @@
+#pragma once
+/* The life of a run in the database, the same for every backend:
+ *   pending -> running (claimed with a lease) -> done | failed | interrupted
+ * failed runs of a retryable class (crash, timeout, io, artifact) and interrupted runs are
+ * runnable again. A lease names the backend and the runner that holds it (pid, the pid's
+ * start time in clock ticks since boot, host) and carries a heartbeat; for Slurm it also
+ * names the array job and task. Every change is one BEGIN IMMEDIATE transaction. */
+
+#include <sqlite3.h>
+#include <stdbool.h>
+
+#include "error.h"
+
+/* A lease whose runner is on another host counts as dead when its heartbeat is this old. */
+enum { SW_LEASE_TIMEOUT_S = 300 };
+
+typedef struct {
+  const char *backend; /* "local" or "slurm" */
+  long long pid, ticks;
+  const char *host;
+} sw_lease;
+
+typedef struct {
+  int done, failed, interrupted, ran;
+} sw_run_counts;
+
+double sw_now(void);
+
+/* A process's start time in clock ticks since boot (/proc/PID/stat, field 22), or -1. */
+long long sw_start_ticks(long long pid);
+
+/* This runner's lease (pid, start time, host) for backend. host must hold 256 bytes. */
+void sw_lease_self(sw_lease *lease, const char *backend, char *host);
+
+/* Marks the study's local runs whose runner is gone as interrupted: on this host, a pid that
+ * no longer runs with the leased start time; on another host, a heartbeat older than
+ * SW_LEASE_TIMEOUT_S. Slurm runs are left to the Slurm backend. *found counts them. */
+js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_error *err);
+
+/* Refreshes the heartbeat of the runs leased by lease. */
+js_status sw_ledger_heartbeat(sqlite3 *db, const sw_lease *lease, js_error *err);
+
+/* Claims up to max runnable runs of the study with lease, picking and leasing in one
+ * transaction so that two runners never claim the same run. ids[k] (17 bytes each) and
+ * points[k] (malloc'd, canonical "key=value" lines) are filled; *n is how many. */
+js_status sw_ledger_claim(sqlite3 *db, long long study_id, int retries, const sw_lease *lease, int max,
+                          char (*ids)[17], char **points, int *n, js_error *err);
+
+/* How the engine of a run ended. code: its exit status, or -N after signal N. failure: NULL
+ * to classify by code and artifact, or a class the backend knows better ("timeout",
+ * "crash"); note: a line for the error column when the engine's log does not say it. */
+typedef struct {
+  int code;
+  const char *failure, *note;
+  double wall_s, cpu_s;
+} sw_outcome;
+
+/* Records a finished engine of run id (its directory dir): done when it exited 0 and its
+ * run.h5 is complete (results ingested in the same transaction), else failed with its class
+ * and the engine's last log lines. Updates counts. */
+js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o, sw_run_counts *counts,
+                           js_error *err);
+
+/* Marks a running run interrupted (it resumes from its checkpoint when next claimed).
+ * not_an_attempt: the engine never started (a submission that failed), so the attempt the
+ * claim counted is given back. */
+js_status sw_ledger_interrupt(sqlite3 *db, const char *id, bool not_an_attempt, sw_run_counts *counts,
+                              js_error *err);
+
+/* How many runs of the study are runnable. */
+int sw_ledger_runnable(sqlite3 *db, long long study_id, int retries);
