@@ -50,7 +50,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
     if (st == JS_OK)
       st = js_checkpoint_read(path, &scene->cfg, from ? JS_KEYS_PREPARATION : JS_KEYS_PHYSICS, &r->sim,
                               r->all, from ? 0 : 2, r->progress, err);
-    if (st == JS_OK && !opt->quiet)
+    if (st == JS_OK) /* not a progress line: where a run began is worth keeping in any log */
       fprintf(stderr, "jetsim: %s %s\n", from ? "starting from the prepared state" : "resuming from", path);
   } else {
     st = js_sim_create(&r->sim, &scene->cfg, err);

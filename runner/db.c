@@ -23,7 +23,8 @@ js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
 static int user_version(sqlite3 *db) {
   sqlite3_stmt *s;
   int v = -1;
-  if (sqlite3_prepare_v2(db, "PRAGMA user_version", -1, &s, NULL) == SQLITE_OK && sqlite3_step(s) == SQLITE_ROW)
+  if (sqlite3_prepare_v2(db, "PRAGMA user_version", -1, &s, NULL) == SQLITE_OK &&
+      sqlite3_step(s) == SQLITE_ROW)
     v = sqlite3_column_int(s, 0);
   sqlite3_finalize(s);
   return v;
@@ -33,7 +34,8 @@ static int user_version(sqlite3 *db) {
  * the newest schema; a new file gets it whole. */
 static const char *const MIGRATIONS[SCHEMA_VERSION] = {
     [1] = "ALTER TABLE runs ADD COLUMN heartbeat REAL;"
-          "ALTER TABLE runs ADD COLUMN backend TEXT NOT NULL DEFAULT 'local' CHECK (backend IN ('local', 'slurm'));"
+          "ALTER TABLE runs ADD COLUMN backend TEXT NOT NULL DEFAULT 'local' CHECK (backend IN ('local', "
+          "'slurm'));"
           "ALTER TABLE runs ADD COLUMN slurm_job INTEGER;"
           "ALTER TABLE runs ADD COLUMN slurm_task INTEGER;",
 };
@@ -50,7 +52,8 @@ static js_status migrate(sqlite3 *db, const char *path, js_error *err) {
   for (; st == JS_OK && v < SCHEMA_VERSION; v++) {
     js_error why = {0};
     st = sw_db_exec(db, MIGRATIONS[v], &why);
-    if (st != JS_OK) js_error_set(err, JS_ERR_IO, "%s: migration from schema version %d failed: %s", path, v, why.msg);
+    if (st != JS_OK)
+      js_error_set(err, JS_ERR_IO, "%s: migration from schema version %d failed: %s", path, v, why.msg);
   }
   char sql[64];
   snprintf(sql, sizeof sql, "PRAGMA user_version = %d", SCHEMA_VERSION);
@@ -76,11 +79,14 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
     if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED) usleep(50000);
   }
   js_status st = rc == SQLITE_OK ? sw_db_exec(*db, "PRAGMA foreign_keys=ON;", err)
-                                 : js_error_set(err, JS_ERR_IO, "%s: cannot switch to WAL: %s", path, sqlite3_errmsg(*db));
+                                 : js_error_set(err, JS_ERR_IO, "%s: cannot switch to WAL: %s", path,
+                                                sqlite3_errmsg(*db));
   int v = st == JS_OK ? user_version(*db) : -1;
-  if (st == JS_OK && v >= 0 && v < SCHEMA_VERSION) st = migrate(*db, path, err);
+  if (st == JS_OK && v >= 0 && v < SCHEMA_VERSION)
+    st = migrate(*db, path, err);
   else if (st == JS_OK && v > SCHEMA_VERSION) {
-    st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v, SCHEMA_VERSION);
+    st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v,
+                      SCHEMA_VERSION);
   }
   if (st != JS_OK) {
     if (err && !err->msg[0]) js_error_set(err, JS_ERR_IO, "%s: cannot set up the schema", path);
@@ -112,8 +118,10 @@ js_status sw_db_study(sqlite3 *db, const sw_study *study, long long *study_id, j
   sqlite3_bind_text(s, 2, study->path, -1, SQLITE_STATIC);
   sqlite3_bind_text(s, 3, study->scene, -1, SQLITE_STATIC);
   sqlite3_bind_double(s, 4, (double)time(NULL));
-  if (sqlite3_step(s) == SQLITE_ROW) *study_id = sqlite3_column_int64(s, 0);
-  else st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  if (sqlite3_step(s) == SQLITE_ROW)
+    *study_id = sqlite3_column_int64(s, 0);
+  else
+    st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
   sqlite3_finalize(s);
   return sw_db_end(db, st, err);
 }
@@ -124,19 +132,22 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
   js_status st = sw_db_begin(db, err);
   if (st != JS_OK) return st;
   sqlite3_stmt *run = NULL, *param = NULL;
-  if (sqlite3_prepare_v2(db,
-                         "INSERT INTO runs(id, study_id, point, replicate, status) VALUES (?1, ?2, ?3, ?4, 'pending') "
-                         "ON CONFLICT(id) DO NOTHING",
-                         -1, &run, NULL) != SQLITE_OK ||
-      sqlite3_prepare_v2(db, "INSERT OR IGNORE INTO params(run_id, key, value_real, value_text) VALUES (?1, ?2, ?3, ?4)",
-                         -1, &param, NULL) != SQLITE_OK)
+  if (sqlite3_prepare_v2(
+          db,
+          "INSERT INTO runs(id, study_id, point, replicate, status) VALUES (?1, ?2, ?3, ?4, 'pending') "
+          "ON CONFLICT(id) DO NOTHING",
+          -1, &run, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(
+          db, "INSERT OR IGNORE INTO params(run_id, key, value_real, value_text) VALUES (?1, ?2, ?3, ?4)", -1,
+          &param, NULL) != SQLITE_OK)
     st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
   for (int i = 0; st == JS_OK && i < n; i++) {
     sqlite3_bind_text(run, 1, points[i].id, -1, SQLITE_STATIC);
     sqlite3_bind_int64(run, 2, study_id);
     sqlite3_bind_text(run, 3, points[i].canonical, -1, SQLITE_STATIC);
     sqlite3_bind_int(run, 4, points[i].replicate);
-    if (sqlite3_step(run) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    if (sqlite3_step(run) != SQLITE_DONE)
+      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
     *added += sqlite3_changes(db) > 0;
     sqlite3_reset(run);
     /* parameters, typed: one row per "key=value" line */
@@ -149,10 +160,13 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
       double v = strtod(eq + 1, &end);
       sqlite3_bind_text(param, 1, points[i].id, -1, SQLITE_STATIC);
       sqlite3_bind_text(param, 2, line, -1, SQLITE_TRANSIENT);
-      if (end != eq + 1 && *end == '\0') sqlite3_bind_double(param, 3, v);
-      else sqlite3_bind_null(param, 3);
+      if (end != eq + 1 && *end == '\0')
+        sqlite3_bind_double(param, 3, v);
+      else
+        sqlite3_bind_null(param, 3);
       sqlite3_bind_text(param, 4, eq + 1, -1, SQLITE_TRANSIENT);
-      if (sqlite3_step(param) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+      if (sqlite3_step(param) != SQLITE_DONE)
+        st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
       sqlite3_reset(param);
     }
     free(copy);

@@ -24,16 +24,18 @@ js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, j
   double c0, cov00, cov01;
   if (gsl_fit_linear(x, 1, y, 1, (size_t)n, &c0, &c1, &cov00, &cov01, &cov11, &sumsq) != 0)
     return js_error_set(err, JS_ERR_NUMERIC, "gsl_fit_linear failed");
-  fit->a = c0, fit->b = c1, fit->a_se = sqrt(cov00), fit->b_se = sqrt(cov11), fit->r2_linear = r_squared(y, n, sumsq);
+  fit->a = c0, fit->b = c1, fit->a_se = sqrt(cov00), fit->b_se = sqrt(cov11),
+  fit->r2_linear = r_squared(y, n, sumsq);
   return JS_OK;
 }
 
 js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err) {
   sqlite3_stmt *s;
-  if (sqlite3_prepare_v2(db,
-                         "SELECT x.omega_n, x.v_jet_early FROM runs r JOIN results x ON x.run_id = r.id "
-                         "WHERE r.study_id = ?1 AND r.status = 'done' AND x.v_jet_early IS NOT NULL ORDER BY r.id",
-                         -1, &s, NULL) != SQLITE_OK)
+  if (sqlite3_prepare_v2(
+          db,
+          "SELECT x.omega_n, x.v_jet_early FROM runs r JOIN results x ON x.run_id = r.id "
+          "WHERE r.study_id = ?1 AND r.status = 'done' AND x.v_jet_early IS NOT NULL ORDER BY r.id",
+          -1, &s, NULL) != SQLITE_OK)
     return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
   sqlite3_bind_int64(s, 1, study_id);
   int n = 0, cap = 64;
@@ -48,13 +50,15 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
     n++;
   }
   sqlite3_finalize(s);
-  js_status st = x && y ? sw_fit_compute(x, y, n, fit, err) : js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  js_status st =
+      x && y ? sw_fit_compute(x, y, n, fit, err) : js_error_set(err, JS_ERR_NOMEM, "out of memory");
   free(x), free(y);
   if (st != JS_OK) return st;
   st = sw_db_begin(db, err);
   if (st != JS_OK) return st;
-  const char *sql = "INSERT OR REPLACE INTO fits(study_id, kind, beta, beta_se, intercept, intercept_se, r2, n, fitted) "
-                    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)";
+  const char *sql =
+      "INSERT OR REPLACE INTO fits(study_id, kind, beta, beta_se, intercept, intercept_se, r2, n, fitted) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)";
   for (int k = 0; k < 2 && st == JS_OK; k++) {
     if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
       st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));

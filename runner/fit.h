@@ -9,7 +9,7 @@
 
 typedef struct {
   int n;
-  double beta, beta_se;           /* through the origin */
+  double beta, beta_se; /* through the origin */
   double r2_origin;
   double a, a_se, b, b_se, r2_linear;
 } sw_fit;

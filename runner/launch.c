@@ -17,10 +17,12 @@ js_status sw_make_dirs(const char *path, js_error *err) {
   for (char *p = buf + 1; *p; p++)
     if (*p == '/') {
       *p = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return js_error_set(err, JS_ERR_IO, "%s: %s", buf, strerror(errno));
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+        return js_error_set(err, JS_ERR_IO, "%s: %s", buf, strerror(errno));
       *p = '/';
     }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST) return js_error_set(err, JS_ERR_IO, "%s: %s", buf, strerror(errno));
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+    return js_error_set(err, JS_ERR_IO, "%s: %s", buf, strerror(errno));
   return JS_OK;
 }
 
@@ -46,7 +48,8 @@ int sw_engine_args(const char *jetsim, const char *scene, const char *point, int
   argv[n++] = "run";
   argv[n++] = (char *)scene;
   char *save = NULL;
-  for (char *line = strtok_r(copy, "\n", &save); line && n < SW_MAX_ARGS - 10; line = strtok_r(NULL, "\n", &save)) {
+  for (char *line = strtok_r(copy, "\n", &save); line && n < SW_MAX_ARGS - 10;
+       line = strtok_r(NULL, "\n", &save)) {
     argv[n++] = "--set";
     argv[n++] = line;
   }

@@ -1,6 +1,7 @@
 #include "ledger.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,8 +12,9 @@
 #include "h5io.h"
 
 /* which failure classes are tried again (up to --retries more attempts) */
-#define RUNNABLE_SQL                                                                                                  \
-  "study_id = ?1 AND (status IN ('pending', 'interrupted') OR (status = 'failed' AND failure IN ('crash', 'timeout', " \
+#define RUNNABLE_SQL                                                                                         \
+  "study_id = ?1 AND (status IN ('pending', 'interrupted') OR (status = 'failed' AND failure IN ('crash', "  \
+  "'timeout', "                                                                                              \
   "'io', 'artifact') AND attempts <= ?2))"
 
 double sw_now(void) {
@@ -64,10 +66,11 @@ js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_erro
                          "SELECT id, pid, lease_start, host, heartbeat FROM runs WHERE study_id = ?1 AND "
                          "status = 'running' AND backend = 'local'",
                          -1, &s, NULL) != SQLITE_OK ||
-      sqlite3_prepare_v2(db,
-                         "UPDATE runs SET status = 'interrupted', pid = NULL WHERE id = ?1 AND status = 'running' "
-                         "AND pid IS ?2 AND lease_start IS ?3",
-                         -1, &u, NULL) != SQLITE_OK)
+      sqlite3_prepare_v2(
+          db,
+          "UPDATE runs SET status = 'interrupted', pid = NULL WHERE id = ?1 AND status = 'running' "
+          "AND pid IS ?2 AND lease_start IS ?3",
+          -1, &u, NULL) != SQLITE_OK)
     st = db_fail(db, err);
   if (st == JS_OK) sqlite3_bind_int64(s, 1, study_id);
   while (st == JS_OK && sqlite3_step(s) == SQLITE_ROW) {
@@ -75,14 +78,19 @@ js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_erro
     double lease = sqlite3_column_double(s, 2);
     const char *run_host = (const char *)sqlite3_column_text(s, 3);
     bool alive;
-    if (run_host && !strcmp(run_host, host)) alive = sw_start_ticks(pid) == (long long)lease;
-    else alive = sqlite3_column_type(s, 4) != SQLITE_NULL && sw_now() - sqlite3_column_double(s, 4) < SW_LEASE_TIMEOUT_S;
+    if (run_host && !strcmp(run_host, host))
+      alive = sw_start_ticks(pid) == (long long)lease;
+    else
+      alive = sqlite3_column_type(s, 4) != SQLITE_NULL &&
+              sw_now() - sqlite3_column_double(s, 4) < SW_LEASE_TIMEOUT_S;
     if (alive) continue;
     sqlite3_bind_text(u, 1, (const char *)sqlite3_column_text(s, 0), -1, SQLITE_TRANSIENT);
     sqlite3_bind_value(u, 2, sqlite3_column_value(s, 1));
     sqlite3_bind_value(u, 3, sqlite3_column_value(s, 2));
-    if (sqlite3_step(u) == SQLITE_DONE) *found += sqlite3_changes(db);
-    else st = db_fail(db, err);
+    if (sqlite3_step(u) == SQLITE_DONE)
+      *found += sqlite3_changes(db);
+    else
+      st = db_fail(db, err);
     sqlite3_reset(u);
   }
   sqlite3_finalize(s);
@@ -94,10 +102,11 @@ js_status sw_ledger_heartbeat(sqlite3 *db, const sw_lease *lease, js_error *err)
   if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
   sqlite3_stmt *s;
   js_status st = JS_OK;
-  if (sqlite3_prepare_v2(db,
-                         "UPDATE runs SET heartbeat = ?4 WHERE status = 'running' AND pid = ?1 AND lease_start = ?2 "
-                         "AND host = ?3",
-                         -1, &s, NULL) != SQLITE_OK)
+  if (sqlite3_prepare_v2(
+          db,
+          "UPDATE runs SET heartbeat = ?4 WHERE status = 'running' AND pid = ?1 AND lease_start = ?2 "
+          "AND host = ?3",
+          -1, &s, NULL) != SQLITE_OK)
     return sw_db_end(db, db_fail(db, err), err);
   sqlite3_bind_int64(s, 1, lease->pid);
   sqlite3_bind_double(s, 2, (double)lease->ticks);
@@ -114,13 +123,14 @@ js_status sw_ledger_claim(sqlite3 *db, long long study_id, int retries, const sw
   if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
   sqlite3_stmt *s = NULL, *u = NULL;
   js_status st = JS_OK;
-  if (sqlite3_prepare_v2(db, "SELECT id, point FROM runs WHERE " RUNNABLE_SQL " ORDER BY rowid LIMIT ?3", -1, &s,
-                         NULL) != SQLITE_OK ||
-      sqlite3_prepare_v2(db,
-                         "UPDATE runs SET status = 'running', backend = ?2, pid = ?3, host = ?4, lease_start = ?5, "
-                         "started = ?6, heartbeat = ?6, slurm_job = NULL, slurm_task = NULL, attempts = attempts + 1 "
-                         "WHERE id = ?1",
-                         -1, &u, NULL) != SQLITE_OK)
+  if (sqlite3_prepare_v2(db, "SELECT id, point FROM runs WHERE " RUNNABLE_SQL " ORDER BY rowid LIMIT ?3", -1,
+                         &s, NULL) != SQLITE_OK ||
+      sqlite3_prepare_v2(
+          db,
+          "UPDATE runs SET status = 'running', backend = ?2, pid = ?3, host = ?4, lease_start = ?5, "
+          "started = ?6, heartbeat = ?6, slurm_job = NULL, slurm_task = NULL, attempts = attempts + 1 "
+          "WHERE id = ?1",
+          -1, &u, NULL) != SQLITE_OK)
     st = db_fail(db, err);
   if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
@@ -197,31 +207,49 @@ static bool read_artifact(const char *dir, artifact *a) {
 }
 
 static void bind_or_null(sqlite3_stmt *s, int i, double v) {
-  if (isnan(v)) sqlite3_bind_null(s, i);
-  else sqlite3_bind_double(s, i, v);
+  if (isnan(v))
+    sqlite3_bind_null(s, i);
+  else
+    sqlite3_bind_double(s, i, v);
 }
 
 static const char *classify(int code) {
   switch (code) {
-  case 2: return "input";
-  case 3: return "numerical";
-  case 4: return "io";
-  default: return "crash";
+  case 2:
+    return "input";
+  case 3:
+    return "numerical";
+  case 4:
+    return "io";
+  default:
+    return "crash";
   }
 }
 
-js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o, sw_run_counts *counts,
-                           js_error *err) {
+/* Test hook: JETSWEEP_FAULT=before-ingest|during-ingest|after-ingest makes the runner die
+ * (SIGKILL) at that moment of recording a finished run, so that tests can show that no
+ * moment loses or duplicates a result (tests/test_runner.c). */
+static void fault_point(const char *moment) {
+  const char *fault = getenv("JETSWEEP_FAULT");
+  if (fault && !strcmp(fault, moment)) raise(SIGKILL);
+}
+
+js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o,
+                           sw_run_counts *counts, js_error *err) {
+  fault_point("before-ingest");
   artifact a;
   const char *failure = o->failure;
-  if (!failure && o->code == 0 && !read_artifact(dir, &a)) failure = "artifact";
-  else if (!failure && o->code != 0) failure = classify(o->code);
+  if (!failure && o->code == 0 && !read_artifact(dir, &a))
+    failure = "artifact";
+  else if (!failure && o->code != 0)
+    failure = classify(o->code);
   js_status st = JS_OK;
   if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
   sqlite3_stmt *s;
   if (!failure) {
     sqlite3_prepare_v2(db,
-                       "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, omega_n, n_grains, steps) "
+                       "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, "
+                       "omega_n, n_grains, steps) "
                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
                        -1, &s, NULL);
     sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
@@ -234,6 +262,7 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     sqlite3_bind_int64(s, 8, (long long)a.steps);
     if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
     sqlite3_finalize(s);
+    fault_point("during-ingest"); /* the results row written, the transaction still open */
   }
   if (st == JS_OK) {
     char tail[2048] = "", artifact_path[2100];
@@ -245,10 +274,11 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
       }
     }
     snprintf(artifact_path, sizeof artifact_path, "%s/run.h5", dir);
-    sqlite3_prepare_v2(db,
-                       "UPDATE runs SET status = ?5, pid = NULL, finished = ?6, exit_code = ?2, wall_s = ?3, "
-                       "cpu_s = ?4, failure = ?7, error = ?8, artifact = ?9, engine_version = ?10 WHERE id = ?1",
-                       -1, &s, NULL);
+    sqlite3_prepare_v2(
+        db,
+        "UPDATE runs SET status = ?5, pid = NULL, finished = ?6, exit_code = ?2, wall_s = ?3, "
+        "cpu_s = ?4, failure = ?7, error = ?8, artifact = ?9, engine_version = ?10 WHERE id = ?1",
+        -1, &s, NULL);
     sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
     sqlite3_bind_int(s, 2, o->code);
     bind_or_null(s, 3, o->wall_s);
@@ -265,8 +295,11 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     sqlite3_finalize(s);
   }
   st = sw_db_end(db, st, err);
-  if (st == JS_OK && !failure) counts->done++;
-  else if (st == JS_OK) counts->failed++;
+  fault_point("after-ingest");
+  if (st == JS_OK && !failure)
+    counts->done++;
+  else if (st == JS_OK)
+    counts->failed++;
   return st;
 }
 

@@ -58,8 +58,8 @@ typedef struct {
 /* Records a finished engine of run id (its directory dir): done when it exited 0 and its
  * run.h5 is complete (results ingested in the same transaction), else failed with its class
  * and the engine's last log lines. Updates counts. */
-js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o, sw_run_counts *counts,
-                           js_error *err);
+js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o,
+                           sw_run_counts *counts, js_error *err);
 
 /* Marks a running run interrupted (it resumes from its checkpoint when next claimed).
  * not_an_attempt: the engine never started (a submission that failed), so the attempt the

@@ -138,7 +138,8 @@ static double local_pause_s(const void *self) {
 
 static void local_destroy(void *self) { free(self); }
 
-static const sw_backend_ops LOCAL = {"local", local_start, local_watch, local_stop, local_pause_s, local_destroy};
+static const sw_backend_ops LOCAL = {"local",    local_start,   local_watch,
+                                     local_stop, local_pause_s, local_destroy};
 
 js_status sw_local_backend(sw_backend *b, const sw_sweep *s, js_error *err) {
   local_pool *p = calloc(1, sizeof *p);

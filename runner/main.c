@@ -23,7 +23,8 @@
 static const char USAGE[] =
     "usage:\n"
     "  jetsweep plan STUDY [--db FILE]\n"
-    "  jetsweep run STUDY [-j N] [--threads T] [--timeout S] [--retries N] [--db FILE] [--out DIR] [--jetsim PATH]\n"
+    "  jetsweep run STUDY [-j N] [--threads T] [--timeout S] [--retries N] [--db FILE] [--out DIR] [--jetsim "
+    "PATH]\n"
     "  jetsweep run STUDY --backend slurm [--partition P] [--time T] [--cpus-per-run C] [--max-parallel K]\n"
     "               [--detach] [--poll S] [--retries N] [--db FILE] [--out DIR] [--jetsim PATH]\n"
     "  jetsweep sync STUDY [--partition P] [--time T] [--cpus-per-run C] [--max-parallel K] [...]\n"
@@ -92,18 +93,25 @@ static int parse(int argc, char **argv, args *a, int need_study) {
     const char *s = argv[i];
     int next = i + 1 < argc;
     char *end;
-    if (!strcmp(s, "--db") && next) a->db = argv[++i];
-    else if (!strcmp(s, "--out") && next) a->out = argv[++i];
-    else if (!strcmp(s, "--jetsim") && next) a->jetsim = argv[++i];
-    else if (!strcmp(s, "--csv") && next && argv[i + 1][0] != '-') a->csv = 1, a->csv_file = argv[++i];
-    else if (!strcmp(s, "--csv")) a->csv = 1;
-    else if (!strcmp(s, "--plots") && next) a->plots = argv[++i];
+    if (!strcmp(s, "--db") && next)
+      a->db = argv[++i];
+    else if (!strcmp(s, "--out") && next)
+      a->out = argv[++i];
+    else if (!strcmp(s, "--jetsim") && next)
+      a->jetsim = argv[++i];
+    else if (!strcmp(s, "--csv") && next && argv[i + 1][0] != '-')
+      a->csv = 1, a->csv_file = argv[++i];
+    else if (!strcmp(s, "--csv"))
+      a->csv = 1;
+    else if (!strcmp(s, "--plots") && next)
+      a->plots = argv[++i];
     else if ((!strcmp(s, "-j") || !strcmp(s, "--jobs")) && next) {
       a->jobs = (int)strtol(argv[++i], &end, 10);
       if (*end || a->jobs < 1 || a->jobs > 64) return usage_error("-j must be 1..64", argv[i]);
     } else if (!strcmp(s, "--threads") && next) {
       a->threads = (int)strtol(argv[++i], &end, 10);
-      if (*end || a->threads < 1 || a->threads > 1024) return usage_error("--threads must be 1..1024", argv[i]);
+      if (*end || a->threads < 1 || a->threads > 1024)
+        return usage_error("--threads must be 1..1024", argv[i]);
     } else if (!strcmp(s, "--retries") && next) {
       a->retries = (int)strtol(argv[++i], &end, 10);
       if (*end || a->retries < 0 || a->retries > 100) return usage_error("--retries must be 0..100", argv[i]);
@@ -114,21 +122,28 @@ static int parse(int argc, char **argv, args *a, int need_study) {
       const char *b = argv[++i];
       if (strcmp(b, "local") && strcmp(b, "slurm")) return usage_error("--backend must be local or slurm", b);
       a->slurm = !strcmp(b, "slurm");
-    } else if (!strcmp(s, "--partition") && next) a->partition = argv[++i];
-    else if (!strcmp(s, "--time") && next) a->time_limit = argv[++i];
-    else if (!strcmp(s, "--detach")) a->detach = 1;
+    } else if (!strcmp(s, "--partition") && next)
+      a->partition = argv[++i];
+    else if (!strcmp(s, "--time") && next)
+      a->time_limit = argv[++i];
+    else if (!strcmp(s, "--detach"))
+      a->detach = 1;
     else if (!strcmp(s, "--cpus-per-run") && next) {
       a->threads = (int)strtol(argv[++i], &end, 10);
-      if (*end || a->threads < 1 || a->threads > 1024) return usage_error("--cpus-per-run must be 1..1024", argv[i]);
+      if (*end || a->threads < 1 || a->threads > 1024)
+        return usage_error("--cpus-per-run must be 1..1024", argv[i]);
     } else if (!strcmp(s, "--max-parallel") && next) {
       a->max_parallel = (int)strtol(argv[++i], &end, 10);
       if (*end || a->max_parallel < 1) return usage_error("--max-parallel must be >= 1", argv[i]);
     } else if (!strcmp(s, "--poll") && next) {
       a->poll = strtod(argv[++i], &end);
       if (*end || !(a->poll > 0)) return usage_error("--poll must be seconds > 0", argv[i]);
-    } else if (s[0] == '-') return usage_error("unknown option (or missing value)", s);
-    else if (!a->study) a->study = s;
-    else return usage_error("unexpected argument", s);
+    } else if (s[0] == '-')
+      return usage_error("unknown option (or missing value)", s);
+    else if (!a->study)
+      a->study = s;
+    else
+      return usage_error("unexpected argument", s);
   }
   if (need_study && !a->study) return usage_error("missing STUDY", NULL);
   return 0;
@@ -167,7 +182,6 @@ static long long study_row(sqlite3 *db, const char *name) {
   sqlite3_finalize(s);
   return id;
 }
-
 
 static int cmd_plan(args *a) {
   sw_study study;
@@ -216,9 +230,10 @@ static int cmd_plan(args *a) {
 }
 
 static void print_fit(const sw_fit *f) {
-  printf("fit V_jet = beta sqrt(k_n/m*): beta = %.6g +- %.3g m (R^2 = %.4f, n = %d)\n", f->beta, f->beta_se, f->r2_origin, f->n);
-  printf("fit V_jet = a + b sqrt(k_n/m*): a = %.4g +- %.3g m/s, b = %.6g +- %.3g m (R^2 = %.4f)\n", f->a, f->a_se, f->b,
-         f->b_se, f->r2_linear);
+  printf("fit V_jet = beta sqrt(k_n/m*): beta = %.6g +- %.3g m (R^2 = %.4f, n = %d)\n", f->beta, f->beta_se,
+         f->r2_origin, f->n);
+  printf("fit V_jet = a + b sqrt(k_n/m*): a = %.4g +- %.3g m/s, b = %.6g +- %.3g m (R^2 = %.4f)\n", f->a,
+         f->a_se, f->b, f->b_se, f->r2_linear);
 }
 
 /* run and sync: sync is a detached Slurm run (ingest, resubmit, return) */
@@ -240,41 +255,57 @@ static int cmd_run(args *a) {
   sqlite3 *db;
   long long sid;
   if (sw_db_open(&db, a->db, &err) != JS_OK || sw_db_study(db, &study, &sid, &err) != JS_OK ||
-      sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK || sw_ledger_recover(db, sid, &recovered, &err) != JS_OK)
+      sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK ||
+      sw_ledger_recover(db, sid, &recovered, &err) != JS_OK)
     return fail(&err);
-  fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study.name, n, added,
-          recovered);
+  fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study.name, n,
+          added, recovered);
   char jetsim[PATH_MAX];
-  if (a->jetsim) snprintf(jetsim, sizeof jetsim, "%s", a->jetsim);
-  else default_jetsim(jetsim, sizeof jetsim);
+  if (a->jetsim)
+    snprintf(jetsim, sizeof jetsim, "%s", a->jetsim);
+  else
+    default_jetsim(jetsim, sizeof jetsim);
   struct sigaction sa = {0};
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
   char self[PATH_MAX];
   self_path(self, sizeof self);
-  sw_run_options opt = {.jetsim = jetsim, .out_root = a->out, .jobs = a->jobs, .threads = a->threads,
-                        .retries = a->retries, .timeout_s = a->timeout, .stop = &stop_requested,
-                        .detach = a->detach, .partition = a->partition, .time_limit = a->time_limit,
-                        .max_parallel = a->max_parallel, .poll_s = a->poll, .jetsweep = self};
+  sw_run_options opt = {.jetsim = jetsim,
+                        .out_root = a->out,
+                        .jobs = a->jobs,
+                        .threads = a->threads,
+                        .retries = a->retries,
+                        .timeout_s = a->timeout,
+                        .stop = &stop_requested,
+                        .detach = a->detach,
+                        .partition = a->partition,
+                        .time_limit = a->time_limit,
+                        .max_parallel = a->max_parallel,
+                        .poll_s = a->poll,
+                        .jetsweep = self};
   sw_run_counts c = {0};
   sw_sweep sweep = {db, &study, sid, &opt, &c};
   sw_backend backend;
-  js_status st = a->slurm ? sw_slurm_backend(&backend, &sweep, &err) : sw_local_backend(&backend, &sweep, &err);
+  js_status st =
+      a->slurm ? sw_slurm_backend(&backend, &sweep, &err) : sw_local_backend(&backend, &sweep, &err);
   if (st == JS_OK) st = sw_sched_run(&sweep, &backend, &err);
   int rc = st == JS_OK ? 0 : fail(&err);
   if (st == JS_OK && study.fit_beta && !stop_requested && !a->detach) {
     sw_fit f;
     js_error ferr = {0};
-    if (sw_fit_study(db, sid, &f, &ferr) == JS_OK) print_fit(&f);
-    else fprintf(stderr, "jetsweep: no fit: %s\n", ferr.msg);
+    if (sw_fit_study(db, sid, &f, &ferr) == JS_OK)
+      print_fit(&f);
+    else
+      fprintf(stderr, "jetsweep: no fit: %s\n", ferr.msg);
   }
   if (rc == 0 && stop_requested) rc = 130;
   if (a->detach && st == JS_OK)
-    fprintf(stderr, "jetsweep: %s: submitted; `jetsweep sync %s` ingests what has ended\n", study.name, a->study);
+    fprintf(stderr, "jetsweep: %s: submitted; `jetsweep sync %s` ingests what has ended\n", study.name,
+            a->study);
   if (rc == 0 && c.failed > 0) rc = 3;
-  fprintf(stderr, "jetsweep: %s: ran %d, done %d, failed %d, interrupted %d\n", study.name, c.ran, c.done, c.failed,
-          c.interrupted);
+  fprintf(stderr, "jetsweep: %s: ran %d, done %d, failed %d, interrupted %d\n", study.name, c.ran, c.done,
+          c.failed, c.interrupted);
   sw_db_close(db);
   sw_points_free(pts, n);
   sw_study_free(&study);
@@ -294,17 +325,19 @@ static int cmd_status(args *a) {
   js_error err = {0};
   if (!open_existing(a, &db, &err)) return fail(&err);
   sqlite3_stmt *s;
-  sqlite3_prepare_v2(db,
-                     "SELECT s.name, sum(r.status = 'done'), sum(r.status = 'failed'), sum(r.status = 'running'), "
-                     "sum(r.status = 'pending'), sum(r.status = 'interrupted'), count(r.id) FROM studies s "
-                     "LEFT JOIN runs r ON r.study_id = s.id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.id ORDER BY s.name",
-                     -1, &s, NULL);
+  sqlite3_prepare_v2(
+      db,
+      "SELECT s.name, sum(r.status = 'done'), sum(r.status = 'failed'), sum(r.status = 'running'), "
+      "sum(r.status = 'pending'), sum(r.status = 'interrupted'), count(r.id) FROM studies s "
+      "LEFT JOIN runs r ON r.study_id = s.id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.id ORDER BY s.name",
+      -1, &s, NULL);
   if (a->study) sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
-  printf("%-24s %6s %6s %8s %8s %12s %6s\n", "study", "done", "failed", "running", "pending", "interrupted", "total");
+  printf("%-24s %6s %6s %8s %8s %12s %6s\n", "study", "done", "failed", "running", "pending", "interrupted",
+         "total");
   while (sqlite3_step(s) == SQLITE_ROW)
     printf("%-24s %6d %6d %8d %8d %12d %6d\n", sqlite3_column_text(s, 0), sqlite3_column_int(s, 1),
-           sqlite3_column_int(s, 2), sqlite3_column_int(s, 3), sqlite3_column_int(s, 4), sqlite3_column_int(s, 5),
-           sqlite3_column_int(s, 6));
+           sqlite3_column_int(s, 2), sqlite3_column_int(s, 3), sqlite3_column_int(s, 4),
+           sqlite3_column_int(s, 5), sqlite3_column_int(s, 6));
   sqlite3_finalize(s);
   sw_db_close(db);
   return 0;
@@ -325,17 +358,20 @@ static int cmd_results(args *a) {
                      "WHERE study = ?1 ORDER BY point, replicate",
                      -1, &s, NULL);
   sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
-  printf("%-16s %-11s %12s %12s %14s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)", "overrides");
+  printf("%-16s %-11s %12s %12s %14s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)",
+         "overrides");
   while (sqlite3_step(s) == SQLITE_ROW) {
     char line[2048];
     sw_report_one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
-    const char *failure = sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
+    const char *failure =
+        sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
     if (sqlite3_column_type(s, 3) != SQLITE_NULL)
       printf("%-16s %-11s %12.5g %12.4g %14.6g  %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1),
-             sqlite3_column_double(s, 3), 1e3 * sqlite3_column_double(s, 4), sqlite3_column_double(s, 5), line);
+             sqlite3_column_double(s, 3), 1e3 * sqlite3_column_double(s, 4), sqlite3_column_double(s, 5),
+             line);
     else
-      printf("%-16s %-11s %12s %12s %14s  %s %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), "-", "-", "-",
-             line, failure);
+      printf("%-16s %-11s %12s %12s %14s  %s %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), "-",
+             "-", "-", line, failure);
   }
   sqlite3_finalize(s);
   sw_db_close(db);
@@ -415,7 +451,8 @@ int main(int argc, char **argv) {
     return cmd_run(&a);
   }
   if (!strcmp(cmd, "cancel")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_cancel(&a);
-  if (!strcmp(cmd, "task")) return argc == 3 ? sw_task_main(argv[2]) : usage_error("usage: jetsweep task MANIFEST", NULL);
+  if (!strcmp(cmd, "task"))
+    return argc == 3 ? sw_task_main(argv[2]) : usage_error("usage: jetsweep task MANIFEST", NULL);
   if (!strcmp(cmd, "status")) return (rc = parse(argc - 2, argv + 2, &a, 0)) ? rc : cmd_status(&a);
   if (!strcmp(cmd, "results")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_results(&a);
   if (!strcmp(cmd, "fit")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_fit(&a);

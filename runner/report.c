@@ -30,9 +30,10 @@ void sw_report_csv(sqlite3 *db, const char *study, FILE *out) {
     if (sqlite3_column_type(s, 3) != SQLITE_NULL) snprintf(v, sizeof v, "%.9g", sqlite3_column_double(s, 3));
     if (sqlite3_column_type(s, 4) != SQLITE_NULL) snprintf(t, sizeof t, "%.9g", sqlite3_column_double(s, 4));
     if (sqlite3_column_type(s, 5) != SQLITE_NULL) snprintf(w, sizeof w, "%.9g", sqlite3_column_double(s, 5));
-    const char *failure = sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
-    fprintf(out, "%s,%s,\"%s\",%s,%s,%s,%s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), line, v, t, w,
-            failure);
+    const char *failure =
+        sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
+    fprintf(out, "%s,%s,\"%s\",%s,%s,%s,%s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), line, v,
+            t, w, failure);
   }
   sqlite3_finalize(s);
 }
@@ -53,7 +54,8 @@ static int run_gnuplot(const char *script) {
 }
 
 js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_error *err) {
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST) return js_error_set(err, JS_ERR_IO, "%s: %s", dir, strerror(errno));
+  if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+    return js_error_set(err, JS_ERR_IO, "%s: %s", dir, strerror(errno));
   char script[4096], data[4096];
   snprintf(script, sizeof script, "%s/%s-plots.gp", dir, study);
   FILE *gp = fopen(script, "w");
@@ -61,11 +63,12 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   fprintf(gp, "set terminal pngcairo size 900,600\nset grid\nset ylabel 'early V_{jet} (m/s)'\n");
   /* the swept keys: those with more than one value among the study's done runs */
   sqlite3_stmt *keys;
-  sqlite3_prepare_v2(db,
-                     "SELECT p.key FROM params p JOIN runs r ON r.id = p.run_id JOIN studies s ON s.id = r.study_id "
-                     "WHERE s.name = ?1 AND r.status = 'done' AND p.value_real IS NOT NULL GROUP BY p.key "
-                     "HAVING count(DISTINCT p.value_real) > 1 ORDER BY p.key",
-                     -1, &keys, NULL);
+  sqlite3_prepare_v2(
+      db,
+      "SELECT p.key FROM params p JOIN runs r ON r.id = p.run_id JOIN studies s ON s.id = r.study_id "
+      "WHERE s.name = ?1 AND r.status = 'done' AND p.value_real IS NOT NULL GROUP BY p.key "
+      "HAVING count(DISTINCT p.value_real) > 1 ORDER BY p.key",
+      -1, &keys, NULL);
   sqlite3_bind_text(keys, 1, study, -1, SQLITE_STATIC);
   int plots = 0;
   while (sqlite3_step(keys) == SQLITE_ROW) {
@@ -74,18 +77,21 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
     FILE *d = fopen(data, "w");
     if (!d) continue;
     sqlite3_stmt *s;
-    sqlite3_prepare_v2(db,
-                       "SELECT p.value_real, x.v_jet_early FROM params p JOIN results x ON x.run_id = p.run_id "
-                       "JOIN runs r ON r.id = p.run_id JOIN studies st ON st.id = r.study_id WHERE st.name = ?1 AND "
-                       "p.key = ?2 AND x.v_jet_early IS NOT NULL ORDER BY p.value_real",
-                       -1, &s, NULL);
+    sqlite3_prepare_v2(
+        db,
+        "SELECT p.value_real, x.v_jet_early FROM params p JOIN results x ON x.run_id = p.run_id "
+        "JOIN runs r ON r.id = p.run_id JOIN studies st ON st.id = r.study_id WHERE st.name = ?1 AND "
+        "p.key = ?2 AND x.v_jet_early IS NOT NULL ORDER BY p.value_real",
+        -1, &s, NULL);
     sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 2, key, -1, SQLITE_STATIC);
     while (sqlite3_step(s) == SQLITE_ROW)
       fprintf(d, "%.9g %.9g\n", sqlite3_column_double(s, 0), sqlite3_column_double(s, 1));
     sqlite3_finalize(s);
     fclose(d);
-    fprintf(gp, "set output '%s/%s-vjet-%s.png'\nset xlabel '%s'\nplot '%s' using 1:2 with linespoints pt 7 title '%s'\n",
+    fprintf(gp,
+            "set output '%s/%s-vjet-%s.png'\nset xlabel '%s'\nplot '%s' using 1:2 with linespoints pt 7 "
+            "title '%s'\n",
             dir, study, key, key, data, study);
     plots++;
   }
@@ -94,8 +100,9 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   snprintf(data, sizeof data, "%s/%s-beta.dat", dir, study);
   FILE *d = fopen(data, "w");
   sqlite3_stmt *s;
-  sqlite3_prepare_v2(db, "SELECT omega_n, v_jet_early FROM run_view WHERE study = ?1 AND v_jet_early IS NOT NULL", -1, &s,
-                     NULL);
+  sqlite3_prepare_v2(db,
+                     "SELECT omega_n, v_jet_early FROM run_view WHERE study = ?1 AND v_jet_early IS NOT NULL",
+                     -1, &s, NULL);
   sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   int n = 0;
   while (d && sqlite3_step(s) == SQLITE_ROW)
@@ -108,17 +115,20 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   if (sqlite3_step(s) == SQLITE_ROW) beta = sqlite3_column_double(s, 0);
   sqlite3_finalize(s);
   if (n > 0) {
-    fprintf(gp, "set output '%s/%s-beta.png'\nset xlabel 'sqrt(k_n/m*) (1/s)'\nset xrange [0:*]\nset yrange [0:*]\n", dir,
-            study);
+    fprintf(
+        gp,
+        "set output '%s/%s-beta.png'\nset xlabel 'sqrt(k_n/m*) (1/s)'\nset xrange [0:*]\nset yrange [0:*]\n",
+        dir, study);
     if (!isnan(beta))
-      fprintf(gp, "plot '%s' using 1:2 with points pt 7 title '%s', %.9g*x title 'beta = %.4g m'\n", data, study, beta,
-              beta);
+      fprintf(gp, "plot '%s' using 1:2 with points pt 7 title '%s', %.9g*x title 'beta = %.4g m'\n", data,
+              study, beta, beta);
     else
       fprintf(gp, "plot '%s' using 1:2 with points pt 7 title '%s'\n", data, study);
     plots++;
   }
   fclose(gp);
-  if (plots == 0) return js_error_set(err, JS_ERR_INPUT, "study '%s' has no done runs with a jet to plot", study);
+  if (plots == 0)
+    return js_error_set(err, JS_ERR_INPUT, "study '%s' has no done runs with a jet to plot", study);
   if (run_gnuplot(script) != 0) return js_error_set(err, JS_ERR_IO, "gnuplot failed on %s", script);
   return JS_OK;
 }

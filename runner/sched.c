@@ -12,14 +12,14 @@ static void progress(const sw_run_counts *c, int active, int left, int total, do
   double eta = finished > 0 ? elapsed / finished * (left + active) : NAN;
   char eta_text[32] = "ETA ?";
   if (!isnan(eta)) snprintf(eta_text, sizeof eta_text, "ETA %.0f s", eta);
-  fprintf(stderr, "jetsweep: %d/%d done, %d failed, %d running, %.0f s elapsed, %s\n", c->done, total, c->failed,
-          active, elapsed, eta_text);
+  fprintf(stderr, "jetsweep: %d/%d done, %d failed, %d running, %.0f s elapsed, %s\n", c->done, total,
+          c->failed, active, elapsed, eta_text);
 }
 
 js_status sw_sched_run(const sw_sweep *s, sw_backend *b, js_error *err) {
   const sw_run_options *opt = s->opt;
   memset(s->counts, 0, sizeof *s->counts);
-  int total = sw_ledger_runnable(s->db, s->study_id, opt->retries), active = 0;
+  int total = -1, active = 0;
   /* on a terminal a line every 2 s; in a log file every 30 s */
   double t0 = sw_now(), last = 0, every = isatty(2) ? 2.0 : 30.0;
   js_status st = JS_OK;
@@ -28,6 +28,8 @@ js_status sw_sched_run(const sw_sweep *s, sw_backend *b, js_error *err) {
     bool stopping = opt->stop && *opt->stop;
     int started = 0;
     st = b->ops->watch(b->self, s, &active, err);
+    if (total < 0)
+      total = active + sw_ledger_runnable(s->db, s->study_id, opt->retries); /* this sweep's runs */
     if (st == JS_OK && !stopping) st = b->ops->start(b->self, s, &started, err);
     active += started;
     if (st != JS_OK || opt->detach) break;
@@ -35,7 +37,8 @@ js_status sw_sched_run(const sw_sweep *s, sw_backend *b, js_error *err) {
       stop_sent = true;
       if (!b->ops->stop(b->self, s)) break;
     }
-    if (active == 0 && (stopping || (started == 0 && sw_ledger_runnable(s->db, s->study_id, opt->retries) == 0)))
+    if (active == 0 &&
+        (stopping || (started == 0 && sw_ledger_runnable(s->db, s->study_id, opt->retries) == 0)))
       break;
     double now = sw_now();
     if (!opt->quiet && now - last >= every) {

@@ -18,11 +18,11 @@ typedef struct {
   const char *jetsim;   /* the engine's path */
   const char *out_root; /* runs go to out_root/<study>/<run id>/ */
   int jobs, threads, retries;
-  double timeout_s;     /* per run, 0 = none (local; Slurm takes --time) */
+  double timeout_s; /* per run, 0 = none (local; Slurm takes --time) */
   bool quiet;
-  bool detach;          /* slurm: return once the runs are submitted */
+  bool detach;                        /* slurm: return once the runs are submitted */
   const char *partition, *time_limit; /* slurm: sbatch --partition, --time (NULL: the cluster's) */
-  int max_parallel;     /* slurm: at most this many tasks of an array at once (0: no limit) */
+  int max_parallel;                   /* slurm: at most this many tasks of an array at once (0: no limit) */
   double poll_s;        /* slurm: seconds between squeue polls (backed off when slurmctld is slow) */
   const char *jetsweep; /* slurm: this executable, which runs each array task */
   const volatile sig_atomic_t *stop;

@@ -34,10 +34,10 @@ enum { MAX_POLL_S = 60, OUTPUT_MAX = 1 << 20 };
 typedef struct {
   sw_lease lease;
   char host[256];
-  char out[1024];          /* absolute out_root (short enough for the paths built on it) */
+  char out[1024]; /* absolute out_root (short enough for the paths built on it) */
   char jetsim[PATH_MAX], scene[PATH_MAX], jetsweep[PATH_MAX];
-  int max_array;           /* the cluster's MaxArraySize, 0 until known */
-  double poll_s, pause_s;  /* the base poll interval and the current one (backed off) */
+  int max_array;          /* the cluster's MaxArraySize, 0 until known */
+  double poll_s, pause_s; /* the base poll interval and the current one (backed off) */
   bool warned;
 } slurm_backend;
 
@@ -90,8 +90,9 @@ static const char *first_line(char *text) {
 
 /* Slurm's answer when the controller cannot be reached: worth waiting for. */
 static bool unreachable(const char *text) {
-  return strstr(text, "Unable to contact") || strstr(text, "Socket timed out") || strstr(text, "Connection refused") ||
-         strstr(text, "Zero Bytes were transmitted") || strstr(text, "Communication connection failure");
+  return strstr(text, "Unable to contact") || strstr(text, "Socket timed out") ||
+         strstr(text, "Connection refused") || strstr(text, "Zero Bytes were transmitted") ||
+         strstr(text, "Communication connection failure");
 }
 
 static void back_off(slurm_backend *b, const char *what, const char *text) {
@@ -138,9 +139,10 @@ static js_status write_argv(const slurm_backend *b, const sw_sweep *s, const cha
 }
 
 /* The batch script every array task runs: fixed text, no study value in it. */
-static const char TASK_SCRIPT[] = "#!/bin/sh\n"
-                                  "# jetsweep array task: the run of this task index, read from the manifest\n"
-                                  "exec \"$JETSWEEP_BIN\" task \"$JETSWEEP_MANIFEST\"\n";
+static const char TASK_SCRIPT[] =
+    "#!/bin/sh\n"
+    "# jetsweep array task: the run of this task index, read from the manifest\n"
+    "exec \"$JETSWEEP_BIN\" task \"$JETSWEEP_MANIFEST\"\n";
 
 static js_status record_jobs(sqlite3 *db, char (*ids)[17], int n, long long job, js_error *err) {
   if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
@@ -177,8 +179,8 @@ static js_status set_artifact(sqlite3 *db, const char *id, const char *dir, js_e
 
 /* Submits one array of n claimed runs; on a controller that cannot be reached the runs are
  * handed back (interrupted, the attempt not counted) and *later is set. */
-static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], char **points, int n, bool *later,
-                        js_error *err) {
+static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], char **points, int n,
+                        bool *later, js_error *err) {
   char dir[PATH_MAX], slurm_dir[1280], manifest[PATH_MAX], script[PATH_MAX];
   snprintf(slurm_dir, sizeof slurm_dir, "%s/%s/slurm", b->out, s->study->name);
   js_status st = sw_make_dirs(slurm_dir, err);
@@ -200,8 +202,10 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
   if (st != JS_OK) return st;
 
   char array[64], cpus[32], output[PATH_MAX + 32], name[160];
-  if (s->opt->max_parallel > 0) snprintf(array, sizeof array, "--array=0-%d%%%d", n - 1, s->opt->max_parallel);
-  else snprintf(array, sizeof array, "--array=0-%d", n - 1);
+  if (s->opt->max_parallel > 0)
+    snprintf(array, sizeof array, "--array=0-%d%%%d", n - 1, s->opt->max_parallel);
+  else
+    snprintf(array, sizeof array, "--array=0-%d", n - 1);
   snprintf(cpus, sizeof cpus, "--cpus-per-task=%d", s->opt->threads);
   snprintf(output, sizeof output, "--output=%s/slurm-%%A_%%a.out", slurm_dir);
   snprintf(name, sizeof name, "--job-name=jetsweep-%s", s->study->name);
@@ -210,7 +214,8 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
   argv[a++] = "sbatch", argv[a++] = "--parsable", argv[a++] = name, argv[a++] = array, argv[a++] = cpus;
   argv[a++] = output;
   if (s->opt->partition) snprintf(part, sizeof part, "--partition=%s", s->opt->partition), argv[a++] = part;
-  if (s->opt->time_limit) snprintf(time_limit, sizeof time_limit, "--time=%s", s->opt->time_limit), argv[a++] = time_limit;
+  if (s->opt->time_limit)
+    snprintf(time_limit, sizeof time_limit, "--time=%s", s->opt->time_limit), argv[a++] = time_limit;
   argv[a++] = script;
   argv[a] = NULL;
   char env_bin[PATH_MAX + 16], env_manifest[PATH_MAX + 24];
@@ -226,8 +231,10 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
   } else {
     bool wait = rc != 0 && unreachable(out);
     for (int k = 0; k < n && st == JS_OK; k++) st = sw_ledger_interrupt(s->db, ids[k], true, s->counts, err);
-    if (st == JS_OK && wait) back_off(b, "sbatch", first_line(out)), *later = true;
-    else if (st == JS_OK) st = js_error_set(err, JS_ERR_INPUT, "sbatch refused the study's array: %s", first_line(out));
+    if (st == JS_OK && wait)
+      back_off(b, "sbatch", first_line(out)), *later = true;
+    else if (st == JS_OK)
+      st = js_error_set(err, JS_ERR_INPUT, "sbatch refused the study's array: %s", first_line(out));
   }
   free(out);
   return st;
@@ -303,10 +310,11 @@ static bool read_task_exit(const char *dir, long long job, int task, sw_outcome 
   return ok;
 }
 
-static const char *const ACTIVE[] = {"PENDING",   "RUNNING",  "CONFIGURING", "COMPLETING",    "SUSPENDED",
-                                     "REQUEUED",  "RESIZING", "SIGNALING",   "STAGE_OUT",     "REQUEUE_HOLD",
-                                     "REQUEUE_FED", "RESV_DEL_HOLD", "STOPPED", NULL};
-static const char *const LOST[] = {"CANCELLED", "PREEMPTED", "NODE_FAIL", "BOOT_FAIL", "DEADLINE", "REVOKED", NULL};
+static const char *const ACTIVE[] = {
+    "PENDING",   "RUNNING",   "CONFIGURING",  "COMPLETING",  "SUSPENDED",     "REQUEUED", "RESIZING",
+    "SIGNALING", "STAGE_OUT", "REQUEUE_HOLD", "REQUEUE_FED", "RESV_DEL_HOLD", "STOPPED",  NULL};
+static const char *const LOST[] = {"CANCELLED", "PREEMPTED", "NODE_FAIL", "BOOT_FAIL",
+                                   "DEADLINE",  "REVOKED",   NULL};
 
 /* Decides one slurm run: still active (true), or recorded as ended. */
 static js_status resolve(const sw_sweep *s, const char *id, const char *dir, long long job, int task,
@@ -320,11 +328,15 @@ static js_status resolve(const sw_sweep *s, const char *id, const char *dir, lon
     return JS_OK;
   }
   if (!state || state_is(state, LOST)) return sw_ledger_interrupt(s->db, id, false, s->counts, err);
-  snprintf(note, sizeof note, "slurm: task %lld_%d ended %s (see its slurm-%lld_%d.out)", job, task, state, job, task);
+  snprintf(note, sizeof note, "slurm: task %lld_%d ended %s (see its slurm-%lld_%d.out)", job, task, state,
+           job, task);
   o = (sw_outcome){.code = -1, .note = note, .wall_s = NAN, .cpu_s = NAN};
-  if (!strcmp(state, "COMPLETED")) o.code = 0; /* done if its run.h5 is complete */
-  else if (!strcmp(state, "TIMEOUT")) o.failure = "timeout";
-  else o.failure = "crash"; /* FAILED without an engine exit, OUT_OF_MEMORY, ... */
+  if (!strcmp(state, "COMPLETED"))
+    o.code = 0; /* done if its run.h5 is complete */
+  else if (!strcmp(state, "TIMEOUT"))
+    o.failure = "timeout";
+  else
+    o.failure = "crash"; /* FAILED without an engine exit, OUT_OF_MEMORY, ... */
   return sw_ledger_finish(s->db, id, dir, &o, s->counts, err);
 }
 
@@ -380,9 +392,11 @@ static js_status slurm_watch(void *self, const sw_sweep *s, int *active, js_erro
         bool still = true;
         if (!r->has_job) /* claimed, not yet submitted: by a live runner, or lost with a dead one */
           still = r->here && sw_start_ticks(r->pid) == r->ticks;
-        if (!r->has_job && !still) st = sw_ledger_interrupt(s->db, r->id, true, s->counts, err);
-        else if (r->has_job) st = resolve(s, r->id, r->dir, r->job, r->task, find_state(tasks, nt, r->job, r->task),
-                                          &still, err);
+        if (!r->has_job && !still)
+          st = sw_ledger_interrupt(s->db, r->id, true, s->counts, err);
+        else if (r->has_job)
+          st =
+              resolve(s, r->id, r->dir, r->job, r->task, find_state(tasks, nt, r->job, r->task), &still, err);
         *active += still;
       }
       free(tasks);
@@ -404,7 +418,8 @@ static double slurm_pause_s(const void *self) { return ((const slurm_backend *)s
 
 static void slurm_destroy(void *self) { free(self); }
 
-static const sw_backend_ops SLURM = {"slurm", slurm_start, slurm_watch, slurm_stop, slurm_pause_s, slurm_destroy};
+static const sw_backend_ops SLURM = {"slurm",    slurm_start,   slurm_watch,
+                                     slurm_stop, slurm_pause_s, slurm_destroy};
 
 static js_status absolute(const char *path, char *out, const char *what, js_error *err) {
   if (!realpath(path, out)) return js_error_set(err, JS_ERR_INPUT, "%s %s: %s", what, path, strerror(errno));

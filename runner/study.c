@@ -56,7 +56,8 @@ static int parse_values(ctx *c, const char *key, const char *text, sw_axis *axis
     int n;
     char tail;
     if (sscanf(text + 9, " %lf , %lf , %d ) %c", &a, &b, &n, &tail) != 3 || n < 1 || n > SW_MAX_VALUES)
-      return fail(c, "key '%s': expected %s(a, b, n) with 1 <= n <= 1024", key, log ? "logspace" : "linspace");
+      return fail(c, "key '%s': expected %s(a, b, n) with 1 <= n <= 1024", key,
+                  log ? "logspace" : "linspace");
     if (log && !(a > 0 && b > 0)) return fail(c, "key '%s': logspace needs a, b > 0%s", key, "");
     for (int i = 0; i < n; i++) {
       double f = n == 1 ? 0.0 : (double)i / (n - 1);
@@ -82,8 +83,10 @@ static int parse_values(ctx *c, const char *key, const char *text, sw_axis *axis
     if (!*tok) return fail(c, "key '%s': empty value in the list%s", key, "");
     if (axis->n == SW_MAX_VALUES) return fail(c, "key '%s': more than 1024 values%s", key, "");
     char num[64];
-    if (canonical_number(tok, num)) strcpy(axis->values[axis->n++], num);
-    else snprintf(axis->values[axis->n++], 64, "%s", tok);
+    if (canonical_number(tok, num))
+      strcpy(axis->values[axis->n++], num);
+    else
+      snprintf(axis->values[axis->n++], 64, "%s", tok);
   }
   if (axis->n == 0) return fail(c, "key '%s': no values%s", key, "");
   return 0;
@@ -110,16 +113,20 @@ static int on_key(void *user, const char *section, const char *name, const char 
   if (c->failed) return 1;
   sw_study *s = c->study;
   if (!strcmp(section, "study")) {
-    if (!strcmp(name, "name")) snprintf(s->name, sizeof s->name, "%s", value);
+    if (!strcmp(name, "name"))
+      snprintf(s->name, sizeof s->name, "%s", value);
     else if (!strcmp(name, "scene")) {
       char dir[SW_TEXT];
       snprintf(dir, sizeof dir, "%s", s->path);
-      if (value[0] == '/') snprintf(s->scene, sizeof s->scene, "%s", value);
-      else snprintf(s->scene, sizeof s->scene, "%s/%s", dirname(dir), value);
+      if (value[0] == '/')
+        snprintf(s->scene, sizeof s->scene, "%s", value);
+      else
+        snprintf(s->scene, sizeof s->scene, "%s/%s", dirname(dir), value);
     } else if (!strcmp(name, "replicates")) {
       char *end;
       long r = strtol(value, &end, 10);
-      if (*end || r < 1 || r > 1000) return fail(c, "key 'study.replicates': '%s' is not 1..1000%s", value, "");
+      if (*end || r < 1 || r > 1000)
+        return fail(c, "key 'study.replicates': '%s' is not 1..1000%s", value, "");
       s->replicates = (int)r;
     } else
       return fail(c, "unknown key 'study.%s'%s", name, "");
@@ -127,9 +134,12 @@ static int on_key(void *user, const char *section, const char *name, const char 
   }
   if (!strcmp(section, "fit")) {
     if (strcmp(name, "beta") != 0) return fail(c, "unknown key 'fit.%s'%s", name, "");
-    if (!strcmp(value, "on")) s->fit_beta = true;
-    else if (!strcmp(value, "off")) s->fit_beta = false;
-    else return fail(c, "key 'fit.beta': '%s' is not on/off%s", value, "");
+    if (!strcmp(value, "on"))
+      s->fit_beta = true;
+    else if (!strcmp(value, "off"))
+      s->fit_beta = false;
+    else
+      return fail(c, "key 'fit.beta': '%s' is not on/off%s", value, "");
     return 1;
   }
   char full[128];
@@ -171,23 +181,28 @@ static js_status load(sw_study *study, const char *path, js_error *err) {
   int rc = js_ini_parse_counting(&rd, on_key, &c);
   fclose(f);
   if (c.failed) return JS_ERR_INPUT;
-  if (rc > 0) return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path, rc);
+  if (rc > 0)
+    return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path,
+                        rc);
   if (!study->name[0]) return js_error_set(err, JS_ERR_INPUT, "%s: [study] name is missing", path);
   for (const char *p = study->name; *p; p++)
     if (!isalnum((unsigned char)*p) && *p != '-' && *p != '_')
-      return js_error_set(err, JS_ERR_INPUT, "%s: study.name '%s': use letters, digits, '-' and '_'", path, study->name);
+      return js_error_set(err, JS_ERR_INPUT, "%s: study.name '%s': use letters, digits, '-' and '_'", path,
+                          study->name);
   if (!study->scene[0]) return js_error_set(err, JS_ERR_INPUT, "%s: [study] scene is missing", path);
   for (int a = 0; a < study->n_axes; a++)
     for (int f = 0; f < study->n_fixed; f++)
       if (!strcmp(study->axes[a].key, study->fixed[f][0]))
-        return js_error_set(err, JS_ERR_INPUT, "%s: key '%s' is both fixed and swept", path, study->axes[a].key);
+        return js_error_set(err, JS_ERR_INPUT, "%s: key '%s' is both fixed and swept", path,
+                            study->axes[a].key);
   /* a zip group's keys advance together: equal lengths */
   for (int a = 0; a < study->n_axes; a++)
     for (int b = a + 1; b < study->n_axes; b++)
       if (study->axes[a].group[0] && !strcmp(study->axes[a].group, study->axes[b].group) &&
           study->axes[a].n != study->axes[b].n)
-        return js_error_set(err, JS_ERR_INPUT, "%s: [zip.%s]: '%s' has %d values, '%s' %d", path, study->axes[a].group,
-                            study->axes[a].key, study->axes[a].n, study->axes[b].key, study->axes[b].n);
+        return js_error_set(err, JS_ERR_INPUT, "%s: [zip.%s]: '%s' has %d values, '%s' %d", path,
+                            study->axes[a].group, study->axes[a].key, study->axes[a].n, study->axes[b].key,
+                            study->axes[b].n);
   return JS_OK;
 }
 
@@ -237,7 +252,8 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
   }
   long total = study->replicates;
   for (int d = 0; d < n_dims; d++) total *= study->axes[dim_axis[d]].n;
-  if (total > 100000) return js_error_set(err, JS_ERR_INPUT, "%s: %ld points: more than 100,000", study->path, total);
+  if (total > 100000)
+    return js_error_set(err, JS_ERR_INPUT, "%s: %ld points: more than 100,000", study->path, total);
   char *scene_text = NULL;
   long scene_len = 0;
   js_status st = read_all(study->scene, &scene_text, &scene_len, err);
@@ -266,7 +282,8 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
     for (int a = 0; a < study->n_axes; a++) {
       int d = 0;
       for (; d < n_dims; d++)
-        if (dim_axis[d] == a || (study->axes[a].group[0] && !strcmp(study->axes[dim_axis[d]].group, study->axes[a].group)))
+        if (dim_axis[d] == a ||
+            (study->axes[a].group[0] && !strcmp(study->axes[dim_axis[d]].group, study->axes[a].group)))
           break;
       snprintf(items[k].key, 128, "%s", study->axes[a].key);
       items[k++].value = study->axes[a].values[index[d]];

@@ -16,8 +16,8 @@
 enum { SW_MAX_AXES = 32, SW_MAX_VALUES = 1024, SW_TEXT = 1024 };
 
 typedef struct {
-  char key[128];      /* the scene key's full name (aliases resolved) */
-  char group[64];     /* "" for a grid axis, else the zip group */
+  char key[128];  /* the scene key's full name (aliases resolved) */
+  char group[64]; /* "" for a grid axis, else the zip group */
   int n;
   char (*values)[64]; /* n values as text */
 } sw_axis;
@@ -25,7 +25,7 @@ typedef struct {
 typedef struct {
   char path[SW_TEXT];
   char name[128];
-  char scene[SW_TEXT];  /* resolved path of the scene file */
+  char scene[SW_TEXT]; /* resolved path of the scene file */
   int replicates;
   bool fit_beta;
   int n_fixed;
@@ -43,7 +43,7 @@ void sw_study_free(sw_study *study);
 typedef struct {
   char *canonical; /* owned; e.g. "grain.density=1000\ngrain.youngs_modulus=1e8\n" */
   int replicate;
-  char id[17];     /* hex hash of canonical + replicate + the scene file's bytes */
+  char id[17]; /* hex hash of canonical + replicate + the scene file's bytes */
 } sw_point;
 
 /* Expands the study into points (grid of axes and zip groups, times replicates), in a

@@ -197,6 +197,60 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
   cr_expect(access(png, R_OK) == 0, "no %s", png);
 }
 
+/* Runs of database a whose results differ from database b's for the same run id (or that b
+ * does not have); -1 when the databases cannot be read. */
+static long long results_differ(const char *a, const char *b) {
+  sqlite3 *h;
+  long long n = -1;
+  char sql[1400];
+  snprintf(sql, sizeof sql, "ATTACH '%s' AS b", b);
+  if (sqlite3_open_v2(a, &h, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK &&
+      sqlite3_exec(h, sql, NULL, NULL, NULL) == SQLITE_OK) {
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(
+            h,
+            "SELECT count(*) FROM results x LEFT JOIN b.results y ON y.run_id = x.run_id WHERE "
+            "y.run_id IS NULL OR x.v_jet_early IS NOT y.v_jet_early OR x.steps != y.steps",
+            -1, &s, NULL) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW)
+      n = sqlite3_column_int64(s, 0);
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(h);
+  return n;
+}
+
+Test(runner, a_runner_killed_before_during_or_after_ingesting_loses_and_repeats_nothing, .timeout = 900) {
+  char dir[] = "/tmp/jetsweep-ingest-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  sweep_dirs(dir, db, out, jetsweep);
+  char *ref[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", db, "--out", out, NULL};
+  cr_assert_eq(th_spawn(ref, msg, sizeof msg), 0, "uninterrupted sweep: %s", msg);
+  static const char *moments[] = {"before-ingest", "during-ingest", "after-ingest"};
+  for (int m = 0; m < 3; m++) {
+    char mdir[] = "/tmp/jetsweep-ingest-XXXXXX", mdb[1100], mout[1100];
+    sweep_dirs(mdir, mdb, mout, jetsweep);
+    char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", mdb, "--out", mout, NULL};
+    setenv("JETSWEEP_FAULT", moments[m], 1);
+    int rc = th_spawn(argv, msg, sizeof msg);
+    unsetenv("JETSWEEP_FAULT");
+    cr_assert_eq(rc, 128 + SIGKILL, "%s: the runner must die there: %s", moments[m], msg);
+    /* the first run to end was being recorded: done after the commit, else still leased */
+    long long done = db_int(mdb, "SELECT count(*) FROM runs WHERE status = 'done'");
+    cr_expect_eq(done, m == 2 ? 1 : 0, "%s: %lld runs done at the kill", moments[m], done);
+    cr_expect_eq(db_int(mdb, "SELECT count(*) FROM results"), m == 2 ? 1 : 0,
+                 "%s: a results row without its done run (or lost)", moments[m]);
+    cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s: restart: %s", moments[m], msg);
+    cr_expect_eq(db_int(mdb, "SELECT count(*) FROM runs WHERE status = 'done'"), 2, "%s: %s", moments[m],
+                 msg);
+    cr_expect_eq(db_int(mdb, "SELECT count(*) FROM results"), 2, "%s", moments[m]);
+    /* after the commit the recorded run is never run again */
+    cr_expect_eq(db_int(mdb, "SELECT count(*) FROM runs WHERE attempts = 1"), m == 2 ? 1 : 0, "%s",
+                 moments[m]);
+    cr_expect_eq(db_int(mdb, "SELECT count(*) FROM pragma_integrity_check WHERE integrity_check = 'ok'"), 1);
+    cr_expect_eq(results_differ(mdb, db), 0, "%s: results differ from the uninterrupted sweep's", moments[m]);
+  }
+}
+
 Test(runner, two_runners_at_once_share_the_work, .timeout = 600) {
   char dir[] = "/tmp/jetsweep-two-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
   sweep_dirs(dir, db, out, jetsweep);
