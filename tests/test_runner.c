@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "db.h"
 #include "fit.h"
 #include "helpers.h"
 #include "study.h"
@@ -333,4 +334,30 @@ Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600
                           "error LIKE '%press.max_time%' AND exit_code = 3"),
                1, "the failure must be stored with its class and the engine's message");
   cr_expect_eq(db_int(db, "SELECT count(*) FROM results"), 1, "a failed run is never ingested");
+}
+
+Test(runner, a_version_1_database_is_migrated) {
+  char dir[] = "/tmp/jetsweep-migrate-XXXXXX", path[1100];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(path, sizeof path, "%s/r.db", dir);
+  sqlite3 *db;
+  js_error err = {0};
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  /* make it a version 1 file: the runs table as it was, a run in it */
+  cr_assert_eq(
+      sw_db_exec(db,
+                 "ALTER TABLE runs DROP COLUMN heartbeat; ALTER TABLE runs DROP COLUMN backend; "
+                 "ALTER TABLE runs DROP COLUMN slurm_job; ALTER TABLE runs DROP COLUMN slurm_task; "
+                 "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
+                 "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('r', 1, '', 0, 'done'); "
+                 "PRAGMA user_version = 1;",
+                 &err),
+      JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 2);
+  cr_expect_eq(
+      db_int(path, "SELECT count(*) FROM runs WHERE id = 'r' AND backend = 'local' AND slurm_job IS NULL"), 1,
+      "the run must survive with the new columns");
 }
