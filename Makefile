@@ -14,7 +14,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps test test-unit asan validate test-slurm bench demo format format-check clean help
+.PHONY: all deps test test-unit asan validate stress test-slurm bench demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -24,6 +24,7 @@ help:
 	@echo "                ASan+UBSan build of them, the LIGGGHTS cross-checks and the format check"
 	@echo "make demo       install missing packages, build, run studies/quick.study with jetsweep"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
+	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS on a tube packing"
 	@echo "make format     clang-format the sources"
@@ -88,6 +89,12 @@ $(BUILD)/validate_tests: $(VALIDATE_OBJ) $(BUILD)/libjetsim.a
 validate: $(BIN)/jetsim $(BUILD)/validate_tests
 	$(BUILD)/validate_tests --jobs 2 --verbose
 
+$(BUILD)/stress_tests: $(BUILD)/tests/stress/test_stress.o $(BUILD)/tests/helpers.o $(BUILD)/libjetsim.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
+
+stress: $(BIN)/jetsim $(BUILD)/stress_tests
+	JETSIM=$(abspath $(BIN)/jetsim) $(BUILD)/stress_tests --jobs 2 --verbose
+
 # One test at a time: each starts its own single-node cluster on fixed ports.
 $(BUILD)/slurm_tests: $(BUILD)/tests/slurm/test_slurm.o $(BUILD)/tests/helpers.o $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lsqlite3 -lcriterion
@@ -101,6 +108,7 @@ test: deps
 	$(MAKE) test-unit
 	$(MAKE) asan
 	$(MAKE) validate
+	$(MAKE) stress
 	$(MAKE) test-slurm
 
 $(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/libjetsim.a
@@ -125,4 +133,4 @@ clean:
 	rm -rf build build-asan bin
 
 -include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(VALIDATE_OBJ:.o=.d) $(BUILD)/engine/main.d $(RUNNER_OBJ:.o=.d) \
-  $(BUILD)/tests/slurm/test_slurm.d
+  $(BUILD)/tests/slurm/test_slurm.d $(BUILD)/tests/stress/test_stress.d

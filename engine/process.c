@@ -265,6 +265,8 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"ball_load_release", ps->ball_load_release},
            {"overlap_mean_release", ps->overlap_mean_release},
            {"overlap_max_release", ps->overlap_max_release},
+           {"overlap_max_run", ps->overlap_max_run},
+           {"overlap_max_jet", ps->overlap_max_jet},
            {"release_time", ps->release_time},
            {"press_full_load_z", ps->full_load_z},
            {"press_full_contact_z", ps->full_contact_z},

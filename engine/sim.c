@@ -6,6 +6,7 @@
 
 #include "init.h"
 #include "models.h"
+#include "process.h"
 
 static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) {
   memset(sim, 0, sizeof *sim);
@@ -103,6 +104,9 @@ void js_sim_forces(js_sim *sim) {
   js_gather(&sim->nb, &sim->p, sim->gravity, sim->eff.tangential || sim->eff.rolling);
   js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
   sim->stats = stats;
+  js_process_state *ps = &sim->proc;
+  ps->overlap_max_run = fmax(ps->overlap_max_run, stats.max_overlap);
+  if (ps->stage == JS_STAGE_JET) ps->overlap_max_jet = fmax(ps->overlap_max_jet, stats.max_overlap);
 }
 
 /* v += dt/2 F/m, w += dt/2 T/I; with drift: x += dt v, and the velocities the next force
@@ -178,6 +182,22 @@ js_status js_sim_step(js_sim *sim, js_error *err) {
   return JS_OK;
 }
 
+/* The potential of the cohesion force -k_CED A(delta) while overlapping (models.h):
+ * -k_CED * integral_0^delta A. Simpson's rule on 8 panels: exact for SJKR2 (A linear in delta)
+ * and SJKR at a wall (quadratic), within 1e-6 for SJKR between grains (smooth in delta).
+ * Without it every contact that forms would look like energy gained. */
+static double cohesion_potential(int coh, double k_ced, double ri, double rj, double r_star, double delta) {
+  if (coh == JS_COH_NONE || k_ced == 0.0 || delta <= 0.0) return 0.0;
+  enum { PANELS = 8 };
+  double sum = 0.0;
+  for (int k = 0; k <= PANELS; k++) {
+    double d = delta * k / PANELS;
+    js_contact_geom g = {.delta = d, .r = ri + rj - d, .ri = ri, .rj = rj};
+    sum += (k == 0 || k == PANELS ? 1.0 : (k % 2 ? 4.0 : 2.0)) * js_cohesion_area(coh, &g, r_star);
+  }
+  return -k_ced * sum * delta / (3.0 * PANELS);
+}
+
 js_energy js_sim_energy(const js_sim *sim) {
   const js_particles *p = &sim->p;
   js_energy e = {0};
@@ -187,8 +207,10 @@ js_energy js_sim_energy(const js_sim *sim) {
     e.rotational += 0.5 * inertia * js_dot(p->w[i], p->w[i]);
     e.potential += m * sim->gravity * p->x[i][2];
   }
-  /* elastic energy of the normal springs, 1/2 k_n delta^2 */
+  /* elastic energy of the normal springs, 1/2 k_n delta^2, and the cohesion potential */
   const js_neighbors *nb = &sim->nb;
+  const int coh_pp = sim->eff.cohesion;
+  const int coh_pw = sim->cfg.contact.cohesion_model == JS_COHESION_SJKR2 ? JS_COH_SJKR2 : JS_COH_SJKR;
   for (int i = 0; i < p->n; i++)
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
       int j = nb->partner[k];
@@ -198,7 +220,8 @@ js_energy js_sim_energy(const js_sim *sim) {
       double r_star = p->radius[i] * p->radius[j] / (p->radius[i] + p->radius[j]);
       double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
       double kn = js_contact_law_eval(&sim->d.pp, r_star, m_star, JS_COHESION_SJKR2, false).kn;
-      e.elastic += 0.5 * kn * delta * delta;
+      e.elastic += 0.5 * kn * delta * delta +
+                   cohesion_potential(coh_pp, sim->d.pp.k_ced, p->radius[i], p->radius[j], r_star, delta);
     }
   for (int k = 0; k < sim->walls.n; k++) {
     const js_wall *w = &sim->walls.w[k];
@@ -208,7 +231,8 @@ js_energy js_sim_energy(const js_sim *sim) {
       double gap, n[3];
       if (!js_wall_gap(w, p->x[i], p->radius[i], &gap, n) || gap >= 0) continue;
       double kn = js_contact_law_eval(&sim->d.pw, p->radius[i], p->mass[i], JS_COHESION_SJKR2, true).kn;
-      e.elastic += 0.5 * kn * gap * gap;
+      e.elastic += 0.5 * kn * gap * gap +
+                   cohesion_potential(coh_pw, sim->d.pw.k_ced, p->radius[i], 0.0, p->radius[i], -gap);
     }
   }
   e.total = e.kinetic + e.rotational + e.potential + e.elastic;

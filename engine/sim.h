@@ -34,6 +34,8 @@ typedef struct {
   double settle_end_t, settle_end_ke; /* s; kinetic energy per grain / (m g D) at the end */
   double press_end_t, press_end_z, press_end_load; /* s, m (ball centre), N */
   double hold_end_t, hold_end_ke;
+  /* delta / R, the largest overlap at any step (not only at samples): whole run, jet stage */
+  double overlap_max_run, overlap_max_jet;
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

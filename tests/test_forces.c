@@ -147,3 +147,39 @@ Test(forces, energy_is_conserved_without_dissipation) {
   cr_expect(collisions_seen > 100, "the gas must collide (%ld contacts sampled)", collisions_seen);
   js_sim_free(&sim);
 }
+
+Test(forces, energy_with_cohesion_includes_its_potential) {
+  /* Two grains collide head on with e = 1 and SJKR2 or SJKR cohesion at 60 % of the collapse
+   * threshold: kinetic + elastic energy, with the cohesion potential -k_CED * int A d(delta),
+   * stays within 0.1 % of the initial kinetic energy at every step through the contact. The
+   * springs alone would show a gain of 1.5x the kinetic energy at the deepest overlap: there
+   * 1/2 (k_n - k_coh) delta^2 holds it all, and 1/2 k_n delta^2 is 1 / 0.4 of that. */
+  for (int model = 0; model < 2; model++) {
+    js_config cfg;
+    th_config_bare(&cfg);
+    cfg.grain.mat.restitution = 1.0;
+    cfg.numerics.dt_fraction = 1.0 / 200;
+    cfg.contact.cohesion_model = model == 0 ? JS_COHESION_SJKR2 : JS_COHESION_SJKR;
+    js_derived d;
+    js_error err;
+    cr_assert_eq(js_derive(&cfg, &d, &err), JS_OK);
+    cfg.grain.mat.cohesion = 0.6 * d.pp_mean.kn / (4 * M_PI * d.pp_mean.r_star);
+    double R = 0.5 * cfg.grain.diameter;
+    double x[2][3] = {{-R * 1.02, 0, 0}, {R * 1.02, 0, 0}}, v[2][3] = {{0.5, 0, 0}, {-0.5, 0, 0}};
+    js_sim sim;
+    th_sim_with(&sim, &cfg, 2, x, v, NULL);
+    js_energy e0 = js_sim_energy(&sim);
+    double worst = 0, deepest = 0;
+    for (long s = 0; s < 20000; s++) {
+      cr_assert_eq(js_sim_step(&sim, &err), JS_OK, "%s", err.msg);
+      js_energy e = js_sim_energy(&sim);
+      worst = fmax(worst, fabs(e.total - e0.total) / e0.kinetic);
+      deepest = fmax(deepest, sim.stats.max_overlap);
+    }
+    cr_expect(deepest > 0.005, "the grains must have touched (overlap %.3g R)", deepest);
+    cr_log_info("%s: energy error through the contact %.3g of the kinetic energy", model ? "SJKR" : "SJKR2",
+                worst);
+    cr_expect(worst < 1e-3, "%s: energy error %.3g of the kinetic energy", model ? "SJKR" : "SJKR2", worst);
+    js_sim_free(&sim);
+  }
+}
