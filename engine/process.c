@@ -116,13 +116,10 @@ static js_status jet_sample(js_runner *r, js_error *err) {
   double v_jet = t > 0 ? L / t : 0.0;
   if (t > 0 && t <= cfg->process.jet_window * (1 + 1e-9) && v_jet > ps->v_jet_max)
     ps->v_jet_max = v_jet, ps->t_v_jet_max = t;
-  double row[JET_COLS] = {t,
-                          tip.tip_z,
-                          L,
-                          v_jet,
-                          kinetic_per_grain(sim) * sim->p.n,
-                          (double)sim->stats.n_contacts,
-                          (double)tip.jet_grains};
+  double e_kin = kinetic_per_grain(sim) * sim->p.n;
+  if (e_kin > ps->e_kin_peak) ps->e_kin_peak = e_kin, ps->t_e_kin_peak = t;
+  double row[JET_COLS] = {
+      t, tip.tip_z, L, v_jet, e_kin, (double)sim->stats.n_contacts, (double)tip.jet_grains};
   return js_series_append(&r->jet, row, err);
 }
 
@@ -265,6 +262,8 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"ball_load_release", ps->ball_load_release},
            {"overlap_mean_release", ps->overlap_mean_release},
            {"overlap_max_release", ps->overlap_max_release},
+           {"e_kin_peak", ps->e_kin_peak},
+           {"t_e_kin_peak", ps->t_e_kin_peak},
            {"overlap_max_run", ps->overlap_max_run},
            {"overlap_max_jet", ps->overlap_max_jet},
            {"release_time", ps->release_time},

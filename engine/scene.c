@@ -9,6 +9,7 @@
 
 #include "ini_lines.h"
 #include "keys.h"
+#include "preset.h"
 
 typedef struct {
   js_scene *scene;
@@ -99,16 +100,15 @@ js_status js_scene_load(js_scene *scene, const char *path, js_error *err) {
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open scene file", path);
   size_t n_keys;
   js_keys(&n_keys);
-  unsigned char *seen = calloc(n_keys, 1);
-  if (!seen) {
+  scene->given = calloc(n_keys, 1);
+  if (!scene->given) {
     fclose(f);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory");
   }
   js_ini_file reader = {.file = f, .line = 0};
-  parse_ctx ctx = {.scene = scene, .reader = &reader, .err = err, .seen = seen};
+  parse_ctx ctx = {.scene = scene, .reader = &reader, .err = err, .seen = scene->given};
   int rc = js_ini_parse_counting(&reader, on_key, &ctx);
   fclose(f);
-  free(seen);
   if (ctx.failed) return JS_ERR_INPUT;
   if (rc > 0)
     return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path,
@@ -135,6 +135,8 @@ js_status js_scene_set(js_scene *scene, const char *assignment, js_error *err) {
     js_error_prefix(err, "--set %s", assignment);
     return st;
   }
+  size_t n_keys;
+  scene->given[key - js_keys(&n_keys)] = 1;
   size_t old = strlen(scene->overrides), add = strlen(key->name) + strlen(eq + 1) + 3;
   char *grown = realloc(scene->overrides, old + add);
   if (!grown) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
@@ -178,6 +180,7 @@ js_status js_scene_open(js_scene *scene, const char *path, const char *const *se
                         js_error *err) {
   js_status st = js_scene_load(scene, path, err);
   for (int i = 0; st == JS_OK && i < n_sets; i++) st = js_scene_set(scene, sets[i], err);
+  if (st == JS_OK) st = js_preset_apply(scene, err);
   if (st == JS_OK) st = js_scene_validate(scene, err);
   if (st != JS_OK) js_scene_free(scene);
   return st;
@@ -186,5 +189,7 @@ js_status js_scene_open(js_scene *scene, const char *path, const char *const *se
 void js_scene_free(js_scene *scene) {
   free(scene->text);
   free(scene->overrides);
+  free(scene->given);
   scene->text = scene->overrides = NULL;
+  scene->given = NULL;
 }

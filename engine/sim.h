@@ -36,6 +36,7 @@ typedef struct {
   double hold_end_t, hold_end_ke;
   /* delta / R, the largest overlap at any step (not only at samples): whole run, jet stage */
   double overlap_max_run, overlap_max_jet;
+  double e_kin_peak, t_e_kin_peak; /* J, s after release: the largest kinetic energy in the jet stage */
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

@@ -1,4 +1,4 @@
--- jetsweep's results database (results/results.db), schema version 2 (PRAGMA user_version;
+-- jetsweep's results database (results/results.db), schema version 3 (PRAGMA user_version;
 -- runner/db.c migrates older files).
 -- Written only by jetsweep (one writer, WAL); engines never open it.
 
@@ -43,7 +43,8 @@ CREATE TABLE results (
   run_id TEXT PRIMARY KEY REFERENCES runs(id),
   v_jet_early REAL, t_v_jet_early REAL,   -- m/s, s after release
   kn REAL, m_star REAL, omega_n REAL,     -- N/m, kg, 1/s (sqrt(k_n/m*))
-  n_grains INTEGER, steps INTEGER
+  n_grains INTEGER, steps INTEGER,
+  e_kin_peak REAL, t_e_kin_peak REAL      -- J, s after release: the kinetic energy's peak in the jet stage
 );
 
 CREATE TABLE fits (             -- V_jet = beta sqrt(k_n/m*) (+ intercept for 'linear')

@@ -8,7 +8,7 @@
 
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
-enum { SCHEMA_VERSION = 2 };
+enum { SCHEMA_VERSION = 3 };
 
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
@@ -38,6 +38,8 @@ static const char *const MIGRATIONS[SCHEMA_VERSION] = {
           "'slurm'));"
           "ALTER TABLE runs ADD COLUMN slurm_job INTEGER;"
           "ALTER TABLE runs ADD COLUMN slurm_task INTEGER;",
+    [2] = "ALTER TABLE results ADD COLUMN e_kin_peak REAL;"
+          "ALTER TABLE results ADD COLUMN t_e_kin_peak REAL;",
 };
 
 /* Brings the database from version v to SCHEMA_VERSION in one transaction. */

@@ -176,7 +176,7 @@ static void log_tail(const char *dir, char *out, size_t len) {
 }
 
 typedef struct {
-  double v_jet, t_v_jet, kn, m_star, omega, grains, steps;
+  double v_jet, t_v_jet, kn, m_star, omega, grains, steps, ek_peak, t_ek_peak;
   char version[64];
 } artifact;
 
@@ -199,6 +199,8 @@ static bool read_artifact(const char *dir, artifact *a) {
   /* plain runs have no jet: their V_jet stays NULL */
   if (ok && js_h5_get_attr_double(f, "v_jet_early", &a->v_jet, &err) != JS_OK) a->v_jet = NAN;
   if (ok && js_h5_get_attr_double(f, "t_v_jet_early", &a->t_v_jet, &err) != JS_OK) a->t_v_jet = NAN;
+  if (ok && js_h5_get_attr_double(f, "e_kin_peak", &a->ek_peak, &err) != JS_OK) a->ek_peak = NAN;
+  if (ok && js_h5_get_attr_double(f, "t_e_kin_peak", &a->t_ek_peak, &err) != JS_OK) a->t_ek_peak = NAN;
   snprintf(a->version, sizeof a->version, "%s",
            js_h5_get_attr_string(f, "jetsim_version", &version, &err) == JS_OK ? version : "?");
   free(status), free(version);
@@ -249,8 +251,8 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
   if (!failure) {
     sqlite3_prepare_v2(db,
                        "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, "
-                       "omega_n, n_grains, steps) "
-                       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                       "omega_n, n_grains, steps, e_kin_peak, t_e_kin_peak) "
+                       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
                        -1, &s, NULL);
     sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
     bind_or_null(s, 2, a.v_jet);
@@ -260,6 +262,8 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     sqlite3_bind_double(s, 6, a.omega);
     sqlite3_bind_int64(s, 7, (long long)a.grains);
     sqlite3_bind_int64(s, 8, (long long)a.steps);
+    bind_or_null(s, 9, a.ek_peak);
+    bind_or_null(s, 10, a.t_ek_peak);
     if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
     sqlite3_finalize(s);
     fault_point("during-ingest"); /* the results row written, the transaction still open */

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "accuracy.h"
 #include "db.h"
 #include "fit.h"
 #include "h5io.h"
@@ -29,6 +30,7 @@ static const char USAGE[] =
     "               [--detach] [--poll S] [--retries N] [--db FILE] [--out DIR] [--jetsim PATH]\n"
     "  jetsweep sync STUDY [--partition P] [--time T] [--cpus-per-run C] [--max-parallel K] [...]\n"
     "  jetsweep cancel STUDY [--db FILE]\n"
+    "  jetsweep report accuracy STUDY [--plots DIR] [--db FILE]\n"
     "  jetsweep status [STUDY] [--db FILE]\n"
     "  jetsweep results STUDY [--csv] [--db FILE]\n"
     "  jetsweep fit STUDY [--db FILE]\n"
@@ -50,6 +52,10 @@ static const char USAGE[] =
     "  sync     slurm: ingest the runs that ended, mark lost or cancelled ones interrupted and\n"
     "           resubmit what is runnable (they resume from their checkpoints); then return\n"
     "  cancel   slurm: scancel the study's jobs; the next sync or run marks them interrupted\n"
+    "  report accuracy  for a study with [vary] axes (studies/accuracy.study): V_jet and the E_k\n"
+    "           peak per value with their seed scatter, the error against each axis's [reference],\n"
+    "           the cost (wall, CPU, particle-steps), and the cheapest values within 1/2/5 %;\n"
+    "           a PNG in DIR (default results/plots)\n"
     "  status   runs per status, per study\n"
     "  results  one row per run: id, status, overrides, V_jet, sqrt(k_n/m*); --csv for scripts\n"
     "  fit      recompute and print the beta fits\n"
@@ -415,6 +421,23 @@ static int cmd_fit(args *a) {
   return rc;
 }
 
+static int cmd_report(args *a) {
+  sw_study study;
+  js_error err = {0};
+  if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
+  sqlite3 *db;
+  if (!open_existing(a, &db, &err)) return sw_study_free(&study), fail(&err);
+  long long sid = study_row(db, study.name);
+  int rc = 0;
+  if (sid < 0)
+    rc = (js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", study.name, a->db), fail(&err));
+  else if (sw_report_accuracy(db, &study, sid, a->plots ? a->plots : "results/plots", stdout, &err) != JS_OK)
+    rc = fail(&err);
+  sw_db_close(db);
+  sw_study_free(&study);
+  return rc;
+}
+
 static int cmd_cancel(args *a) {
   sw_study study;
   js_error err = {0};
@@ -449,6 +472,11 @@ int main(int argc, char **argv) {
     if ((rc = parse(argc - 2, argv + 2, &a, 1))) return rc;
     a.slurm = a.detach = 1;
     return cmd_run(&a);
+  }
+  if (!strcmp(cmd, "report")) {
+    if (argc < 3 || strcmp(argv[2], "accuracy") != 0)
+      return usage_error("usage: jetsweep report accuracy STUDY", NULL);
+    return (rc = parse(argc - 3, argv + 3, &a, 1)) ? rc : cmd_report(&a);
   }
   if (!strcmp(cmd, "cancel")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_cancel(&a);
   if (!strcmp(cmd, "task"))

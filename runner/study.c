@@ -5,6 +5,7 @@
 #include <ini.h>
 #include <libgen.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,14 +34,22 @@ static int fail(ctx *c, const char *fmt, const char *a, const char *b) {
   return 1;
 }
 
-/* A number in round-trip text form (so that 1e8 and 100000000 give the same id). */
+/* A number in its shortest round-trip text form (so that 1e8 and 100000000 give the same id,
+ * and 0.005 stays 0.005). */
 static int canonical_number(const char *text, char out[64]) {
   char *end;
   errno = 0;
   double v = strtod(text, &end);
   while (*end == ' ' || *end == '\t') end++;
   if (end == text || *end || errno == ERANGE || !isfinite(v)) return 0;
-  snprintf(out, 64, "%.17g", v);
+  char full[64];
+  snprintf(full, sizeof full, "%.17g", v);
+  bool exponent = strchr(full, 'e') != NULL; /* keep the notation: 1500 stays 1500, not 1.5e+03 */
+  for (int digits = 1; digits <= 17; digits++) {
+    snprintf(out, 64, "%.*g", digits, v);
+    if (strtod(out, NULL) == v && (exponent || !strchr(out, 'e'))) return 1;
+  }
+  snprintf(out, 64, "%s", full);
   return 1;
 }
 
@@ -152,8 +161,20 @@ static int on_key(void *user, const char *section, const char *name, const char 
     s->n_fixed++;
     return 1;
   }
-  int zip = !strncmp(section, "zip.", 4) && section[4];
-  if (strcmp(section, "sweep") != 0 && !zip) return fail(c, "unknown section [%s]%s", section, "");
+  if (!strcmp(section, "reference")) {
+    if (scene_key(c, name, full)) return 1;
+    char num[64];
+    const char *v = canonical_number(value, num) ? num : value;
+    for (int a = 0; a < s->n_axes; a++)
+      if (s->axes[a].vary && !strcmp(s->axes[a].key, full)) {
+        for (int k = 0; k < s->axes[a].n; k++)
+          if (!strcmp(s->axes[a].values[k], v)) return s->axes[a].reference = k, 1;
+        return fail(c, "[reference] %s = %s: not one of its [vary] values", full, value);
+      }
+    return fail(c, "[reference] %s: not a [vary] key above%s", full, "");
+  }
+  int zip = !strncmp(section, "zip.", 4) && section[4], vary = !strcmp(section, "vary");
+  if (strcmp(section, "sweep") != 0 && !zip && !vary) return fail(c, "unknown section [%s]%s", section, "");
   if (scene_key(c, name, full)) return 1;
   if (s->n_axes == SW_MAX_AXES) return fail(c, "too many swept keys%s%s", "", "");
   for (int a = 0; a < s->n_axes; a++)
@@ -162,6 +183,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
   memset(axis, 0, sizeof *axis);
   snprintf(axis->key, sizeof axis->key, "%s", full);
   snprintf(axis->group, sizeof axis->group, "%s", zip ? section + 4 : "");
+  axis->vary = vary;
   s->n_axes++;
   if (parse_values(c, full, value, axis)) return 1;
   for (int v = 0; v < axis->n; v++)
@@ -243,14 +265,21 @@ static js_status read_all(const char *path, char **out, long *len, js_error *err
 
 js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_points, js_error *err) {
   /* dimensions: each grid axis, and each zip group once (its first axis stands for it) */
-  int dim_axis[SW_MAX_AXES], n_dims = 0;
+  int dim_axis[SW_MAX_AXES], n_dims = 0, n_vary = 0;
   for (int a = 0; a < study->n_axes; a++) {
+    if (study->axes[a].vary) {
+      n_vary += study->axes[a].n - 1;
+      continue;
+    }
     int first = 1;
     for (int b = 0; b < a && study->axes[a].group[0]; b++)
       if (!strcmp(study->axes[a].group, study->axes[b].group)) first = 0;
     if (first) dim_axis[n_dims++] = a;
   }
-  long total = study->replicates;
+  /* the [vary] keys are one more dimension: the base point, then each other value alone */
+  bool has_vary = false;
+  for (int a = 0; a < study->n_axes; a++) has_vary |= study->axes[a].vary;
+  long total = study->replicates * (has_vary ? 1 + n_vary : 1);
   for (int d = 0; d < n_dims; d++) total *= study->axes[dim_axis[d]].n;
   if (total > 100000)
     return js_error_set(err, JS_ERR_INPUT, "%s: %ld points: more than 100,000", study->path, total);
@@ -268,6 +297,8 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
     long rest = p;
     int replicate = (int)(rest % study->replicates);
     rest /= study->replicates;
+    int vary_entry = has_vary ? (int)(rest % (1 + n_vary)) : 0; /* 0: the base */
+    if (has_vary) rest /= 1 + n_vary;
     for (int d = n_dims - 1; d >= 0; d--) {
       int n = study->axes[dim_axis[d]].n;
       index[d] = (int)(rest % n);
@@ -279,7 +310,15 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
       snprintf(items[k].key, 128, "%s", study->fixed[f][0]);
       items[k++].value = study->fixed[f][1];
     }
-    for (int a = 0; a < study->n_axes; a++) {
+    for (int a = 0, seen = 0; a < study->n_axes; a++) {
+      if (study->axes[a].vary) {
+        int n = study->axes[a].n - 1,
+            value = vary_entry > seen && vary_entry <= seen + n ? vary_entry - seen : 0;
+        seen += n;
+        snprintf(items[k].key, 128, "%s", study->axes[a].key);
+        items[k++].value = study->axes[a].values[value];
+        continue;
+      }
       int d = 0;
       for (; d < n_dims; d++)
         if (dim_axis[d] == a ||

@@ -5,6 +5,11 @@
  *   [sweep]  key = values     a grid axis: every combination with the other axes
  *   [zip.G]  key = values     a zipped group G: its keys advance together (equal lengths),
  *                             the group is one grid axis
+ *   [vary]   key = values     one at a time: the base point has every [vary] key at its first
+ *                             value; each other value makes one point with only that key
+ *                             changed (times the grid). For sensitivity and accuracy studies.
+ *   [reference] key = value   which value of a [vary] key is its converged reference
+ *                             (default: the first); used by `jetsweep report accuracy`
  *   [fit]    beta = on|off    fit V_jet = beta sqrt(k_n/m*) (default on)
  * values: `a, b, c` (a list), `linspace(a, b, n)`, `logspace(a, b, n)` (n values from a to b
  * evenly spaced on a log scale; a, b > 0). Errors name the file, line and key. */
@@ -18,6 +23,8 @@ enum { SW_MAX_AXES = 32, SW_MAX_VALUES = 1024, SW_TEXT = 1024 };
 typedef struct {
   char key[128];  /* the scene key's full name (aliases resolved) */
   char group[64]; /* "" for a grid axis, else the zip group */
+  bool vary;      /* a [vary] key (group "") */
+  int reference;  /* [vary]: index of the reference value */
   int n;
   char (*values)[64]; /* n values as text */
 } sw_axis;

@@ -69,6 +69,26 @@ Test(runner, grid_zip_lists_ranges_replicates) {
   sw_points_free(p, n);
 }
 
+Test(runner, vary_changes_one_key_at_a_time_from_the_base) {
+  char text[2048];
+  sw_point *p;
+  int n;
+  expand(study_text("[sweep]\ninit.seed = 1, 2\n[vary]\nnumerics.dt_fraction = 0.005, 0.01, 0.02\n"
+                    "fall.mode = full, short\n",
+                    text, sizeof text),
+         &p, &n);
+  cr_expect_eq(n, 2 * (1 + 2 + 1), "two seeds x (base + 2 + 1 variations): %d points", n);
+  int base = 0, dt = 0, fall = 0;
+  for (int i = 0; i < n; i++) {
+    bool fine = strstr(p[i].canonical, "numerics.dt_fraction=0.005\n") != NULL;
+    bool full = strstr(p[i].canonical, "fall.mode=full\n") != NULL;
+    base += fine && full, dt += !fine && full, fall += fine && !full;
+    cr_expect(fine || full, "two keys changed at once: %s", p[i].canonical);
+  }
+  cr_expect(base == 2 && dt == 4 && fall == 2, "base %d, dt %d, fall %d", base, dt, fall);
+  sw_points_free(p, n);
+}
+
 Test(runner, ids_are_stable_across_reordering_and_spelling) {
   char a[2048], b[2048];
   sw_point *p, *q;
@@ -348,6 +368,7 @@ Test(runner, a_version_1_database_is_migrated) {
       sw_db_exec(db,
                  "ALTER TABLE runs DROP COLUMN heartbeat; ALTER TABLE runs DROP COLUMN backend; "
                  "ALTER TABLE runs DROP COLUMN slurm_job; ALTER TABLE runs DROP COLUMN slurm_task; "
+                 "ALTER TABLE results DROP COLUMN e_kin_peak; ALTER TABLE results DROP COLUMN t_e_kin_peak; "
                  "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
                  "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('r', 1, '', 0, 'done'); "
                  "PRAGMA user_version = 1;",
@@ -356,8 +377,56 @@ Test(runner, a_version_1_database_is_migrated) {
   sw_db_close(db);
   cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 2);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 3);
   cr_expect_eq(
       db_int(path, "SELECT count(*) FROM runs WHERE id = 'r' AND backend = 'local' AND slurm_job IS NULL"), 1,
       "the run must survive with the new columns");
+}
+
+/* The mean V_jet of the study's done runs whose point has all the given "key=value" lines. */
+static double group_mean(const char *db_path, const char *a, const char *b) {
+  sqlite3 *h;
+  double v = NAN;
+  if (sqlite3_open_v2(db_path, &h, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(h,
+                           "SELECT avg(x.v_jet_early) FROM runs r JOIN results x ON x.run_id = r.id WHERE "
+                           "instr(r.point, ?1) > 0 AND instr(r.point, ?2) > 0",
+                           -1, &s, NULL) == SQLITE_OK) {
+      sqlite3_bind_text(s, 1, a, -1, SQLITE_STATIC);
+      sqlite3_bind_text(s, 2, b, -1, SQLITE_STATIC);
+      if (sqlite3_step(s) == SQLITE_ROW) v = sqlite3_column_double(s, 0);
+    }
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(h);
+  return v;
+}
+
+Test(runner, accuracy_report_compares_each_axis_with_its_reference, .timeout = 900) {
+  char dir[] = "/tmp/jetsweep-accuracy-XXXXXX", db[1100], out[1100], msg[16384], jetsweep[1024], plots[1200];
+  sweep_dirs(dir, db, out, jetsweep);
+  snprintf(plots, sizeof plots, "%s/plots", dir);
+  char *run[] = {jetsweep, "run", "studies/test-accuracy.study", "-j", "2", "--db", db, "--out", out, NULL};
+  cr_assert_eq(th_spawn(run, msg, sizeof msg), 0, "%s", msg);
+  cr_assert_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 6, "2 seeds x (base + 2)");
+  char *report[] = {jetsweep,  "report", "accuracy", "studies/test-accuracy.study", "--db", db,
+                    "--plots", plots,    NULL};
+  cr_assert_eq(th_spawn(report, msg, sizeof msg), 0, "%s", msg);
+  /* the base (dt 0.02, fall short) is the reference of both axes; compare with SQL averages */
+  double ref = group_mean(db, "numerics.dt_fraction=0.02\n", "fall.mode=short\n");
+  double dt05 = group_mean(db, "numerics.dt_fraction=0.05\n", "fall.mode=short\n");
+  double skip = group_mean(db, "numerics.dt_fraction=0.02\n", "fall.mode=skip\n");
+  char expect[128];
+  snprintf(expect, sizeof expect, "%9.4f", ref);
+  cr_expect(strstr(msg, expect) != NULL, "the reference's mean V_jet %s missing: %s", expect, msg);
+  snprintf(expect, sizeof expect, "%+.2f%%", 100 * (dt05 - ref) / ref);
+  cr_expect(strstr(msg, expect) != NULL, "dt 0.05's error %s missing: %s", expect, msg);
+  snprintf(expect, sizeof expect, "%+.2f%%", 100 * (skip - ref) / ref);
+  cr_expect(strstr(msg, expect) != NULL, "the skipped fall's error %s missing: %s", expect, msg);
+  cr_expect(strstr(msg, "cheapest within 1 % of the reference V_jet:") != NULL, "%s", msg);
+  cr_expect(strstr(msg, "converged? numerics.dt_fraction: 0.05 -> 0.02") != NULL, "%s", msg);
+  char png[1300];
+  snprintf(png, sizeof png, "%s/test-accuracy-accuracy.png", plots);
+  cr_expect(access(png, R_OK) == 0, "no %s", png);
 }

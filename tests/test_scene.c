@@ -3,9 +3,12 @@
 
 #include <criterion/criterion.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "helpers.h"
+#include "keys.h"
+#include "preset.h"
 #include "scene.h"
 
 typedef struct {
@@ -113,4 +116,37 @@ Test(scene, info_prints_the_paper_check_values) {
                                "t_contact", "dt",    "omega_n",    "n_grains"};
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
     cr_expect(strstr(out, keys[k]) != NULL, "info lacks %s", keys[k]);
+}
+
+Test(scene, a_preset_sets_its_keys_and_explicit_keys_win) {
+  char path[1024];
+  th_write_file(path, sizeof path, "p.scene", "[numerics]\nskin = 0.3\n[tube]\nenabled = on\n");
+  for (int p = 1; p <= 3; p++) {
+    const char *const *set = js_preset_assignments((js_preset)p);
+    cr_assert_not_null(set);
+    const char *names[] = {"", "fast", "default", "converged"};
+    char preset[64];
+    snprintf(preset, sizeof preset, "numerics.preset=%s", names[p]);
+    const char *sets[] = {preset, "numerics.dt_fraction=0.0125"};
+    js_scene scene;
+    js_error err = {0};
+    cr_assert_eq(js_scene_open(&scene, path, sets, 2, &err), JS_OK, "%s", err.msg);
+    cr_expect_eq(scene.cfg.numerics.dt_fraction, 0.0125, "an override wins over the preset");
+    cr_expect_eq(scene.cfg.numerics.skin, 0.3, "a key of the scene file wins over the preset");
+    js_scene_free(&scene);
+    /* without them, exactly the preset's values: the same configuration as its assignments */
+    cr_assert_eq(js_scene_open(&scene, "studies/scenes/quick.scene", sets, 1, &err), JS_OK, "%s", err.msg);
+    const char *spelled[16];
+    int n = 0;
+    for (; *set && n < 15; set++) spelled[n++] = *set;
+    js_scene manual;
+    cr_assert_eq(js_scene_open(&manual, "studies/scenes/quick.scene", spelled, n, &err), JS_OK, "%s",
+                 err.msg);
+    manual.cfg.numerics.preset = scene.cfg.numerics.preset;
+    char *a = js_config_text(&scene.cfg, JS_KEYS_ALL), *b = js_config_text(&manual.cfg, JS_KEYS_ALL);
+    cr_expect_str_eq(a, b, "%s", names[p]);
+    free(a), free(b);
+    js_scene_free(&manual);
+    js_scene_free(&scene);
+  }
 }

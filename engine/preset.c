@@ -1,0 +1,40 @@
+#include "preset.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "keys.h"
+
+/* Filled from the accuracy study's report (README, "Accuracy against cost"). */
+static const char *const FAST[] = {"numerics.dt_fraction=0.05", NULL};
+static const char *const DEFAULT[] = {"numerics.dt_fraction=0.02", NULL};
+static const char *const CONVERGED[] = {"numerics.dt_fraction=0.01", NULL};
+
+const char *const *js_preset_assignments(js_preset preset) {
+  switch (preset) {
+  case JS_PRESET_FAST:
+    return FAST;
+  case JS_PRESET_DEFAULT:
+    return DEFAULT;
+  case JS_PRESET_CONVERGED:
+    return CONVERGED;
+  default:
+    return NULL;
+  }
+}
+
+js_status js_preset_apply(js_scene *scene, js_error *err) {
+  const char *const *set = js_preset_assignments((js_preset)scene->cfg.numerics.preset);
+  size_t n_keys;
+  const js_key *table = js_keys(&n_keys);
+  for (; set && *set; set++) {
+    char name[128];
+    const char *eq = strchr(*set, '=');
+    snprintf(name, sizeof name, "%.*s", (int)(eq - *set), *set);
+    const js_key *key = js_key_find(name);
+    if (scene->given[key - table]) continue; /* explicit keys win */
+    js_status st = js_key_set(&scene->cfg, key, eq + 1, err);
+    if (st != JS_OK) return js_error_prefix(err, "numerics.preset"), st;
+  }
+  return JS_OK;
+}
