@@ -14,7 +14,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps test test-unit asan validate stress test-slurm bench demo format format-check clean help
+.PHONY: all deps test test-unit asan validate stress test-slurm bench accuracy demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -26,7 +26,8 @@ help:
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
-	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS on a tube packing"
+	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS; cost against grain count"
+	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
 	@echo "make format     clang-format the sources"
 
 deps:
@@ -119,6 +120,10 @@ BENCH_STEPS ?= 2000
 BENCH_ROUNDS ?= 3
 bench: deps $(BUILD)/bench
 	$(BUILD)/bench studies/scenes/bench-tube.scene $(BENCH_STEPS) $(BENCH_ROUNDS)
+
+accuracy: deps all
+	$(BIN)/jetsweep run studies/accuracy.study -j 2
+	$(BIN)/jetsweep report accuracy studies/accuracy.study
 
 demo: deps $(BIN)/jetsim $(BIN)/jetplot
 	bash tests/demo.sh $(BIN)

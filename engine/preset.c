@@ -5,10 +5,17 @@
 
 #include "keys.h"
 
-/* Filled from the accuracy study's report (README, "Accuracy against cost"). */
-static const char *const FAST[] = {"numerics.dt_fraction=0.05", NULL};
-static const char *const DEFAULT[] = {"numerics.dt_fraction=0.02", NULL};
-static const char *const CONVERGED[] = {"numerics.dt_fraction=0.01", NULL};
+/* From the accuracy study (README, "Accuracy against cost"): on the quick scene every choice
+ * keeps the jet stage's E_k peak within 0.2 % of its reference, and no choice moves V_jet
+ * beyond its seed scatter; the time step is then bounded by the two-body closed forms
+ * (tests/test_impact.c): t_c/30 keeps rebound ratio and contact time within 3 %, t_c/50
+ * within 1.1 %, t_c/200 within 0.07 %. The neighbour skin is left at 0.15: it only costs. */
+static const char *const FAST[] = {"numerics.dt_fraction=0.0333", "settle.ke_per_grain=1e-2",
+                                   "press.speed=0.1", NULL};
+static const char *const DEFAULT[] = {"numerics.dt_fraction=0.02", "settle.ke_per_grain=1e-3",
+                                      "press.speed=0.05", NULL};
+static const char *const CONVERGED[] = {"numerics.dt_fraction=0.005", "settle.ke_per_grain=1e-4",
+                                        "press.speed=0.02", NULL};
 
 const char *const *js_preset_assignments(js_preset preset) {
   switch (preset) {

@@ -6,7 +6,9 @@
  * particle-steps) against the reference's. A difference counts as an error only when it
  * exceeds twice its standard error, sqrt(s^2/n + s_ref^2/n_ref); otherwise it is reported
  * as within the scatter. Then, for 1 %, 2 % and 5 %, the cheapest value of each axis whose
- * mean V_jet stays that close to the reference. */
+ * V_jet (and, separately, E_k peak) provably stays that close to the reference: the error
+ * plus twice its standard error within the tolerance. When the seed scatter alone is wider
+ * than the tolerance, the axis is reported as unresolved at that tolerance. */
 #include "accuracy.h"
 
 #include <errno.h>
@@ -108,6 +110,16 @@ static double rel_error(double sa, double sa2, int na, double sr, double sr2, in
   return (ma - mr) / mr;
 }
 
+/* |error| + 2 SE of a cell's quantity (0: V_jet, 1: E_k peak) against the reference, relative
+ * to the reference's mean; for the reference itself 2 SE of its own mean (sqrt(2) s / sqrt(n)),
+ * the resolution the seeds allow. */
+static double error_band(const cell *c, const cell *ref, int q) {
+  double sa = q ? c->e : c->v, sa2 = q ? c->e2 : c->v2, sr = q ? ref->e : ref->v, sr2 = q ? ref->e2 : ref->v2;
+  double mr = mean(sr, ref->n), da = sdev(sa, sa2, c->n), dr = sdev(sr, sr2, ref->n);
+  double se = sqrt((isnan(da) ? 0 : da * da / c->n) + (isnan(dr) ? 0 : dr * dr / ref->n));
+  return (fabs(mean(sa, c->n) - mr) + 2 * se) / fabs(mr);
+}
+
 static void plot(const sw_study *study, const table *t, const char *dir) {
   if (mkdir(dir, 0777) != 0 && errno != EEXIST) return;
   char script[4096], data[4200];
@@ -115,9 +127,10 @@ static void plot(const sw_study *study, const table *t, const char *dir) {
   FILE *gp = fopen(script, "w");
   if (!gp) return;
   fprintf(gp,
-          "set terminal pngcairo size 900,600\nset output '%s/%s-accuracy.png'\nset grid\nset logscale x\n"
-          "set xlabel 'CPU time relative to the axis reference'\nset ylabel '|V_{jet} error| (%%)'\n"
-          "set key outside right\nplot",
+          "set terminal pngcairo size 1000,650\nset output '%s/%s-accuracy.png'\nset grid\nset logscale x\n"
+          "set xlabel 'CPU time relative to the axis reference'\n"
+          "set ylabel '|V_{jet} error| (%%), bars: 2 standard errors of the seed scatter'\n"
+          "set key outside right noenhanced\nplot",
           dir, study->name);
   for (int v = 0; v < t->n; v++) {
     const sw_axis *ax = &study->axes[t->axis[v]];
@@ -128,14 +141,15 @@ static void plot(const sw_study *study, const table *t, const char *dir) {
     for (int k = 0; k < ax->n; k++) {
       const cell *c = &t->cells[v][k];
       if (c->n == 0 || ref->n == 0) continue;
-      fprintf(d, "%.6g %.6g \"%s\"\n", mean(c->cpu, c->n) / mean(ref->cpu, ref->n),
-              100 * fabs(mean(c->v, c->n) / mean(ref->v, ref->n) - 1), ax->values[k]);
+      double err = fabs(mean(c->v, c->n) / mean(ref->v, ref->n) - 1);
+      fprintf(d, "%.6g %.6g %.6g \"%s\"\n", mean(c->cpu, c->n) / mean(ref->cpu, ref->n), 100 * err,
+              100 * (error_band(c, ref, 0) - err), ax->values[k]);
     }
     fclose(d);
-    fprintf(
-        gp,
-        "%s '%s' using 1:2 with points pt 7 ps 1.5 title '%s', '' using 1:2:3 with labels offset 0,1 notitle",
-        v ? "," : "", data, ax->key);
+    fprintf(gp,
+            "%s '%s' using 1:2:3 with yerrorbars lc %d pt 7 ps 1.3 title '%s', '' using 1:2:4 with labels "
+            "offset 1.5,0.7 tc lt %d noenhanced notitle",
+            v ? "," : "", data, v + 1, ax->key, v + 1);
   }
   fprintf(gp, "\n");
   fclose(gp);
@@ -205,24 +219,32 @@ js_status sw_report_accuracy(sqlite3 *db, const sw_study *study, long long study
         100 * sdev(ref->v, ref->v2, ref->n) / mean(ref->v, ref->n));
   }
   static const double tolerances[] = {0.01, 0.02, 0.05};
-  for (int tol = 0; tol < 3; tol++) {
-    fprintf(out, "cheapest within %.0f %% of the reference V_jet:", 100 * tolerances[tol]);
-    for (int v = 0; v < t.n; v++) {
-      const sw_axis *ax = &study->axes[t.axis[v]];
-      const cell *ref = &t.cells[v][ax->reference];
-      int best = -1;
-      for (int k = 0; k < ax->n; k++) {
-        const cell *c = &t.cells[v][k];
-        if (c->n == 0 || ref->n == 0) continue;
-        if (fabs(mean(c->v, c->n) / mean(ref->v, ref->n) - 1) > tolerances[tol]) continue;
-        if (best < 0 || mean(c->cpu, c->n) < mean(t.cells[v][best].cpu, t.cells[v][best].n)) best = k;
+  static const char *const quantity[] = {"V_jet", "E_k peak"};
+  for (int q = 0; q < 2; q++)
+    for (int tol = 0; tol < 3; tol++) {
+      fprintf(out, "cheapest within %.0f %% of the reference %s (error + 2 SE):", 100 * tolerances[tol],
+              quantity[q]);
+      for (int v = 0; v < t.n; v++) {
+        const sw_axis *ax = &study->axes[t.axis[v]];
+        const cell *ref = &t.cells[v][ax->reference];
+        int best = -1;
+        double band_ref = NAN;
+        for (int k = 0; k < ax->n; k++) {
+          const cell *c = &t.cells[v][k];
+          if (c->n == 0 || ref->n == 0) continue;
+          double band = error_band(c, ref, q);
+          if (k == ax->reference) band_ref = band;
+          if (!(band <= tolerances[tol])) continue;
+          if (best < 0 || mean(c->cpu, c->n) < mean(t.cells[v][best].cpu, t.cells[v][best].n)) best = k;
+        }
+        if (best >= 0 && (best != ax->reference || band_ref <= tolerances[tol]))
+          fprintf(out, " %s=%s (%.2fx)", ax->key, ax->values[best],
+                  mean(t.cells[v][best].cpu, t.cells[v][best].n) / mean(ref->cpu, ref->n));
+        else
+          fprintf(out, " %s unresolved (scatter +-%.1f %%)", ax->key, 100 * band_ref);
       }
-      if (best >= 0)
-        fprintf(out, " %s=%s (%.2fx)", ax->key, ax->values[best],
-                mean(t.cells[v][best].cpu, t.cells[v][best].n) / mean(ref->cpu, ref->n));
+      fprintf(out, "\n");
     }
-    fprintf(out, "\n");
-  }
   if (dir) plot(study, &t, dir);
   for (int v = 0; v < t.n; v++) free(t.cells[v]);
   return JS_OK;

@@ -15,6 +15,7 @@
 
 #include "db.h"
 #include "fit.h"
+#include "ledger.h"
 #include "helpers.h"
 #include "study.h"
 
@@ -424,9 +425,45 @@ Test(runner, accuracy_report_compares_each_axis_with_its_reference, .timeout = 9
   cr_expect(strstr(msg, expect) != NULL, "dt 0.05's error %s missing: %s", expect, msg);
   snprintf(expect, sizeof expect, "%+.2f%%", 100 * (skip - ref) / ref);
   cr_expect(strstr(msg, expect) != NULL, "the skipped fall's error %s missing: %s", expect, msg);
-  cr_expect(strstr(msg, "cheapest within 1 % of the reference V_jet:") != NULL, "%s", msg);
+  cr_expect(strstr(msg, "cheapest within 1 % of the reference V_jet (error + 2 SE):") != NULL, "%s", msg);
   cr_expect(strstr(msg, "converged? numerics.dt_fraction: 0.05 -> 0.02") != NULL, "%s", msg);
   char png[1300];
   snprintf(png, sizeof png, "%s/test-accuracy-accuracy.png", plots);
   cr_expect(access(png, R_OK) == 0, "no %s", png);
+}
+
+Test(runner, leases_of_other_hosts_expire_with_their_heartbeat) {
+  char dir[] = "/tmp/jetsweep-lease-XXXXXX", path[1100];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(path, sizeof path, "%s/r.db", dir);
+  sqlite3 *db;
+  js_error err = {0};
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  char sql[1024];
+  /* two runs leased by runners on another host: one alive a minute ago, one silent for an hour;
+   * and one leased on this host by a pid that does not run */
+  snprintf(
+      sql, sizeof sql,
+      "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0);"
+      "INSERT INTO runs(id, study_id, point, replicate, status, pid, host, lease_start, heartbeat) VALUES "
+      "('fresh', 1, '', 0, 'running', 1, 'elsewhere', 1, %.3f),"
+      "('stale', 1, '', 0, 'running', 1, 'elsewhere', 1, %.3f);",
+      sw_now() - 60, sw_now() - 3600);
+  cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  char host[256];
+  sw_lease self;
+  sw_lease_self(&self, "local", host);
+  snprintf(
+      sql, sizeof sql,
+      "INSERT INTO runs(id, study_id, point, replicate, status, pid, host, lease_start, heartbeat) VALUES "
+      "('dead', 1, '', 0, 'running', 999999999, '%s', 1, %.3f);",
+      host, sw_now());
+  cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  int found = 0;
+  cr_assert_eq(sw_ledger_recover(db, 1, &found, &err), JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_expect_eq(found, 2, "the stale lease and the dead local pid, not the fresh one");
+  cr_expect_eq(db_int(path, "SELECT count(*) FROM runs WHERE id = 'fresh' AND status = 'running'"), 1);
+  cr_expect_eq(
+      db_int(path, "SELECT count(*) FROM runs WHERE id IN ('stale', 'dead') AND status = 'interrupted'"), 2);
 }

@@ -6,7 +6,9 @@
  * ratios. Then the cost of each effect in jetsim, on the same packing.
  * Usage: bench SCENE [steps] [rounds] */
 
+#include <malloc.h>
 #include <math.h>
+#include <stdbool.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -75,20 +77,55 @@ static void write_lammps_input(const js_sim *sim, const char *data, const char *
   fclose(f);
 }
 
-/* Runs lmp (ranks 1: directly; 2: mpirun) and returns its loop time in seconds. */
-static double run_lammps(const char *in, int ranks, const char *dir) {
+/* The same packing, laws and step for LIGGGHTS 3.8 (atom_style granular reads the same data
+ * file): pair gran model hooke tangential history derives k_n and the damping from E, nu, e
+ * and the characteristic velocity exactly as jetsim does (README, Validation). */
+static void write_liggghts_input(const js_sim *sim, const char *data, const char *in, long steps) {
+  FILE *f = fopen(in, "w");
+  if (!f) die("cannot write the LIGGGHTS input", NULL);
+  const js_config *c = &sim->cfg;
+  fprintf(
+      f,
+      "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
+      "units si\nread_data %s\n",
+      data);
+  fprintf(f, "neighbor %.17g bin\nneigh_modify delay 0 every 1 check yes\n", sim->skin);
+  fprintf(f,
+          "fix m1 all property/global youngsModulus peratomtype %.17g\n"
+          "fix m2 all property/global poissonsRatio peratomtype %.17g\n"
+          "fix m3 all property/global coefficientRestitution peratomtypepair 1 %.17g\n"
+          "fix m4 all property/global coefficientFriction peratomtypepair 1 %.17g\n"
+          "fix m5 all property/global characteristicVelocity scalar %.17g\n",
+          c->grain.mat.youngs_modulus, c->grain.mat.poisson_ratio, c->grain.mat.restitution,
+          c->grain.mat.friction, c->grain.char_velocity);
+  fprintf(f, "pair_style gran model hooke tangential history\npair_coeff * *\ntimestep %.17g\n", sim->dt);
+  fprintf(f, "fix tube all wall/gran model hooke tangential history primitive type 1 zcylinder %.17g 0 0\n",
+          0.5 * c->tube.diameter);
+  fprintf(f, "fix bottom all wall/gran model hooke tangential history primitive type 1 zplane %.17g\n",
+          c->tube.bottom_z);
+  fprintf(f, "fix g all gravity %.17g vector 0 0 -1\nfix integr all nve/sphere\nthermo %ld\nrun %ld\n",
+          c->gravity, steps, steps);
+  fclose(f);
+}
+
+/* Runs lmp or liggghts (ranks 1: directly; 2: mpirun) and returns its loop time in seconds, or
+ * -1 when it did not run. */
+static double run_reference(const char *program, const char *in, int ranks, const char *dir) {
   char log[1024];
-  snprintf(log, sizeof log, "%s/lammps-%d.out", dir, ranks);
+  snprintf(log, sizeof log, "%s/%s-%d.out", dir, program, ranks);
   fflush(stdout); /* or the child would write our buffered lines again */
   pid_t pid = fork();
   if (pid == 0) {
     FILE *o = freopen(log, "w", stdout);
     (void)o;
-    if (ranks == 1)
+    bool lmp = !strcmp(program, "lmp");
+    if (ranks == 1 && lmp)
       execlp("lmp", "lmp", "-in", in, "-log", "none", "-nocite", (char *)NULL);
+    else if (ranks == 1)
+      execlp(program, program, "-in", in, "-log", "none", (char *)NULL);
     else
-      execlp("mpirun", "mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "lmp", "-in", in,
-             "-log", "none", "-nocite", (char *)NULL);
+      execlp("mpirun", "mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", program, "-in", in,
+             "-log", "none", (char *)NULL);
     _exit(127);
   }
   int status;
@@ -127,6 +164,19 @@ static double run_jetsim(const char *scene_path, const char *csv, int threads, l
   return t;
 }
 
+/* Bytes held by malloc now (glibc mallinfo2: small blocks and mmap'd ones), so that memory
+ * freed by an earlier measurement and reused does not hide what a set-up takes. */
+static double heap_bytes(void) {
+  struct mallinfo2 m = mallinfo2();
+  return (double)m.uordblks + (double)m.hblkhd;
+}
+
+/* Cost per particle-step against the grain count: the scene's lattice (touching, 6 contacts a
+ * grain) in a tube widened as sqrt(N) so that the column keeps its height; about 2e7
+ * particle-steps per measurement, 1 and 2 threads. Memory: heap bytes per grain taken by the
+ * set-up, and the growth over the run (the lists settle after the first rebuilds). */
+static void scaling(const char *scene_path, int rounds);
+
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -147,10 +197,11 @@ int main(int argc, char **argv) {
   int rounds = argc > 3 ? atoi(argv[3]) : 3;
   char dir[] = "/tmp/jetsim-bench-XXXXXX";
   if (!mkdtemp(dir)) die("mkdtemp", NULL);
-  char csv[1024], data[1024], in[1024];
+  char csv[1024], data[1024], in[1024], in_lg[1024];
   snprintf(csv, sizeof csv, "%s/packing.csv", dir);
   snprintf(data, sizeof data, "%s/packing.data", dir);
   snprintf(in, sizeof in, "%s/in.bench", dir);
+  snprintf(in_lg, sizeof in_lg, "%s/in.liggghts", dir);
 
   /* prepare the packing: the scene's lattice falls for run.time */
   js_scene scene;
@@ -172,29 +223,35 @@ int main(int argc, char **argv) {
          sim.d.t_contact / sim.dt, sim.skin, steps, rounds);
   write_packing(&sim, csv, data);
   write_lammps_input(&sim, data, in, steps);
+  write_liggghts_input(&sim, data, in_lg, steps);
   int n = sim.p.n;
   js_sim_free(&sim);
   js_scene_free(&scene);
 
-  double j1[16], j2[16], l1[16], l2[16];
+  double j1[16], j2[16], l1[16], l2[16], g1[16];
   for (int r = 0; r < rounds && r < 16; r++) {
     j1[r] = run_jetsim(scene_path, csv, 1, steps, NULL, 0, NULL);
-    l1[r] = run_lammps(in, 1, dir);
+    l1[r] = run_reference("lmp", in, 1, dir);
+    g1[r] = run_reference("liggghts", in_lg, 1, dir);
     j2[r] = run_jetsim(scene_path, csv, 2, steps, NULL, 0, NULL);
-    l2[r] = run_lammps(in, 2, dir);
-    printf("round %d: jetsim 1t %.3f s, lmp 1 rank %.3f s, jetsim 2t %.3f s, lmp 2 ranks %.3f s\n", r + 1,
-           j1[r], l1[r], j2[r], l2[r]);
+    l2[r] = run_reference("lmp", in, 2, dir);
+    printf("round %d: jetsim 1t %.3f s, lmp 1 rank %.3f s, liggghts 1 rank %.3f s, jetsim 2t %.3f s, lmp 2 "
+           "ranks "
+           "%.3f s\n",
+           r + 1, j1[r], l1[r], g1[r], j2[r], l2[r]);
     fflush(stdout);
   }
   double ps = (double)n * (double)steps;
   double mj1 = median(j1, rounds), mj2 = median(j2, rounds), ml1 = median(l1, rounds),
-         ml2 = median(l2, rounds);
+         ml2 = median(l2, rounds), mg1 = median(g1, rounds);
   printf("\n| code | particle-steps/s | ratio |\n|---|---|---|\n");
-  printf("| jetsim, 1 thread | %.3g | %.2f x LAMMPS 1 rank |\n", ps / mj1, ml1 / mj1);
+  printf("| jetsim, 1 thread | %.3g | %.2f x LAMMPS 1 rank, %.2f x LIGGGHTS 1 rank |\n", ps / mj1, ml1 / mj1,
+         mg1 / mj1);
   printf("| jetsim, 2 threads | %.3g | %.2f x jetsim 1 thread, %.2f x LAMMPS 2 ranks |\n", ps / mj2,
          mj1 / mj2, ml2 / mj2);
   printf("| LAMMPS, 1 rank | %.3g | |\n", ml1 > 0 ? ps / ml1 : 0);
   printf("| LAMMPS, 2 ranks (mpirun) | %.3g | |\n", ml2 > 0 ? ps / ml2 : 0);
+  printf("| LIGGGHTS 3.8, 1 rank | %.3g | |\n", mg1 > 0 ? ps / mg1 : 0);
 
   /* cost of each effect, 1 thread, on the same packing */
   static const char *normal_only[] = {"mu_s=0", "mu_r=0", "k_CED=0"};
@@ -225,5 +282,48 @@ int main(int argc, char **argv) {
     printf("| %s | %.3g | %.2f |\n", rows[k].name, ps / m, m / base);
     fflush(stdout);
   }
+  scaling(scene_path, rounds);
   return 0;
+}
+
+static void scaling(const char *scene_path, int rounds) {
+  static const int counts[] = {1000, 10000, 75000, 300000};
+  printf("\n| grains | ns per particle-step, 1 thread | 2 threads | 2-thread speed-up | bytes per grain | "
+         "memory "
+         "growth over the run |\n|---|---|---|---|---|---|\n");
+  for (int c = 0; c < 4; c++) {
+    int n = counts[c];
+    char grains[64], diameter[64], length[64];
+    double scale = sqrt(n / 10000.0);
+    snprintf(grains, sizeof grains, "init.n_grains=%d", n);
+    snprintf(diameter, sizeof diameter, "tube.diameter=%.6g", 4e-3 * scale);
+    snprintf(length, sizeof length, "tube.length=%.6g", 24e-3);
+    const char *sets[] = {grains, diameter, length};
+    long steps = (long)fmax(20, 2e7 / n);
+    double t[2][16], bytes = 0, growth = 0;
+    for (int r = 0; r < rounds && r < 16; r++)
+      for (int threads = 1; threads <= 2; threads++) {
+        js_scene scene;
+        js_error err = {0};
+        if (js_scene_open(&scene, scene_path, sets, 3, &err) != JS_OK) die("scene", &err);
+        omp_set_num_threads(threads);
+        double before = heap_bytes();
+        js_sim sim;
+        if (js_sim_create(&sim, &scene.cfg, &err) != JS_OK) die("set-up", &err);
+        for (long s = 0; s < steps / 10; s++) /* the first rebuilds settle the lists' sizes */
+          if (js_sim_step(&sim, &err) != JS_OK) die("step", &err);
+        double settled = heap_bytes();
+        double t0 = now_s();
+        for (long s = 0; s < steps; s++)
+          if (js_sim_step(&sim, &err) != JS_OK) die("step", &err);
+        t[threads - 1][r] = now_s() - t0;
+        if (r == 0 && threads == 1) bytes = (settled - before) / n, growth = heap_bytes() - settled;
+        js_sim_free(&sim);
+        js_scene_free(&scene);
+      }
+    double m1 = median(t[0], rounds), m2 = median(t[1], rounds), ps = (double)n * (double)steps;
+    printf("| %d | %.1f | %.1f | %.2f | %.0f | %.0f B |\n", n, 1e9 * m1 / ps, 1e9 * m2 / ps, m1 / m2, bytes,
+           growth);
+    fflush(stdout);
+  }
 }
