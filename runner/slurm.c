@@ -38,7 +38,6 @@ typedef struct {
   char jetsim[PATH_MAX], scene[PATH_MAX], jetsweep[PATH_MAX];
   int max_array;          /* the cluster's MaxArraySize, 0 until known */
   double poll_s, pause_s; /* the base poll interval and the current one (backed off) */
-  bool warned;
 } slurm_backend;
 
 /* Runs a Slurm command (argv[0] from PATH) with extra environment (NULL-terminated "K=V"
@@ -65,20 +64,24 @@ static int slurm_cmd(char *const argv[], char *const env[], char **out) {
   size_t len = 0, cap = 4096;
   char *buf = malloc(cap);
   ssize_t got;
-  while ((got = read(fd[0], buf + len, cap - len - 1)) > 0 || (got < 0 && errno == EINTR)) {
-    if (got < 0) continue;
-    len += (size_t)got;
+  char spill[4096];
+  for (;;) {
+    bool full = len + 1 == cap; /* at OUTPUT_MAX: the rest is read (so that the child ends) and dropped */
+    got = full ? read(fd[0], spill, sizeof spill) : read(fd[0], buf + len, cap - len - 1);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    if (!full) len += (size_t)got;
     if (len + 1 == cap && cap < OUTPUT_MAX) buf = realloc(buf, cap *= 2);
-    if (len + 1 == cap) break; /* enough: the rest is dropped */
   }
   buf[len] = '\0';
   close(fd[0]);
   free(*out);
   *out = buf;
-  int status;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  int status = 0;
+  pid_t r;
+  while ((r = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r == pid && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 /* The first line of a command's output, for a message. */
@@ -435,7 +438,7 @@ js_status sw_slurm_backend(sw_backend *b, const sw_sweep *s, js_error *err) {
   if (st == JS_OK) st = absolute(s->opt->out_root, out, "--out", err);
   if (st == JS_OK && strlen(out) >= sizeof sb->out)
     st = js_error_set(err, JS_ERR_INPUT, "--out %s: the path is too long for Slurm runs", out);
-  if (st == JS_OK) snprintf(sb->out, sizeof sb->out, "%s", out);
+  if (st == JS_OK) memcpy(sb->out, out, strlen(out) + 1); /* fits: checked above */
   if (st == JS_OK) st = absolute(s->opt->jetsim, sb->jetsim, "engine", err);
   if (st == JS_OK) st = absolute(s->study->scene, sb->scene, "scene", err);
   if (st == JS_OK) st = absolute(s->opt->jetsweep, sb->jetsweep, "jetsweep", err);
