@@ -5,7 +5,8 @@
 #   tests/slurm/cluster.sh stop DIR    stop the daemons started there, by their pids
 #   tests/slurm/cluster.sh stopctld DIR / startctld DIR   stop or start slurmctld alone
 # Needs root (the daemons run as root) and Debian's slurm-wlm and munge.
-# MaxArraySize is set small (4) so that the tests exercise the splitting of big arrays.
+# MaxArraySize is set small (4) so that the tests exercise the splitting of big arrays; the
+# daemons talk over 127.0.0.1, so the host name needs no DNS entry.
 set -eu
 cmd=$1
 dir=$2
@@ -53,7 +54,7 @@ start)
   cpus=$(nproc)
   cat >"$conf" <<CONF
 ClusterName=jetsweep-test
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=16817
 SlurmdPort=16818
 AuthType=auth/munge
@@ -79,7 +80,7 @@ SlurmdTimeout=60
 MpiDefault=none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
-NodeName=$host CPUs=$cpus State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
   start_ctld
