@@ -7,7 +7,9 @@
  * - a task cancelled mid-run (scancel) while its runner is killed (SIGKILL): the restarted
  *   runner resubmits it, the engine resumes from its checkpoint, and the result equals an
  *   uninterrupted run;
- * - slurmctld stopped for a while: the runner waits and retries instead of failing.
+ * - slurmctld stopped for a while: the runner waits and retries instead of failing;
+ * - `jetsweep cancel` stops a study's jobs (they checkpoint); a later sync resubmits them and
+ *   they resume.
  * The tests skip themselves when not run as root or when Slurm is not installed. */
 
 #include <criterion/criterion.h>
@@ -287,5 +289,49 @@ Test(slurm, the_runner_waits_while_slurmctld_is_down) {
             log);
   cr_expect(file_contains(log, "trying again"), "the runner never saw slurmctld down");
   cr_expect_eq(query_int(db, "SELECT count(*) FROM runs WHERE status = 'done' AND attempts = 1"), 2);
+  sqlite3_close(db);
+}
+
+Test(slurm, cancel_stops_the_jobs_and_a_later_sync_resumes_them) {
+  char path[512], out[16384], dir[1024], engine_log[1100];
+  write_study("pause", "[fixed]\njet.time = 20e-3\noutput.checkpoint_interval = 10e-3\n", path, sizeof path);
+  char *detach[] = {"--backend", "slurm", "--detach", NULL};
+  cr_assert_eq(sweep(out, sizeof out, "run", path, "pause", detach), 0, "%s", out);
+  sqlite3 *db = open_db("pause");
+  long long job = query_int(db, "SELECT slurm_job FROM runs");
+  sqlite3_stmt *s;
+  sqlite3_prepare_v2(db, "SELECT artifact FROM runs", -1, &s, NULL);
+  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
+  snprintf(dir, sizeof dir, "%s", (const char *)sqlite3_column_text(s, 0));
+  sqlite3_finalize(s);
+  *strrchr(dir, '/') = '\0';
+  snprintf(engine_log, sizeof engine_log, "%s/engine.log", dir);
+  /* cancel once the engine has written a checkpoint */
+  bool checkpointed = false;
+  for (int k = 0; k < 240 && !checkpointed; k++) {
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    while (d && (e = readdir(d)))
+      if (!strncmp(e->d_name, "checkpoint_", 11)) checkpointed = true;
+    if (d) closedir(d);
+    if (!checkpointed) usleep(250000);
+  }
+  cr_assert(checkpointed, "no checkpoint in %s", dir);
+  cr_assert_eq(sweep(out, sizeof out, "cancel", path, "pause", NULL), 0, "%s", out);
+  cr_expect(strstr(out, "cancelled 1 Slurm jobs") != NULL, "%s", out);
+  for (int k = 0; k < 120 && !file_contains(engine_log, "interrupted at step"); k++) usleep(250000);
+  cr_assert(file_contains(engine_log, "interrupted at step"), "the engine did not stop on cancel");
+  /* sync until the run is done: it is resubmitted and resumes */
+  bool done = false;
+  for (int k = 0; k < 120 && !done; k++) {
+    int rc = sweep(out, sizeof out, "sync", path, "pause", NULL);
+    cr_assert(rc == 0, "sync: exit %d: %s", rc, out);
+    done = query_int(db, "SELECT count(*) FROM runs WHERE status = 'done'") == 1;
+    if (!done) sleep(1);
+  }
+  cr_assert(done, "the cancelled run never finished: %s", out);
+  cr_expect_eq(query_int(db, "SELECT attempts FROM runs"), 2);
+  cr_expect_neq(query_int(db, "SELECT slurm_job FROM runs"), job, "it must have been resubmitted");
+  cr_expect(file_contains(engine_log, "resuming from"), "the resubmitted task did not resume");
   sqlite3_close(db);
 }
