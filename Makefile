@@ -125,7 +125,7 @@ accuracy: deps all
 	$(BIN)/jetsweep run studies/accuracy.study -j 2
 	$(BIN)/jetsweep report accuracy studies/accuracy.study
 
-demo: deps $(BIN)/jetsim $(BIN)/jetplot
+demo: deps all
 	bash tests/demo.sh $(BIN)
 
 format:
