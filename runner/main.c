@@ -421,14 +421,23 @@ static int cmd_fit(args *a) {
   return rc;
 }
 
+/* The study file and the existing database (report, cancel); *sid is -1 when the study is
+ * not in it. Returns 0, or the exit status of a failure (nothing left to free). */
+static int open_study(args *a, sw_study *study, sqlite3 **db, long long *sid) {
+  js_error err = {0};
+  if (sw_study_load(study, a->study, &err) != JS_OK) return fail(&err);
+  if (!open_existing(a, db, &err)) return sw_study_free(study), fail(&err);
+  *sid = study_row(*db, study->name);
+  return 0;
+}
+
 static int cmd_report(args *a) {
   sw_study study;
   js_error err = {0};
-  if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
   sqlite3 *db;
-  if (!open_existing(a, &db, &err)) return sw_study_free(&study), fail(&err);
-  long long sid = study_row(db, study.name);
-  int rc = 0;
+  long long sid;
+  int rc = open_study(a, &study, &db, &sid);
+  if (rc) return rc;
   if (sid < 0)
     rc = (js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", study.name, a->db), fail(&err));
   else if (sw_report_accuracy(db, &study, sid, a->plots ? a->plots : "results/plots", stdout, &err) != JS_OK)
@@ -441,11 +450,10 @@ static int cmd_report(args *a) {
 static int cmd_cancel(args *a) {
   sw_study study;
   js_error err = {0};
-  if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
   sqlite3 *db;
-  if (!open_existing(a, &db, &err)) return sw_study_free(&study), fail(&err);
-  long long sid = study_row(db, study.name);
-  int cancelled = 0, rc = 0;
+  long long sid;
+  int cancelled = 0, rc = open_study(a, &study, &db, &sid);
+  if (rc) return rc;
   if (sid >= 0) {
     sw_run_options opt = {.out_root = a->out};
     sw_run_counts c = {0};

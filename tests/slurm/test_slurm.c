@@ -153,6 +153,31 @@ static bool file_contains(const char *path, const char *text) {
   return strstr(buf, text) != NULL;
 }
 
+/* The run directory of the study's only run (its artifact's directory). */
+static void only_run_dir(sqlite3 *db, char *dir, size_t len) {
+  sqlite3_stmt *s;
+  sqlite3_prepare_v2(db, "SELECT artifact FROM runs", -1, &s, NULL);
+  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
+  snprintf(dir, len, "%s", (const char *)sqlite3_column_text(s, 0));
+  sqlite3_finalize(s);
+  *strrchr(dir, '/') = '\0';
+}
+
+/* Waits up to max_s for the engine's first checkpoint in dir. */
+static bool wait_for_checkpoint(const char *dir, double max_s) {
+  for (double t = 0; t < max_s; t += 0.25) {
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    bool found = false;
+    while (d && (e = readdir(d)))
+      if (!strncmp(e->d_name, "checkpoint_", 11)) found = true;
+    if (d) closedir(d);
+    if (found) return true;
+    usleep(250000);
+  }
+  return false;
+}
+
 /* Runs of two databases with the same id whose V_jet differ (or are missing in one). */
 static long long results_differ(const char *tag_a, const char *tag_b) {
   sqlite3 *a = open_db(tag_a);
@@ -227,23 +252,9 @@ Test(slurm, a_cancelled_task_resumes_from_its_checkpoint_after_the_runner_is_kil
   sqlite3 *db = open_db("cancel");
   cr_assert(wait_for(db, "SELECT count(*) FROM runs WHERE slurm_job IS NOT NULL", 60), "never submitted");
   long long job = query_int(db, "SELECT slurm_job FROM runs");
-  sqlite3_stmt *s;
-  sqlite3_prepare_v2(db, "SELECT artifact FROM runs", -1, &s, NULL);
-  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
-  snprintf(dir, sizeof dir, "%s", (const char *)sqlite3_column_text(s, 0));
-  sqlite3_finalize(s);
-  *strrchr(dir, '/') = '\0';
+  only_run_dir(db, dir, sizeof dir);
   /* wait for the engine's first checkpoint, then cancel the task and kill the runner */
-  bool checkpointed = false;
-  for (int k = 0; k < 240 && !checkpointed; k++) {
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    while (d && (e = readdir(d)))
-      if (!strncmp(e->d_name, "checkpoint_", 11)) checkpointed = true;
-    if (d) closedir(d);
-    if (!checkpointed) usleep(250000);
-  }
-  cr_assert(checkpointed, "no checkpoint in %s", dir);
+  cr_assert(wait_for_checkpoint(dir, 60), "no checkpoint in %s", dir);
   char job_text[32];
   snprintf(job_text, sizeof job_text, "%lld", job);
   char *scancel[] = {"/usr/bin/scancel", job_text, NULL};
@@ -299,24 +310,10 @@ Test(slurm, cancel_stops_the_jobs_and_a_later_sync_resumes_them) {
   cr_assert_eq(sweep(out, sizeof out, "run", path, "pause", detach), 0, "%s", out);
   sqlite3 *db = open_db("pause");
   long long job = query_int(db, "SELECT slurm_job FROM runs");
-  sqlite3_stmt *s;
-  sqlite3_prepare_v2(db, "SELECT artifact FROM runs", -1, &s, NULL);
-  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
-  snprintf(dir, sizeof dir, "%s", (const char *)sqlite3_column_text(s, 0));
-  sqlite3_finalize(s);
-  *strrchr(dir, '/') = '\0';
+  only_run_dir(db, dir, sizeof dir);
   snprintf(engine_log, sizeof engine_log, "%s/engine.log", dir);
   /* cancel once the engine has written a checkpoint */
-  bool checkpointed = false;
-  for (int k = 0; k < 240 && !checkpointed; k++) {
-    DIR *d = opendir(dir);
-    struct dirent *e;
-    while (d && (e = readdir(d)))
-      if (!strncmp(e->d_name, "checkpoint_", 11)) checkpointed = true;
-    if (d) closedir(d);
-    if (!checkpointed) usleep(250000);
-  }
-  cr_assert(checkpointed, "no checkpoint in %s", dir);
+  cr_assert(wait_for_checkpoint(dir, 60), "no checkpoint in %s", dir);
   cr_assert_eq(sweep(out, sizeof out, "cancel", path, "pause", NULL), 0, "%s", out);
   cr_expect(strstr(out, "cancelled 1 Slurm jobs") != NULL, "%s", out);
   for (int k = 0; k < 120 && !file_contains(engine_log, "interrupted at step"); k++) usleep(250000);
