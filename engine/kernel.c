@@ -1,5 +1,6 @@
 #include "kernel.h"
 
+#include <omp.h>
 #include <string.h>
 
 #include "models.h"
@@ -16,82 +17,152 @@ js_effects js_effects_of(const js_config *cfg, const js_derived *d) {
   return e;
 }
 
-/* Every pair writes only its own slots (force, torques, history): any thread count gives
- * the same bits. Pairs out of contact get zero force and lose their history. */
-static inline __attribute__((always_inline)) void
-pair_loop(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
+/* The contact of pair k (grain i and j = partner[k]): returns true and its force on i and
+ * torques on i and j when the pair acts this step. Updates the pair's history; pairs out of
+ * contact lose it (after the separation correction, the one case in which a pair that is
+ * apart acts). */
+static inline __attribute__((always_inline)) bool
+pair_eval(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
           const js_particles *p, const js_contact_law *law, const js_contact_pair *mono, bool limit_force,
-          bool correct, double dt, js_contact_stats *stats) {
+          bool correct, double dt, int i, int k, double f[3], double ti[3], double tj[3], long *n_contacts,
+          double *max_ov) {
+  const js_vec3 *x = p->x;
+  const double *rad = p->radius;
+  const int j = nb->partner[k];
+  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+  const double r2 = dx * dx + dy * dy + dz * dz;
+  const double rsum = rad[i] + rad[j];
+  if (r2 >= rsum * rsum) {
+    if (!nb->with_history) return false;
+    js_pair_history *h = &nb->hist[k];
+    if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
+      return false; /* apart now and at the last step: nothing to write */
+    bool acts = false;
+    if (correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
+      const double r = sqrt(r2);
+      const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
+      f[0] = fc * dx, f[1] = fc * dy, f[2] = fc * dz;
+      for (int d = 0; d < 3; d++) ti[d] = tj[d] = 0.0;
+      acts = true;
+    }
+    memset(h, 0, sizeof *h);
+    return acts;
+  }
+  js_contact_geom g;
+  const double r = sqrt(r2), rinv = 1.0 / r;
+  g.n[0] = dx * rinv, g.n[1] = dy * rinv, g.n[2] = dz * rinv;
+  g.r = r;
+  g.delta = rsum - r;
+  g.ri = rad[i], g.rj = rad[j];
+  for (int d = 0; d < 3; d++) g.vr[d] = p->vp[i][d] - p->vp[j][d];
+  g.wi = p->wp[i], g.wj = p->wp[j];
+  js_coeffs c;
+  if (poly) {
+    const double r_star = rad[i] * rad[j] / rsum;
+    const double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
+    js_contact_pair pr = js_contact_law_eval(law, r_star, m_star, JS_COHESION_SJKR2, false);
+    c = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, r_star};
+  } else {
+    c = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
+                    law->mu_s, law->mu_r, law->k_ced,    mono->r_star};
+  }
+  js_contact_out out;
+  js_contact_force(tang, roll, coh, limit_force, &g, &c, tang ? nb->hist[k].shear : NULL, dt, &out);
+  if (correct) {
+    js_pair_history *h = &nb->hist[k];
+    if (h->delta_prev <= 0.0) {
+      const double fc = js_onset_correction(g.delta, out.vn, out.fd, dt);
+      for (int d = 0; d < 3; d++) out.f[d] += fc * g.n[d];
+    }
+    h->delta_prev = g.delta;
+    h->fd_prev = out.fd;
+  }
+  for (int d = 0; d < 3; d++) f[d] = out.f[d], ti[d] = out.ti[d], tj[d] = out.tj[d];
+  (*n_contacts)++;
+  const double ov = g.delta / (g.ri < g.rj ? g.ri : g.rj);
+  if (ov > *max_ov) *max_ov = ov;
+  return true;
+}
+
+/* First grain of thread t's block of T: blocks are contiguous in storage order (the cell
+ * order: slabs of the packing) and hold about equal numbers of pairs. */
+static int block_start(const js_neighbors *nb, int n, int t, int T) {
+  if (t >= T) return n;
+  const long target = (long)nb->n_pairs * t / T;
+  int lo = 0, hi = n;
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (nb->row_start[mid] < target)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
+/* f_i = m_i g + the pair forces on i, t_i likewise, with each pair's force added to both of
+ * its grains as it is computed (no per-pair store, no second pass). Every grain sums in one
+ * order for any thread count, the order of one thread: gravity, then the pairs in which it
+ * is the partner, then its own pairs, each by pair index. With T threads, the grains are cut
+ * into T blocks; a pair whose partner lies in a later block is computed first (phase 1) into
+ * its slot, and after a barrier the later block starts its grains' sums from those slots
+ * (they hold the lowest pair indices), then every block runs its own rows. */
+static inline __attribute__((always_inline)) void
+pair_loop(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb, js_particles *p,
+          const js_contact_law *law, const js_contact_pair *mono, bool limit_force, bool correct, double dt,
+          double gravity, js_contact_stats *stats) {
   const int n = p->n;
+  const bool torques = tang || roll;
   long n_contacts = 0;
   double max_ov = 0.0;
-  const js_vec3 *x = p->x, *v = p->vp, *w = p->wp;
-  const double *rad = p->radius;
-#pragma omp parallel for schedule(dynamic, 512) reduction(+ : n_contacts) reduction(max : max_ov) if (n > JS_OMP_MIN)
-  for (int i = 0; i < n; i++) {
-    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
-      const int j = nb->partner[k];
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double rsum = rad[i] + rad[j];
-      if (r2 >= rsum * rsum) {
-        nb->touch[k] = 0;
-        if (nb->with_history) {
-          js_pair_history *h = &nb->hist[k];
-          if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
-            continue;                           /* apart now and at the last step: nothing to write */
-          if (correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
-            const double r = sqrt(r2);
-            const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
-            nb->force[k][0] = fc * dx, nb->force[k][1] = fc * dy, nb->force[k][2] = fc * dz;
-            if (tang || roll) {
-              memset(nb->torque_i[k], 0, sizeof(js_vec3));
-              memset(nb->torque_j[k], 0, sizeof(js_vec3));
-            }
-            nb->touch[k] = 1;
-          }
-          memset(h, 0, sizeof *h);
+  const int teams = n > JS_OMP_MIN ? omp_get_max_threads() : 1;
+#pragma omp parallel num_threads(teams) reduction(+ : n_contacts) reduction(max : max_ov) if (teams > 1)
+  {
+    const int T = omp_get_num_threads(), t = omp_get_thread_num();
+    const int lo = block_start(nb, n, t, T), hi = block_start(nb, n, t + 1, T);
+    const int first_own_pair = nb->row_start[lo];
+    for (int i = lo; i < hi && T > 1; i++)
+      for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++)
+        if (nb->partner[k] >= hi)
+          nb->touch[k] = pair_eval(tang, roll, coh, poly, nb, p, law, mono, limit_force, correct, dt, i, k,
+                                   nb->force[k], nb->torque_i[k], nb->torque_j[k], &n_contacts, &max_ov);
+#pragma omp barrier
+    for (int i = lo; i < hi; i++) {
+      double f[3] = {0.0, 0.0, -p->mass[i] * gravity}, tq[3] = {0.0, 0.0, 0.0};
+      for (int c = nb->col_start[i]; c < nb->col_start[i + 1]; c++) {
+        const int k = nb->col_pair[c];
+        if (k >= first_own_pair) break; /* the rest come from this block's rows */
+        if (!nb->touch[k]) continue;
+        for (int d = 0; d < 3; d++) f[d] -= nb->force[k][d];
+        if (torques)
+          for (int d = 0; d < 3; d++) tq[d] += nb->torque_j[k][d];
+      }
+      memcpy(p->f[i], f, sizeof f);
+      memcpy(p->t[i], tq, sizeof tq);
+    }
+    for (int i = lo; i < hi; i++) {
+      double fi[3], ti[3];
+      memcpy(fi, p->f[i], sizeof fi);
+      memcpy(ti, p->t[i], sizeof ti);
+      for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+        const int j = nb->partner[k];
+        if (j >= hi) { /* computed in phase 1 */
+          if (!nb->touch[k]) continue;
+          for (int d = 0; d < 3; d++) fi[d] += nb->force[k][d];
+          if (torques)
+            for (int d = 0; d < 3; d++) ti[d] += nb->torque_i[k][d];
+          continue;
         }
-        continue;
+        double f[3], tqi[3], tqj[3];
+        if (!pair_eval(tang, roll, coh, poly, nb, p, law, mono, limit_force, correct, dt, i, k, f, tqi, tqj,
+                       &n_contacts, &max_ov))
+          continue;
+        for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
+        if (torques)
+          for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
       }
-      js_contact_geom g;
-      const double r = sqrt(r2), rinv = 1.0 / r;
-      g.n[0] = dx * rinv, g.n[1] = dy * rinv, g.n[2] = dz * rinv;
-      g.r = r;
-      g.delta = rsum - r;
-      g.ri = rad[i], g.rj = rad[j];
-      for (int d = 0; d < 3; d++) g.vr[d] = v[i][d] - v[j][d];
-      g.wi = w[i], g.wj = w[j];
-      js_coeffs c;
-      if (poly) {
-        const double r_star = rad[i] * rad[j] / rsum;
-        const double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
-        js_contact_pair pr = js_contact_law_eval(law, r_star, m_star, JS_COHESION_SJKR2, false);
-        c = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, r_star};
-      } else {
-        c = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
-                        law->mu_s, law->mu_r, law->k_ced,    mono->r_star};
-      }
-      js_contact_out out;
-      js_contact_force(tang, roll, coh, limit_force, &g, &c, tang ? nb->hist[k].shear : NULL, dt, &out);
-      if (correct) {
-        js_pair_history *h = &nb->hist[k];
-        if (h->delta_prev <= 0.0) {
-          const double fc = js_onset_correction(g.delta, out.vn, out.fd, dt);
-          for (int d = 0; d < 3; d++) out.f[d] += fc * g.n[d];
-        }
-        h->delta_prev = g.delta;
-        h->fd_prev = out.fd;
-      }
-      nb->touch[k] = 1;
-      memcpy(nb->force[k], out.f, sizeof(js_vec3));
-      if (tang || roll) {
-        memcpy(nb->torque_i[k], out.ti, sizeof(js_vec3));
-        memcpy(nb->torque_j[k], out.tj, sizeof(js_vec3));
-      }
-      n_contacts++;
-      const double ov = g.delta / (g.ri < g.rj ? g.ri : g.rj);
-      if (ov > max_ov) max_ov = ov;
+      memcpy(p->f[i], fi, sizeof fi);
+      memcpy(p->t[i], ti, sizeof ti);
     }
   }
   stats->n_contacts += n_contacts;
@@ -102,10 +173,10 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
 }
 
 #define PAIR_VARIANT(T, R, C, P)                                                                             \
-  static void pair_##T##R##C##P(js_neighbors *nb, const js_particles *p, const js_contact_law *law,          \
-                                const js_contact_pair *mono, bool lf, bool cor, double dt,                   \
+  static void pair_##T##R##C##P(js_neighbors *nb, js_particles *p, const js_contact_law *law,                \
+                                const js_contact_pair *mono, bool lf, bool cor, double dt, double g,         \
                                 js_contact_stats *st) {                                                      \
-    pair_loop(T, R, C, P, nb, p, law, mono, lf, cor, dt, st);                                                \
+    pair_loop(T, R, C, P, nb, p, law, mono, lf, cor, dt, g, st);                                             \
   }
 #define PAIR_VARIANTS_C(T, R, P) PAIR_VARIANT(T, R, 0, P) PAIR_VARIANT(T, R, 1, P) PAIR_VARIANT(T, R, 2, P)
 #define PAIR_VARIANTS_R(T, P)    PAIR_VARIANTS_C(T, 0, P) PAIR_VARIANTS_C(T, 1, P)
@@ -124,36 +195,4 @@ static const js_pair_kernel PAIR_KERNELS[2][2][2][3] = {
 
 js_pair_kernel js_pair_kernel_select(js_effects e) {
   return PAIR_KERNELS[e.poly][e.tangential][e.rolling][e.cohesion];
-}
-
-/* One grain's sum over its pairs, rows then columns; torques only when pairs have them. */
-static inline __attribute__((always_inline)) void gather_loop(const bool torques, const js_neighbors *nb,
-                                                              js_particles *p, double gravity) {
-  const int n = p->n;
-#pragma omp parallel for schedule(static) if (n > JS_OMP_MIN)
-  for (int i = 0; i < n; i++) {
-    double f[3] = {0.0, 0.0, -p->mass[i] * gravity}, t[3] = {0.0, 0.0, 0.0};
-    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
-      if (!nb->touch[k]) continue;
-      for (int d = 0; d < 3; d++) f[d] += nb->force[k][d];
-      if (torques)
-        for (int d = 0; d < 3; d++) t[d] += nb->torque_i[k][d];
-    }
-    for (int c = nb->col_start[i]; c < nb->col_start[i + 1]; c++) {
-      const int k = nb->col_pair[c];
-      if (!nb->touch[k]) continue;
-      for (int d = 0; d < 3; d++) f[d] -= nb->force[k][d];
-      if (torques)
-        for (int d = 0; d < 3; d++) t[d] += nb->torque_j[k][d];
-    }
-    memcpy(p->f[i], f, sizeof f);
-    memcpy(p->t[i], t, sizeof t);
-  }
-}
-
-void js_gather(const js_neighbors *nb, js_particles *p, double gravity, bool torques) {
-  if (torques)
-    gather_loop(true, nb, p, gravity);
-  else
-    gather_loop(false, nb, p, gravity);
 }

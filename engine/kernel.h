@@ -1,7 +1,7 @@
 #pragma once
 /* Grain-grain contact forces over the neighbour list, one specialised kernel per set of
  * active effects (tangential history, rolling friction, cohesion model, polydispersity),
- * chosen once at set-up; then the per-grain gather in a fixed order. */
+ * chosen once at set-up, each summing the forces per grain in a fixed order. */
 
 #include "config.h"
 #include "derive.h"
@@ -13,16 +13,14 @@ typedef struct {
   int tangential, rolling, cohesion, poly; /* cohesion: JS_COH_* */
 } js_effects;
 
-typedef void (*js_pair_kernel)(js_neighbors *nb, const js_particles *p, const js_contact_law *law,
+/* Sets p->f = m g + the grain-grain forces and p->t = their torques, summed in one fixed
+ * order for any thread count (kernel.c). */
+typedef void (*js_pair_kernel)(js_neighbors *nb, js_particles *p, const js_contact_law *law,
                                const js_contact_pair *mono, bool limit_force, bool correct, double dt,
-                               js_contact_stats *stats);
+                               double gravity, js_contact_stats *stats);
 
 /* The effects a configuration calls for (grain-grain law). */
 js_effects js_effects_of(const js_config *cfg, const js_derived *d);
 
 /* The kernel compiled for exactly these effects. */
 js_pair_kernel js_pair_kernel_select(js_effects e);
-
-/* f_i = m_i g + sum of pair forces on i; t_i likewise (torques: whether pairs carry any);
- * in pair-index order. */
-void js_gather(const js_neighbors *nb, js_particles *p, double gravity, bool torques);

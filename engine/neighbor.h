@@ -1,7 +1,8 @@
 #pragma once
 /* Cell grid and half Verlet list (each pair once, j > i in storage order) with a skin, the
- * per-pair contact history that survives rebuilds, and the transposed index that lets every
- * grain gather its pair forces in a fixed order (bit-identical for any thread count). */
+ * per-pair contact history that survives rebuilds, and the transposed index (the pairs in which
+ * a grain is the partner) with which the force kernel sums every grain's forces in one order
+ * for any thread count (kernel.c). */
 
 #include <stdbool.h>
 
@@ -17,10 +18,11 @@ typedef struct {
   int *col_start;        /* n_grains + 1: pairs in which grain j is the partner ... */
   int *col_pair;         /* cap_pairs: ... listed by pair index */
   js_pair_history *hist; /* cap_pairs (with_history) */
-  unsigned char *touch;  /* cap_pairs: 1 if force/torques of the pair hold this step's values */
-  js_vec3 *force;        /* cap_pairs: force on i of each pair (on j: minus) */
-  js_vec3 *torque_i;     /* cap_pairs, written only with tangential or rolling forces */
-  js_vec3 *torque_j;     /* cap_pairs */
+  /* slots of the pairs whose partner lies in a later thread's block (kernel.c): */
+  unsigned char *touch; /* cap_pairs: 1 if force/torques of the pair hold this step's values */
+  js_vec3 *force;       /* cap_pairs: force on i of each pair (on j: minus) */
+  js_vec3 *torque_i;    /* cap_pairs, written only with tangential or rolling forces */
+  js_vec3 *torque_j;    /* cap_pairs */
   /* the previous list, kept for the history transfer */
   int *old_row_start, *old_partner;
   js_pair_history *old_hist;

@@ -98,10 +98,8 @@ js_status js_sim_rebuild(js_sim *sim, js_error *err) {
 
 void js_sim_forces(js_sim *sim) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
-  if (sim->nb.n_pairs > 0)
-    sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
-                     sim->cfg.numerics.impact_correction, sim->dt, &stats);
-  js_gather(&sim->nb, &sim->p, sim->gravity, sim->eff.tangential || sim->eff.rolling);
+  sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
+                   sim->cfg.numerics.impact_correction, sim->dt, sim->gravity, &stats);
   js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
   sim->stats = stats;
   js_process_state *ps = &sim->proc;
@@ -109,36 +107,50 @@ void js_sim_forces(js_sim *sim) {
   if (ps->stage == JS_STAGE_JET) ps->overlap_max_jet = fmax(ps->overlap_max_jet, stats.max_overlap);
 }
 
-/* v += dt/2 F/m, w += dt/2 T/I; with drift: x += dt v, and the velocities the next force
- * evaluation sees: predicted, v(n+1/2) + dt/2 a(n) (the full-step velocity up to the change of
- * force within the step), or the half-step velocity as LIGGGHTS uses. Returns the largest
- * squared displacement since the last list build (drift only). */
-static double kick(js_particles *p, double dt, bool drift, bool predict) {
+/* The first half kick and the drift: v += dt/2 F/m, w += dt/2 T/I, x += dt v, and the
+ * velocities the next force evaluation sees: predicted, v(n+1/2) + dt/2 a(n) (the full-step
+ * velocity up to the change of force within the step), or the half-step velocity as LIGGGHTS
+ * uses. Returns the largest squared displacement since the last list build. Local restrict
+ * pointers: the arrays never overlap, and without them every store reloads the others. */
+static double kick_drift(js_particles *p, double dt, bool predict) {
   const int n = p->n;
-  const double h = 0.5 * dt;
+  const double h = 0.5 * dt, hp = predict ? h : 0.0;
+  double *restrict x = &p->x[0][0], *restrict v = &p->v[0][0], *restrict w = &p->w[0][0];
+  double *restrict vp = &p->vp[0][0], *restrict wp = &p->wp[0][0];
+  const double *restrict f = &p->f[0][0], *restrict t = &p->t[0][0], *restrict xr = &p->x_ref[0][0];
+  const double *restrict im = p->inv_mass, *restrict ii = p->inv_inertia;
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
-    const double im = p->inv_mass[i], ii = p->inv_inertia[i];
-    for (int d = 0; d < 3; d++) {
-      p->v[i][d] += h * p->f[i][d] * im;
-      p->w[i][d] += h * p->t[i][d] * ii;
+    double d2 = 0.0;
+    for (int d = 3 * i; d < 3 * i + 3; d++) {
+      const double a = f[d] * im[i], alpha = t[d] * ii[i];
+      v[d] += h * a;
+      w[d] += h * alpha;
+      vp[d] = v[d] + hp * a;
+      wp[d] = w[d] + hp * alpha;
+      x[d] += dt * v[d];
+      const double dd = x[d] - xr[d];
+      d2 += dd * dd;
     }
-    if (drift) {
-      for (int d = 0; d < 3; d++) {
-        p->vp[i][d] = predict ? p->v[i][d] + h * p->f[i][d] * im : p->v[i][d];
-        p->wp[i][d] = predict ? p->w[i][d] + h * p->t[i][d] * ii : p->w[i][d];
-      }
-      double d2 = 0.0;
-      for (int d = 0; d < 3; d++) {
-        p->x[i][d] += dt * p->v[i][d];
-        const double dd = p->x[i][d] - p->x_ref[i][d];
-        d2 += dd * dd;
-      }
-      if (d2 > max_d2) max_d2 = d2;
-    }
+    max_d2 = d2 > max_d2 ? d2 : max_d2;
   }
   return max_d2;
+}
+
+/* The second half kick: v += dt/2 F/m, w += dt/2 T/I. */
+static void kick(js_particles *p, double dt) {
+  const int n = p->n;
+  const double h = 0.5 * dt;
+  double *restrict v = &p->v[0][0], *restrict w = &p->w[0][0];
+  const double *restrict f = &p->f[0][0], *restrict t = &p->t[0][0];
+  const double *restrict im = p->inv_mass, *restrict ii = p->inv_inertia;
+#pragma omp parallel for schedule(static) if (n > JS_OMP_MIN)
+  for (int i = 0; i < n; i++)
+    for (int d = 3 * i; d < 3 * i + 3; d++) {
+      v[d] += h * f[d] * im[i];
+      w[d] += h * t[d] * ii[i];
+    }
 }
 
 /* Storage index of the grain in the deepest grain-grain contact (only after a guard trip). */
@@ -159,7 +171,7 @@ static int deepest_pair_grain(const js_sim *sim, double *ov_out) {
 }
 
 js_status js_sim_step(js_sim *sim, js_error *err) {
-  double max_d2 = kick(&sim->p, sim->dt, true, sim->cfg.numerics.damping_velocity == JS_DAMPING_PREDICTED);
+  double max_d2 = kick_drift(&sim->p, sim->dt, sim->cfg.numerics.damping_velocity == JS_DAMPING_PREDICTED);
   sim->step++;
   js_walls_advance(&sim->walls, js_sim_time(sim), sim->dt);
   double reach = sqrt(max_d2) + js_walls_max_moved(&sim->walls);
@@ -168,7 +180,7 @@ js_status js_sim_step(js_sim *sim, js_error *err) {
     if (st != JS_OK) return st;
   }
   js_sim_forces(sim);
-  kick(&sim->p, sim->dt, false, false);
+  kick(&sim->p, sim->dt);
   if (sim->stats.max_overlap > sim->cfg.numerics.max_overlap) {
     double ov = sim->stats.max_overlap;
     int i = sim->stats.max_overlap_grain;

@@ -1,6 +1,7 @@
 /* Reproducibility, bit for bit:
- * - the same scene with 1 and 2 OpenMP threads gives identical final states (pair forces are
- *   stored per contact and gathered per grain in a fixed order);
+ * - the same scene with 1, 2 and 3 OpenMP threads gives identical final states (every grain
+ *   sums its pair forces in one order for any thread count; with 3 threads a block has
+ *   neighbours on both sides, kernel.c);
  * - a run checkpointed in memory at a step, restored, and continued ends exactly as the run
  *   that was not interrupted;
  * - `jetsim run` killed with SIGKILL after its first checkpoint and resumed with --resume
@@ -55,15 +56,17 @@ static double *run_steps(const js_config *cfg, long steps, int threads) {
 
 TestSuite(determinism, .timeout = 300);
 
-Test(determinism, one_and_two_threads_are_bit_identical) {
+Test(determinism, one_two_and_three_threads_are_bit_identical) {
   js_scene scene;
   load(&scene, NULL, 0);
   cr_assert(scene.cfg.init.n_grains > JS_OMP_MIN, "the scene must be large enough to use threads");
   double *a = run_steps(&scene.cfg, 3000, 1);
   double *b = run_steps(&scene.cfg, 3000, 2);
-  cr_expect(memcmp(a, b, (size_t)scene.cfg.init.n_grains * 9 * sizeof(double)) == 0,
-            "1 and 2 threads differ");
-  free(a), free(b);
+  double *c = run_steps(&scene.cfg, 3000, 3);
+  size_t bytes = (size_t)scene.cfg.init.n_grains * 9 * sizeof(double);
+  cr_expect(memcmp(a, b, bytes) == 0, "1 and 2 threads differ");
+  cr_expect(memcmp(a, c, bytes) == 0, "1 and 3 threads differ");
+  free(a), free(b), free(c);
   js_scene_free(&scene);
 }
 
