@@ -115,11 +115,12 @@ test: deps
 $(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-# BENCH_STEPS and BENCH_ROUNDS set the length of each measurement and their number.
+# BENCH_STEPS and BENCH_ROUNDS set the length of each measurement and their number;
+# BENCH_ONLY picks sections (packing jet cloud effects scaling; default all).
 BENCH_STEPS ?= 2000
 BENCH_ROUNDS ?= 3
 bench: deps $(BUILD)/bench
-	$(BUILD)/bench studies/scenes/bench-tube.scene $(BENCH_STEPS) $(BENCH_ROUNDS)
+	$(BUILD)/bench studies/scenes $(BENCH_STEPS) $(BENCH_ROUNDS) $(BENCH_ONLY)
 
 accuracy: deps all
 	$(BIN)/jetsweep run studies/accuracy.study -j 2

@@ -85,14 +85,15 @@ pair_eval(const int tang, const int roll, const int coh, const bool poly, js_nei
 }
 
 /* First grain of thread t's block of T: blocks are contiguous in storage order (the cell
- * order: slabs of the packing) and hold about equal numbers of pairs. */
+ * order: slabs of the packing) and hold about equal work, a grain counting 1 and each of its
+ * pairs 1 (a dilute cloud, with no pairs, still splits by grains). */
 static int block_start(const js_neighbors *nb, int n, int t, int T) {
   if (t >= T) return n;
-  const long target = (long)nb->n_pairs * t / T;
+  const long target = ((long)nb->n_pairs + n) * t / T;
   int lo = 0, hi = n;
   while (lo < hi) {
     const int mid = lo + (hi - lo) / 2;
-    if (nb->row_start[mid] < target)
+    if ((long)nb->row_start[mid] + mid < target)
       lo = mid + 1;
     else
       hi = mid;
