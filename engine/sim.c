@@ -122,17 +122,19 @@ static double kick_drift(js_particles *p, double dt, bool predict) {
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
-    double d2 = 0.0;
-    for (int d = 3 * i; d < 3 * i + 3; d++) {
-      const double a = f[d] * im[i], alpha = t[d] * ii[i];
-      v[d] += h * a;
-      w[d] += h * alpha;
-      vp[d] = v[d] + hp * a;
-      wp[d] = w[d] + hp * alpha;
-      x[d] += dt * v[d];
-      const double dd = x[d] - xr[d];
-      d2 += dd * dd;
-    }
+    const int e = 3 * i; /* components written out: a 3-long inner loop costs more than it does */
+    const double a0 = f[e] * im[i], a1 = f[e + 1] * im[i], a2 = f[e + 2] * im[i];
+    const double b0 = t[e] * ii[i], b1 = t[e + 1] * ii[i], b2 = t[e + 2] * ii[i];
+    const double v0 = v[e] + h * a0, v1 = v[e + 1] + h * a1, v2 = v[e + 2] + h * a2;
+    const double w0 = w[e] + h * b0, w1 = w[e + 1] + h * b1, w2 = w[e + 2] + h * b2;
+    v[e] = v0, v[e + 1] = v1, v[e + 2] = v2;
+    w[e] = w0, w[e + 1] = w1, w[e + 2] = w2;
+    vp[e] = v0 + hp * a0, vp[e + 1] = v1 + hp * a1, vp[e + 2] = v2 + hp * a2;
+    wp[e] = w0 + hp * b0, wp[e + 1] = w1 + hp * b1, wp[e + 2] = w2 + hp * b2;
+    const double x0 = x[e] + dt * v0, x1 = x[e + 1] + dt * v1, x2 = x[e + 2] + dt * v2;
+    x[e] = x0, x[e + 1] = x1, x[e + 2] = x2;
+    const double d0 = x0 - xr[e], d1 = x1 - xr[e + 1], dd2 = x2 - xr[e + 2];
+    const double d2 = d0 * d0 + d1 * d1 + dd2 * dd2;
     max_d2 = d2 > max_d2 ? d2 : max_d2;
   }
   return max_d2;
@@ -146,11 +148,11 @@ static void kick(js_particles *p, double dt) {
   const double *restrict f = &p->f[0][0], *restrict t = &p->t[0][0];
   const double *restrict im = p->inv_mass, *restrict ii = p->inv_inertia;
 #pragma omp parallel for schedule(static) if (n > JS_OMP_MIN)
-  for (int i = 0; i < n; i++)
-    for (int d = 3 * i; d < 3 * i + 3; d++) {
-      v[d] += h * f[d] * im[i];
-      w[d] += h * t[d] * ii[i];
-    }
+  for (int i = 0; i < n; i++) {
+    const int e = 3 * i; /* components written out: a 3-long inner loop costs more than it does */
+    v[e] += h * f[e] * im[i], v[e + 1] += h * f[e + 1] * im[i], v[e + 2] += h * f[e + 2] * im[i];
+    w[e] += h * t[e] * ii[i], w[e + 1] += h * t[e + 1] * ii[i], w[e + 2] += h * t[e + 2] * ii[i];
+  }
 }
 
 /* Storage index of the grain in the deepest grain-grain contact (only after a guard trip). */
