@@ -378,14 +378,16 @@ static void effects(const bench_config *packing, const bench_config *cloud, long
               {packing, "packing: tangential, LIGGGHTS scheme (no prediction/correction)", no_correction, 5},
               {cloud, "cloud: no walls", no_walls, 1},
               {cloud, "cloud: + tube and bottom walls, out of reach", far_walls, 3}};
+  enum { N_ROWS = sizeof rows / sizeof rows[0] };
+  double t[N_ROWS][MAX_ROUNDS];
+  for (int r = 0; r < rounds; r++) /* every row once per round: drift cancels in the ratios */
+    for (size_t k = 0; k < N_ROWS; k++)
+      t[k][r] = run_jetsim(rows[k].c, 1, steps, rows[k].sets, rows[k].n, NULL, NULL);
   printf("\n| effects (1 thread) | particle-steps/s | cost vs the first row of its configuration |\n"
          "|---|---|---|\n");
   double base = 0;
-  for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
-    double t[MAX_ROUNDS];
-    for (int r = 0; r < rounds; r++)
-      t[r] = run_jetsim(rows[k].c, 1, steps, rows[k].sets, rows[k].n, NULL, NULL);
-    double m = median(t, rounds);
+  for (size_t k = 0; k < N_ROWS; k++) {
+    double m = median(t[k], rounds);
     if (k == 0 || rows[k].c != rows[k - 1].c) base = m;
     printf("| %s | %.3g | %.2f |\n", rows[k].name, (double)rows[k].c->n * (double)steps / m, m / base);
     fflush(stdout);
