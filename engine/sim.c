@@ -122,7 +122,8 @@ static double kick_drift(js_particles *p, double dt, bool predict) {
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
-    const int e = 3 * i; /* components written out: a 3-long inner loop costs more than it does */
+    /* components written out: a 3-long inner loop compiled to more instructions (callgrind) */
+    const int e = 3 * i;
     const double a0 = f[e] * im[i], a1 = f[e + 1] * im[i], a2 = f[e + 2] * im[i];
     const double b0 = t[e] * ii[i], b1 = t[e + 1] * ii[i], b2 = t[e + 2] * ii[i];
     const double v0 = v[e] + h * a0, v1 = v[e + 1] + h * a1, v2 = v[e + 2] + h * a2;
@@ -149,7 +150,8 @@ static void kick(js_particles *p, double dt) {
   const double *restrict im = p->inv_mass, *restrict ii = p->inv_inertia;
 #pragma omp parallel for schedule(static) if (n > JS_OMP_MIN)
   for (int i = 0; i < n; i++) {
-    const int e = 3 * i; /* components written out: a 3-long inner loop costs more than it does */
+    /* components written out: a 3-long inner loop compiled to more instructions (callgrind) */
+    const int e = 3 * i;
     v[e] += h * f[e] * im[i], v[e + 1] += h * f[e + 1] * im[i], v[e + 2] += h * f[e + 2] * im[i];
     w[e] += h * t[e] * ii[i], w[e + 1] += h * t[e + 1] * ii[i], w[e + 2] += h * t[e + 2] * ii[i];
   }
