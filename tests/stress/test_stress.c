@@ -38,7 +38,13 @@ typedef struct {
   char sets[3][64];
   int expect;
   double overlap_bound; /* of R */
+  bool no_jet;          /* nothing drives a jet: V_jet must stay below NO_JET_V instead of above 0 */
 } stress_case;
+
+/* With H = 0 nothing falls: the release only takes the ball away, and the tip moves by the
+ * pile's elastic relaxation alone. Two force summation orders gave 0 and 1.4 mm/s; a jet
+ * driven by anything the release should not supply would show at 10 mm/s. */
+static const double NO_JET_V = 0.01; /* m/s */
 
 /* The bound on the overlap: Hooke's k_n is chosen so that an impact at V overlaps by about
  * V sqrt(m_star / k_n) = 1.9 % of R (Table 2); the pressed packing holds several times that. 10 % of
@@ -46,21 +52,21 @@ typedef struct {
  * grains (k_n 3.3x smaller) and cohesion near the collapse (net stiffness 10 % of k_n) are
  * allowed 20 %. */
 static stress_case cases[] = {
-    {"stiff E=10GPa V=1", {"E=10e9", "V=1"}, MUST_RUN, 0.10},
-    {"soft E=5MPa", {"E=5e6"}, MUST_RUN, 0.20},
-    {"damped e=0.1", {"e=0.1"}, MUST_RUN, 0.10},
-    {"elastic e=0.99", {"e=0.99"}, MUST_RUN, 0.10},
-    {"light rho=500", {"rho=500"}, MUST_RUN, 0.10},
-    {"heavy rho=8500", {"rho=8500"}, MUST_RUN, 0.10},
-    {"cohesive 500kJ/m3", {"k_CED=500e3"}, MUST_RUN, 0.10},
-    {"cohesive 0.9 threshold", {"k_CED=792e3"}, MUST_RUN, 0.20},
-    {"cohesive beyond", {"k_CED=900e3"}, REFUSED, 0},
-    {"friction mu_s=0.9", {"mu_s=0.9"}, MUST_RUN, 0.10},
-    {"frictionless mu_s=0", {"mu_s=0"}, MUST_RUN, 0.10},
-    {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10},
-    {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10},
-    {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10},
-    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10},
+    {"stiff E=10GPa V=1", {"E=10e9", "V=1"}, MUST_RUN, 0.10, false},
+    {"soft E=5MPa", {"E=5e6"}, MUST_RUN, 0.20, false},
+    {"damped e=0.1", {"e=0.1"}, MUST_RUN, 0.10, false},
+    {"elastic e=0.99", {"e=0.99"}, MUST_RUN, 0.10, false},
+    {"light rho=500", {"rho=500"}, MUST_RUN, 0.10, false},
+    {"heavy rho=8500", {"rho=8500"}, MUST_RUN, 0.10, false},
+    {"cohesive 500kJ/m3", {"k_CED=500e3"}, MUST_RUN, 0.10, false},
+    {"cohesive 0.9 threshold", {"k_CED=792e3"}, MUST_RUN, 0.20, false},
+    {"cohesive beyond", {"k_CED=900e3"}, REFUSED, 0, false},
+    {"friction mu_s=0.9", {"mu_s=0.9"}, MUST_RUN, 0.10, false},
+    {"frictionless mu_s=0", {"mu_s=0"}, MUST_RUN, 0.10, false},
+    {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10, false},
+    {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10, false},
+    {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10, true},
+    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10, false},
 };
 
 ParameterizedTestParameters(stress, hard_case) {
@@ -143,7 +149,12 @@ static void check_run(const stress_case *c, const char *path) {
   free(t), free(ek), free(er), free(eel), free(etot), free(w);
 
   double v_jet = attr(f, "v_jet_early"), t_v = attr(f, "t_v_jet_early");
-  cr_expect(isfinite(v_jet) && v_jet > 0 && isfinite(t_v), "%s: no jet measured (V_jet %g)", c->name, v_jet);
+  if (c->no_jet)
+    cr_expect(isfinite(v_jet) && v_jet >= 0 && v_jet < NO_JET_V && isfinite(t_v),
+              "%s: a jet without a fall (V_jet %g m/s, bound %g)", c->name, v_jet, NO_JET_V);
+  else
+    cr_expect(isfinite(v_jet) && v_jet > 0 && isfinite(t_v), "%s: no jet measured (V_jet %g)", c->name,
+              v_jet);
   H5Fclose(f);
   cr_log_info(
       "%-24s V_jet %.4f m/s at %.3f ms, max overlap %.4f R (jet stage %.4f R), energy gain %.2g of the "
