@@ -26,7 +26,8 @@ help:
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
-	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS; cost against grain count"
+	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS (packing, jet, dilute cloud),"
+	@echo "                effect costs, cost against grain count (~4 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
 	@echo "make format     clang-format the sources"
 
