@@ -170,6 +170,17 @@ static void sweep_dirs(char *dir, char db[1100], char out[1100], char jetsweep[1
   bin("jetsweep", jetsweep, 1024);
 }
 
+/* A fresh directory from the mkdtemp template dir with a database opened in it (path: its
+ * file). */
+static sqlite3 *fresh_db(char *dir, char path[1100]) {
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(path, 1100, "%s/r.db", dir);
+  sqlite3 *db;
+  js_error err = {0};
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  return db;
+}
+
 Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) {
   char dir[] = "/tmp/jetsweep-test-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
   sweep_dirs(dir, db, out, jetsweep);
@@ -359,11 +370,8 @@ Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600
 
 Test(runner, a_version_1_database_is_migrated) {
   char dir[] = "/tmp/jetsweep-migrate-XXXXXX", path[1100];
-  cr_assert_not_null(mkdtemp(dir));
-  snprintf(path, sizeof path, "%s/r.db", dir);
-  sqlite3 *db;
+  sqlite3 *db = fresh_db(dir, path);
   js_error err = {0};
-  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   /* make it a version 1 file: the runs table as it was, a run in it */
   cr_assert_eq(
       sw_db_exec(db,
@@ -434,11 +442,8 @@ Test(runner, accuracy_report_compares_each_axis_with_its_reference, .timeout = 9
 
 Test(runner, leases_of_other_hosts_expire_with_their_heartbeat) {
   char dir[] = "/tmp/jetsweep-lease-XXXXXX", path[1100];
-  cr_assert_not_null(mkdtemp(dir));
-  snprintf(path, sizeof path, "%s/r.db", dir);
-  sqlite3 *db;
+  sqlite3 *db = fresh_db(dir, path);
   js_error err = {0};
-  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   char sql[1024];
   /* two runs leased by runners on another host: one alive a minute ago, one silent for an hour;
    * and one leased on this host by a pid that does not run */
