@@ -80,10 +80,7 @@ static void write_csv(const char *path, int n, const double *x, const double *v,
 
 static void write_sim_csv(const js_sim *sim, const char *path) {
   const js_particles *p = &sim->p;
-  double *r = malloc((size_t)p->n * sizeof(double));
-  for (int i = 0; i < p->n; i++) r[i] = p->radius[i];
-  write_csv(path, p->n, &p->x[0][0], &p->v[0][0], &p->w[0][0], r);
-  free(r);
+  write_csv(path, p->n, &p->x[0][0], &p->v[0][0], &p->w[0][0], p->radius);
 }
 
 /* The state as a LAMMPS data file (atom_style sphere; LIGGGHTS' granular reads it too). */
