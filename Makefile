@@ -1,10 +1,13 @@
 # jetsim (engine/) and, later, jetsweep (runner/). `make help` lists the targets.
 CC      := gcc
 PKGS    := hdf5 inih gsl sqlite3
+# Every pkg-config call is deferred (=, never :=) to the recipes that use it: `make demo` and
+# `make test` install the packages first (deps), and the flags must be read after that, not
+# when make reads this file (tests/check-makefile.sh fails if that ever changes).
 CFLAGS  ?= -O3 -g -fno-math-errno
 override CFLAGS += -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror -fopenmp \
            $(shell pkg-config --cflags $(PKGS) 2>/dev/null) -I/usr/include/hdf5/serial
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
+LDLIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lm
 override LDFLAGS += -fopenmp
 BUILD   ?= build
 BIN     ?= bin
@@ -14,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps test test-unit asan validate stress test-slurm bench accuracy demo format format-check clean help
+.PHONY: all deps check-makefile test test-unit asan validate stress test-slurm bench accuracy demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -105,6 +108,7 @@ test-slurm: $(BIN)/jetsim $(BIN)/jetsweep $(BUILD)/slurm_tests
 	JETSIM=$(abspath $(BIN)/jetsim) $(BUILD)/slurm_tests --jobs 1 --verbose
 
 test: deps
+	$(MAKE) check-makefile
 	$(MAKE) all
 	$(MAKE) format-check
 	$(MAKE) test-unit
@@ -120,15 +124,23 @@ $(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/libjetsim.a
 # BENCH_ONLY picks sections (packing jet cloud effects scaling; default all).
 BENCH_STEPS ?= 2000
 BENCH_ROUNDS ?= 3
-bench: deps $(BUILD)/bench
+bench: deps
+	$(MAKE) $(BUILD)/bench
 	$(BUILD)/bench studies/scenes $(BENCH_STEPS) $(BENCH_ROUNDS) $(BENCH_ONLY)
 
-accuracy: deps all
+accuracy: deps
+	$(MAKE) all
 	$(BIN)/jetsweep run studies/accuracy.study -j 2
 	$(BIN)/jetsweep report accuracy studies/accuracy.study
 
-demo: deps all
+demo: deps
+	$(MAKE) all
 	bash tests/demo.sh $(BIN)
+
+# The first `make demo` on a machine without the packages must work: nothing may read the
+# libraries' flags before deps has installed them.
+check-makefile:
+	@bash tests/check-makefile.sh
 
 format:
 	clang-format -i engine/*.c engine/*.h engine/tools/*.c runner/*.c runner/*.h tests/*.c tests/*.h tests/*/*.c
