@@ -9,7 +9,12 @@ enum { JS_PATH_MAX = 1024, JS_SCENE_TEXT_MAX = 1 << 20 };
 typedef enum { JS_COHESION_SJKR2 = 0, JS_COHESION_SJKR = 1 } js_cohesion_model;
 typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1 } js_init_mode;
 typedef enum { JS_DAMPING_PREDICTED = 0, JS_DAMPING_HALF = 1 } js_damping_velocity;
-typedef enum { JS_PRESS_CONTACT = 0, JS_PRESS_DEPTH = 1, JS_PRESS_FORCE = 2 } js_press_mode;
+typedef enum {
+  JS_PRESS_CONTACT = 0,
+  JS_PRESS_DEPTH = 1,
+  JS_PRESS_FORCE = 2,
+  JS_PRESS_OVERLAP = 3
+} js_press_mode;
 typedef enum { JS_FALL_FULL = 0, JS_FALL_SHORT = 1, JS_FALL_SKIP = 2 } js_fall_mode;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
@@ -109,12 +114,14 @@ typedef struct {
   double settle_min_time; /* s */
   double settle_max_time; /* s, reaching it is an error */
   js_press_mode press_mode;
-  double press_speed;    /* m/s */
-  double press_gap;      /* ball bottom above the surface at the start, in grain diameters */
-  double press_depth;    /* depth mode: ball bottom below the settled surface, in ball radii, */
-  double press_beyond;   /* plus this many grain diameters */
-  double press_force;    /* force mode: ball load, in pile weights */
-  double press_max_time; /* s, reaching it is an error */
+  double press_speed;     /* m/s */
+  double press_gap;       /* ball bottom above the surface at the start, in grain diameters */
+  double press_depth;     /* depth mode: ball bottom below the settled surface, in ball radii, */
+  double press_beyond;    /* plus this many grain diameters */
+  double press_force;     /* force mode: ball load, in pile weights */
+  double press_overlap;   /* overlap mode: mean overlap of the grain contacts, in grain diameters */
+  double press_tolerance; /* overlap mode: the hold keeps the mean overlap within this fraction of it */
+  double press_max_time;  /* s, reaching it is an error */
   js_fall_mode fall_mode;
   double fall_fraction; /* short: this fraction of sqrt(2H/g) */
   double jet_time;      /* s after release */
@@ -123,6 +130,8 @@ typedef struct {
   double jet_snapshots; /* s between particle snapshots after release; 0 = none */
   double dbscan_eps;    /* in grain diameters */
   int dbscan_min_pts;
+  double jet_clear;            /* a sample counts for the early maximum once L >= this many grain diameters */
+  int jet_min_grains;          /* ... and the jet cluster holds at least this many grains above the surface */
   double axis_radius;          /* tip search: within this fraction of the tube radius of the axis */
   char cache_dir[JS_PATH_MAX]; /* prepared states by preparation fingerprint; "" = off */
 } js_process_config;

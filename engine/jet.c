@@ -149,3 +149,14 @@ js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int m
   free(pts), free(labels), free(on_axis);
   return st;
 }
+
+void js_jet_early_init(js_jet_early *e) { e->v_max = e->t_max = e->t_clear = NAN; }
+
+void js_jet_early_add(js_jet_early *e, const js_jet_rule *rule, double t, double L, int grains) {
+  /* the window bound with a relative margin: samples fall on multiples of dt */
+  if (!(t > 0) || t > rule->window * (1 + 1e-9) || L < rule->clear_height || grains < rule->min_grains)
+    return;
+  if (!js_jet_formed(e)) e->t_clear = t;
+  double v = L / t;
+  if (!(v <= e->v_max)) e->v_max = v, e->t_max = t; /* also the first: v_max is NaN */
+}

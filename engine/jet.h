@@ -3,6 +3,8 @@
  * centres, accelerated by a cell grid of size eps; the tip is the top of the cluster that
  * forms the jet, on the axis; L = tip - initial free surface, V_jet = L / t. */
 
+#include <stdbool.h>
+
 #include "error.h"
 #include "particles.h"
 
@@ -24,3 +26,26 @@ typedef struct {
  * most grains above z_ref within axis_radius of the axis (x = y = 0). */
 js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int min_pts, double axis_radius,
                           js_jet_tip *tip, js_error *err);
+
+/* The early jet velocity (the paper's max of V_jet = L/t for t <= 10 ms), made robust: a sample
+ * counts only when the jet stands clear, L >= clear_height with at least min_grains grains in
+ * the jet cluster above the surface. Before that, L/t of a tip that has hardly moved (or of one
+ * grain thrown up) is noise that can exceed the jet's real speed. No counting sample within the
+ * window: no jet formed. */
+typedef struct {
+  double window;       /* s after release */
+  double clear_height; /* m */
+  int min_grains;
+} js_jet_rule;
+
+typedef struct {
+  double v_max, t_max; /* m/s, s: the largest L/t of the counting samples; NaN before the first */
+  double t_clear;      /* s, the first counting sample; NaN before it */
+} js_jet_early;
+
+void js_jet_early_init(js_jet_early *e);
+
+/* Adds the sample (t after release, L, grains of the jet cluster above the surface). */
+void js_jet_early_add(js_jet_early *e, const js_jet_rule *rule, double t, double L, int grains);
+
+static inline bool js_jet_formed(const js_jet_early *e) { return e->t_clear == e->t_clear; }

@@ -162,11 +162,12 @@ static const js_key KEYS[] = {
      "shortest settle"},
     {"settle.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.settle_max_time),
      "a settle still moving after this is an error (exit 3)"},
-    {"press.mode", NULL, JS_KEY_ENUM, "-", "contact", 0, 0, 0, 0, "contact|depth|force",
+    {"press.mode", NULL, JS_KEY_ENUM, "-", "contact", 0, 0, 0, 0, "contact|depth|force|overlap",
      OFF(process.press_mode),
      "contact: press.beyond D past the first full contact (the ball touching grains at the wall); "
      "depth: ball bottom press.depth R_m + press.beyond D below the settled surface; "
-     "force: ball load press.force pile weights"},
+     "force: ball load press.force pile weights; "
+     "overlap: until the grain contacts' mean overlap is press.overlap D, which the hold then keeps"},
     {"press.speed", NULL, JS_KEY_DOUBLE, "m/s", "0.05", 0, INF, 1, 1, NULL, OFF(process.press_speed),
      "speed of the ball coming down"},
     {"press.gap", NULL, JS_KEY_DOUBLE, "D", "0.5", 0, INF, 0, 1, NULL, OFF(process.press_gap),
@@ -177,6 +178,12 @@ static const js_key KEYS[] = {
      "contact and depth modes: grain diameters pressed further (stores the residual load, PHYSICS.md)"},
     {"press.force", NULL, JS_KEY_DOUBLE, "W", "2", 0, INF, 1, 1, NULL, OFF(process.press_force),
      "force mode: the ball load that ends the press, in pile weights"},
+    {"press.overlap", NULL, JS_KEY_DOUBLE, "D", "0.004", 0, 0.1, 1, 0, NULL, OFF(process.press_overlap),
+     "overlap mode: the mean normal overlap of the grain-grain contacts the press stores, in grain "
+     "diameters"},
+    {"press.tolerance", NULL, JS_KEY_DOUBLE, "1", "0.05", 0, 1, 1, 1, NULL, OFF(process.press_tolerance),
+     "overlap mode: the hold moves the ball (at most press.speed) to keep the mean overlap within this "
+     "fraction of press.overlap, and ends only there"},
     {"press.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.press_max_time),
      "a press not ended after this is an error (exit 3)"},
     {"fall.mode", NULL, JS_KEY_ENUM, "-", "full", 0, 0, 0, 0, "full|short|skip", OFF(process.fall_mode),
@@ -195,6 +202,12 @@ static const js_key KEYS[] = {
      "DBSCAN neighbourhood radius, in grain diameters"},
     {"jet.min_pts", NULL, JS_KEY_INT, "1", "5", 1, 1000, 0, 0, NULL, OFF(process.dbscan_min_pts),
      "DBSCAN core-point threshold (neighbours within eps, the grain included)"},
+    {"jet.clear", NULL, JS_KEY_DOUBLE, "D", "3", 0, INF, 0, 1, NULL, OFF(process.jet_clear),
+     "the early maximum counts a sample only when its tip stands this far above the surface at release "
+     "(a tip that has hardly moved gives L/t of noise); never reached in jet.window: no jet formed"},
+    {"jet.min_grains", NULL, JS_KEY_INT, "1", "10", 1, 1e6, 0, 0, NULL, OFF(process.jet_min_grains),
+     "... and only when the jet cluster holds at least this many grains above that surface (not one grain's "
+     "jump)"},
     {"jet.axis_radius", NULL, JS_KEY_DOUBLE, "R_t", "0.3", 0, 1, 1, 0, NULL, OFF(process.axis_radius),
      "the tip is searched within this fraction of the tube radius of the axis"},
     /* output */

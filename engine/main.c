@@ -5,6 +5,7 @@
 #include <omp.h>
 #include <signal.h>
 #include <stdbool.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -176,7 +177,12 @@ static int cmd_run(int argc, char **argv) {
             sum.t_end, dir);
     return 128 + stop_signal;
   }
-  if (scene_process_enabled)
+  if (scene_process_enabled && isnan(sum.v_jet_early))
+    printf("jetsim: done: %d grains, %ld steps, t = %.6g s, NO JET FORMED (the tip never stood jet.clear "
+           "above the surface with jet.min_grains grains within jet.window), %.2f s wall, %.3g "
+           "particle-steps/s, %s/run.h5\n",
+           sum.n_grains, sum.steps, sum.t_end, sum.wall_s, sum.particle_steps_per_s, dir);
+  else if (scene_process_enabled)
     printf("jetsim: done: %d grains, %ld steps, t = %.6g s, early V_jet = %.4g m/s at %.4g ms after release, "
            "%.2f s wall, %.3g particle-steps/s, %s/run.h5\n",
            sum.n_grains, sum.steps, sum.t_end, sum.v_jet_early, 1e3 * sum.t_v_jet_early, sum.wall_s,

@@ -60,10 +60,27 @@ static void set_gravity(js_sim *sim, double g) {
   rebase_energy(sim, before);
 }
 
-/* Mean and largest delta / R of the grain-grain contacts. */
-static void overlap_stats(const js_sim *sim, double *mean, double *max) {
+/* Mean normal overlap of the grain-grain contacts, in grain diameters (0 without contacts). */
+static double mean_overlap(const js_sim *sim) {
   const js_particles *p = &sim->p;
-  double sum = 0, top = 0;
+  double sum = 0;
+  long n = 0;
+  for (int i = 0; i < p->n; i++)
+    for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
+      int j = sim->nb.partner[k];
+      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
+      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta > 0) sum += delta, n++;
+    }
+  return n ? sum / n / sim->cfg.grain.diameter : 0.0;
+}
+
+/* The compression the pile stores now: overlaps of the grain-grain contacts in grain
+ * diameters, the contacts' elastic energy per grain, the ball's load in pile weights. */
+static js_compression compression_now(const js_sim *sim, const js_wall *ball) {
+  const js_particles *p = &sim->p;
+  const js_process_state *ps = &sim->proc;
+  double sum = 0, top = 0, D = sim->cfg.grain.diameter;
   long n = 0;
   for (int i = 0; i < p->n; i++)
     for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
@@ -71,11 +88,12 @@ static void overlap_stats(const js_sim *sim, double *mean, double *max) {
       double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
       double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
       if (delta <= 0) continue;
-      double ov = delta / fmin(p->radius[i], p->radius[j]);
-      sum += ov, top = fmax(top, ov), n++;
+      sum += delta / D, top = fmax(top, delta / D), n++;
     }
-  *mean = n ? sum / n : 0.0;
-  *max = top;
+  js_compression c = {.overlap_mean = n ? sum / n : 0.0, .overlap_max = top};
+  c.elastic_per_grain = js_sim_energy(sim).elastic / (p->n > 0 ? p->n : 1);
+  c.ball_load = ball && ps->pile_weight > 0 ? ball->force[2] / ps->pile_weight : 0.0;
+  return c;
 }
 
 void js_process_release(js_sim *sim) {
@@ -83,7 +101,7 @@ void js_process_release(js_sim *sim) {
   js_wall *ball = find_wall(sim, "ball");
   const js_config *cfg = &sim->cfg;
   ps->ball_load_release = ball ? ball->force[2] : 0.0;
-  overlap_stats(sim, &ps->overlap_mean_release, &ps->overlap_max_release);
+  ps->release = compression_now(sim, ball);
   ps->z_meniscus = top_near_axis(sim, 1.5 * cfg->grain.diameter);
   if (ball) {
     ball->active = false;
@@ -98,8 +116,7 @@ void js_process_release(js_sim *sim) {
   ps->release_time = js_sim_time(sim);
   ps->stage = JS_STAGE_JET;
   ps->stage_start = ps->release_time;
-  ps->v_jet_max = 0.0;
-  ps->t_v_jet_max = 0.0;
+  js_jet_early_init(&ps->early);
 }
 
 static js_status jet_sample(js_runner *r, js_error *err) {
@@ -114,8 +131,8 @@ static js_status jet_sample(js_runner *r, js_error *err) {
   if (st != JS_OK) return st;
   double t = js_sim_time(sim) - ps->release_time, L = tip.tip_z - ps->z_meniscus;
   double v_jet = t > 0 ? L / t : 0.0;
-  if (t > 0 && t <= cfg->process.jet_window * (1 + 1e-9) && v_jet > ps->v_jet_max)
-    ps->v_jet_max = v_jet, ps->t_v_jet_max = t;
+  js_jet_rule rule = {cfg->process.jet_window, cfg->process.jet_clear * D, cfg->process.jet_min_grains};
+  js_jet_early_add(&ps->early, &rule, t, L, tip.jet_grains);
   double e_kin = kinetic_per_grain(sim) * sim->p.n;
   if (e_kin > ps->e_kin_peak) ps->e_kin_peak = e_kin, ps->t_e_kin_peak = t;
   double row[JET_COLS] = {
@@ -158,6 +175,8 @@ static bool press_done(js_sim *sim) {
   double load = ball->force[2];
   if (isnan(ps->full_load_z) && load >= ps->pile_weight) ps->full_load_z = ball->origin[2];
   if (cfg->process.press_mode == JS_PRESS_FORCE) return load >= cfg->process.press_force * ps->pile_weight;
+  if (cfg->process.press_mode == JS_PRESS_OVERLAP)
+    return sim->step % CHECK_EVERY == 0 && mean_overlap(sim) >= cfg->process.press_overlap;
   double beyond = cfg->process.press_beyond * cfg->grain.diameter;
   if (cfg->process.press_mode == JS_PRESS_DEPTH)
     return ball->origin[2] - ball->radius <= ps->z_surface - cfg->process.press_depth * ball->radius - beyond;
@@ -175,6 +194,18 @@ static bool press_done(js_sim *sim) {
     }
   }
   return !isnan(ps->full_contact_z) && ball->origin[2] <= ps->full_contact_z - beyond;
+}
+
+/* Overlap mode, the hold: the ball moves to keep the stored overlap at its target (the pile
+ * creeps and would otherwise relax away from a fixed ball), at a speed proportional to the
+ * relative error past the tolerance, at most press.speed. Returns whether the overlap is
+ * within the tolerance. Called every CHECK_EVERY steps. */
+static bool hold_overlap(js_sim *sim) {
+  const js_process_config *pc = &sim->cfg.process;
+  double error = 1.0 - mean_overlap(sim) / pc->press_overlap; /* > 0: too little */
+  double u = error / pc->press_tolerance;
+  find_wall(sim, "ball")->velocity[2] = -pc->press_speed * fmax(-1.0, fmin(1.0, u));
+  return fabs(error) <= pc->press_tolerance;
 }
 
 static double fall_duration(const js_config *cfg) {
@@ -201,8 +232,10 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   double t = js_sim_time(sim), ke = kinetic_per_grain(sim) / mgd(&sim->cfg);
   js_wall *ball = find_wall(sim, "ball");
   if (done == JS_STAGE_SETTLE) ps->settle_end_t = t, ps->settle_end_ke = ke;
-  if (done == JS_STAGE_PRESS)
+  if (done == JS_STAGE_PRESS) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
+    ps->press_end = compression_now(sim, ball);
+  }
   if (done == JS_STAGE_HOLD) ps->hold_end_t = t, ps->hold_end_ke = ke;
   ps->stage = next;
   ps->stage_start = t;
@@ -253,15 +286,23 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   struct {
     const char *name;
     double v;
-  } a[] = {{"v_jet_early", ps->v_jet_max},
-           {"t_v_jet_early", ps->t_v_jet_max},
+  } a[] = {{"v_jet_early", ps->early.v_max},
+           {"t_v_jet_early", ps->early.t_max},
+           {"jet_formed", js_jet_formed(&ps->early) ? 1.0 : 0.0},
+           {"t_jet_clear", ps->early.t_clear},
            {"v0", ps->v0},
            {"z_surface", ps->z_surface},
            {"z_meniscus", ps->z_meniscus},
            {"pile_weight", ps->pile_weight},
            {"ball_load_release", ps->ball_load_release},
-           {"overlap_mean_release", ps->overlap_mean_release},
-           {"overlap_max_release", ps->overlap_max_release},
+           {"press_end_overlap_mean", ps->press_end.overlap_mean},
+           {"press_end_overlap_max", ps->press_end.overlap_max},
+           {"press_end_elastic_per_grain", ps->press_end.elastic_per_grain},
+           {"press_end_ball_load", ps->press_end.ball_load},
+           {"release_overlap_mean", ps->release.overlap_mean},
+           {"release_overlap_max", ps->release.overlap_max},
+           {"release_elastic_per_grain", ps->release.elastic_per_grain},
+           {"release_ball_load", ps->release.ball_load},
            {"e_kin_peak", ps->e_kin_peak},
            {"t_e_kin_peak", ps->t_e_kin_peak},
            {"overlap_max_run", ps->overlap_max_run},
@@ -313,7 +354,10 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     js_stage stage = (js_stage)ps->stage;
     double t_stage = js_sim_time(sim) - ps->stage_start;
     if (stage == JS_STAGE_SETTLE || stage == JS_STAGE_HOLD) {
-      if (sim->step % CHECK_EVERY == 0 && t_stage >= pc->settle_min_time &&
+      bool kept = true; /* the stored overlap, in overlap mode */
+      if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && sim->step % CHECK_EVERY == 0)
+        kept = hold_overlap(sim);
+      if (sim->step % CHECK_EVERY == 0 && kept && t_stage >= pc->settle_min_time &&
           kinetic_per_grain(sim) < pc->settle_ke * m_g_d) {
         st = next_stage(&r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
         if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0])
@@ -355,8 +399,8 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->t_end = js_sim_time(sim);
   summary->n_grains = sim->p.n;
   summary->interrupted = r.interrupted;
-  summary->v_jet_early = ps->v_jet_max;
-  summary->t_v_jet_early = ps->t_v_jet_max;
+  summary->v_jet_early = ps->early.v_max;
+  summary->t_v_jet_early = ps->early.t_max;
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   summary->wall_s = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec - r.t0;

@@ -7,6 +7,7 @@
 #include "config.h"
 #include "derive.h"
 #include "error.h"
+#include "jet.h"
 #include "kernel.h"
 #include "neighbor.h"
 #include "particles.h"
@@ -16,6 +17,13 @@ typedef struct {
   double kinetic, rotational, potential, elastic; /* J; potential m g z */
   double total;
 } js_energy;
+
+/* The compression a pressed pile stores (process.c), all doubles. */
+typedef struct {
+  double overlap_mean, overlap_max; /* normal overlap of the grain-grain contacts, in grain diameters D */
+  double elastic_per_grain;         /* J, the contacts' elastic (and cohesion) energy over the grain count */
+  double ball_load;                 /* the ball's load along +z, in pile weights */
+} js_compression;
 
 /* Where the paper's process stands (process.c). Only doubles: a checkpoint stores it whole. */
 typedef struct {
@@ -28,15 +36,15 @@ typedef struct {
   double release_time;      /* s */
   double z_meniscus;        /* m, the jet tip at release (grain centre): the reference of L */
   double ball_load_release; /* N, load on the ball just before release */
-  double overlap_mean_release, overlap_max_release; /* delta / R of grain contacts at release */
-  double v0;                                        /* m/s, speed given at release */
-  double v_jet_max, t_v_jet_max;      /* early maximum of V_jet so far, and its time after release */
-  double settle_end_t, settle_end_ke; /* s; kinetic energy per grain / (m g D) at the end */
+  double v0;                /* m/s, speed given at release */
+  js_jet_early early;       /* the early V_jet so far (jet.c: which samples count) */
+  double settle_end_t, settle_end_ke;              /* s; kinetic energy per grain / (m g D) at the end */
   double press_end_t, press_end_z, press_end_load; /* s, m (ball centre), N */
   double hold_end_t, hold_end_ke;
   /* delta / R, the largest overlap at any step (not only at samples): whole run, jet stage */
   double overlap_max_run, overlap_max_jet;
-  double e_kin_peak, t_e_kin_peak; /* J, s after release: the largest kinetic energy in the jet stage */
+  double e_kin_peak, t_e_kin_peak;   /* J, s after release: the largest kinetic energy in the jet stage */
+  js_compression press_end, release; /* the compression the pile stores at those two moments */
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

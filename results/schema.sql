@@ -1,4 +1,4 @@
--- jetsweep's results database (results/results.db), schema version 3 (PRAGMA user_version;
+-- jetsweep's results database (results/results.db), schema version 4 (PRAGMA user_version;
 -- runner/db.c migrates older files).
 -- Written only by jetsweep (one writer, WAL); engines never open it.
 
@@ -44,7 +44,14 @@ CREATE TABLE results (
   v_jet_early REAL, t_v_jet_early REAL,   -- m/s, s after release
   kn REAL, m_star REAL, omega_n REAL,     -- N/m, kg, 1/s (sqrt(k_n/m*))
   n_grains INTEGER, steps INTEGER,
-  e_kin_peak REAL, t_e_kin_peak REAL      -- J, s after release: the kinetic energy's peak in the jet stage
+  e_kin_peak REAL, t_e_kin_peak REAL,     -- J, s after release: the kinetic energy's peak in the jet stage
+  jet_formed INTEGER,                     -- 1: a jet stood clear (jet.clear, jet.min_grains) within jet.window;
+                                          -- 0: no jet formed (v_jet_early is then NULL); NULL: not a process run
+  -- the compression the pile stores, at the end of the press and at release: mean and largest
+  -- normal overlap of the grain contacts (in grain diameters), elastic energy per grain (J), the
+  -- ball's load (in pile weights)
+  press_overlap_mean REAL, press_overlap_max REAL, press_elastic_per_grain REAL, press_ball_load REAL,
+  release_overlap_mean REAL, release_overlap_max REAL, release_elastic_per_grain REAL, release_ball_load REAL
 );
 
 CREATE TABLE fits (             -- V_jet = beta sqrt(k_n/m*) (+ intercept for 'linear')
@@ -55,10 +62,12 @@ CREATE TABLE fits (             -- V_jet = beta sqrt(k_n/m*) (+ intercept for 'l
   PRIMARY KEY (study_id, kind)
 );
 
--- one row per run: its study, status, parameters (as text) and V_jet
+-- one row per run: its study, status, parameters (as text), V_jet and whether a jet formed,
+-- and the compression stored at release
 CREATE VIEW run_view AS
   SELECT s.name AS study, r.id AS run, r.status, r.replicate, r.point, r.attempts, r.failure,
-         x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, r.artifact
+         x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, r.artifact,
+         x.jet_formed, x.release_overlap_mean, x.release_ball_load
   FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = r.id;
 
 -- one row per fit

@@ -8,7 +8,7 @@
 
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
-enum { SCHEMA_VERSION = 3 };
+enum { SCHEMA_VERSION = 4 };
 
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
@@ -40,6 +40,21 @@ static const char *const MIGRATIONS[SCHEMA_VERSION] = {
           "ALTER TABLE runs ADD COLUMN slurm_task INTEGER;",
     [2] = "ALTER TABLE results ADD COLUMN e_kin_peak REAL;"
           "ALTER TABLE results ADD COLUMN t_e_kin_peak REAL;",
+    [3] = "ALTER TABLE results ADD COLUMN jet_formed INTEGER;"
+          "ALTER TABLE results ADD COLUMN press_overlap_mean REAL;"
+          "ALTER TABLE results ADD COLUMN press_overlap_max REAL;"
+          "ALTER TABLE results ADD COLUMN press_elastic_per_grain REAL;"
+          "ALTER TABLE results ADD COLUMN press_ball_load REAL;"
+          "ALTER TABLE results ADD COLUMN release_overlap_mean REAL;"
+          "ALTER TABLE results ADD COLUMN release_overlap_max REAL;"
+          "ALTER TABLE results ADD COLUMN release_elastic_per_grain REAL;"
+          "ALTER TABLE results ADD COLUMN release_ball_load REAL;"
+          "DROP VIEW run_view;"
+          "CREATE VIEW run_view AS"
+          "  SELECT s.name AS study, r.id AS run, r.status, r.replicate, r.point, r.attempts, r.failure,"
+          "         x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, r.artifact,"
+          "         x.jet_formed, x.release_overlap_mean, x.release_ball_load"
+          "  FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = r.id;",
 };
 
 /* Brings the database from version v to SCHEMA_VERSION in one transaction. */

@@ -2,6 +2,7 @@
 
 #include "db.h"
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_fit.h>
 #include <math.h>
 #include <stdlib.h>
@@ -21,6 +22,7 @@ js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, j
   if (gsl_fit_mul(x, 1, y, 1, (size_t)n, &c1, &cov11, &sumsq) != 0)
     return js_error_set(err, JS_ERR_NUMERIC, "gsl_fit_mul failed");
   fit->beta = c1, fit->beta_se = sqrt(cov11), fit->r2_origin = r_squared(y, n, sumsq);
+  fit->beta_ci95 = gsl_cdf_tdist_Pinv(0.975, n - 1) * fit->beta_se;
   double c0, cov00, cov01;
   if (gsl_fit_linear(x, 1, y, 1, (size_t)n, &c0, &c1, &cov00, &cov01, &cov11, &sumsq) != 0)
     return js_error_set(err, JS_ERR_NUMERIC, "gsl_fit_linear failed");
@@ -38,21 +40,44 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
           -1, &s, NULL) != SQLITE_OK)
     return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
   sqlite3_bind_int64(s, 1, study_id);
-  int n = 0, cap = 64;
+  int n = 0, cap = 64, rc;
   double *x = malloc(cap * sizeof(double)), *y = malloc(cap * sizeof(double));
-  while (x && y && sqlite3_step(s) == SQLITE_ROW) {
+  js_status st = x && y ? JS_OK : js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  while (st == JS_OK && (rc = sqlite3_step(s)) == SQLITE_ROW) {
     if (n == cap) {
       cap *= 2;
-      x = realloc(x, cap * sizeof(double)), y = realloc(y, cap * sizeof(double));
-      if (!x || !y) break;
+      double *gx = realloc(x, cap * sizeof(double));
+      if (gx) x = gx;
+      double *gy = gx ? realloc(y, cap * sizeof(double)) : NULL;
+      if (gy) y = gy;
+      if (!gx || !gy) {
+        st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+        break;
+      }
     }
     x[n] = sqlite3_column_double(s, 0), y[n] = sqlite3_column_double(s, 1);
     n++;
   }
+  if (st == JS_OK && rc != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
   sqlite3_finalize(s);
-  js_status st =
-      x && y ? sw_fit_compute(x, y, n, fit, err) : js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  if (st == JS_OK) st = sw_fit_compute(x, y, n, fit, err);
   free(x), free(y);
+  /* runs that formed no jet have no V_jet: they are not in the fit, and the caller says so */
+  fit->no_jet = 0;
+  if (st == JS_OK &&
+      sqlite3_prepare_v2(
+          db,
+          "SELECT count(*) FROM runs r JOIN results x ON x.run_id = r.id WHERE r.study_id = ?1 "
+          "AND r.status = 'done' AND x.jet_formed = 0",
+          -1, &s, NULL) == SQLITE_OK) {
+    sqlite3_bind_int64(s, 1, study_id);
+    if (sqlite3_step(s) == SQLITE_ROW)
+      fit->no_jet = sqlite3_column_int(s, 0);
+    else
+      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    sqlite3_finalize(s);
+  } else if (st == JS_OK)
+    st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
   if (st != JS_OK) return st;
   st = sw_db_begin(db, err);
   if (st != JS_OK) return st;

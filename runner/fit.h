@@ -8,8 +8,10 @@
 #include "error.h"
 
 typedef struct {
-  int n;
+  int n;                /* runs fitted: every done run with a jet (each seed its own point) */
+  int no_jet;           /* done runs that formed no jet, left out */
   double beta, beta_se; /* through the origin */
+  double beta_ci95;     /* half-width of beta's 95 % confidence interval (Student's t, n - 1) */
   double r2_origin;
   double a, a_se, b, b_se, r2_linear;
 } sw_fit;

@@ -175,8 +175,17 @@ static void log_tail(const char *dir, char *out, size_t len) {
   fclose(f);
 }
 
+/* The optional attributes of run.h5 that the results table keeps, in its column order after
+ * t_e_kin_peak; a plain run (no process) has none of them, and they stay NULL. */
+static const char *const PROCESS_ATTRS[] = {
+    "jet_formed",          "press_end_overlap_mean", "press_end_overlap_max", "press_end_elastic_per_grain",
+    "press_end_ball_load", "release_overlap_mean",   "release_overlap_max",   "release_elastic_per_grain",
+    "release_ball_load"};
+enum { N_PROCESS_ATTRS = sizeof PROCESS_ATTRS / sizeof PROCESS_ATTRS[0] };
+
 typedef struct {
   double v_jet, t_v_jet, kn, m_star, omega, grains, steps, ek_peak, t_ek_peak;
+  double process[N_PROCESS_ATTRS];
   char version[64];
 } artifact;
 
@@ -201,6 +210,8 @@ static bool read_artifact(const char *dir, artifact *a) {
   if (ok && js_h5_get_attr_double(f, "t_v_jet_early", &a->t_v_jet, &err) != JS_OK) a->t_v_jet = NAN;
   if (ok && js_h5_get_attr_double(f, "e_kin_peak", &a->ek_peak, &err) != JS_OK) a->ek_peak = NAN;
   if (ok && js_h5_get_attr_double(f, "t_e_kin_peak", &a->t_ek_peak, &err) != JS_OK) a->t_ek_peak = NAN;
+  for (int k = 0; ok && k < N_PROCESS_ATTRS; k++)
+    if (js_h5_get_attr_double(f, PROCESS_ATTRS[k], &a->process[k], &err) != JS_OK) a->process[k] = NAN;
   snprintf(a->version, sizeof a->version, "%s",
            js_h5_get_attr_string(f, "jetsim_version", &version, &err) == JS_OK ? version : "?");
   free(status), free(version);
@@ -251,8 +262,11 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
   if (!failure) {
     sqlite3_prepare_v2(db,
                        "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, "
-                       "omega_n, n_grains, steps, e_kin_peak, t_e_kin_peak) "
-                       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+                       "omega_n, n_grains, steps, e_kin_peak, t_e_kin_peak, jet_formed, press_overlap_mean, "
+                       "press_overlap_max, press_elastic_per_grain, press_ball_load, release_overlap_mean, "
+                       "release_overlap_max, release_elastic_per_grain, release_ball_load) "
+                       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
+                       "?18, ?19)",
                        -1, &s, NULL);
     sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
     bind_or_null(s, 2, a.v_jet);
@@ -264,6 +278,7 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     sqlite3_bind_int64(s, 8, (long long)a.steps);
     bind_or_null(s, 9, a.ek_peak);
     bind_or_null(s, 10, a.t_ek_peak);
+    for (int k = 0; k < N_PROCESS_ATTRS; k++) bind_or_null(s, 11 + k, a.process[k]);
     if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
     sqlite3_finalize(s);
     fault_point("during-ingest"); /* the results row written, the transaction still open */

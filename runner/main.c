@@ -15,6 +15,7 @@
 #include "db.h"
 #include "fit.h"
 #include "h5io.h"
+#include "replicates.h"
 #include "report.h"
 #include "sched.h"
 #include "slurm.h"
@@ -236,10 +237,38 @@ static int cmd_plan(args *a) {
 }
 
 static void print_fit(const sw_fit *f) {
-  printf("fit V_jet = beta sqrt(k_n/m*): beta = %.6g +- %.3g m (R^2 = %.4f, n = %d)\n", f->beta, f->beta_se,
-         f->r2_origin, f->n);
+  if (f->no_jet > 0)
+    fprintf(stderr, "jetsweep: warning: %d done run%s formed no jet and %s left out of the fit\n", f->no_jet,
+            f->no_jet > 1 ? "s" : "", f->no_jet > 1 ? "are" : "is");
+  printf("fit V_jet = beta sqrt(k_n/m*): beta = %.6g +- %.3g m (95 %% CI %.4g .. %.4g m; R^2 = %.4f, n = %d "
+         "runs)\n",
+         f->beta, f->beta_se, f->beta - f->beta_ci95, f->beta + f->beta_ci95, f->r2_origin, f->n);
   printf("fit V_jet = a + b sqrt(k_n/m*): a = %.4g +- %.3g m/s, b = %.6g +- %.3g m (R^2 = %.4f)\n", f->a,
          f->a_se, f->b, f->b_se, f->r2_linear);
+}
+
+/* The seeds of each point grouped: n, mean early V_jet with its 95 % CI, runs without a jet. */
+static js_status print_points(sqlite3 *db, const char *study, js_error *err) {
+  sw_point_group *g;
+  int n;
+  js_status st = sw_replicates_collect(db, study, &g, &n, err);
+  if (st != JS_OK) return st;
+  printf(
+      "\nper point (the seeds of a point together; the mean and its 95 %% CI over the runs with a jet):\n");
+  printf("%5s %6s %7s %12s %12s %10s %14s  %s\n", "runs", "done", "no jet", "V_jet (m/s)", "+- 95% CI",
+         "sd/mean", "sqrt(kn/m*)", "overrides but init.seed");
+  for (int k = 0; k < n; k++) {
+    char line[2048], mean[32] = "-", ci[32] = "-", rel[32] = "-", om[32] = "-";
+    sw_report_one_line(g[k].point, line, sizeof line);
+    if (!isnan(g[k].v_mean)) snprintf(mean, sizeof mean, "%.4g", g[k].v_mean);
+    if (!isnan(g[k].v_ci95)) snprintf(ci, sizeof ci, "%.3g", g[k].v_ci95);
+    if (!isnan(g[k].v_sd)) snprintf(rel, sizeof rel, "%.1f %%", 100 * g[k].v_sd / g[k].v_mean);
+    if (!isnan(g[k].omega_n)) snprintf(om, sizeof om, "%.6g", g[k].omega_n);
+    printf("%5d %6d %7d %12s %12s %10s %14s  %s\n", g[k].n_done + g[k].n_pending, g[k].n_done,
+           g[k].n_done - g[k].n_jet, mean, ci, rel, om, line[0] ? line : "(no overrides)");
+  }
+  sw_replicates_free(g, n);
+  return JS_OK;
 }
 
 /* run and sync: sync is a detached Slurm run (ingest, resubmit, return) */
@@ -359,29 +388,41 @@ static int cmd_results(args *a) {
     return 0;
   }
   sqlite3_stmt *s;
-  sqlite3_prepare_v2(db,
-                     "SELECT run, status, point, v_jet_early, t_v_jet_early, omega_n, failure FROM run_view "
-                     "WHERE study = ?1 ORDER BY point, replicate",
-                     -1, &s, NULL);
+  if (sqlite3_prepare_v2(
+          db,
+          "SELECT run, status, point, v_jet_early, t_v_jet_early, omega_n, failure, jet_formed, "
+          "release_ball_load FROM run_view WHERE study = ?1 ORDER BY point, replicate",
+          -1, &s, NULL) != SQLITE_OK) {
+    js_error_set(&err, JS_ERR_IO, "%s: %s", a->db, sqlite3_errmsg(db));
+    sw_db_close(db);
+    return fail(&err);
+  }
   sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
-  printf("%-16s %-11s %12s %12s %14s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)",
-         "overrides");
+  printf("%-16s %-11s %12s %12s %14s %10s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)",
+         "load (W)", "overrides");
   while (sqlite3_step(s) == SQLITE_ROW) {
-    char line[2048];
+    char line[2048], load[32] = "-";
     sw_report_one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
     const char *failure =
         sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
+    if (sqlite3_column_type(s, 8) != SQLITE_NULL)
+      snprintf(load, sizeof load, "%.3g", sqlite3_column_double(s, 8));
+    bool no_jet = sqlite3_column_type(s, 7) != SQLITE_NULL && sqlite3_column_int(s, 7) == 0;
     if (sqlite3_column_type(s, 3) != SQLITE_NULL)
-      printf("%-16s %-11s %12.5g %12.4g %14.6g  %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1),
-             sqlite3_column_double(s, 3), 1e3 * sqlite3_column_double(s, 4), sqlite3_column_double(s, 5),
-             line);
+      printf("%-16s %-11s %12.5g %12.4g %14.6g %10s  %s\n", sqlite3_column_text(s, 0),
+             sqlite3_column_text(s, 1), sqlite3_column_double(s, 3), 1e3 * sqlite3_column_double(s, 4),
+             sqlite3_column_double(s, 5), load, line);
+    else if (no_jet)
+      printf("%-16s %-11s %12s %12s %14.6g %10s  %s\n", sqlite3_column_text(s, 0), "done", "no jet", "-",
+             sqlite3_column_double(s, 5), load, line);
     else
-      printf("%-16s %-11s %12s %12s %14s  %s %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), "-",
-             "-", "-", line, failure);
+      printf("%-16s %-11s %12s %12s %14s %10s  %s %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1),
+             "-", "-", "-", load, line, failure);
   }
   sqlite3_finalize(s);
+  int rc = print_points(db, a->study, &err) == JS_OK ? 0 : fail(&err);
   sw_db_close(db);
-  return 0;
+  return rc;
 }
 
 static int cmd_export(args *a) {

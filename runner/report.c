@@ -1,5 +1,6 @@
 #include "report.h"
 
+#include "replicates.h"
 #include "spawn.h"
 
 #include <errno.h>
@@ -70,49 +71,50 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
       "HAVING count(DISTINCT p.value_real) > 1 ORDER BY p.key",
       -1, &keys, NULL);
   sqlite3_bind_text(keys, 1, study, -1, SQLITE_STATIC);
-  int plots = 0;
+  sw_point_group *g;
+  int n_groups, plots = 0;
+  js_status st = sw_replicates_collect(db, study, &g, &n_groups, err);
+  if (st != JS_OK) {
+    sqlite3_finalize(keys), fclose(gp);
+    return st;
+  }
+  /* one point per group (the seeds of a point): the mean with its 95 % CI as the error bar */
   while (sqlite3_step(keys) == SQLITE_ROW) {
     const char *key = (const char *)sqlite3_column_text(keys, 0);
+    if (!strcmp(key, "init.seed")) continue;
     snprintf(data, sizeof data, "%s/%s-vjet-%s.dat", dir, study, key);
     FILE *d = fopen(data, "w");
     if (!d) continue;
-    sqlite3_stmt *s;
-    sqlite3_prepare_v2(
-        db,
-        "SELECT p.value_real, x.v_jet_early FROM params p JOIN results x ON x.run_id = p.run_id "
-        "JOIN runs r ON r.id = p.run_id JOIN studies st ON st.id = r.study_id WHERE st.name = ?1 AND "
-        "p.key = ?2 AND x.v_jet_early IS NOT NULL ORDER BY p.value_real",
-        -1, &s, NULL);
-    sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
-    sqlite3_bind_text(s, 2, key, -1, SQLITE_STATIC);
-    while (sqlite3_step(s) == SQLITE_ROW)
-      fprintf(d, "%.9g %.9g\n", sqlite3_column_double(s, 0), sqlite3_column_double(s, 1));
-    sqlite3_finalize(s);
+    for (int k = 0; k < n_groups; k++) {
+      size_t len;
+      const char *v = sw_point_value(g[k].point, key, &len);
+      if (v && !isnan(g[k].v_mean))
+        fprintf(d, "%.*s %.9g %.9g\n", (int)len, v, g[k].v_mean, isnan(g[k].v_ci95) ? 0.0 : g[k].v_ci95);
+    }
     fclose(d);
     fprintf(gp,
-            "set output '%s/%s-vjet-%s.png'\nset xlabel '%s'\nplot '%s' using 1:2 with linespoints pt 7 "
-            "title '%s'\n",
+            "set output '%s/%s-vjet-%s.png'\nset xlabel '%s'\nplot '%s' using 1:2:3 with yerrorlines pt 7 "
+            "title '%s (mean, 95%% CI of the seeds)'\n",
             dir, study, key, key, data, study);
     plots++;
   }
   sqlite3_finalize(keys);
-  /* Fig. 3(d): V_jet against sqrt(k_n/m*), and the fitted beta line */
+  /* Fig. 3(d): V_jet against sqrt(k_n/m*), each point's mean and CI, and the fitted beta line */
   snprintf(data, sizeof data, "%s/%s-beta.dat", dir, study);
   FILE *d = fopen(data, "w");
-  sqlite3_stmt *s;
-  sqlite3_prepare_v2(db,
-                     "SELECT omega_n, v_jet_early FROM run_view WHERE study = ?1 AND v_jet_early IS NOT NULL",
-                     -1, &s, NULL);
-  sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   int n = 0;
-  while (d && sqlite3_step(s) == SQLITE_ROW)
-    fprintf(d, "%.9g %.9g\n", sqlite3_column_double(s, 0), sqlite3_column_double(s, 1)), n++;
-  sqlite3_finalize(s);
+  for (int k = 0; d && k < n_groups; k++)
+    if (!isnan(g[k].v_mean) && !isnan(g[k].omega_n))
+      fprintf(d, "%.9g %.9g %.9g\n", g[k].omega_n, g[k].v_mean, isnan(g[k].v_ci95) ? 0.0 : g[k].v_ci95), n++;
   if (d) fclose(d);
+  sw_replicates_free(g, n_groups);
   double beta = NAN;
-  sqlite3_prepare_v2(db, "SELECT beta FROM fit_view WHERE study = ?1 AND kind = 'origin'", -1, &s, NULL);
-  sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
-  if (sqlite3_step(s) == SQLITE_ROW) beta = sqlite3_column_double(s, 0);
+  sqlite3_stmt *s;
+  if (sqlite3_prepare_v2(db, "SELECT beta FROM fit_view WHERE study = ?1 AND kind = 'origin'", -1, &s,
+                         NULL) == SQLITE_OK) {
+    sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
+    if (sqlite3_step(s) == SQLITE_ROW) beta = sqlite3_column_double(s, 0);
+  }
   sqlite3_finalize(s);
   if (n > 0) {
     fprintf(
@@ -120,10 +122,12 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
         "set output '%s/%s-beta.png'\nset xlabel 'sqrt(k_n/m*) (1/s)'\nset xrange [0:*]\nset yrange [0:*]\n",
         dir, study);
     if (!isnan(beta))
-      fprintf(gp, "plot '%s' using 1:2 with points pt 7 title '%s', %.9g*x title 'beta = %.4g m'\n", data,
-              study, beta, beta);
+      fprintf(gp,
+              "plot '%s' using 1:2:3 with yerrorbars pt 7 title '%s (mean, 95%% CI)', %.9g*x title 'beta = "
+              "%.4g m'\n",
+              data, study, beta, beta);
     else
-      fprintf(gp, "plot '%s' using 1:2 with points pt 7 title '%s'\n", data, study);
+      fprintf(gp, "plot '%s' using 1:2:3 with yerrorbars pt 7 title '%s (mean, 95%% CI)'\n", data, study);
     plots++;
   }
   fclose(gp);

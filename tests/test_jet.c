@@ -114,3 +114,62 @@ Test(jet, tip_of_a_synthetic_jet) {
   }
   gsl_rng_free(rng);
 }
+
+/* The early V_jet rule (js_jet_early_add) on synthetic tip series sampled every 20 us: a tip
+ * that rises at a set speed after a delay, with the artefacts that made the plain max(L/t)
+ * meaningless: a tip jitter of a fraction of a grain in the first samples, one grain thrown
+ * far up, and a jet that never stands clear. */
+static bool close_rel(double a, double b, double rel) { return fabs(a - b) <= rel * fabs(b); }
+
+static const js_jet_rule RULE = {.window = 10e-3, .clear_height = 3 * 200e-6, .min_grains = 10};
+
+static js_jet_early feed(double (*L_of)(double), int (*grains_of)(double)) {
+  js_jet_early e;
+  js_jet_early_init(&e);
+  for (int k = 1; k <= 600; k++) { /* 12 ms: past the window, which must not count */
+    double t = 20e-6 * k;
+    js_jet_early_add(&e, &RULE, t, L_of(t), grains_of(t));
+  }
+  return e;
+}
+
+static int many_grains(double t) { return t > 0.3e-3 ? 40 : 3; }
+/* a jet at 1 m/s after 0.2 ms, decelerating after 2 ms; jitter of 0.2 D at the first sample */
+static double steady_jet(double t) {
+  double L = t < 0.2e-3 ? 0.0 : 1.0 * (t - 0.2e-3) - (t > 2e-3 ? 100.0 * (t - 2e-3) * (t - 2e-3) : 0.0);
+  return L + (t <= 20e-6 ? 40e-6 : 0.0);
+}
+/* the same jet with one grain 1.4 mm up at 0.1 ms and 0.12 ms (a border grain of the cluster) */
+static double jet_with_a_jump(double t) {
+  return steady_jet(t) + (t > 0.09e-3 && t < 0.13e-3 ? 1.4e-3 : 0.0);
+}
+static double no_jet(double t) { return 0.4e-3 * (1 - exp(-t / 1e-3)); }          /* creeps up 2 D at most */
+static double late_fast(double t) { return t < 11e-3 ? 0.0 : 5.0 * (t - 11e-3); } /* after the window */
+
+Test(jet, early_velocity_ignores_the_first_samples_jitter) {
+  js_jet_early e = feed(steady_jet, many_grains);
+  cr_assert(js_jet_formed(&e));
+  /* plain max(L/t) would be 40e-6 / 20e-6 = 2 m/s at the first sample */
+  double plain = 40e-6 / 20e-6;
+  cr_assert_lt(e.v_max, 1.0, "V_jet %g m/s must be below the jet's 1 m/s (plain max %g)", e.v_max, plain);
+  /* the true maximum of L/t: d(L/t)/dt = 0 at t^2 = (2 ms)^2 + 0.2 ms / (100 1/s), t = 2.449 ms,
+   * L/t = 1 - 0.2/2.449 - 100 (0.449 ms)^2 / 2.449 ms = 0.910 m/s */
+  cr_assert(close_rel(e.v_max, 0.910, 0.005), "V_jet %g m/s, expected 0.910", e.v_max);
+  cr_assert(close_rel(e.t_max, 2.449e-3, 0.02), "at %g s, expected 2.449 ms", e.t_max);
+  cr_assert(close_rel(e.t_clear, 0.8e-3, 0.03), "clear at %g s, expected 0.8 ms (L = 3 D)", e.t_clear);
+}
+
+Test(jet, early_velocity_ignores_a_single_grains_jump) {
+  js_jet_early e = feed(jet_with_a_jump, many_grains);
+  /* the jump is above 3 D but the cluster then has 3 grains above the surface: not counted */
+  cr_assert(close_rel(e.v_max, 0.910, 0.005), "V_jet %g m/s, expected 0.910 (jump of 1.4 mm at 0.1 ms)",
+            e.v_max);
+}
+
+Test(jet, no_jet_is_reported_as_such) {
+  js_jet_early e = feed(no_jet, many_grains);
+  cr_assert(!js_jet_formed(&e), "a tip that never rises 3 D is no jet");
+  cr_assert(isnan(e.v_max) && isnan(e.t_max), "no jet: V_jet NaN, not 0 (got %g)", e.v_max);
+  e = feed(late_fast, many_grains);
+  cr_assert(!js_jet_formed(&e), "a jet after the window is not an early jet");
+}
