@@ -16,6 +16,7 @@
 #include "db.h"
 #include "fit.h"
 #include "ledger.h"
+#include "replicates.h"
 #include "helpers.h"
 #include "study.h"
 
@@ -471,4 +472,68 @@ Test(runner, leases_of_other_hosts_expire_with_their_heartbeat) {
   cr_expect_eq(db_int(path, "SELECT count(*) FROM runs WHERE id = 'fresh' AND status = 'running'"), 1);
   cr_expect_eq(
       db_int(path, "SELECT count(*) FROM runs WHERE id IN ('stale', 'dead') AND status = 'interrupted'"), 2);
+}
+
+Test(runner, a_run_without_a_jet_is_flagged_shown_and_left_out_of_the_fit, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-nojet-XXXXXX", db[1100], out[1100], msg[16384], jetsweep[1024];
+  sweep_dirs(dir, db, out, jetsweep);
+  char *argv[] = {jetsweep, "run", "studies/test-nojet.study", "-j", "2", "--db", db, "--out", out, NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "a run without a jet is done, not failed: %s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 3, "%s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM results WHERE jet_formed = 1 AND v_jet_early > 0"), 2);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM results WHERE jet_formed = 0 AND v_jet_early IS NULL"), 1,
+               "no jet: flagged, and no V_jet (not 0)");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM fits WHERE kind = 'origin' AND n = 2"), 1,
+               "the fit uses the two runs with a jet");
+  cr_expect(strstr(msg, "1 done run formed no jet and is left out of the fit") != NULL, "no warning: %s",
+            msg);
+  /* the compression at press end and at release is stored for every process run */
+  cr_expect_eq(db_int(db,
+                      "SELECT count(*) FROM results WHERE press_overlap_mean > 0 AND press_overlap_max >= "
+                      "press_overlap_mean AND press_elastic_per_grain > 0 AND release_overlap_mean > 0 AND "
+                      "release_elastic_per_grain > 0 AND press_ball_load > 0"),
+               3);
+  char *res[] = {jetsweep, "results", "test-nojet", "--db", db, NULL};
+  cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "no jet") != NULL, "results must show the run without a jet: %s", msg);
+  char *fit[] = {jetsweep, "fit", "test-nojet", "--db", db, NULL};
+  cr_assert_eq(th_spawn(fit, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "left out of the fit") && strstr(msg, "95 % CI"), "%s", msg);
+}
+
+Test(runner, seeds_of_a_point_are_grouped_with_their_confidence_interval) {
+  cr_expect_float_eq(sw_ci95(1.0, 3), 4.302652729911275 / sqrt(3.0), 1e-9, "t(0.975, 2) = 4.3027");
+  cr_expect_float_eq(sw_ci95(2.0, 5), 2 * 2.776445105197793 / sqrt(5.0), 1e-9, "t(0.975, 4) = 2.7764");
+  cr_expect(isnan(sw_ci95(1.0, 1)), "one run has no interval");
+  char dir[] = "/tmp/jetsweep-groups-XXXXXX", path[1100];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  /* two points of three seeds each, one run of the second without a jet, one still pending */
+  const char *sql =
+      "INSERT INTO studies VALUES (1, 'g', 'g.study', 'g.scene', 0);"
+      "INSERT INTO runs(id, study_id, point, replicate, status) VALUES "
+      "('a1', 1, 'grain.density=500\ninit.seed=1', 0, 'done'), ('a2', 1, 'grain.density=500\ninit.seed=2', "
+      "0, "
+      "'done'), ('a3', 1, 'grain.density=500\ninit.seed=3', 0, 'done'), ('b1', 1, "
+      "'grain.density=900\ninit.seed=1', 0, 'done'), ('b2', 1, 'grain.density=900\ninit.seed=2', 0, 'done'), "
+      "('b3', 1, 'grain.density=900\ninit.seed=3', 0, 'pending');"
+      "INSERT INTO results(run_id, v_jet_early, omega_n, jet_formed) VALUES ('a1', 1.0, 10, 1), ('a2', 2.0, "
+      "10, "
+      "1), ('a3', 3.0, 10, 1), ('b1', 4.0, 7, 1), ('b2', NULL, 7, 0);";
+  cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  sw_point_group *g;
+  int n;
+  cr_assert_eq(sw_replicates_collect(db, "g", &g, &n, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(n, 2, "two points, the seeds grouped");
+  cr_expect_str_eq(g[0].point, "grain.density=500\n");
+  cr_expect(g[0].n_done == 3 && g[0].n_jet == 3 && g[0].n_pending == 0);
+  cr_expect_float_eq(g[0].v_mean, 2.0, 1e-12);
+  cr_expect_float_eq(g[0].v_sd, 1.0, 1e-12);
+  cr_expect_float_eq(g[0].v_ci95, sw_ci95(1.0, 3), 1e-12);
+  cr_expect(g[1].n_done == 2 && g[1].n_jet == 1 && g[1].n_pending == 1, "done %d jet %d pending %d",
+            g[1].n_done, g[1].n_jet, g[1].n_pending);
+  cr_expect_float_eq(g[1].v_mean, 4.0, 1e-12);
+  cr_expect(isnan(g[1].v_ci95), "one run with a jet: no interval");
+  sw_replicates_free(g, n);
+  sw_db_close(db);
 }
