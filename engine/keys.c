@@ -162,7 +162,7 @@ static const js_key KEYS[] = {
      "shortest settle"},
     {"settle.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.settle_max_time),
      "a settle still moving after this is an error (exit 3)"},
-    {"press.mode", NULL, JS_KEY_ENUM, "-", "contact", 0, 0, 0, 0, "contact|depth|force|overlap",
+    {"press.mode", NULL, JS_KEY_ENUM, "-", "overlap", 0, 0, 0, 0, "contact|depth|force|overlap",
      OFF(process.press_mode),
      "contact: press.beyond D past the first full contact (the ball touching grains at the wall); "
      "depth: ball bottom press.depth R_m + press.beyond D below the settled surface; "

@@ -236,7 +236,10 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
     ps->press_end = compression_now(sim, ball);
   }
-  if (done == JS_STAGE_HOLD) ps->hold_end_t = t, ps->hold_end_ke = ke;
+  if (done == JS_STAGE_HOLD) {
+    ps->hold_end_t = t, ps->hold_end_ke = ke;
+    ball->velocity[2] = 0.0; /* the overlap hold may have left it moving */
+  }
   ps->stage = next;
   ps->stage_start = t;
   r->stage_name = js_stage_name(next);

@@ -68,10 +68,11 @@ TestSuite(process, .timeout = 600);
 
 Test(process, stage_end_conditions) {
   char dir[64], msg[8192];
-  run(fresh_dir(dir), NULL, NULL, msg, sizeof msg);
+  run(fresh_dir(dir), "press.mode=contact", NULL, msg, sizeof msg);
   js_scene scene;
   js_error err = {0};
-  cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK);
+  const char *contact[] = {"press.mode=contact"};
+  cr_assert_eq(js_scene_open(&scene, SCENE, contact, 1, &err), JS_OK, "%s", err.msg);
   const js_process_config *pc = &scene.cfg.process;
   double D = scene.cfg.grain.diameter, dt = attr(dir, "dt");
   /* settle and hold: at rest (kinetic energy per grain below the threshold), not before min_time */
@@ -91,6 +92,24 @@ Test(process, stage_end_conditions) {
   /* jet: jet.time after release */
   cr_expect(fabs(attr(dir, "t_end") - attr(dir, "release_time") - pc->jet_time) <= dt);
   js_scene_free(&scene);
+}
+
+/* The overlap press stores a set compression, and the hold keeps it: with the ball fixed the pile
+ * creeps away from it and the stored load can relax to a fraction of a pile weight (README,
+ * "The press"). Every process run reports its compression at press end and at release. */
+Test(process, overlap_press_stores_and_keeps_the_set_compression) {
+  char dir[64], msg[8192];
+  run(fresh_dir(dir), "press.mode=overlap", "press.overlap=0.003", msg, sizeof msg);
+  double at_press = attr(dir, "press_end_overlap_mean"), at_release = attr(dir, "release_overlap_mean");
+  /* the press ends at the first check (every 10 steps) past the target */
+  cr_expect(at_press >= 0.003 && at_press < 0.003 * 1.05, "press ended at a mean overlap of %.5g D",
+            at_press);
+  cr_expect(fabs(at_release / 0.003 - 1) <= 0.05 + 1e-9,
+            "release at a mean overlap of %.5g D (0.003 +- 5 %%)", at_release);
+  cr_expect(attr(dir, "release_overlap_max") >= at_release && attr(dir, "release_elastic_per_grain") > 0);
+  cr_expect(attr(dir, "release_ball_load") > 1, "the ball must hold more than the pile's weight: %g W",
+            attr(dir, "release_ball_load"));
+  cr_expect(attr(dir, "hold_end_ke") < 1e-3, "the hold ends at rest");
 }
 
 Test(process, force_mode_ends_at_the_set_load) {
@@ -264,7 +283,7 @@ Test(process, quick_scene_forms_a_jet) {
   for (long i = 0; i < n; i++) most = fmax(most, grains[i]);
   cr_log_info("quick scene: early V_jet %.4g m/s at %.4g ms; up to %.0f grains in the jet", v,
               1e3 * attr(dir, "t_v_jet_early"), most);
-  cr_expect(v > 0.0, "no jet: V_jet = %g", v);
+  cr_expect(attr(dir, "jet_formed") == 1 && v > 0.0, "no jet: V_jet = %g", v);
   cr_expect(most >= 10, "no cluster above the initial surface (%.0f grains)", most);
   free(grains);
 }
