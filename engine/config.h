@@ -114,14 +114,15 @@ typedef struct {
   double settle_min_time; /* s */
   double settle_max_time; /* s, reaching it is an error */
   js_press_mode press_mode;
-  double press_speed;     /* m/s */
-  double press_gap;       /* ball bottom above the surface at the start, in grain diameters */
-  double press_depth;     /* depth mode: ball bottom below the settled surface, in ball radii, */
-  double press_beyond;    /* plus this many grain diameters */
-  double press_force;     /* force mode: ball load, in pile weights */
-  double press_overlap;   /* overlap mode: mean overlap of the grain contacts, in grain diameters */
-  double press_tolerance; /* overlap mode: the hold keeps the mean overlap within this fraction of it */
-  double press_max_time;  /* s, reaching it is an error */
+  double press_speed;         /* m/s */
+  double press_gap;           /* ball bottom above the surface at the start, in grain diameters */
+  double press_depth;         /* depth mode: ball bottom below the settled surface, in ball radii, */
+  double press_beyond;        /* plus this many grain diameters */
+  double press_force;         /* force mode: ball load, in pile weights */
+  double press_overlap;       /* overlap mode: mean overlap of the grain contacts, in grain diameters */
+  double press_tolerance;     /* overlap mode: the hold keeps the mean overlap within this fraction of it */
+  double press_overlap_limit; /* overlap mode: the press ends early when any overlap reaches this, in D */
+  double press_max_time;      /* s, reaching it is an error */
   js_fall_mode fall_mode;
   double fall_fraction; /* short: this fraction of sqrt(2H/g) */
   double jet_time;      /* s after release */

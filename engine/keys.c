@@ -184,6 +184,11 @@ static const js_key KEYS[] = {
     {"press.tolerance", NULL, JS_KEY_DOUBLE, "1", "0.05", 0, 1, 1, 1, NULL, OFF(process.press_tolerance),
      "overlap mode: the hold moves the ball (at most press.speed) to keep the mean overlap within this "
      "fraction of press.overlap, and ends only there"},
+    {"press.overlap_limit", NULL, JS_KEY_DOUBLE, "D", "0.04", 0, 0.5, 1, 0, NULL,
+     OFF(process.press_overlap_limit),
+     "overlap mode: the press also ends when any contact (walls too) overlaps by this many of its grain's "
+     "diameters: a grain caught in the ball-tube wedge; the hold then keeps the overlap reached "
+     "(press_end_reason = 2 in run.h5)"},
     {"press.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.press_max_time),
      "a press not ended after this is an error (exit 3)"},
     {"fall.mode", NULL, JS_KEY_ENUM, "-", "full", 0, 0, 0, 0, "full|short|skip", OFF(process.fall_mode),

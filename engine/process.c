@@ -175,8 +175,13 @@ static bool press_done(js_sim *sim) {
   double load = ball->force[2];
   if (isnan(ps->full_load_z) && load >= ps->pile_weight) ps->full_load_z = ball->origin[2];
   if (cfg->process.press_mode == JS_PRESS_FORCE) return load >= cfg->process.press_force * ps->pile_weight;
-  if (cfg->process.press_mode == JS_PRESS_OVERLAP)
-    return sim->step % CHECK_EVERY == 0 && mean_overlap(sim) >= cfg->process.press_overlap;
+  if (cfg->process.press_mode == JS_PRESS_OVERLAP) {
+    /* stats.max_overlap is delta / R of the grain: half of it is in its diameters */
+    if (0.5 * sim->stats.max_overlap >= cfg->process.press_overlap_limit)
+      return ps->press_end_reason = 2, true;
+    return sim->step % CHECK_EVERY == 0 && mean_overlap(sim) >= cfg->process.press_overlap &&
+           (ps->press_end_reason = 1, true);
+  }
   double beyond = cfg->process.press_beyond * cfg->grain.diameter;
   if (cfg->process.press_mode == JS_PRESS_DEPTH)
     return ball->origin[2] - ball->radius <= ps->z_surface - cfg->process.press_depth * ball->radius - beyond;
@@ -202,10 +207,12 @@ static bool press_done(js_sim *sim) {
  * within the tolerance. Called every CHECK_EVERY steps. */
 static bool hold_overlap(js_sim *sim) {
   const js_process_config *pc = &sim->cfg.process;
-  double error = 1.0 - mean_overlap(sim) / pc->press_overlap; /* > 0: too little */
+  double error = 1.0 - mean_overlap(sim) / sim->proc.hold_overlap; /* > 0: too little */
   double u = error / pc->press_tolerance;
+  bool blocked = 0.5 * sim->stats.max_overlap >= pc->press_overlap_limit && u > 0;
+  if (blocked) u = 0.0; /* never squeeze a caught grain further: keep what there is */
   find_wall(sim, "ball")->velocity[2] = -pc->press_speed * fmax(-1.0, fmin(1.0, u));
-  return fabs(error) <= pc->press_tolerance;
+  return fabs(error) <= pc->press_tolerance || blocked;
 }
 
 static double fall_duration(const js_config *cfg) {
@@ -235,6 +242,14 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   if (done == JS_STAGE_PRESS) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
     ps->press_end = compression_now(sim, ball);
+    if (ps->press_end_reason == 0) ps->press_end_reason = 1;
+    /* the hold keeps the target, or what the press reached when the limit stopped it */
+    ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
+    if (ps->press_end_reason == 2 && !r->opt->quiet)
+      fprintf(stderr,
+              "jetsim: warning: the press stopped at press.overlap_limit (a grain caught between ball and "
+              "tube) with a mean overlap of %.3g D, short of press.overlap = %.3g D\n",
+              ps->press_end.overlap_mean, sim->cfg.process.press_overlap);
   }
   if (done == JS_STAGE_HOLD) {
     ps->hold_end_t = t, ps->hold_end_ke = ke;
@@ -302,6 +317,7 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"press_end_overlap_max", ps->press_end.overlap_max},
            {"press_end_elastic_per_grain", ps->press_end.elastic_per_grain},
            {"press_end_ball_load", ps->press_end.ball_load},
+           {"press_end_reason", ps->press_end_reason},
            {"release_overlap_mean", ps->release.overlap_mean},
            {"release_overlap_max", ps->release.overlap_max},
            {"release_elastic_per_grain", ps->release.elastic_per_grain},

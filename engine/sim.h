@@ -45,6 +45,8 @@ typedef struct {
   double overlap_max_run, overlap_max_jet;
   double e_kin_peak, t_e_kin_peak;   /* J, s after release: the largest kinetic energy in the jet stage */
   js_compression press_end, release; /* the compression the pile stores at those two moments */
+  double press_end_reason;           /* what ended the press: 1 its mode's criterion, 2 press.overlap_limit */
+  double hold_overlap;               /* D, the mean overlap the hold keeps (overlap mode) */
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

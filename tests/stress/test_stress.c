@@ -9,7 +9,9 @@
  *   the release plus 1 % of the kinetic and elastic energy there (the release supplies
  *   nothing more; E_total holds kinetic, rotational, elastic and potential energy);
  * - grain count and mass conserved: 300 grains, ids 0..299 once each, radii unchanged;
- * - a jet was measured: a finite early V_jet > 0.
+ * - a jet formed (jet_formed = 1, a finite early V_jet > 0), followed for JET_TIME after the
+ *   release: the early V_jet counts only once the tip stands jet.clear = 3 D clear, which the
+ *   scene's own 0.5 ms does not always allow.
  * Cases the engine must refuse say so: cohesion beyond k_n/(4 pi R*) exits 2 at set-up; the
  * time step at 1/8 of the contact time either runs (and passes the above) or is stopped by a
  * guard with exit 3 and no complete run.h5, never a NaN written as a result.
@@ -38,13 +40,10 @@ typedef struct {
   char sets[3][64];
   int expect;
   double overlap_bound; /* of R */
-  bool no_jet;          /* nothing drives a jet: V_jet must stay below NO_JET_V instead of above 0 */
+  bool may_form_no_jet; /* beyond the paper's ranges: stability only, a missing jet is flagged, not failed */
 } stress_case;
 
-/* With H = 0 nothing falls: the release only takes the ball away, and the tip moves by the
- * pile's elastic relaxation alone. Two force summation orders gave 0 and 1.4 mm/s; a jet
- * driven by anything the release should not supply would show at 10 mm/s. */
-static const double NO_JET_V = 0.01; /* m/s */
+#define JET_TIME "jet.time=2e-3"
 
 /* The bound on the overlap: Hooke's k_n is chosen so that an impact at V overlaps by about
  * V sqrt(m_star / k_n) = 1.9 % of R (Table 2); the pressed packing holds several times that. 10 % of
@@ -52,21 +51,23 @@ static const double NO_JET_V = 0.01; /* m/s */
  * grains (k_n 3.3x smaller) and cohesion near the collapse (net stiffness 10 % of k_n) are
  * allowed 20 %. */
 static stress_case cases[] = {
-    {"stiff E=10GPa V=1", {"E=10e9", "V=1"}, MUST_RUN, 0.10, false},
-    {"soft E=5MPa", {"E=5e6"}, MUST_RUN, 0.20, false},
-    {"damped e=0.1", {"e=0.1"}, MUST_RUN, 0.10, false},
-    {"elastic e=0.99", {"e=0.99"}, MUST_RUN, 0.10, false},
-    {"light rho=500", {"rho=500"}, MUST_RUN, 0.10, false},
-    {"heavy rho=8500", {"rho=8500"}, MUST_RUN, 0.10, false},
-    {"cohesive 500kJ/m3", {"k_CED=500e3"}, MUST_RUN, 0.10, false},
-    {"cohesive 0.9 threshold", {"k_CED=792e3"}, MUST_RUN, 0.20, false},
-    {"cohesive beyond", {"k_CED=900e3"}, REFUSED, 0, false},
-    {"friction mu_s=0.9", {"mu_s=0.9"}, MUST_RUN, 0.10, false},
-    {"frictionless mu_s=0", {"mu_s=0"}, MUST_RUN, 0.10, false},
-    {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10, false},
-    {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10, false},
-    {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10, true},
-    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10, false},
+    {"stiff E=10GPa V=1", {"E=10e9", "V=1"}, MUST_RUN, 0.10},
+    {"soft E=5MPa", {"E=5e6"}, MUST_RUN, 0.20},
+    {"damped e=0.1", {"e=0.1"}, MUST_RUN, 0.10},
+    {"elastic e=0.99", {"e=0.99"}, MUST_RUN, 0.10},
+    {"light rho=500", {"rho=500"}, MUST_RUN, 0.10},
+    {"heavy rho=8500", {"rho=8500"}, MUST_RUN, 0.10},
+    {"cohesive 500kJ/m3", {"k_CED=500e3"}, MUST_RUN, 0.10},
+    /* cohesion at 0.9 of the collapse, beyond the paper's 500 kJ/m^3: the net contact stiffness is
+     * 10 % of k_n and the pile holds the stored compression back */
+    {"cohesive 0.9 threshold", {"k_CED=792e3"}, MUST_RUN, 0.20, true},
+    {"cohesive beyond", {"k_CED=900e3"}, REFUSED, 0},
+    {"friction mu_s=0.9", {"mu_s=0.9"}, MUST_RUN, 0.10},
+    {"frictionless mu_s=0", {"mu_s=0"}, MUST_RUN, 0.10},
+    {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10},
+    {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10},
+    {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10},
+    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10},
 };
 
 ParameterizedTestParameters(stress, hard_case) {
@@ -148,13 +149,16 @@ static void check_run(const stress_case *c, const char *path) {
                 slack);
   free(t), free(ek), free(er), free(eel), free(etot), free(w);
 
+  /* with the default overlap press the pile stores a compression, and H = 0 is the paper's
+   * unloading jet: every case must form one */
   double v_jet = attr(f, "v_jet_early"), t_v = attr(f, "t_v_jet_early");
-  if (c->no_jet)
-    cr_expect(isfinite(v_jet) && v_jet >= 0 && v_jet < NO_JET_V && isfinite(t_v),
-              "%s: a jet without a fall (V_jet %g m/s, bound %g)", c->name, v_jet, NO_JET_V);
+  if (c->may_form_no_jet && attr(f, "jet_formed") == 0)
+    cr_expect(isnan(v_jet) && isnan(t_v), "%s: no jet formed must leave V_jet NaN, not %g", c->name, v_jet);
   else
-    cr_expect(isfinite(v_jet) && v_jet > 0 && isfinite(t_v), "%s: no jet measured (V_jet %g)", c->name,
-              v_jet);
+    cr_expect(attr(f, "jet_formed") == 1 && isfinite(v_jet) && v_jet > 0 && isfinite(t_v),
+              "%s: no jet formed (V_jet %g, press ended by %s, mean overlap at release %.3g D)", c->name,
+              v_jet, attr(f, "press_end_reason") == 2 ? "press.overlap_limit" : "press.overlap",
+              attr(f, "release_overlap_mean"));
   H5Fclose(f);
   cr_log_info(
       "%-24s V_jet %.4f m/s at %.3f ms, max overlap %.4f R (jet stage %.4f R), energy gain %.2g of the "
@@ -166,9 +170,10 @@ ParameterizedTest(stress_case *c, stress, hard_case, .timeout = 900) {
   char dir[] = "/tmp/jetsim-stress-XXXXXX", out[128], msg[4096];
   cr_assert_not_null(mkdtemp(dir));
   snprintf(out, sizeof out, "%s/run", dir);
-  char *argv[16] = {(char *)th_jetsim(), "run", SCENE};
+  char *argv[24] = {(char *)th_jetsim(), "run", SCENE};
   int n = 3;
   for (int k = 0; k < 3 && c->sets[k][0]; k++) argv[n++] = "--set", argv[n++] = c->sets[k];
+  argv[n++] = "--set", argv[n++] = JET_TIME;
   argv[n++] = "--out", argv[n++] = out, argv[n++] = "--threads", argv[n++] = "1", argv[n++] = "--quiet";
   argv[n] = NULL;
   struct timespec t0, t1;
