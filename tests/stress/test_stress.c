@@ -51,23 +51,23 @@ typedef struct {
  * grains (k_n 3.3x smaller) and cohesion near the collapse (net stiffness 10 % of k_n) are
  * allowed 20 %. */
 static stress_case cases[] = {
-    {"stiff E=10GPa V=1", {"E=10e9", "V=1"}, MUST_RUN, 0.10},
-    {"soft E=5MPa", {"E=5e6"}, MUST_RUN, 0.20},
-    {"damped e=0.1", {"e=0.1"}, MUST_RUN, 0.10},
-    {"elastic e=0.99", {"e=0.99"}, MUST_RUN, 0.10},
-    {"light rho=500", {"rho=500"}, MUST_RUN, 0.10},
-    {"heavy rho=8500", {"rho=8500"}, MUST_RUN, 0.10},
-    {"cohesive 500kJ/m3", {"k_CED=500e3"}, MUST_RUN, 0.10},
+    {"stiff E=10GPa V=1", {"E=10e9", "V=1"}, MUST_RUN, 0.10, false},
+    {"soft E=5MPa", {"E=5e6"}, MUST_RUN, 0.20, false},
+    {"damped e=0.1", {"e=0.1"}, MUST_RUN, 0.10, false},
+    {"elastic e=0.99", {"e=0.99"}, MUST_RUN, 0.10, false},
+    {"light rho=500", {"rho=500"}, MUST_RUN, 0.10, false},
+    {"heavy rho=8500", {"rho=8500"}, MUST_RUN, 0.10, false},
+    {"cohesive 500kJ/m3", {"k_CED=500e3"}, MUST_RUN, 0.10, false},
     /* cohesion at 0.9 of the collapse, beyond the paper's 500 kJ/m^3: the net contact stiffness is
      * 10 % of k_n and the pile holds the stored compression back */
     {"cohesive 0.9 threshold", {"k_CED=792e3"}, MUST_RUN, 0.20, true},
-    {"cohesive beyond", {"k_CED=900e3"}, REFUSED, 0},
-    {"friction mu_s=0.9", {"mu_s=0.9"}, MUST_RUN, 0.10},
-    {"frictionless mu_s=0", {"mu_s=0"}, MUST_RUN, 0.10},
-    {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10},
-    {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10},
-    {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10},
-    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10},
+    {"cohesive beyond", {"k_CED=900e3"}, REFUSED, 0, false},
+    {"friction mu_s=0.9", {"mu_s=0.9"}, MUST_RUN, 0.10, false},
+    {"frictionless mu_s=0", {"mu_s=0"}, MUST_RUN, 0.10, false},
+    {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10, false},
+    {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10, false},
+    {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10, false},
+    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10, false},
 };
 
 ParameterizedTestParameters(stress, hard_case) {
