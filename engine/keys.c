@@ -178,13 +178,13 @@ static const js_key KEYS[] = {
      "contact and depth modes: grain diameters pressed further (stores the residual load, PHYSICS.md)"},
     {"press.force", NULL, JS_KEY_DOUBLE, "W", "2", 0, INF, 1, 1, NULL, OFF(process.press_force),
      "force mode: the ball load that ends the press, in pile weights"},
-    {"press.overlap", NULL, JS_KEY_DOUBLE, "D", "0.004", 0, 0.1, 1, 0, NULL, OFF(process.press_overlap),
+    {"press.overlap", NULL, JS_KEY_DOUBLE, "D", "0.003", 0, 0.1, 1, 0, NULL, OFF(process.press_overlap),
      "overlap mode: the mean normal overlap of the grain-grain contacts the press stores, in grain "
      "diameters"},
     {"press.tolerance", NULL, JS_KEY_DOUBLE, "1", "0.05", 0, 1, 1, 1, NULL, OFF(process.press_tolerance),
      "overlap mode: the hold moves the ball (at most press.speed) to keep the mean overlap within this "
      "fraction of press.overlap, and ends only there"},
-    {"press.overlap_limit", NULL, JS_KEY_DOUBLE, "D", "0.04", 0, 0.5, 1, 0, NULL,
+    {"press.overlap_limit", NULL, JS_KEY_DOUBLE, "D", "0.045", 0, 0.5, 1, 0, NULL,
      OFF(process.press_overlap_limit),
      "overlap mode: the press also ends when any contact (walls too) overlaps by this many of its grain's "
      "diameters: a grain caught in the ball-tube wedge; the hold then keeps the overlap reached "

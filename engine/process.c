@@ -202,17 +202,20 @@ static bool press_done(js_sim *sim) {
 }
 
 /* Overlap mode, the hold: the ball moves to keep the stored overlap at its target (the pile
- * creeps and would otherwise relax away from a fixed ball), at a speed proportional to the
- * relative error past the tolerance, at most press.speed. Returns whether the overlap is
+ * creeps and would otherwise relax away from a fixed ball). Within the tolerance the ball
+ * stands still, so that the pile can come to rest; outside it the ball moves at a speed
+ * proportional to the error, a quarter of press.speed at the band's edge, at most press.speed
+ * (a stiffer servo hunts: the pile's answer lags the ball). Returns whether the overlap is
  * within the tolerance. Called every CHECK_EVERY steps. */
 static bool hold_overlap(js_sim *sim) {
   const js_process_config *pc = &sim->cfg.process;
   double error = 1.0 - mean_overlap(sim) / sim->proc.hold_overlap; /* > 0: too little */
   double u = error / pc->press_tolerance;
+  bool inside = fabs(u) <= 1.0;
   bool blocked = 0.5 * sim->stats.max_overlap >= pc->press_overlap_limit && u > 0;
-  if (blocked) u = 0.0; /* never squeeze a caught grain further: keep what there is */
-  find_wall(sim, "ball")->velocity[2] = -pc->press_speed * fmax(-1.0, fmin(1.0, u));
-  return fabs(error) <= pc->press_tolerance || blocked;
+  if (inside || blocked) u = 0.0; /* never squeeze a caught grain further: keep what there is */
+  find_wall(sim, "ball")->velocity[2] = -pc->press_speed * fmax(-1.0, fmin(1.0, 0.25 * u));
+  return inside || blocked;
 }
 
 static double fall_duration(const js_config *cfg) {

@@ -9,9 +9,8 @@
  *   the release plus 1 % of the kinetic and elastic energy there (the release supplies
  *   nothing more; E_total holds kinetic, rotational, elastic and potential energy);
  * - grain count and mass conserved: 300 grains, ids 0..299 once each, radii unchanged;
- * - a jet formed (jet_formed = 1, a finite early V_jet > 0), followed for JET_TIME after the
- *   release: the early V_jet counts only once the tip stands jet.clear = 3 D clear, which the
- *   scene's own 0.5 ms does not always allow.
+ * - a jet formed (jet_formed = 1, a finite early V_jet > 0) within the scene's 2 ms: the early
+ *   V_jet counts only once the tip stands jet.clear = 3 D clear.
  * Cases the engine must refuse say so: cohesion beyond k_n/(4 pi R*) exits 2 at set-up; the
  * time step at 1/8 of the contact time either runs (and passes the above) or is stopped by a
  * guard with exit 3 and no complete run.h5, never a NaN written as a result.
@@ -43,7 +42,6 @@ typedef struct {
   bool may_form_no_jet; /* beyond the paper's ranges: stability only, a missing jet is flagged, not failed */
 } stress_case;
 
-#define JET_TIME "jet.time=2e-3"
 
 /* The bound on the overlap: Hooke's k_n is chosen so that an impact at V overlaps by about
  * V sqrt(m_star / k_n) = 1.9 % of R (Table 2); the pressed packing holds several times that. 10 % of
@@ -173,7 +171,6 @@ ParameterizedTest(stress_case *c, stress, hard_case, .timeout = 900) {
   char *argv[24] = {(char *)th_jetsim(), "run", SCENE};
   int n = 3;
   for (int k = 0; k < 3 && c->sets[k][0]; k++) argv[n++] = "--set", argv[n++] = c->sets[k];
-  argv[n++] = "--set", argv[n++] = JET_TIME;
   argv[n++] = "--out", argv[n++] = out, argv[n++] = "--threads", argv[n++] = "1", argv[n++] = "--quiet";
   argv[n] = NULL;
   struct timespec t0, t1;
