@@ -375,24 +375,28 @@ Test(runner, a_version_1_database_is_migrated) {
   js_error err = {0};
   /* make it a version 1 file: the runs table as it was, a run in it */
   cr_assert_eq(
-      sw_db_exec(db,
-                 "ALTER TABLE runs DROP COLUMN heartbeat; ALTER TABLE runs DROP COLUMN backend; "
-                 "ALTER TABLE runs DROP COLUMN slurm_job; ALTER TABLE runs DROP COLUMN slurm_task; "
-                 "ALTER TABLE results DROP COLUMN e_kin_peak; ALTER TABLE results DROP COLUMN t_e_kin_peak; "
-                 "DROP VIEW run_view; ALTER TABLE results DROP COLUMN jet_formed; "
-                 "ALTER TABLE results DROP COLUMN press_overlap_mean; ALTER TABLE results DROP COLUMN press_overlap_max; "
-                 "ALTER TABLE results DROP COLUMN press_elastic_per_grain; "
-                 "ALTER TABLE results DROP COLUMN press_ball_load; ALTER TABLE results DROP COLUMN release_overlap_mean; "
-                 "ALTER TABLE results DROP COLUMN release_overlap_max; "
-                 "ALTER TABLE results DROP COLUMN release_elastic_per_grain; "
-                 "ALTER TABLE results DROP COLUMN release_ball_load; "
-                 "CREATE VIEW run_view AS SELECT s.name AS study, r.id AS run, r.status, r.replicate, r.point, "
-                 "r.attempts, r.failure, x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, "
-                 "r.artifact FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = r.id; "
-                 "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
-                 "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('r', 1, '', 0, 'done'); "
-                 "PRAGMA user_version = 1;",
-                 &err),
+      sw_db_exec(
+          db,
+          "ALTER TABLE runs DROP COLUMN heartbeat; ALTER TABLE runs DROP COLUMN backend; "
+          "ALTER TABLE runs DROP COLUMN slurm_job; ALTER TABLE runs DROP COLUMN slurm_task; "
+          "ALTER TABLE results DROP COLUMN e_kin_peak; ALTER TABLE results DROP COLUMN t_e_kin_peak; "
+          "DROP VIEW run_view; ALTER TABLE results DROP COLUMN jet_formed; "
+          "ALTER TABLE results DROP COLUMN press_overlap_mean; ALTER TABLE results DROP COLUMN "
+          "press_overlap_max; "
+          "ALTER TABLE results DROP COLUMN press_elastic_per_grain; "
+          "ALTER TABLE results DROP COLUMN press_ball_load; ALTER TABLE results DROP COLUMN "
+          "release_overlap_mean; "
+          "ALTER TABLE results DROP COLUMN release_overlap_max; "
+          "ALTER TABLE results DROP COLUMN release_elastic_per_grain; "
+          "ALTER TABLE results DROP COLUMN release_ball_load; "
+          "CREATE VIEW run_view AS SELECT s.name AS study, r.id AS run, r.status, r.replicate, r.point, "
+          "r.attempts, r.failure, x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, "
+          "r.artifact FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = "
+          "r.id; "
+          "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
+          "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('r', 1, '', 0, 'done'); "
+          "PRAGMA user_version = 1;",
+          &err),
       JS_OK, "%s", err.msg);
   sw_db_close(db);
   cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);

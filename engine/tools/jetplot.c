@@ -1,6 +1,8 @@
 /* jetplot: pictures of a jet run, drawn by gnuplot (Debian's gnuplot-nox, pngcairo):
- *   DIR/plots/frame_NNN.png  side view (x, z) of the grains, coloured by speed, for every
- *                            snapshot after release (jet.snapshot_interval), like Fig. 2(a)
+ *   DIR/plots/frame_NNN.png  side view (x, z) of a slab through the axis (|y| < 2 D), each
+ *                            grain a disc of its size coloured by speed, the tube walls and
+ *                            the surface at release marked, for every snapshot after release
+ *                            (jet.snapshot_interval), like Fig. 2(a)
  *   DIR/plots/v_jet.png      V_jet(t) = L/t after release (Fig. 2d)
  *   DIR/plots/e_kin.png      E_k(t) after release (Fig. 2c)
  * Usage: jetplot DIR. gnuplot runs as a child process with a script file (no shell). */
@@ -39,7 +41,14 @@ static int run_gnuplot(const char *script) {
 }
 
 /* One frame: positions and speeds of a snapshot into a data file and a gnuplot command. */
-static int frame(FILE *gp, const char *dir, const char *plots, int k, double t_after, double tube_r) {
+typedef struct {
+  double tube_r;    /* m */
+  double z_surface; /* m, the jet tip at release: L's reference */
+  double slab;      /* m, grains with |y| below this are drawn */
+} frame_geometry;
+
+static int frame(FILE *gp, const char *dir, const char *plots, int k, double t_after,
+                 const frame_geometry *geo) {
   char path[4096];
   snprintf(path, sizeof path, "%s/snapshots/snap_%06d.h5", dir, k);
   js_error err;
@@ -47,26 +56,31 @@ static int frame(FILE *gp, const char *dir, const char *plots, int k, double t_a
   if (f < 0) return fail("%s: cannot open", path);
   long n = js_h5_rows(f, "position");
   double *x = malloc((size_t)(n + 1) * 3 * sizeof(double)), *v = malloc((size_t)(n + 1) * 3 * sizeof(double));
-  int ok = n > 0 && x && v && js_h5_read_doubles(f, "position", x, n, 3, &err) == JS_OK &&
-           js_h5_read_doubles(f, "velocity", v, n, 3, &err) == JS_OK;
+  double *r = malloc((size_t)(n + 1) * sizeof(double));
+  int ok = n > 0 && x && v && r && js_h5_read_doubles(f, "position", x, n, 3, &err) == JS_OK &&
+           js_h5_read_doubles(f, "velocity", v, n, 3, &err) == JS_OK &&
+           js_h5_read_doubles(f, "radius", r, n, 1, &err) == JS_OK;
   H5Fclose(f);
-  if (!ok) return free(x), free(v), fail("%s: no grains", path);
+  if (!ok) return free(x), free(v), free(r), fail("%s: no grains", path);
   char data[8192];
   snprintf(data, sizeof data, "%s/frame_%03d.dat", plots, k);
   FILE *d = fopen(data, "w");
-  if (!d) return free(x), free(v), fail("%s: cannot write", data);
-  for (long i = 0; i < n; i++) /* the side view: the slice |y| < 1 mm, in mm */
-    if (fabs(x[3 * i + 1]) < 1e-3)
-      fprintf(d, "%.6g %.6g %.6g\n", 1e3 * x[3 * i], 1e3 * x[3 * i + 2],
+  if (!d) return free(x), free(v), free(r), fail("%s: cannot write", data);
+  for (long i = 0; i < n; i++) /* the slab through the axis: x, z, radius in mm, speed */
+    if (fabs(x[3 * i + 1]) < geo->slab)
+      fprintf(d, "%.6g %.6g %.6g %.6g\n", 1e3 * x[3 * i], 1e3 * x[3 * i + 2], 1e3 * r[i],
               sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]));
   fclose(d);
-  free(x), free(v);
+  free(x), free(v), free(r);
+  double w = 1e3 * geo->tube_r, zs = 1e3 * geo->z_surface;
   fprintf(gp,
-          "set output '%s/frame_%03d.png'\nset title 't = %.2f ms after release'\n"
-          "unset arrow\nset arrow from %g, graph 0 to %g, graph 1 nohead lc rgb 'gray'\n"
-          "set arrow from %g, graph 0 to %g, graph 1 nohead lc rgb 'gray'\n"
-          "plot '%s' using 1:2:3 with points pt 7 ps 0.35 palette notitle\n",
-          plots, k, 1e3 * t_after, -1e3 * tube_r, -1e3 * tube_r, 1e3 * tube_r, 1e3 * tube_r, data);
+          "set output '%s/frame_%03d.png'\nset title 't = %.2f ms after release (slab |y| < %.2g mm)'\n"
+          "unset arrow\nset arrow from %g, graph 0 to %g, graph 1 nohead lw 2 lc rgb 'black'\n"
+          "set arrow from %g, graph 0 to %g, graph 1 nohead lw 2 lc rgb 'black'\n"
+          "set arrow from %g, %g to %g, %g nohead front dt 2 lw 2 lc rgb 'black'\n"
+          "set xrange [%g:%g]\n"
+          "plot '%s' using 1:2:3:4 with circles fs solid 0.9 noborder lc palette notitle\n",
+          plots, k, 1e3 * t_after, 1e3 * geo->slab, -w, -w, w, w, -w, zs, w, zs, -1.15 * w, 1.15 * w, data);
   return 0;
 }
 
@@ -84,7 +98,7 @@ int main(int argc, char **argv) {
   js_error err = {0};
   hid_t f = js_h5_open(path, &err);
   if (f < 0) return fail("%s: cannot open (a completed run?)", path);
-  double release = 0, tube_d = 0, snaps = 0;
+  double release = 0, tube_d = 0, snaps = 0, z_surface = 0, grain_d = 200e-6;
   long n_t, n_v, n_e;
   if (js_h5_get_attr_double(f, "release_time", &release, &err) != JS_OK) {
     H5Fclose(f);
@@ -92,7 +106,10 @@ int main(int argc, char **argv) {
   }
   hid_t keys = H5Gopen2(f, "keys", H5P_DEFAULT);
   js_h5_get_attr_double(keys, "tube.diameter", &tube_d, &err);
+  js_h5_get_attr_double(keys, "grain.diameter", &grain_d, &err);
   H5Gclose(keys);
+  js_h5_get_attr_double(f, "z_meniscus", &z_surface, &err);
+  frame_geometry geo = {0.5 * tube_d, z_surface, 2 * grain_d};
   long n_snap = 0;
   js_h5_get_attr_long(f, "n_snapshots", &n_snap, &err);
   (void)snaps;
@@ -122,7 +139,7 @@ int main(int argc, char **argv) {
           plots, path);
   fprintf(gp,
           "set terminal pngcairo size 500,900\nset size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'z (mm)'\n"
-          "set cblabel '|v| (m/s)'\nset palette rgbformulae 22,13,-31\nset cbrange [0:1.5]\n");
+          "set cblabel '|v| (m/s)'\nset palette rgbformulae 22,13,-31\nset cbrange [0:*]\n");
   /* the snapshot files' times: absolute; frames after release only */
   int frames = 0;
   for (long k = 0; k < n_snap; k++) {
@@ -134,7 +151,7 @@ int main(int argc, char **argv) {
     js_h5_get_attr_double(s, "time", &ts, &err);
     H5Fclose(s);
     if (ts + 1e-12 < release) continue;
-    if (frame(gp, dir, plots, (int)k, ts - release, 0.5 * tube_d) != 0) return fclose(gp), 4;
+    if (frame(gp, dir, plots, (int)k, ts - release, &geo) != 0) return fclose(gp), 4;
     frames++;
   }
   fclose(gp);

@@ -42,7 +42,6 @@ typedef struct {
   bool may_form_no_jet; /* beyond the paper's ranges: stability only, a missing jet is flagged, not failed */
 } stress_case;
 
-
 /* The bound on the overlap: Hooke's k_n is chosen so that an impact at V overlaps by about
  * V sqrt(m_star / k_n) = 1.9 % of R (Table 2); the pressed packing holds several times that. 10 % of
  * R, well inside the guard's 25 %, is where the soft-sphere picture is still sound. The soft
