@@ -4,8 +4,8 @@
 #include <gsl/gsl_errno.h>
 #include <omp.h>
 #include <signal.h>
-#include <stdbool.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +17,7 @@
 #include "run.h"
 #include "scene.h"
 #include "sim.h"
+#include "version.h"
 
 enum { MAX_SETS = 256 };
 
@@ -206,7 +207,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "--version")) {
-    puts("jetsim 0.1.0");
+    puts("jetsim " JS_VERSION);
     return 0;
   }
   if (!strcmp(cmd, "keys")) return cmd_keys();

@@ -9,8 +9,7 @@
 #include <unistd.h>
 
 #include "keys.h"
-
-#define JS_VERSION "0.1.0"
+#include "version.h"
 
 typedef struct {
   const char *name, *unit;

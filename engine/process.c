@@ -9,6 +9,7 @@
 
 #include "jet.h"
 #include "keys.h"
+#include "version.h"
 
 /* Stage end conditions on kinetic energy are checked every this many steps. */
 enum { CHECK_EVERY = 10 };
@@ -290,11 +291,15 @@ static unsigned long long fnv1a(const char *s) {
   return h;
 }
 
+/* The fingerprint: the preparation keys, the engine version and the size of the process state
+ * a checkpoint holds (a state from another version or layout is never reused). */
 static js_status cache_path(const js_config *cfg, char *path, size_t len, js_error *err) {
-  char *fp = js_config_text(cfg, JS_KEYS_PREPARATION);
-  if (!fp) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  char *keys = js_config_text(cfg, JS_KEYS_PREPARATION);
+  char *fp = keys ? malloc(strlen(keys) + 64) : NULL;
+  if (!fp) return free(keys), js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  sprintf(fp, "%sjetsim %s, process state %d\n", keys, JS_VERSION, (int)JS_PROCESS_STATE_DOUBLES);
   snprintf(path, len, "%s/prepared-%016llx.h5", cfg->process.cache_dir, fnv1a(fp));
-  free(fp);
+  free(keys), free(fp);
   return JS_OK;
 }
 

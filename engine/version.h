@@ -1,0 +1,6 @@
+#pragma once
+/* The engine's version: in run.h5 (jetsim_version), `jetsim --version`, and the fingerprint of
+ * a prepared state in process.cache_dir (a state written by another version is not reused).
+ * 0.2.0: the overlap press, the stored compression and the early-V_jet rule (the process
+ * state in checkpoints grew). */
+#define JS_VERSION "0.2.0"
