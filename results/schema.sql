@@ -59,6 +59,8 @@ CREATE TABLE fits (             -- V_jet = beta sqrt(k_n/m*) (+ intercept for 'l
   kind TEXT NOT NULL CHECK (kind IN ('origin', 'linear')),
   beta REAL, beta_se REAL, intercept REAL, intercept_se REAL, r2 REAL, n INTEGER,
   fitted REAL NOT NULL,
+  beta_ci95 REAL,               -- half-width of beta's 95 % confidence interval (Student's t, n - 1)
+  no_jet INTEGER,               -- done runs that formed no jet, left out of the fit
   PRIMARY KEY (study_id, kind)
 );
 
@@ -72,5 +74,6 @@ CREATE VIEW run_view AS
 
 -- one row per fit
 CREATE VIEW fit_view AS
-  SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, f.intercept_se, f.r2, f.n, f.fitted
+  SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, f.intercept_se, f.r2, f.n, f.fitted,
+         f.beta_ci95, f.no_jet
   FROM fits f JOIN studies s ON s.id = f.study_id;

@@ -54,7 +54,15 @@ static const char *const MIGRATIONS[SCHEMA_VERSION] = {
           "  SELECT s.name AS study, r.id AS run, r.status, r.replicate, r.point, r.attempts, r.failure,"
           "         x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, r.artifact,"
           "         x.jet_formed, x.release_overlap_mean, x.release_ball_load"
-          "  FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = r.id;",
+          "  FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = r.id;"
+          "ALTER TABLE fits ADD COLUMN beta_ci95 REAL;"
+          "ALTER TABLE fits ADD COLUMN no_jet INTEGER;"
+          "DROP VIEW fit_view;"
+          "CREATE VIEW fit_view AS"
+          "  SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, f.intercept_se, f.r2, f.n, "
+          "f.fitted,"
+          "         f.beta_ci95, f.no_jet"
+          "  FROM fits f JOIN studies s ON s.id = f.study_id;",
 };
 
 /* Brings the database from version v to SCHEMA_VERSION in one transaction. */

@@ -82,8 +82,8 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
   st = sw_db_begin(db, err);
   if (st != JS_OK) return st;
   const char *sql =
-      "INSERT OR REPLACE INTO fits(study_id, kind, beta, beta_se, intercept, intercept_se, r2, n, fitted) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)";
+      "INSERT OR REPLACE INTO fits(study_id, kind, beta, beta_se, intercept, intercept_se, r2, n, fitted, "
+      "beta_ci95, no_jet) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)";
   for (int k = 0; k < 2 && st == JS_OK; k++) {
     if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
       st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
@@ -97,6 +97,8 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
     sqlite3_bind_double(s, 7, k ? fit->r2_linear : fit->r2_origin);
     sqlite3_bind_int(s, 8, fit->n);
     sqlite3_bind_double(s, 9, (double)time(NULL));
+    if (!k) sqlite3_bind_double(s, 10, fit->beta_ci95);
+    sqlite3_bind_int(s, 11, fit->no_jet);
     if (sqlite3_step(s) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
     sqlite3_finalize(s);
   }

@@ -389,6 +389,9 @@ Test(runner, a_version_1_database_is_migrated) {
           "ALTER TABLE results DROP COLUMN release_overlap_max; "
           "ALTER TABLE results DROP COLUMN release_elastic_per_grain; "
           "ALTER TABLE results DROP COLUMN release_ball_load; "
+          "DROP VIEW fit_view; ALTER TABLE fits DROP COLUMN beta_ci95; ALTER TABLE fits DROP COLUMN no_jet; "
+          "CREATE VIEW fit_view AS SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, "
+          "f.intercept_se, f.r2, f.n, f.fitted FROM fits f JOIN studies s ON s.id = f.study_id; "
           "CREATE VIEW run_view AS SELECT s.name AS study, r.id AS run, r.status, r.replicate, r.point, "
           "r.attempts, r.failure, x.v_jet_early, x.t_v_jet_early, x.omega_n, x.kn, x.m_star, r.wall_s, "
           "r.artifact FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = "
@@ -408,6 +411,11 @@ Test(runner, a_version_1_database_is_migrated) {
   cr_expect_eq(db_int(path, "SELECT count(*) FROM run_view WHERE run = 'r' AND jet_formed IS NULL AND "
                             "release_ball_load IS NULL"),
                1, "version 4: the view shows whether a jet formed and the stored compression");
+  sqlite3 *check;
+  cr_assert_eq(sqlite3_open(path, &check), SQLITE_OK);
+  cr_expect_eq(sqlite3_exec(check, "SELECT beta_ci95, no_jet FROM fit_view", NULL, NULL, NULL), SQLITE_OK,
+               "version 4: fit_view has beta's interval and the runs without a jet");
+  sqlite3_close(check);
 }
 
 /* The mean V_jet of the study's done runs whose point has all the given "key=value" lines. */
@@ -500,8 +508,9 @@ Test(runner, a_run_without_a_jet_is_flagged_shown_and_left_out_of_the_fit, .time
   cr_expect_eq(db_int(db, "SELECT count(*) FROM results WHERE jet_formed = 1 AND v_jet_early > 0"), 2);
   cr_expect_eq(db_int(db, "SELECT count(*) FROM results WHERE jet_formed = 0 AND v_jet_early IS NULL"), 1,
                "no jet: flagged, and no V_jet (not 0)");
-  cr_expect_eq(db_int(db, "SELECT count(*) FROM fits WHERE kind = 'origin' AND n = 2"), 1,
-               "the fit uses the two runs with a jet");
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM fits WHERE kind = 'origin' AND n = 2 AND no_jet = 1 AND "
+                          "beta_ci95 > 0"),
+               1, "the fit uses the two runs with a jet, and stores beta's interval and the run left out");
   cr_expect(strstr(msg, "1 done run formed no jet and is left out of the fit") != NULL, "no warning: %s",
             msg);
   /* the compression at press end and at release is stored for every process run */
