@@ -61,19 +61,27 @@ static void set_gravity(js_sim *sim, double g) {
   rebase_energy(sim, before);
 }
 
-/* Mean normal overlap of the grain-grain contacts, in grain diameters (0 without contacts). */
-static double mean_overlap(const js_sim *sim) {
+/* Mean and largest normal overlap of the grain-grain contacts, in grain diameters (0 without
+ * contacts). */
+static void grain_overlaps(const js_sim *sim, double *mean, double *max) {
   const js_particles *p = &sim->p;
-  double sum = 0;
+  double sum = 0, top = 0;
   long n = 0;
   for (int i = 0; i < p->n; i++)
     for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
       int j = sim->nb.partner[k];
       double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
       double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
-      if (delta > 0) sum += delta, n++;
+      if (delta > 0) sum += delta, top = fmax(top, delta), n++;
     }
-  return n ? sum / n / sim->cfg.grain.diameter : 0.0;
+  *mean = n ? sum / n / sim->cfg.grain.diameter : 0.0;
+  *max = top / sim->cfg.grain.diameter;
+}
+
+static double mean_overlap(const js_sim *sim) {
+  double mean, max;
+  grain_overlaps(sim, &mean, &max);
+  return mean;
 }
 
 /* The compression the pile stores now: overlaps of the grain-grain contacts in grain
@@ -81,17 +89,8 @@ static double mean_overlap(const js_sim *sim) {
 static js_compression compression_now(const js_sim *sim, const js_wall *ball) {
   const js_particles *p = &sim->p;
   const js_process_state *ps = &sim->proc;
-  double sum = 0, top = 0, D = sim->cfg.grain.diameter;
-  long n = 0;
-  for (int i = 0; i < p->n; i++)
-    for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
-      int j = sim->nb.partner[k];
-      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
-      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
-      if (delta <= 0) continue;
-      sum += delta / D, top = fmax(top, delta / D), n++;
-    }
-  js_compression c = {.overlap_mean = n ? sum / n : 0.0, .overlap_max = top};
+  js_compression c;
+  grain_overlaps(sim, &c.overlap_mean, &c.overlap_max);
   c.elastic_per_grain = js_sim_energy(sim).elastic / (p->n > 0 ? p->n : 1);
   c.ball_load = ball && ps->pile_weight > 0 ? ball->force[2] / ps->pile_weight : 0.0;
   return c;

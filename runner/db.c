@@ -20,6 +20,11 @@ js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   return JS_OK;
 }
 
+js_status sw_db_prepare(sqlite3 *db, const char *sql, sqlite3_stmt **s, js_error *err) {
+  if (sqlite3_prepare_v2(db, sql, -1, s, NULL) == SQLITE_OK) return JS_OK;
+  return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+}
+
 static int user_version(sqlite3 *db) {
   sqlite3_stmt *s;
   int v = -1;

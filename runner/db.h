@@ -15,6 +15,10 @@ void sw_db_close(sqlite3 *db);
 /* Runs SQL without results; err names the statement's failure. */
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err);
 
+/* Prepares one statement into *s (the caller finalizes it, also after a failure: *s is then
+ * NULL); a failure is an I/O error naming SQLite's message. */
+js_status sw_db_prepare(sqlite3 *db, const char *sql, sqlite3_stmt **s, js_error *err);
+
 /* Every write is one of these transactions: BEGIN IMMEDIATE takes the write lock first, so
  * that a second runner waits in the busy handler (an autocommit read-then-write in WAL mode
  * can fail at once with SQLITE_BUSY when another connection committed in between).

@@ -33,12 +33,11 @@ js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, j
 
 js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err) {
   sqlite3_stmt *s;
-  if (sqlite3_prepare_v2(
-          db,
-          "SELECT x.omega_n, x.v_jet_early FROM runs r JOIN results x ON x.run_id = r.id "
-          "WHERE r.study_id = ?1 AND r.status = 'done' AND x.v_jet_early IS NOT NULL ORDER BY r.id",
-          -1, &s, NULL) != SQLITE_OK)
-    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  if (sw_db_prepare(db,
+                    "SELECT x.omega_n, x.v_jet_early FROM runs r JOIN results x ON x.run_id = r.id "
+                    "WHERE r.study_id = ?1 AND r.status = 'done' AND x.v_jet_early IS NOT NULL ORDER BY r.id",
+                    &s, err) != JS_OK)
+    return sqlite3_finalize(s), JS_ERR_IO;
   sqlite3_bind_int64(s, 1, study_id);
   int n = 0, cap = 64, rc;
   double *x = malloc(cap * sizeof(double)), *y = malloc(cap * sizeof(double));

@@ -1,5 +1,7 @@
 #include "replicates.h"
 
+#include "db.h"
+
 #include <gsl/gsl_cdf.h>
 #include <math.h>
 #include <stdlib.h>
@@ -46,17 +48,15 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
                                 js_error *err) {
   *groups = NULL, *n = 0;
   sqlite3_stmt *s;
-  if (sqlite3_prepare_v2(
-          db,
-          "SELECT point, status, v_jet_early, jet_formed, omega_n FROM run_view WHERE study = ?1 "
-          "ORDER BY point, replicate",
-          -1, &s, NULL) != SQLITE_OK)
-    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  js_status st = sw_db_prepare(db,
+                               "SELECT point, status, v_jet_early, jet_formed, omega_n FROM run_view WHERE "
+                               "study = ?1 ORDER BY point, replicate",
+                               &s, err);
+  if (st != JS_OK) return sqlite3_finalize(s), st;
   sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   /* first pass: sums per group (v), second: the sd; the groups are few, a linear search does */
   int cap = 0, rc;
   double *sum2 = NULL;
-  js_status st = JS_OK;
   typedef struct {
     int g;
     double v;
