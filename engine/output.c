@@ -11,6 +11,22 @@
 #include "keys.h"
 #include "version.h"
 
+js_status js_make_dirs(const char *path, js_error *err) {
+  char buf[2 * JS_PATH_MAX];
+  if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
+    return js_error_set(err, JS_ERR_INPUT, "%s: path too long", path);
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+        return js_error_set(err, JS_ERR_IO, "%s: cannot create directory: %s", buf, strerror(errno));
+      *p = '/';
+    }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+    return js_error_set(err, JS_ERR_IO, "%s: cannot create directory: %s", buf, strerror(errno));
+  return JS_OK;
+}
+
 typedef struct {
   const char *name, *unit;
   double value;

@@ -14,6 +14,9 @@
 #include "sim.h"
 
 /* The grain state in id order: positions, velocities, angular velocities, radii, ids. */
+/* Creates path and its parents (as mkdir -p). */
+js_status js_make_dirs(const char *path, js_error *err);
+
 js_status js_output_state(hid_t loc, const js_sim *sim, js_error *err);
 
 /* Writes snapshot number index at the current time and rewrites run.xdmf for snapshots

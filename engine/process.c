@@ -9,6 +9,7 @@
 
 #include "jet.h"
 #include "keys.h"
+#include "output.h"
 #include "version.h"
 
 /* Stage end conditions on kinetic energy are checked every this many steps. */
@@ -386,6 +387,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
       if (sim->step % CHECK_EVERY == 0 && kept && t_stage >= pc->settle_min_time &&
           kinetic_per_grain(sim) < pc->settle_ke * m_g_d) {
         st = next_stage(&r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
+        if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0]) st = js_make_dirs(pc->cache_dir, err);
         if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0])
           st = js_checkpoint_write_path(cache, sim, r.all, 1, r.progress, err);
         continue;

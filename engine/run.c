@@ -39,10 +39,8 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   r->all[0] = &r->main, r->all[1] = &r->jet;
   r->progress = calloc(1, sizeof *r->progress); /* 32 KiB: not on the stack */
   if (!r->progress) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
-  if (mkdir(opt->out_dir, 0777) != 0 && errno != EEXIST)
-    return js_error_set(err, JS_ERR_IO, "%s: cannot create output directory: %s", opt->out_dir,
-                        strerror(errno));
-  js_status st;
+  js_status st = js_make_dirs(opt->out_dir, err);
+  if (st != JS_OK) return st;
   if (opt->resume || from) {
     char path[2 * JS_PATH_MAX];
     st = from ? (snprintf(path, sizeof path, "%s", from), JS_OK)

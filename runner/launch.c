@@ -1,6 +1,5 @@
 #include "launch.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -11,29 +10,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-js_status sw_make_dirs(const char *path, js_error *err) {
-  char buf[2048];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *p = buf + 1; *p; p++)
-    if (*p == '/') {
-      *p = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-        return js_error_set(err, JS_ERR_IO, "%s: %s", buf, strerror(errno));
-      *p = '/';
-    }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-    return js_error_set(err, JS_ERR_IO, "%s: %s", buf, strerror(errno));
-  return JS_OK;
-}
+#include "checkpoint.h"
 
-static bool has_checkpoint(const char *dir) {
-  DIR *d = opendir(dir);
-  if (!d) return false;
-  struct dirent *e;
-  bool found = false;
-  while (!found && (e = readdir(d))) found = !strncmp(e->d_name, "checkpoint_", 11);
-  closedir(d);
-  return found;
+bool sw_has_checkpoint(const char *dir) {
+  char path[2 * JS_PATH_MAX];
+  js_error ignored;
+  return js_checkpoint_newest(dir, path, sizeof path, &ignored) == JS_OK;
 }
 
 int sw_engine_args(const char *jetsim, const char *scene, const char *point, int threads, char **argv,
@@ -61,7 +43,7 @@ int sw_engine_args(const char *jetsim, const char *scene, const char *point, int
 }
 
 _Noreturn void sw_engine_exec(char **argv, int n, const char *dir) {
-  argv[n++] = has_checkpoint(dir) ? "--resume" : "--out";
+  argv[n++] = sw_has_checkpoint(dir) ? "--resume" : "--out";
   argv[n++] = (char *)dir;
   argv[n] = NULL;
   char log[2100];

@@ -4,12 +4,17 @@
  * --quiet, then --out DIR for a fresh run or --resume DIR when a checkpoint is there), its log
  * (DIR/engine.log, stdout and stderr). Always an argv for execv, never a shell string. */
 
+#include <stdbool.h>
+
 #include "error.h"
+#include "output.h" /* js_make_dirs */
 
 enum { SW_MAX_ARGS = 512 };
 
-/* Creates path and its parents. */
-js_status sw_make_dirs(const char *path, js_error *err);
+/* Whether dir holds a checkpoint the engine can resume from: a complete, readable
+ * checkpoint_*.h5 (a checkpoint_*.h5.tmp left by a kill, or a damaged file, is not one: the run
+ * then starts afresh instead of failing on every retry). */
+bool sw_has_checkpoint(const char *dir);
 
 /* Fills argv[0..] with the engine's arguments up to (not including) --out/--resume; returns
  * their count. The --set values point into *storage (malloc'd; the caller frees it). */

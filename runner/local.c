@@ -33,7 +33,7 @@ typedef struct {
 } local_pool;
 
 static js_status launch(const sw_sweep *s, const char *point, job *j, js_error *err) {
-  js_status st = sw_make_dirs(j->dir, err);
+  js_status st = js_make_dirs(j->dir, err);
   if (st != JS_OK) return st;
   char *argv[SW_MAX_ARGS], *storage;
   int n = sw_engine_args(s->opt->jetsim, s->study->scene, point, s->opt->threads, argv, &storage);

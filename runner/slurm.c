@@ -186,7 +186,7 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
                         bool *later, js_error *err) {
   char dir[PATH_MAX], slurm_dir[1280], manifest[PATH_MAX], script[PATH_MAX];
   snprintf(slurm_dir, sizeof slurm_dir, "%s/%s/slurm", b->out, s->study->name);
-  js_status st = sw_make_dirs(slurm_dir, err);
+  js_status st = js_make_dirs(slurm_dir, err);
   snprintf(script, sizeof script, "%s/task.sh", slurm_dir);
   if (st == JS_OK) st = write_file_atomic(script, TASK_SCRIPT, err);
   size_t cap = (size_t)n * (PATH_MAX + 1) + 1, used = 0;
@@ -194,7 +194,7 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
   lines[0] = '\0';
   for (int k = 0; st == JS_OK && k < n; k++) {
     snprintf(dir, sizeof dir, "%s/%s/%s", b->out, s->study->name, ids[k]);
-    st = sw_make_dirs(dir, err);
+    st = js_make_dirs(dir, err);
     if (st == JS_OK) st = write_argv(b, s, points[k], dir, err);
     if (st == JS_OK) st = set_artifact(s->db, ids[k], dir, err);
     used += (size_t)snprintf(lines + used, cap - used, "%s\n", dir);
@@ -434,7 +434,7 @@ js_status sw_slurm_backend(sw_backend *b, const sw_sweep *s, js_error *err) {
   slurm_backend *sb = calloc(1, sizeof *sb);
   if (!sb) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
   char out[PATH_MAX];
-  js_status st = sw_make_dirs(s->opt->out_root, err);
+  js_status st = js_make_dirs(s->opt->out_root, err);
   if (st == JS_OK) st = absolute(s->opt->out_root, out, "--out", err);
   if (st == JS_OK && strlen(out) >= sizeof sb->out)
     st = js_error_set(err, JS_ERR_INPUT, "--out %s: the path is too long for Slurm runs", out);

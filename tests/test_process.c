@@ -227,9 +227,10 @@ Test(process, kill_in_each_stage_and_resume_is_bit_identical) {
 }
 
 Test(process, prepared_state_from_the_cache_gives_the_same_jet) {
-  char cache[64], one[64], two[64], msg[8192], set[128];
+  char cache[64], one[64], two[64], msg[8192], set[160];
   fresh_dir(cache);
-  snprintf(set, sizeof set, "process.cache_dir=%s", cache);
+  /* a directory that does not exist yet: the first run creates it */
+  snprintf(set, sizeof set, "process.cache_dir=%s/prepared/states", cache);
   run(fresh_dir(one), set, NULL, msg, sizeof msg);
   char *argv[] = {(char *)th_jetsim(), "run", (char *)SCENE, "--out", fresh_dir(two), "--set", set, NULL};
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);

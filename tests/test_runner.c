@@ -15,8 +15,10 @@
 
 #include "db.h"
 #include "fit.h"
+#include "launch.h"
 #include "ledger.h"
 #include "replicates.h"
+#include "h5io.h"
 #include "helpers.h"
 #include "study.h"
 
@@ -562,4 +564,24 @@ Test(runner, seeds_of_a_point_are_grouped_with_their_confidence_interval) {
   cr_expect(isnan(g[1].v_ci95), "one run with a jet: no interval");
   sw_replicates_free(g, n);
   sw_db_close(db);
+}
+
+/* A kill during a checkpoint's write leaves checkpoint_*.h5.tmp: that is no checkpoint to resume
+ * from (the engine would fail on every retry), nor is a damaged .h5; the run starts afresh. */
+Test(runner, a_stale_or_damaged_checkpoint_is_not_resumed) {
+  char dir[] = "/tmp/jetsweep-stale-XXXXXX", path[1100];
+  cr_assert_not_null(mkdtemp(dir));
+  js_h5_quiet(); /* the damaged file's HDF5 error stack is expected */
+  cr_expect(!sw_has_checkpoint(dir), "an empty directory");
+  snprintf(path, sizeof path, "%s/checkpoint_000000001000.h5.tmp", dir);
+  FILE *f = fopen(path, "w");
+  cr_assert_not_null(f);
+  fclose(f);
+  cr_expect(!sw_has_checkpoint(dir), "an empty .tmp left by a kill is not a checkpoint");
+  snprintf(path, sizeof path, "%s/checkpoint_000000000500.h5", dir);
+  f = fopen(path, "w");
+  cr_assert_not_null(f);
+  fputs("not HDF5", f);
+  fclose(f);
+  cr_expect(!sw_has_checkpoint(dir), "a damaged checkpoint is not one either");
 }
