@@ -5,6 +5,7 @@
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_fit.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -18,6 +19,14 @@ static double r_squared(const double *y, int n, double ss_res) {
 js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, js_error *err) {
   fit->n = n;
   if (n < 2) return js_error_set(err, JS_ERR_INPUT, "a fit needs at least 2 done runs, have %d", n);
+  bool spread = false;
+  for (int i = 1; i < n; i++) spread |= x[i] != x[0];
+  if (!spread)
+    return js_error_set(
+        err, JS_ERR_INPUT,
+        "every run has the same sqrt(k_n/m*) = %g 1/s: nothing to fit (the study must sweep a "
+        "key that changes k_n or m*, or set [fit] beta = off)",
+        x[0]);
   double c1, cov11, sumsq;
   if (gsl_fit_mul(x, 1, y, 1, (size_t)n, &c1, &cov11, &sumsq) != 0)
     return js_error_set(err, JS_ERR_NUMERIC, "gsl_fit_mul failed");

@@ -98,7 +98,9 @@ typedef struct {
   double poll;
 } args;
 
-static int parse(int argc, char **argv, args *a, int need_study) {
+/* need_study: the first positional argument is the study; csv_file: --csv takes a FILE
+ * (export), else it is a flag (results). */
+static int parse_args(int argc, char **argv, args *a, int need_study, int csv_file) {
   *a = (args){.db = "results/results.db", .out = "results", .jobs = 1, .threads = 1, .retries = 2};
   for (int i = 0; i < argc; i++) {
     const char *s = argv[i];
@@ -110,9 +112,9 @@ static int parse(int argc, char **argv, args *a, int need_study) {
       a->out = argv[++i];
     else if (!strcmp(s, "--jetsim") && next)
       a->jetsim = argv[++i];
-    else if (!strcmp(s, "--csv") && next && argv[i + 1][0] != '-')
+    else if (!strcmp(s, "--csv") && csv_file && next) /* export --csv FILE */
       a->csv = 1, a->csv_file = argv[++i];
-    else if (!strcmp(s, "--csv"))
+    else if (!strcmp(s, "--csv") && !csv_file) /* results --csv: a flag, never a file */
       a->csv = 1;
     else if (!strcmp(s, "--plots") && next)
       a->plots = argv[++i];
@@ -158,6 +160,10 @@ static int parse(int argc, char **argv, args *a, int need_study) {
   }
   if (need_study && !a->study) return usage_error("missing STUDY", NULL);
   return 0;
+}
+
+static int parse(int argc, char **argv, args *a, int need_study) {
+  return parse_args(argc, argv, a, need_study, 0);
 }
 
 /* This executable's path (/proc/self/exe), or "" */
@@ -359,10 +365,20 @@ static int open_existing(args *a, sqlite3 **db, js_error *err) {
   return sw_db_open(db, a->db, err) == JS_OK;
 }
 
+/* The existing database and, when a->study is given, that study in it: an unknown study is
+ * an input error (exit 2), never an empty answer. */
+static int open_named(args *a, sqlite3 **db, js_error *err) {
+  if (!open_existing(a, db, err)) return 0;
+  if (!a->study || study_row(*db, a->study) >= 0) return 1;
+  js_error_set(err, JS_ERR_INPUT, "study '%s' is not in %s", a->study, a->db);
+  sw_db_close(*db);
+  return 0;
+}
+
 static int cmd_status(args *a) {
   sqlite3 *db;
   js_error err = {0};
-  if (!open_existing(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &err)) return fail(&err);
   sqlite3_stmt *s;
   sqlite3_prepare_v2(
       db,
@@ -385,7 +401,7 @@ static int cmd_status(args *a) {
 static int cmd_results(args *a) {
   sqlite3 *db;
   js_error err = {0};
-  if (!open_existing(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &err)) return fail(&err);
   if (a->csv) {
     sw_report_csv(db, a->study, stdout);
     sw_db_close(db);
@@ -433,7 +449,7 @@ static int cmd_export(args *a) {
   if (!a->csv_file) return usage_error("export needs --csv FILE", NULL);
   sqlite3 *db;
   js_error err = {0};
-  if (!open_existing(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &err)) return fail(&err);
   int rc = sw_report_export(db, a->study, a->csv_file, &err) == JS_OK ? 0 : fail(&err);
   sw_db_close(db);
   return rc;
@@ -442,7 +458,7 @@ static int cmd_export(args *a) {
 static int cmd_plot(args *a) {
   sqlite3 *db;
   js_error err = {0};
-  if (!open_existing(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &err)) return fail(&err);
   const char *dir = a->plots ? a->plots : "results/plots";
   int rc = sw_report_plot(db, a->study, dir, &err) == JS_OK ? 0 : fail(&err);
   if (rc == 0) printf("jetsweep: plots of %s in %s\n", a->study, dir);
@@ -453,13 +469,8 @@ static int cmd_plot(args *a) {
 static int cmd_fit(args *a) {
   sqlite3 *db;
   js_error err = {0};
-  if (!open_existing(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &err)) return fail(&err);
   long long sid = study_row(db, a->study);
-  if (sid < 0) {
-    js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", a->study, a->db);
-    sw_db_close(db);
-    return fail(&err);
-  }
   sw_fit f;
   int rc = sw_fit_study(db, sid, &f, &err) == JS_OK ? (print_fit(&f), 0) : fail(&err);
   sw_db_close(db);
@@ -537,7 +548,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "status")) return (rc = parse(argc - 2, argv + 2, &a, 0)) ? rc : cmd_status(&a);
   if (!strcmp(cmd, "results")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_results(&a);
   if (!strcmp(cmd, "fit")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_fit(&a);
-  if (!strcmp(cmd, "export")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_export(&a);
+  if (!strcmp(cmd, "export")) return (rc = parse_args(argc - 2, argv + 2, &a, 1, 1)) ? rc : cmd_export(&a);
   if (!strcmp(cmd, "plot")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plot(&a);
   return usage_error("unknown command", cmd);
 }

@@ -524,6 +524,17 @@ Test(runner, a_run_without_a_jet_is_flagged_shown_and_left_out_of_the_fit, .time
   char *res[] = {jetsweep, "results", "test-nojet", "--db", db, NULL};
   cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "no jet") != NULL, "results must show the run without a jet: %s", msg);
+  char *csv[] = {jetsweep, "results", "--csv", "test-nojet", "--db", db, NULL};
+  cr_assert_eq(th_spawn(csv, msg, sizeof msg), 0, "--csv before the study is a flag, not a file: %s", msg);
+  cr_expect(!strncmp(msg, "run,status,overrides,", 21), "results --csv STUDY prints CSV: %s", msg);
+  /* an unknown study is an input error, not an empty answer */
+  static const char *cmds[] = {"results", "status", "export", "plot", "fit"};
+  for (int k = 0; k < 5; k++) {
+    char *unknown[] = {jetsweep, (char *)cmds[k], "no-such-study", "--db", db, "--csv", "/dev/null", NULL};
+    if (strcmp(cmds[k], "export") != 0) unknown[5] = NULL;
+    cr_expect_eq(th_spawn(unknown, msg, sizeof msg), 2, "%s of an unknown study: %s", cmds[k], msg);
+    cr_expect(strstr(msg, "'no-such-study' is not in") != NULL, "%s", msg);
+  }
   char *fit[] = {jetsweep, "fit", "test-nojet", "--db", db, NULL};
   cr_assert_eq(th_spawn(fit, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "left out of the fit") && strstr(msg, "95 % CI"), "%s", msg);
@@ -533,6 +544,11 @@ Test(runner, seeds_of_a_point_are_grouped_with_their_confidence_interval) {
   cr_expect_float_eq(sw_ci95(1.0, 3), 4.302652729911275 / sqrt(3.0), 1e-9, "t(0.975, 2) = 4.3027");
   cr_expect_float_eq(sw_ci95(2.0, 5), 2 * 2.776445105197793 / sqrt(5.0), 1e-9, "t(0.975, 4) = 2.7764");
   cr_expect(isnan(sw_ci95(1.0, 1)), "one run has no interval");
+  double same_x[3] = {5, 5, 5}, y[3] = {1, 2, 3};
+  sw_fit fit;
+  js_error fit_err = {0};
+  cr_expect_eq(sw_fit_compute(same_x, y, 3, &fit, &fit_err), JS_ERR_INPUT,
+               "one sqrt(k_n/m*) for every run: no fit, not NaN");
   char dir[] = "/tmp/jetsweep-groups-XXXXXX", path[1100];
   sqlite3 *db = fresh_db(dir, path);
   js_error err = {0};
