@@ -247,7 +247,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
     ps->press_end = compression_now(sim, ball);
     if (ps->press_end_reason == 0) ps->press_end_reason = 1;
-    /* the hold keeps the target, or what the press reached when the limit stopped it */
+    /* the hold keeps the target (the press reached it); after the limit the ball stays */
     ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
     if (ps->press_end_reason == 2 && !r->opt->quiet)
       fprintf(stderr,
@@ -382,7 +382,10 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     double t_stage = js_sim_time(sim) - ps->stage_start;
     if (stage == JS_STAGE_SETTLE || stage == JS_STAGE_HOLD) {
       bool kept = true; /* the stored overlap, in overlap mode */
-      if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && sim->step % CHECK_EVERY == 0)
+      /* a press ended by the overlap limit has a grain caught at the ball: moving the ball would
+       * free and catch it again, so the ball stays (and the pile keeps what it has) */
+      if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && ps->press_end_reason == 1 &&
+          sim->step % CHECK_EVERY == 0)
         kept = hold_overlap(sim);
       if (sim->step % CHECK_EVERY == 0 && kept && t_stage >= pc->settle_min_time &&
           kinetic_per_grain(sim) < pc->settle_ke * m_g_d) {
