@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# make demo: the quick study (three densities on the quick scene, the paper's whole process
-# each) through jetsweep: results, the beta fit, and pictures of one jet.
+# make demo: the quick study (three densities, three seeds each, on the quick scene, the paper's
+# whole process each) through jetsweep: results, the beta fit, and pictures of one of its jets.
 set -euo pipefail
 bin=${1:-bin}
 db=results/demo.db
@@ -16,8 +16,10 @@ echo "== jetsweep status"
 "$bin/jetsweep" status --db "$db"
 echo "== jetsweep plot quick (V_jet against rho, and against sqrt(k_n/m*) with beta)"
 "$bin/jetsweep" plot quick --db "$db" --plots results/demo-plots
-echo "== pictures of the rho = 2500 jet (jetsim run with snapshots, then jetplot)"
-out=results/demo
-rm -rf "$out"
-"$bin/jetsim" run studies/scenes/quick.scene --out "$out" --threads 2 --quiet --set jet.snapshot_interval=5e-4
-"$bin/jetplot" "$out"
+echo "== pictures of the rho = 2500, seed 1 jet (its snapshots, drawn by jetplot)"
+# the run directory is results/quick/<run id>; the id of that point comes from the database
+id=$("$bin/jetsweep" results quick --db "$db" --csv | awk -F, '$3 == "\"grain.density=2500 init.seed=1 jet.snapshot_interval=0.0005\"" { print $1 }')
+[ -n "$id" ] || { echo "demo: no run of rho = 2500, seed 1 in $db" >&2; exit 1; }
+rm -rf results/demo
+cp -r "results/quick/$id" results/demo
+"$bin/jetplot" results/demo
