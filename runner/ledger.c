@@ -12,10 +12,9 @@
 #include "h5io.h"
 
 /* which failure classes are tried again (up to --retries more attempts) */
+#define RETRYABLE_SQL "(failure IN ('crash', 'timeout', 'io', 'artifact') AND attempts <= ?2)"
 #define RUNNABLE_SQL                                                                                         \
-  "study_id = ?1 AND (status IN ('pending', 'interrupted') OR (status = 'failed' AND failure IN ('crash', "  \
-  "'timeout', "                                                                                              \
-  "'io', 'artifact') AND attempts <= ?2))"
+  "study_id = ?1 AND (status IN ('pending', 'interrupted') OR (status = 'failed' AND " RETRYABLE_SQL "))"
 
 double sw_now(void) {
   struct timespec ts;
@@ -351,4 +350,22 @@ int sw_ledger_runnable(sqlite3 *db, long long study_id, int retries) {
   }
   sqlite3_finalize(s);
   return n;
+}
+
+js_status sw_ledger_failed_for_good(sqlite3 *db, long long study_id, int retries, int *n, js_error *err) {
+  sqlite3_stmt *s;
+  *n = 0;
+  js_status st = sw_db_prepare(
+      db, "SELECT count(*) FROM runs WHERE study_id = ?1 AND status = 'failed' AND NOT " RETRYABLE_SQL, &s,
+      err);
+  if (st == JS_OK) {
+    sqlite3_bind_int64(s, 1, study_id);
+    sqlite3_bind_int(s, 2, retries);
+    if (sqlite3_step(s) == SQLITE_ROW)
+      *n = sqlite3_column_int(s, 0);
+    else
+      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  }
+  sqlite3_finalize(s);
+  return st;
 }

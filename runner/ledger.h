@@ -69,3 +69,7 @@ js_status sw_ledger_interrupt(sqlite3 *db, const char *id, bool not_an_attempt, 
 
 /* How many runs of the study are runnable. */
 int sw_ledger_runnable(sqlite3 *db, long long study_id, int retries);
+
+/* Into *n, the study's runs that failed for good: failed with a class that is not retried, or
+ * with no retries left (more than `retries` attempts). */
+js_status sw_ledger_failed_for_good(sqlite3 *db, long long study_id, int retries, int *n, js_error *err);

@@ -1,5 +1,5 @@
 /* jetsweep: the study runner's command line. Errors end as one line on stderr and exit 2
- * (bad input), 3 (runs failed), 4 (I/O, database). */
+ * (bad input), 3 (run/sync: a point of the study failed for good), 4 (I/O, database). */
 
 #include <errno.h>
 #include <gsl/gsl_errno.h>
@@ -70,7 +70,12 @@ static const char USAGE[] =
     "\n"
     "defaults: --db results/results.db, --out results, --jetsim = jetsim beside jetsweep,\n"
     "          --timeout 0 (none), --retries 2 (crash, timeout, io, artifact failures),\n"
-    "          --backend local\n";
+    "          --backend local\n"
+    "\n"
+    "exit status: 0 done (run, sync: every point of the study is done, or submitted with\n"
+    "          --detach, whatever attempts failed on the way and were retried); 2 bad input or\n"
+    "          an unknown study; 3 (run, sync) a point of the study has failed for good, also\n"
+    "          when nothing ran now; 4 I/O or database failure; 130 stopped by Ctrl-C/SIGTERM\n";
 
 static volatile sig_atomic_t stop_requested; /* set by on_signal only */
 
@@ -348,9 +353,16 @@ static int cmd_run(args *a) {
   if (a->detach && st == JS_OK)
     fprintf(stderr, "jetsweep: %s: submitted; `jetsweep sync %s` ingests what has ended\n", study.name,
             a->study);
-  if (rc == 0 && c.failed > 0) rc = 3;
-  fprintf(stderr, "jetsweep: %s: ran %d, done %d, failed %d, interrupted %d\n", study.name, c.ran, c.done,
-          c.failed, c.interrupted);
+  /* the exit status says how the study stands, not how this call's attempts went: 3 while a
+   * point has failed for good (also when nothing ran now), 0 when every point is done or
+   * still to come (detached), whatever attempts failed on the way */
+  int failed_for_good = 0;
+  if (rc == 0 && sw_ledger_failed_for_good(db, sid, a->retries, &failed_for_good, &err) != JS_OK)
+    rc = fail(&err);
+  if (rc == 0 && failed_for_good > 0) rc = 3;
+  fprintf(stderr, "jetsweep: %s: ran %d, done %d, failed %d, interrupted %d; %d point%s failed for good\n",
+          study.name, c.ran, c.done, c.failed, c.interrupted, failed_for_good,
+          failed_for_good == 1 ? "" : "s");
   sw_db_close(db);
   sw_points_free(pts, n);
   sw_study_free(&study);

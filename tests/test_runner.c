@@ -369,6 +369,27 @@ Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600
                           "error LIKE '%press.max_time%' AND exit_code = 3"),
                1, "the failure must be stored with its class and the engine's message");
   cr_expect_eq(db_int(db, "SELECT count(*) FROM results"), 1, "a failed run is never ingested");
+  /* nothing left to run, but the study still has a point failed for good: exit 3 again */
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 3, "a study with a point failed for good exits 3: %s", msg);
+  cr_expect(strstr(msg, "ran 0, done 0") && strstr(msg, "1 point failed for good"), "%s", msg);
+}
+
+/* The exit status of jetsweep run is how the study stands: an attempt that failed and was
+ * retried successfully does not make it 3. */
+Test(runner, a_point_done_after_a_failed_attempt_exits_0, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-once-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  char cwd[1024], fake[1100];
+  sweep_dirs(dir, db, out, jetsweep);
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  snprintf(fake, sizeof fake, "%s/tests/fake-engine.sh", cwd);
+  setenv("JETSIM_REAL", th_jetsim(), 1);
+  char *argv[] = {
+      jetsweep, "run", "studies/test-faults-once.study", "-j", "2", "--db", db, "--out", out, "--jetsim",
+      fake,     NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "every point done: exit 0: %s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 2, "%s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE attempts = 2"), 1, "the crash was retried");
+  cr_expect(strstr(msg, "failed 1") && strstr(msg, "0 points failed for good"), "%s", msg);
 }
 
 Test(runner, a_version_1_database_is_migrated) {
