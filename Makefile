@@ -26,6 +26,8 @@ help:
 	@echo "make test       install missing packages, build, run the unit tests, the"
 	@echo "                ASan+UBSan build of them, the LIGGGHTS cross-checks and the format check"
 	@echo "make demo       install missing packages, build, run studies/quick.study with jetsweep"
+	@echo "                (3 densities x 3 seeds, the beta fit, pictures of one jet; ~3 min)"
+	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
