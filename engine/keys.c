@@ -175,7 +175,7 @@ static const js_key KEYS[] = {
     {"press.depth", NULL, JS_KEY_DOUBLE, "R_m", "1", 0, INF, 0, 1, NULL, OFF(process.press_depth),
      "depth mode: ball bottom below the settled surface in ball radii (1: the lower hemisphere)"},
     {"press.beyond", NULL, JS_KEY_DOUBLE, "D", "0.25", -INF, INF, 1, 1, NULL, OFF(process.press_beyond),
-     "contact and depth modes: grain diameters pressed further (stores the residual load, PHYSICS.md)"},
+     "contact and depth modes: grain diameters pressed further (stores a residual load)"},
     {"press.force", NULL, JS_KEY_DOUBLE, "W", "2", 0, INF, 1, 1, NULL, OFF(process.press_force),
      "force mode: the ball load that ends the press, in pile weights"},
     {"press.overlap", NULL, JS_KEY_DOUBLE, "D", "0.003", 0, 0.1, 1, 0, NULL, OFF(process.press_overlap),
