@@ -279,8 +279,8 @@ static js_status print_points(sqlite3 *db, const char *study, js_error *err) {
     if (!isnan(g[k].v_ci95)) snprintf(ci, sizeof ci, "%.3g", g[k].v_ci95);
     if (!isnan(g[k].v_sd)) snprintf(rel, sizeof rel, "%.1f %%", 100 * g[k].v_sd / g[k].v_mean);
     if (!isnan(g[k].omega_n)) snprintf(om, sizeof om, "%.6g", g[k].omega_n);
-    printf("%5d %6d %7d %12s %12s %10s %14s  %s\n", g[k].n_done + g[k].n_pending, g[k].n_done,
-           g[k].n_done - g[k].n_jet, mean, ci, rel, om, line[0] ? line : "(no overrides)");
+    printf("%5d %6d %7d %12s %12s %10s %14s  %s\n", g[k].n_done + g[k].n_pending, g[k].n_done, g[k].n_no_jet,
+           mean, ci, rel, om, line[0] ? line : "(no overrides)");
   }
   sw_replicates_free(g, n);
   return JS_OK;

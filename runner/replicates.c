@@ -94,6 +94,7 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
     }
     pg->n_done++;
     if (sqlite3_column_type(s, 4) != SQLITE_NULL) pg->omega_n = sqlite3_column_double(s, 4);
+    if (sqlite3_column_type(s, 3) != SQLITE_NULL && sqlite3_column_int(s, 3) == 0) pg->n_no_jet++;
     if (sqlite3_column_type(s, 2) == SQLITE_NULL) continue; /* no jet formed, or not a process run */
     if (n_samples == cap_samples) {
       cap_samples = cap_samples ? 2 * cap_samples : 64;

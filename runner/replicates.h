@@ -12,6 +12,7 @@ typedef struct {
   char *point;    /* the overrides without init.seed, "key=value" lines (owned) */
   int n_done;     /* runs done */
   int n_jet;      /* ... of which formed a jet (their V_jet is in the mean) */
+  int n_no_jet;   /* ... of which formed no jet (jet_formed = 0) */
   int n_pending;  /* runs not done: pending, running, interrupted or failed */
   double v_mean;  /* m/s, mean early V_jet over n_jet runs; NaN when none */
   double v_sd;    /* m/s, sample standard deviation; NaN below 2 runs */

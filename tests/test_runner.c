@@ -595,8 +595,9 @@ Test(runner, seeds_of_a_point_are_grouped_with_their_confidence_interval) {
   cr_expect_float_eq(g[0].v_mean, 2.0, 1e-12);
   cr_expect_float_eq(g[0].v_sd, 1.0, 1e-12);
   cr_expect_float_eq(g[0].v_ci95, sw_ci95(1.0, 3), 1e-12);
-  cr_expect(g[1].n_done == 2 && g[1].n_jet == 1 && g[1].n_pending == 1, "done %d jet %d pending %d",
-            g[1].n_done, g[1].n_jet, g[1].n_pending);
+  cr_expect(g[1].n_done == 2 && g[1].n_jet == 1 && g[1].n_no_jet == 1 && g[1].n_pending == 1,
+            "done %d jet %d no jet %d pending %d", g[1].n_done, g[1].n_jet, g[1].n_no_jet, g[1].n_pending);
+  cr_expect_eq(g[0].n_no_jet, 0);
   cr_expect_float_eq(g[1].v_mean, 4.0, 1e-12);
   cr_expect(isnan(g[1].v_ci95), "one run with a jet: no interval");
   sw_replicates_free(g, n);
