@@ -72,20 +72,20 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
   free(x), free(y);
   /* runs that formed no jet have no V_jet: they are not in the fit, and the caller says so */
   fit->no_jet = 0;
-  if (st == JS_OK &&
-      sqlite3_prepare_v2(
-          db,
-          "SELECT count(*) FROM runs r JOIN results x ON x.run_id = r.id WHERE r.study_id = ?1 "
-          "AND r.status = 'done' AND x.jet_formed = 0",
-          -1, &s, NULL) == SQLITE_OK) {
+  s = NULL; /* finalized above */
+  if (st == JS_OK)
+    st = sw_db_prepare(db,
+                       "SELECT count(*) FROM runs r JOIN results x ON x.run_id = r.id WHERE r.study_id = ?1 "
+                       "AND r.status = 'done' AND x.jet_formed = 0",
+                       &s, err);
+  if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
     if (sqlite3_step(s) == SQLITE_ROW)
       fit->no_jet = sqlite3_column_int(s, 0);
     else
       st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
-    sqlite3_finalize(s);
-  } else if (st == JS_OK)
-    st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  }
+  sqlite3_finalize(s);
   if (st != JS_OK) return st;
   st = sw_db_begin(db, err);
   if (st != JS_OK) return st;
