@@ -7,7 +7,7 @@
 enum { JS_PATH_MAX = 1024, JS_SCENE_TEXT_MAX = 1 << 20 };
 
 typedef enum { JS_COHESION_SJKR2 = 0, JS_COHESION_SJKR = 1 } js_cohesion_model;
-typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1 } js_init_mode;
+typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1, JS_INIT_DEPOSIT = 2 } js_init_mode;
 typedef enum { JS_DAMPING_PREDICTED = 0, JS_DAMPING_HALF = 1 } js_damping_velocity;
 typedef enum {
   JS_PRESS_CONTACT = 0,
@@ -16,6 +16,7 @@ typedef enum {
   JS_PRESS_OVERLAP = 3
 } js_press_mode;
 typedef enum { JS_FALL_FULL = 0, JS_FALL_SHORT = 1, JS_FALL_SKIP = 2 } js_fall_mode;
+typedef enum { JS_FALL_END_REST = 0, JS_FALL_END_TIME = 1 } js_fall_end;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
 /* Material of one body; for walls a NaN field means "same as the grain" (resolved by
@@ -124,6 +125,7 @@ typedef struct {
   double press_overlap_limit; /* overlap mode: the press ends early when any overlap reaches this, in D */
   double press_max_time;      /* s, reaching it is an error */
   js_fall_mode fall_mode;
+  js_fall_end fall_end;
   double fall_fraction; /* short: this fraction of sqrt(2H/g) */
   double jet_time;      /* s after release */
   double jet_interval;  /* s between jet samples */

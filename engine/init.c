@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "deposit.h"
 #include "walls.h"
 
 static void resolve_path(const js_config *cfg, char *out, size_t len) {
@@ -151,7 +152,8 @@ js_status js_init_fill(const js_config *cfg, js_particles *p, js_error *err) {
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   if (!rng) return js_error_set(err, JS_ERR_NOMEM, "out of memory for the random generator");
   gsl_rng_set(rng, (unsigned long)cfg->init.seed);
-  js_status st = fill_lattice(cfg, p, rng, err);
+  js_status st =
+      cfg->init.mode == JS_INIT_DEPOSIT ? js_deposit_fill(cfg, p, rng, err) : fill_lattice(cfg, p, rng, err);
   if (st == JS_OK)
     for (int i = 0; i < p->n; i++) {
       for (int d = 0; d < 3; d++)

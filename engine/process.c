@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "jet.h"
@@ -152,13 +151,33 @@ static js_status jet_snapshot(js_runner *r, js_error *err) {
   return st;
 }
 
+/* The free surface on the axis: the top of the highest grain near it. */
+static double surface_on_axis(const js_sim *sim) {
+  const js_config *cfg = &sim->cfg;
+  return top_near_axis(sim, cfg->process.axis_radius * 0.5 * cfg->tube.diameter) + 0.5 * cfg->grain.diameter;
+}
+
+/* The packing fraction of the pile between 2 D above the tube's bottom and 2 D below the
+ * surface on the axis: the grain volume whose centres lie in that slab over the slab's volume
+ * (the slab holds many layers, so cutting grains at its faces averages out). NaN for a pile
+ * too low to have such a slab. */
+static double packing_fraction(const js_sim *sim) {
+  const js_config *cfg = &sim->cfg;
+  double D = cfg->grain.diameter, lo = cfg->tube.bottom_z + 2 * D, hi = surface_on_axis(sim) - 2 * D;
+  if (!(hi - lo > 2 * D)) return NAN;
+  double volume = 0, rt = 0.5 * cfg->tube.diameter;
+  for (int i = 0; i < sim->p.n; i++)
+    if (sim->p.x[i][2] >= lo && sim->p.x[i][2] < hi) volume += 4.0 / 3.0 * M_PI * pow(sim->p.radius[i], 3);
+  return volume / (M_PI * rt * rt * (hi - lo));
+}
+
 /* Starts the press: the ball above the settled surface, coming down. */
 static js_status start_press(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   const js_config *cfg = &sim->cfg;
   js_process_state *ps = &sim->proc;
   double D = cfg->grain.diameter;
-  ps->z_surface = top_near_axis(sim, cfg->process.axis_radius * 0.5 * cfg->tube.diameter) + 0.5 * D;
+  ps->z_surface = surface_on_axis(sim);
   ps->pile_weight = 0;
   for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * cfg->gravity;
   js_wall *ball = find_wall(sim, "ball");
@@ -231,6 +250,16 @@ static double mgd(const js_config *cfg) {
   return cfg->gravity * cfg->grain.diameter * 4.0 / 3.0 * M_PI * r * r * r * cfg->grain.density;
 }
 
+/* fall.end = rest: the pile is at rest in the falling frame by the settle's own measure (at
+ * least settle.min_time into the fall, kinetic energy per grain below settle.ke_per_grain x
+ * m g D). Without gravity and with the ball and tube falling with it, nothing changes after
+ * that, so the rest of the fall is skipped (the accuracy study prices it, doc/time-to-result.md). */
+static bool fall_at_rest(const js_sim *sim) {
+  const js_process_config *pc = &sim->cfg.process;
+  return sim->step % CHECK_EVERY == 0 && js_sim_time(sim) - sim->proc.stage_start >= pc->settle_min_time &&
+         kinetic_per_grain(sim) < pc->settle_ke * mgd(&sim->cfg);
+}
+
 /* Moves to the next stage at the current step; checkpoints the end of the last one. */
 static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
@@ -241,8 +270,13 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
             js_sim_time(sim), sim->step);
   js_stage done = (js_stage)ps->stage;
   double t = js_sim_time(sim), ke = kinetic_per_grain(sim) / mgd(&sim->cfg);
+  ps->stage_time[done] = t - ps->stage_start;
+  ps->stage_steps[done] = (double)lround(ps->stage_time[done] / sim->dt);
   js_wall *ball = find_wall(sim, "ball");
-  if (done == JS_STAGE_SETTLE) ps->settle_end_t = t, ps->settle_end_ke = ke;
+  if (done == JS_STAGE_SETTLE) {
+    ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = packing_fraction(sim);
+    if (!r->opt->quiet) fprintf(stderr, "jetsim: settled packing fraction %.4f\n", ps->settle_packing);
+  }
   if (done == JS_STAGE_PRESS) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
     ps->press_end = compression_now(sim, ball);
@@ -255,6 +289,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
               "tube) with a mean overlap of %.3g D, short of press.overlap = %.3g D\n",
               ps->press_end.overlap_mean, sim->cfg.process.press_overlap);
   }
+  if (done == JS_STAGE_FALL) ps->fall_end_ke = ke;
   if (done == JS_STAGE_HOLD) {
     ps->hold_end_t = t, ps->hold_end_ke = ke;
     ball->velocity[2] = 0.0; /* the overlap hold may have left it moving */
@@ -339,15 +374,45 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"press_full_contact_z", ps->full_contact_z},
            {"settle_end_t", ps->settle_end_t},
            {"settle_end_ke", ps->settle_end_ke},
+           {"settle_packing_fraction", ps->settle_packing},
            {"press_end_t", ps->press_end_t},
            {"press_end_z", ps->press_end_z},
            {"press_end_load", ps->press_end_load},
            {"hold_end_t", ps->hold_end_t},
-           {"hold_end_ke", ps->hold_end_ke}};
+           {"hold_end_ke", ps->hold_end_ke},
+           {"fall_end_ke", ps->fall_end_ke}};
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
     st = js_h5_attr_double(f, a[k].name, a[k].v, err);
+  for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
+    const char *stage = js_stage_name((js_stage)k);
+    const char *what[3] = {"time", "steps", "wall_s"};
+    const double v[3] = {ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k]};
+    for (int q = 0; st == JS_OK && q < 3; q++) {
+      char name[48];
+      snprintf(name, sizeof name, "cost_%s_%s", stage, what[q]);
+      st = js_h5_attr_double(f, name, v[q], err);
+    }
+  }
   return st;
+}
+
+/* The table a user reads at the end of a run: what each stage simulated and cost. */
+static void print_stage_costs(const js_sim *sim, bool cached) {
+  const js_process_state *ps = &sim->proc;
+  double wall = 0, steps = 0, time = 0;
+  for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
+    wall += ps->stage_wall[k], steps += ps->stage_steps[k], time += ps->stage_time[k];
+  fprintf(stderr,
+          "jetsim: stage    simulated     steps    wall     share   (dt = %.4g s for every stage: "
+          "numerics.dt_fraction of the stiffest contact's duration)\n",
+          sim->dt);
+  for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
+    fprintf(stderr, "jetsim: %-6s %8.3f ms %9.0f %7.1f s %6.1f %%%s\n", js_stage_name((js_stage)k),
+            1e3 * ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k],
+            wall > 0 ? 100.0 * ps->stage_wall[k] / wall : 0.0,
+            cached && k <= JS_STAGE_HOLD ? "  (prepared state from process.cache_dir)" : "");
+  fprintf(stderr, "jetsim: total  %8.3f ms %9.0f %7.1f s\n", 1e3 * time, steps, wall);
 }
 
 js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
@@ -372,13 +437,19 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     find_wall(sim, "ball")->active = false; /* the ball exists from the press on */
     ps->stage = JS_STAGE_SETTLE;
   }
+  if (st == JS_OK && cached) /* this run spent no wall time on the stages the cache spared */
+    for (int k = JS_STAGE_SETTLE; k <= JS_STAGE_HOLD; k++) ps->stage_wall[k] = 0.0;
   r.stage_name = js_stage_name((js_stage)ps->stage);
   const js_process_config *pc = &cfg->process;
+  double wall_mark = js_clock_s();
   double m_g_d = mgd(cfg);
   long every_jet = (long)fmax(1.0, round(pc->jet_interval / sim->dt));
   long every_jet_snap = pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / sim->dt)) : 0;
   while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r.interrupted) {
     js_stage stage = (js_stage)ps->stage;
+    double now = js_clock_s(); /* charged every step, so that a checkpoint holds it up to date */
+    ps->stage_wall[stage] += now - wall_mark;
+    wall_mark = now;
     double t_stage = js_sim_time(sim) - ps->stage_start;
     if (stage == JS_STAGE_SETTLE || stage == JS_STAGE_HOLD) {
       bool kept = true; /* the stored overlap, in overlap mode */
@@ -411,7 +482,8 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
                           "press not done within press.max_time = %g s (ball load %.3g pile weights)",
                           pc->press_max_time, find_wall(sim, "ball")->force[2] / ps->pile_weight);
     } else if (stage == JS_STAGE_FALL) {
-      if (t_stage >= fall_duration(cfg) - 0.5 * sim->dt) {
+      if (t_stage >= fall_duration(cfg) - 0.5 * sim->dt ||
+          (pc->fall_end == JS_FALL_END_REST && fall_at_rest(sim))) {
         st = next_stage(&r, JS_STAGE_JET, err);
         continue;
       }
@@ -432,11 +504,10 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->interrupted = r.interrupted;
   summary->v_jet_early = ps->early.v_max;
   summary->t_v_jet_early = ps->early.t_max;
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  summary->wall_s = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec - r.t0;
+  summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
   jet_summary js = {ps};
+  if (st == JS_OK && !r.interrupted && !opt->quiet) print_stage_costs(sim, cached);
   if (st == JS_OK && !r.interrupted) st = js_runner_finish(&r, write_summary, &js, err);
   js_runner_close(&r);
   return st;

@@ -10,7 +10,7 @@
 
 #include "process.h"
 
-static double now_s(void) {
+double js_clock_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
@@ -59,7 +59,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   r->every_sample = steps_per(out->series_interval, r->sim.dt);
   r->every_snap = steps_per(out->snapshot_interval, r->sim.dt);
   r->every_ckpt = steps_per(out->checkpoint_interval, r->sim.dt);
-  r->t0 = r->last_ckpt = r->last_progress = now_s();
+  r->t0 = r->last_ckpt = r->last_progress = js_clock_s();
   r->start_step = r->sim.step;
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
     r->progress->snapshot_times[0] = 0.0;
@@ -70,7 +70,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
 }
 
 js_status js_runner_checkpoint(js_runner *r, js_error *err) {
-  r->last_ckpt = now_s();
+  r->last_ckpt = js_clock_s();
   return js_checkpoint_write(r->opt->out_dir, &r->sim, r->all, 2, r->progress,
                              r->scene->cfg.output.keep_checkpoints, err);
 }
@@ -89,7 +89,7 @@ js_status js_runner_step(js_runner *r, js_error *err) {
     r->progress->n_snapshots++;
   }
   if (st != JS_OK) return st;
-  double t = now_s(), wall_every = r->scene->cfg.output.checkpoint_wall;
+  double t = js_clock_s(), wall_every = r->scene->cfg.output.checkpoint_wall;
   bool stop = r->opt->stop && *r->opt->stop;
   if ((r->every_ckpt > 0 && sim->step % r->every_ckpt == 0) ||
       (wall_every > 0 && t - r->last_ckpt >= wall_every) || stop)
@@ -109,7 +109,7 @@ js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx,
   if (r->main.n == 0 || r->main.col[1][r->main.n - 1] != (double)r->sim.step) st = sample(r, err);
   if (st == JS_OK)
     st = js_output_run(r->opt->out_dir, r->scene, &r->sim, r->all, r->jet.n > 0 ? 2 : 1,
-                       r->progress->n_snapshots, now_s() - r->t0, extra, ctx, err);
+                       r->progress->n_snapshots, js_clock_s() - r->t0, extra, ctx, err);
   if (st == JS_OK) js_checkpoint_remove_all(r->opt->out_dir);
   return st;
 }
@@ -132,7 +132,7 @@ js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summar
   summary->steps = r.sim.step;
   summary->t_end = js_sim_time(&r.sim);
   summary->n_grains = r.sim.p.n;
-  summary->wall_s = now_s() - r.t0;
+  summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s =
       (double)(r.sim.step - r.start_step) * r.sim.p.n / fmax(summary->wall_s, 1e-9);
   summary->interrupted = r.interrupted;

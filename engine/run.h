@@ -60,4 +60,7 @@ js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx,
 
 void js_runner_close(js_runner *r);
 
+/* Seconds on a monotonic clock (wall time, for costs and progress). */
+double js_clock_s(void);
+
 js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary, js_error *err);

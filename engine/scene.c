@@ -162,11 +162,14 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
   if (c->tube.enabled && !(c->tube.diameter > 2 * rmax))
     return js_error_set(err, JS_ERR_INPUT, "%s: tube.diameter: %g m is not wider than one grain (%g m)", p,
                         c->tube.diameter, 2 * rmax);
-  if (c->init.mode == JS_INIT_LATTICE) {
+  if (c->init.mode == JS_INIT_LATTICE || c->init.mode == JS_INIT_DEPOSIT) {
     if (c->init.region == JS_REGION_TUBE && !c->tube.enabled)
       return js_error_set(err, JS_ERR_INPUT, "%s: init.region = tube needs tube.enabled = on", p);
     if (c->init.region == JS_REGION_BOX && !c->box.enabled)
       return js_error_set(err, JS_ERR_INPUT, "%s: init.region = box needs box.enabled = on", p);
+    if (c->init.mode == JS_INIT_DEPOSIT && c->init.region == JS_REGION_TUBE && !c->tube.bottom)
+      return js_error_set(err, JS_ERR_INPUT,
+                          "%s: init.mode = deposit in the tube needs tube.bottom = on (a floor)", p);
   } else if (c->init.file[0] == '\0') {
     return js_error_set(err, JS_ERR_INPUT, "%s: init.mode = file needs init.file", p);
   }

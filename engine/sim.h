@@ -47,6 +47,11 @@ typedef struct {
   js_compression press_end, release; /* the compression the pile stores at those two moments */
   double press_end_reason;           /* what ended the press: 1 its mode's criterion, 2 press.overlap_limit */
   double hold_overlap;               /* D, the mean overlap the hold keeps (overlap mode) */
+  /* what each stage (js_stage order: settle, press, hold, fall, jet) cost: simulated seconds,
+   * steps and wall seconds of this run (0 wall for stages a cached prepared state spared) */
+  double stage_time[5], stage_steps[5], stage_wall[5];
+  double settle_packing; /* packing fraction of the settled pile away from floor and surface (process.c) */
+  double fall_end_ke;    /* kinetic energy per grain / (m g D) at the end of the fall */
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

@@ -68,11 +68,11 @@ TestSuite(process, .timeout = 600);
 
 Test(process, stage_end_conditions) {
   char dir[64], msg[8192];
-  run(fresh_dir(dir), "press.mode=contact", NULL, msg, sizeof msg);
+  run(fresh_dir(dir), "press.mode=contact", "fall.end=time", msg, sizeof msg);
   js_scene scene;
   js_error err = {0};
-  const char *contact[] = {"press.mode=contact"};
-  cr_assert_eq(js_scene_open(&scene, SCENE, contact, 1, &err), JS_OK, "%s", err.msg);
+  const char *contact[] = {"press.mode=contact", "fall.end=time"};
+  cr_assert_eq(js_scene_open(&scene, SCENE, contact, 2, &err), JS_OK, "%s", err.msg);
   const js_process_config *pc = &scene.cfg.process;
   double D = scene.cfg.grain.diameter, dt = attr(dir, "dt");
   /* settle and hold: at rest (kinetic energy per grain below the threshold), not before min_time */
@@ -91,6 +91,44 @@ Test(process, stage_end_conditions) {
             "fall lasted %.6g s, expected %.6g s", attr(dir, "release_time") - attr(dir, "hold_end_t"), fall);
   /* jet: jet.time after release */
   cr_expect(fabs(attr(dir, "t_end") - attr(dir, "release_time") - pc->jet_time) <= dt);
+  js_scene_free(&scene);
+}
+
+/* fall.end = rest (the default): the fall ends once the pile is at rest in the falling frame,
+ * by the settle's measure, before its full duration; and run.h5 holds what each stage cost,
+ * adding up to the run. */
+Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
+  char dir[64], msg[8192];
+  run(fresh_dir(dir), NULL, NULL, msg, sizeof msg);
+  js_scene scene;
+  js_error err = {0};
+  cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
+  const js_process_config *pc = &scene.cfg.process;
+  double dt = attr(dir, "dt"), fall = attr(dir, "release_time") - attr(dir, "hold_end_t");
+  double full = pc->fall_fraction * sqrt(2 * pc->height / scene.cfg.gravity);
+  cr_expect(fall >= pc->settle_min_time - dt && fall < full - dt,
+            "fall lasted %.6g s (at rest from %g s, full %g s)", fall, pc->settle_min_time, full);
+  cr_expect(attr(dir, "fall_end_ke") < pc->settle_ke, "the fall ends at rest: %g", attr(dir, "fall_end_ke"));
+  /* each stage's simulated time and steps, as its end times say; together the whole run */
+  const char *stage[] = {"settle", "press", "hold", "fall", "jet"};
+  double ends[] = {attr(dir, "settle_end_t"), attr(dir, "press_end_t"), attr(dir, "hold_end_t"),
+                   attr(dir, "release_time"), attr(dir, "t_end")};
+  double steps = 0, wall = 0, begin = 0;
+  for (int k = 0; k < 5; k++) {
+    char name[64];
+    snprintf(name, sizeof name, "cost_%s_time", stage[k]);
+    cr_expect(fabs(attr(dir, name) - (ends[k] - begin)) <= 0.5 * dt, "%s: %g s, ends say %g s", name,
+              attr(dir, name), ends[k] - begin);
+    snprintf(name, sizeof name, "cost_%s_steps", stage[k]);
+    steps += attr(dir, name);
+    snprintf(name, sizeof name, "cost_%s_wall_s", stage[k]);
+    cr_expect(attr(dir, name) >= 0, "%s = %g", name, attr(dir, name));
+    wall += attr(dir, name), begin = ends[k];
+  }
+  cr_expect_eq(steps, attr(dir, "steps"), "stage steps add up to %g, the run took %g", steps,
+               attr(dir, "steps"));
+  cr_expect(wall > 0 && wall <= attr(dir, "wall_seconds"), "stage wall %g s, run %g s", wall,
+            attr(dir, "wall_seconds"));
   js_scene_free(&scene);
 }
 
