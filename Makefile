@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps check-makefile test test-unit asan validate stress test-slurm bench accuracy demo format format-check clean help
+.PHONY: all deps check-makefile check-keys test test-unit asan validate stress test-slurm bench accuracy demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -28,6 +28,7 @@ help:
 	@echo "make demo       install missing packages, build, run studies/quick.study with jetsweep"
 	@echo "                (3 densities x 3 seeds, the beta fit, pictures of one jet; ~3 min)"
 	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
+	@echo "make check-keys the key table in README.md is what jetsim keys prints (tests/check-keys.sh --update)"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
@@ -112,6 +113,7 @@ test-slurm: $(BIN)/jetsim $(BIN)/jetsweep $(BUILD)/slurm_tests
 test: deps
 	$(MAKE) check-makefile
 	$(MAKE) all
+	$(MAKE) check-keys
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -143,6 +145,9 @@ demo: deps
 # libraries' flags before deps has installed them.
 check-makefile:
 	@bash tests/check-makefile.sh
+
+check-keys: $(BIN)/jetsim
+	@bash tests/check-keys.sh $(BIN)/jetsim
 
 format:
 	clang-format -i engine/*.c engine/*.h engine/tools/*.c runner/*.c runner/*.h tests/*.c tests/*.h tests/*/*.c

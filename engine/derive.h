@@ -2,7 +2,7 @@
 /* Contact laws derived from the materials: Hooke stiffness from E and V, damping from e,
  * tangential stiffness, contact times and the time step.
  * Reference: LIGGGHTS 3.8 normal_model_hooke.h, tangential_model_history.h,
- * cohesion_model_sjkr2.h / sjkr.h, rolling_model_cdt.h, as summarised in shared/PHYSICS.md. */
+ * cohesion_model_sjkr2.h / sjkr.h, rolling_model_cdt.h, as summarised in doc/physics.md. */
 
 #include <stdbool.h>
 

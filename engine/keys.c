@@ -114,9 +114,9 @@ static const js_key KEYS[] = {
      "lattice: n_grains on a jittered cubic lattice; file: CSV of grains; deposit: n_grains dropped one by "
      "one at random, each resting on those below (a dense pile that settles fast)"},
     {"init.n_grains", NULL, JS_KEY_INT, "1", "1000", 1, 1e8, 0, 0, NULL, OFF(init.n_grains),
-     "grain count (lattice mode)"},
+     "grain count (lattice and deposit modes)"},
     {"init.region", NULL, JS_KEY_ENUM, "-", "tube", 0, 0, 0, 0, "tube|box", OFF(init.region),
-     "where the lattice is built, from the region's bottom up"},
+     "where the lattice is built or the grains deposited, from the region's bottom up"},
     {"init.spacing", NULL, JS_KEY_DOUBLE, "1", "1.1", 1, 100, 0, 0, NULL, OFF(init.spacing),
      "lattice spacing in largest grain diameters"},
     {"init.jitter", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, 1, 0, 0, NULL, OFF(init.jitter),
@@ -197,9 +197,9 @@ static const js_key KEYS[] = {
     {"fall.fraction", NULL, JS_KEY_DOUBLE, "1", "0.1", 0, 1, 1, 0, NULL, OFF(process.fall_fraction),
      "short: this fraction of sqrt(2H/g)"},
     {"fall.end", NULL, JS_KEY_ENUM, "-", "rest", 0, 0, 0, 0, "rest|time", OFF(process.fall_end),
-     "rest: the fall ends early once the pile is at rest in the falling frame (after settle.min_time, "
-     "kinetic energy per grain below settle.ke_per_grain), as nothing changes after that; time: it "
-     "lasts the whole of fall.mode's duration"},
+     "rest: the fall ends once the pile is at rest in the falling frame (kinetic energy per grain below "
+     "settle.ke_per_grain, after settle.min_time); the rest of it would only let the stored compression "
+     "creep; time: it lasts the whole of fall.mode's duration"},
     {"jet.time", NULL, JS_KEY_DOUBLE, "s", "10e-3", 0, INF, 1, 1, NULL, OFF(process.jet_time),
      "how long the jet is followed after release"},
     {"jet.interval", NULL, JS_KEY_DOUBLE, "s", "2e-5", 0, INF, 1, 1, NULL, OFF(process.jet_interval),

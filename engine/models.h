@@ -2,7 +2,7 @@
 /* The contact force of one contact, with the effects chosen at compile time, so that a kernel
  * built without an effect does no work for it. Used by the grain-grain kernel (kernel.c) and
  * the wall kernel (walls.c), so both follow exactly the same laws.
- * References (shared/PHYSICS.md): LIGGGHTS 3.8 normal_model_hooke.h (Hooke + viscous damping,
+ * References (doc/physics.md): LIGGGHTS 3.8 normal_model_hooke.h (Hooke + viscous damping,
  * limitForce), tangential_model_history.h (shear history, projection, Coulomb truncation, no
  * damping while sliding), cohesion_model_sjkr2.h / sjkr.h (F = -k_CED A while overlapping;
  * LIGGGHTS' default tangentialReduce off: cohesion does not enter the Coulomb limit),

@@ -384,6 +384,7 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
     st = js_h5_attr_double(f, a[k].name, a[k].v, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "cost_fill_wall_s", ps->fill_wall, err);
   for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
     const char *stage = js_stage_name((js_stage)k);
     const char *what[3] = {"time", "steps", "wall_s"};
@@ -400,13 +401,16 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
 /* The table a user reads at the end of a run: what each stage simulated and cost. */
 static void print_stage_costs(const js_sim *sim, bool cached) {
   const js_process_state *ps = &sim->proc;
-  double wall = 0, steps = 0, time = 0;
+  double wall = ps->fill_wall, steps = 0, time = 0;
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
     wall += ps->stage_wall[k], steps += ps->stage_steps[k], time += ps->stage_time[k];
   fprintf(stderr,
           "jetsim: stage    simulated     steps    wall     share   (dt = %.4g s for every stage: "
           "numerics.dt_fraction of the stiffest contact's duration)\n",
           sim->dt);
+  fprintf(stderr, "jetsim: %-6s %8.3f ms %9.0f %7.1f s %6.1f %%%s\n", "fill", 0.0, 0.0, ps->fill_wall,
+          wall > 0 ? 100.0 * ps->fill_wall / wall : 0.0,
+          cached ? "  (prepared state from process.cache_dir)" : "");
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
     fprintf(stderr, "jetsim: %-6s %8.3f ms %9.0f %7.1f s %6.1f %%%s\n", js_stage_name((js_stage)k),
             1e3 * ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k],
@@ -430,15 +434,19 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   }
   if (st != JS_OK) return st;
   js_runner r;
+  double t_open = js_clock_s();
   st = js_runner_open(&r, scene, opt, cached ? cache : NULL, err);
   js_sim *sim = &r.sim;
   js_process_state *ps = &sim->proc;
   if (st == JS_OK && !opt->resume && !cached) {
     find_wall(sim, "ball")->active = false; /* the ball exists from the press on */
     ps->stage = JS_STAGE_SETTLE;
+    ps->fill_wall = js_clock_s() - t_open;
   }
-  if (st == JS_OK && cached) /* this run spent no wall time on the stages the cache spared */
+  if (st == JS_OK && cached) { /* this run spent no wall time on what the cache spared */
+    ps->fill_wall = 0.0;
     for (int k = JS_STAGE_SETTLE; k <= JS_STAGE_HOLD; k++) ps->stage_wall[k] = 0.0;
+  }
   r.stage_name = js_stage_name((js_stage)ps->stage);
   const js_process_config *pc = &cfg->process;
   double wall_mark = js_clock_s();

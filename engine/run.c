@@ -32,6 +32,7 @@ static js_status sample(js_runner *r, js_error *err) {
 js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_options *opt, const char *from,
                          js_error *err) {
   memset(r, 0, sizeof *r);
+  r->t0 = js_clock_s(); /* the run's wall time includes making the grains */
   r->scene = scene;
   r->opt = opt;
   js_series_init_main(&r->main);
@@ -59,7 +60,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   r->every_sample = steps_per(out->series_interval, r->sim.dt);
   r->every_snap = steps_per(out->snapshot_interval, r->sim.dt);
   r->every_ckpt = steps_per(out->checkpoint_interval, r->sim.dt);
-  r->t0 = r->last_ckpt = r->last_progress = js_clock_s();
+  r->last_ckpt = r->last_progress = js_clock_s();
   r->start_step = r->sim.step;
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
     r->progress->snapshot_times[0] = 0.0;

@@ -52,6 +52,7 @@ typedef struct {
   double stage_time[5], stage_steps[5], stage_wall[5];
   double settle_packing; /* packing fraction of the settled pile away from floor and surface (process.c) */
   double fall_end_ke;    /* kinetic energy per grain / (m g D) at the end of the fall */
+  double fill_wall;      /* wall seconds of the fill: making the grains, their lists, first forces */
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

@@ -168,7 +168,7 @@ static void probe_pair(const js_sim *sim, double *ov, double *vn) {
 /* Test 7: two identical spheres, V_n = 0.2 m/s each, both spinning omega about z. The slip
  * of A against B is 2 omega R; each sphere gets J_t = mu I (m* = m/2, approach 2 V_n);
  * sliding throughout when 2 omega R > 7 mu I / m.
- * Run with contact.tangential_damping = off: in the LIGGGHTS law (PHYSICS.md) only the spring
+ * Run with contact.tangential_damping = off: in the LIGGGHTS law (doc/physics.md) only the spring
  * part k_t s is held to mu |F_n|, so below the limit the dashpot -gamma_t v_t acts unbounded;
  * early in a fast-slipping contact it then exceeds Coulomb and the friction impulse is no
  * longer mu I (test7_tangential_damping_exceeds_coulomb pins that down). */

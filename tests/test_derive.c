@@ -1,4 +1,4 @@
-/* Closed forms of the contact laws (shared/PHYSICS.md, LIGGGHTS normal_model_hooke.h):
+/* Closed forms of the contact laws (doc/physics.md, LIGGGHTS normal_model_hooke.h):
  *   k_n = (16/15) sqrt(R*) E* [15 m* V^2 / (16 sqrt(R*) E*)]^(1/5)
  *   t_c = pi / sqrt(k_n/m* - (gamma_n/2m*)^2),  gamma_n = sqrt(4 m* k_n ln^2 e / (ln^2 e + pi^2))
  * Check values: the paper's Table 2 grains (R = 100 um, rho = 2500, nu = 0.24). */
@@ -28,7 +28,7 @@ static js_derived derive_table2(double E, double V) {
 
 Test(derive, kn_table2_case_a) {
   js_derived d = derive_table2(100e6, 0.62);
-  /* paper: 552.8 N/m; PHYSICS.md: 552.78 grain-grain, 837.9 grain-wall; to 5e-5 relative */
+  /* paper: 552.8 N/m; doc/physics.md: 552.78 grain-grain, 837.9 grain-wall; to 5e-5 relative */
   ASSERT_REL(d.pp_mean.kn, 552.78, 5e-5);
   ASSERT_REL(d.pw_mean.kn, 837.9, 5e-5);
 }
@@ -48,7 +48,7 @@ Test(derive, kn_closed_form_matches_the_scaled_law) {
 }
 
 Test(derive, undamped_contact_times) {
-  /* PHYSICS.md: undamped t_c 9.67 us (case a) and 4.21 us (case b), grain-grain */
+  /* doc/physics.md: undamped t_c 9.67 us (case a) and 4.21 us (case b), grain-grain */
   for (int c = 0; c < 2; c++) {
     js_derived d = derive_table2(c ? 630e6 : 100e6, c ? 1.0 : 0.62);
     double t0 = M_PI / sqrt(d.pp_mean.kn / d.pp_mean.m_star);
@@ -57,7 +57,7 @@ Test(derive, undamped_contact_times) {
 }
 
 Test(derive, damped_contact_time_and_dt) {
-  /* PHYSICS.md: with e = 0.7, t_c = 9.73 us grain-grain and 11.2 us grain-wall */
+  /* doc/physics.md: with e = 0.7, t_c = 9.73 us grain-grain and 11.2 us grain-wall */
   js_derived d = derive_table2(100e6, 0.62);
   ASSERT_REL(d.pp_mean.t_contact, 9.73e-6, 1e-3);
   ASSERT_REL(d.pw_mean.t_contact, 11.2e-6, 2e-3);
@@ -86,7 +86,7 @@ Test(derive, cohesion_beyond_collapse_is_refused) {
   js_derived d;
   js_error err = {0};
   /* SJKR2 grain-grain: k_coh = 4 pi R* k_CED; collapse at k_CED = k_n / (4 pi R*) */
-  double limit = 552.7836 / (4 * M_PI * 50e-6); /* ~0.88 MJ/m^3 (PHYSICS.md) */
+  double limit = 552.7836 / (4 * M_PI * 50e-6); /* ~0.88 MJ/m^3 (doc/physics.md) */
   cr_assert(limit > 0.87e6 && limit < 0.89e6);
   cfg.grain.mat.cohesion = 0.99 * limit;
   cr_assert_eq(js_derive(&cfg, &d, &err), JS_OK, "%s", err.msg);

@@ -1,5 +1,5 @@
 /* Two-body impacts against the closed forms of the linear spring-dashpot
- * (shared/PHYSICS.md): the rebound/approach speed ratio is e, and the contact lasts
+ * (doc/physics.md): the rebound/approach speed ratio is e, and the contact lasts
  * t_c = pi / sqrt(k_n/m* - (gamma_n/2m*)^2). Grain-grain uses R* = R/2, m* = m/2; every wall
  * (plane, the tube's inner cylinder, the ball's outer sphere) uses R* = R, m* = m.
  * Tolerances (the engine's accuracy targets): at dt = t_c/200, ratio within 0.5 % of e and

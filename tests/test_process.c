@@ -113,7 +113,8 @@ Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
   const char *stage[] = {"settle", "press", "hold", "fall", "jet"};
   double ends[] = {attr(dir, "settle_end_t"), attr(dir, "press_end_t"), attr(dir, "hold_end_t"),
                    attr(dir, "release_time"), attr(dir, "t_end")};
-  double steps = 0, wall = 0, begin = 0;
+  double steps = 0, wall = attr(dir, "cost_fill_wall_s"), begin = 0;
+  cr_expect(wall > 0, "the fill took %g s", wall);
   for (int k = 0; k < 5; k++) {
     char name[64];
     snprintf(name, sizeof name, "cost_%s_time", stage[k]);
