@@ -171,7 +171,18 @@ static double packing_fraction(const js_sim *sim) {
   return volume / (M_PI * rt * rt * (hi - lo));
 }
 
-/* Starts the press: the ball above the settled surface, coming down. */
+double js_process_ball_start_z(const js_particles *p, double radius, double clear, double z_min) {
+  double z = z_min;
+  for (int i = 0; i < p->n; i++) {
+    double reach = radius + p->radius[i] + clear, d2 = p->x[i][0] * p->x[i][0] + p->x[i][1] * p->x[i][1];
+    if (d2 < reach * reach) z = fmax(z, p->x[i][2] + sqrt(reach * reach - d2));
+  }
+  return z;
+}
+
+/* Starts the press: the ball press.gap D above the settled surface on the axis and clear of
+ * every grain under it by as much (the surface is not flat: near the wall a grain can stand
+ * higher than the top on the axis), coming down. */
 static js_status start_press(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   const js_config *cfg = &sim->cfg;
@@ -182,7 +193,9 @@ static js_status start_press(js_runner *r, js_error *err) {
   for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * cfg->gravity;
   js_wall *ball = find_wall(sim, "ball");
   ball->origin[0] = ball->origin[1] = 0.0;
-  ball->origin[2] = ps->z_surface + cfg->process.press_gap * D + ball->radius;
+  double clear = cfg->process.press_gap * D;
+  ball->origin[2] =
+      js_process_ball_start_z(&sim->p, ball->radius, clear, ps->z_surface + clear + ball->radius);
   ball->velocity[2] = -cfg->process.press_speed;
   ball->active = true;
   return js_sim_rebuild(sim, err); /* the ball appeared: new wall lists */
@@ -260,6 +273,42 @@ static bool fall_at_rest(const js_sim *sim) {
          kinetic_per_grain(sim) < pc->settle_ke * mgd(&sim->cfg);
 }
 
+/* The progress line's account of the stage: which of the five, and how far from its end
+ * condition (or, where the end is a time, an ETA at the current rate). */
+static void progress_note(const js_runner *r, double steps_per_s, char *buf, size_t len) {
+  const js_sim *sim = &r->sim;
+  const js_process_state *ps = &sim->proc;
+  const js_process_config *pc = &sim->cfg.process;
+  js_stage stage = (js_stage)ps->stage;
+  double t_stage = js_sim_time(sim) - ps->stage_start, left = -1; /* s of simulated time to go */
+  int n = snprintf(buf, len, "stage %d/5 %s: ", (int)stage + 1, js_stage_name(stage));
+  if (n < 0 || (size_t)n >= len) return;
+  buf += n, len -= (size_t)n;
+  if (stage == JS_STAGE_PRESS && pc->press_mode == JS_PRESS_OVERLAP)
+    snprintf(buf, len, "mean overlap %.3g of %.3g D", mean_overlap(sim), pc->press_overlap);
+  else if (stage == JS_STAGE_PRESS && pc->press_mode == JS_PRESS_FORCE)
+    snprintf(buf, len, "ball load %.3g of %.3g pile weights",
+             find_wall((js_sim *)sim, "ball")->force[2] / ps->pile_weight, pc->press_force);
+  else if (stage == JS_STAGE_PRESS)
+    snprintf(buf, len, "ball bottom %.3g D below the surface",
+             (ps->z_surface - (find_wall((js_sim *)sim, "ball")->origin[2] - sim->cfg.ball.radius)) /
+                 sim->cfg.grain.diameter);
+  else if (stage == JS_STAGE_JET)
+    left = pc->jet_time - t_stage;
+  else if (stage == JS_STAGE_FALL && pc->fall_end == JS_FALL_END_TIME)
+    left = fall_duration(&sim->cfg) - t_stage;
+  else { /* settle, hold, a fall that ends at rest */
+    int k = snprintf(buf, len, "kinetic energy %.3g of %.3g m g D", kinetic_per_grain(sim) / mgd(&sim->cfg),
+                     pc->settle_ke);
+    if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && k > 0 && (size_t)k < len)
+      snprintf(buf + k, len - (size_t)k, ", mean overlap %.3g D (%.3g +- %.0f %%)", mean_overlap(sim),
+               ps->hold_overlap, 100 * pc->press_tolerance);
+  }
+  if (left >= 0)
+    snprintf(buf, len, "%.3g of %.3g ms, ETA %.0f s", 1e3 * t_stage, 1e3 * (t_stage + left),
+             left / sim->dt / fmax(steps_per_s, 1e-9));
+}
+
 /* Moves to the next stage at the current step; checkpoints the end of the last one. */
 static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
@@ -296,7 +345,6 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   }
   ps->stage = next;
   ps->stage_start = t;
-  r->stage_name = js_stage_name(next);
   if (next == JS_STAGE_PRESS) st = start_press(r, err);
   if (next == JS_STAGE_HOLD) find_wall(sim, "ball")->velocity[2] = 0.0;
   if (next == JS_STAGE_FALL) set_gravity(sim, 0.0);
@@ -442,12 +490,17 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     find_wall(sim, "ball")->active = false; /* the ball exists from the press on */
     ps->stage = JS_STAGE_SETTLE;
     ps->fill_wall = js_clock_s() - t_open;
+    if (!opt->quiet)
+      fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n,
+              cfg->init.mode == JS_INIT_DEPOSIT ? "deposit"
+                                                : (cfg->init.mode == JS_INIT_FILE ? "file" : "lattice"),
+              ps->fill_wall);
   }
   if (st == JS_OK && cached) { /* this run spent no wall time on what the cache spared */
     ps->fill_wall = 0.0;
     for (int k = JS_STAGE_SETTLE; k <= JS_STAGE_HOLD; k++) ps->stage_wall[k] = 0.0;
   }
-  r.stage_name = js_stage_name((js_stage)ps->stage);
+  r.note = progress_note;
   const js_process_config *pc = &cfg->process;
   double wall_mark = js_clock_s();
   double m_g_d = mgd(cfg);

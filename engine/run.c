@@ -61,7 +61,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   r->every_snap = steps_per(out->snapshot_interval, r->sim.dt);
   r->every_ckpt = steps_per(out->checkpoint_interval, r->sim.dt);
   r->last_ckpt = r->last_progress = js_clock_s();
-  r->start_step = r->sim.step;
+  r->start_step = r->last_progress_step = r->sim.step;
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
     r->progress->snapshot_times[0] = 0.0;
     st = js_output_snapshot(opt->out_dir, &r->sim, 0, r->progress->snapshot_times, err);
@@ -97,10 +97,19 @@ js_status js_runner_step(js_runner *r, js_error *err) {
     st = js_runner_checkpoint(r, err);
   if (st == JS_OK && stop) r->interrupted = true;
   if (!r->opt->quiet && t - r->last_progress >= 2.0) {
-    double rate = (double)(sim->step - r->start_step) / (t - r->t0);
-    fprintf(stderr, "jetsim: %s t = %.5g s, step %ld, %.3g steps/s\n", r->stage_name ? r->stage_name : "",
-            js_sim_time(sim), sim->step, rate);
-    r->last_progress = t;
+    /* the rate since the last line: a mean since the start would hide that a dense pile runs
+     * several times slower than a dilute one */
+    double rate = (double)(sim->step - r->last_progress_step) / (t - r->last_progress);
+    char where[160] = "";
+    if (r->note)
+      r->note(r, rate, where, sizeof where);
+    else
+      snprintf(where, sizeof where, "%.0f %% of run.time, ETA %.0f s",
+               100.0 * js_sim_time(sim) / r->scene->cfg.run_time,
+               (r->scene->cfg.run_time - js_sim_time(sim)) / sim->dt / fmax(rate, 1e-9));
+    fprintf(stderr, "jetsim: t = %.5g s, step %ld, %.3g steps/s; %s\n", js_sim_time(sim), sim->step, rate,
+            where);
+    r->last_progress = t, r->last_progress_step = sim->step;
   }
   return st;
 }

@@ -28,8 +28,15 @@ typedef struct {
   double v_jet_early, t_v_jet_early; /* process runs: the early jet velocity and its time */
 } js_run_summary;
 
+typedef struct js_runner js_runner;
+
+/* What the progress line says of where a run stands, after the time, the step and the rate:
+ * written into buf by the process (its stage and how far it is from its end), given the
+ * current rate in steps per second. */
+typedef void (*js_progress_note)(const js_runner *r, double steps_per_s, char *buf, size_t len);
+
 /* The state of a run in progress, shared by the plain run and the process. */
-typedef struct {
+struct js_runner {
   const js_scene *scene;
   const js_run_options *opt;
   js_sim sim;
@@ -38,10 +45,10 @@ typedef struct {
   js_run_progress *progress;
   long every_sample, every_snap, every_ckpt;
   double t0, last_ckpt, last_progress;
-  long start_step;
-  const char *stage_name; /* for progress lines */
+  long start_step, last_progress_step;
+  js_progress_note note; /* NULL: a plain run, whose line gives the share of run.time and an ETA */
   bool interrupted;
-} js_runner;
+};
 
 /* Creates the sim (or restores it from the newest checkpoint with opt->resume, or from
  * `from` when not NULL: a prepared state, see process.c). */

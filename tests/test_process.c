@@ -158,6 +158,29 @@ Test(process, force_mode_ends_at_the_set_load) {
   cr_expect(load >= 50 * w, "load %.4g N, 50 W = %.4g N", load, 50 * w);
 }
 
+/* The ball starts clear of every grain under it, not only of the top on the axis: a grain near
+ * the wall standing higher than the surface on the axis (as a narrow tube's rough surface has)
+ * must not start inside the ball. */
+Test(process, the_ball_starts_clear_of_every_grain_under_it) {
+  js_particles p;
+  js_error err = {0};
+  cr_assert_eq(js_particles_alloc(&p, 3, &err), JS_OK);
+  const double r = 1e-4, R = 0.75e-3, clear = 0.5 * 2 * r;
+  js_particles_add(&p, (double[3]){0, 0, 1e-3}, r, 2500);         /* the top on the axis */
+  js_particles_add(&p, (double[3]){0.65e-3, 0, 1.5e-3}, r, 2500); /* higher, near the wall */
+  js_particles_add(&p, (double[3]){3e-3, 0, 5e-3}, r, 2500);      /* far outside the ball's reach */
+  double z_axis = 1e-3 + r + clear + R; /* where a ball placed by the axis alone would start */
+  double z = js_process_ball_start_z(&p, R, clear, z_axis);
+  for (int i = 0; i < 2; i++) {
+    double d = sqrt(p.x[i][0] * p.x[i][0] + p.x[i][1] * p.x[i][1] + (p.x[i][2] - z) * (p.x[i][2] - z));
+    cr_expect(d - R - r >= clear * (1 - 1e-9), "grain %d: gap %.4g m, want %.4g m", i, d - R - r, clear);
+  }
+  double d_old = sqrt(0.65e-3 * 0.65e-3 + (1.5e-3 - z_axis) * (1.5e-3 - z_axis));
+  cr_expect(d_old < R + r, "the case must be one the axis alone gets wrong (gap %.3g m)", d_old - R - r);
+  cr_expect_eq(js_process_ball_start_z(&p, R, clear, 1.0), 1.0, "z_min is kept when it is higher");
+  js_particles_free(&p);
+}
+
 Test(process, release_gives_minus_v0_once) {
   js_scene scene;
   js_error err = {0};
