@@ -2,6 +2,7 @@
 /* Grains as a struct of arrays, each array 64-byte aligned. Storage order changes when the
  * grains are sorted by cell; `id` is the permanent name of a grain. */
 
+#include <math.h>
 #include <stddef.h>
 
 #include "error.h"
@@ -38,6 +39,12 @@ void js_particles_permute(js_particles *p, const int *old_of_new, double *scratc
 /* Permutes any per-grain array of elem-byte records the same way (wall histories);
  * scratch must hold n * elem bytes. */
 void js_permute(void *a, size_t elem, int n, const int *old_of_new, void *scratch);
+
+/* The normal overlap of grains i and j (negative: the gap between them), m. */
+static inline double js_pair_overlap(const js_particles *p, int i, int j) {
+  double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
+  return p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+}
 
 /* Below this many grains (or rows), loops run on one thread: the cost of waking a thread
  * team exceeds the work. */

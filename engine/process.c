@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "hash.h"
 #include "jet.h"
 #include "keys.h"
 #include "output.h"
@@ -70,8 +71,7 @@ static void grain_overlaps(const js_sim *sim, double *mean, double *max) {
   for (int i = 0; i < p->n; i++)
     for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
       int j = sim->nb.partner[k];
-      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
-      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+      double delta = js_pair_overlap(p, i, j);
       if (delta > 0) sum += delta, top = fmax(top, delta), n++;
     }
   *mean = n ? sum / n / sim->cfg.grain.diameter : 0.0;
@@ -119,15 +119,21 @@ void js_process_release(js_sim *sim) {
   js_jet_early_init(&ps->early);
 }
 
+/* The jet's tip now (jet.c), with the process' DBSCAN and axis keys, above z_meniscus. */
+static js_status find_tip(const js_sim *sim, js_jet_tip *tip, js_error *err) {
+  const js_config *cfg = &sim->cfg;
+  return js_jet_find_tip(&sim->p, sim->proc.z_meniscus, cfg->process.dbscan_eps * cfg->grain.diameter,
+                         cfg->process.dbscan_min_pts, cfg->process.axis_radius * 0.5 * cfg->tube.diameter,
+                         tip, err);
+}
+
 static js_status jet_sample(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_process_state *ps = &sim->proc;
   const js_config *cfg = &sim->cfg;
   double D = cfg->grain.diameter;
   js_jet_tip tip;
-  js_status st =
-      js_jet_find_tip(&sim->p, ps->z_meniscus, cfg->process.dbscan_eps * D, cfg->process.dbscan_min_pts,
-                      cfg->process.axis_radius * 0.5 * cfg->tube.diameter, &tip, err);
+  js_status st = find_tip(sim, &tip, err);
   if (st != JS_OK) return st;
   double t = js_sim_time(sim) - ps->release_time, L = tip.tip_z - ps->z_meniscus;
   double v_jet = t > 0 ? L / t : 0.0;
@@ -354,24 +360,13 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
     /* L is measured from the tip as the same search finds it at release (so L(0) = 0): the
      * highest grain near the axis alone sits on the meniscus' slope, below that tip */
     js_jet_tip tip;
-    const js_config *cfg = &sim->cfg;
-    if (st == JS_OK)
-      st = js_jet_find_tip(&sim->p, ps->z_meniscus, cfg->process.dbscan_eps * cfg->grain.diameter,
-                           cfg->process.dbscan_min_pts, cfg->process.axis_radius * 0.5 * cfg->tube.diameter,
-                           &tip, err);
+    if (st == JS_OK) st = find_tip(sim, &tip, err);
     if (st == JS_OK) ps->z_meniscus = tip.tip_z;
     if (st == JS_OK) st = jet_sample(r, err);
     if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
   }
   if (st == JS_OK && next != JS_STAGE_DONE) st = js_runner_checkpoint(r, err);
   return st;
-}
-
-/* FNV-1a, for the cache file name of a preparation fingerprint. */
-static unsigned long long fnv1a(const char *s) {
-  unsigned long long h = 1469598103934665603ULL;
-  for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211ULL;
-  return h;
 }
 
 /* The fingerprint: the preparation keys, the engine version and the size of the process state
@@ -381,7 +376,8 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
   char *fp = keys ? malloc(strlen(keys) + 64) : NULL;
   if (!fp) return free(keys), js_error_set(err, JS_ERR_NOMEM, "out of memory");
   sprintf(fp, "%sjetsim %s, process state %d\n", keys, JS_VERSION, (int)JS_PROCESS_STATE_DOUBLES);
-  snprintf(path, len, "%s/prepared-%016llx.h5", cfg->process.cache_dir, fnv1a(fp));
+  snprintf(path, len, "%s/prepared-%016llx.h5", cfg->process.cache_dir,
+           js_fnv1a(JS_FNV_START, fp, (unsigned long)strlen(fp)));
   free(keys), free(fp);
   return JS_OK;
 }

@@ -165,8 +165,7 @@ static int deepest_pair_grain(const js_sim *sim, double *ov_out) {
   for (int i = 0; i < p->n; i++)
     for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
       int j = sim->nb.partner[k];
-      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
-      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+      double delta = js_pair_overlap(p, i, j);
       double ov = delta / fmin(p->radius[i], p->radius[j]);
       if (ov > best) best = ov, who = p->radius[i] <= p->radius[j] ? i : j;
     }
@@ -230,8 +229,7 @@ js_energy js_sim_energy(const js_sim *sim) {
   for (int i = 0; i < p->n; i++)
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
       int j = nb->partner[k];
-      double dx = p->x[i][0] - p->x[j][0], dy = p->x[i][1] - p->x[j][1], dz = p->x[i][2] - p->x[j][2];
-      double delta = p->radius[i] + p->radius[j] - sqrt(dx * dx + dy * dy + dz * dz);
+      double delta = js_pair_overlap(p, i, j);
       if (delta <= 0) continue;
       double r_star = p->radius[i] * p->radius[j] / (p->radius[i] + p->radius[j]);
       double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);

@@ -10,14 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hash.h"
 #include "ini_lines.h"
 #include "keys.h"
-
-unsigned long long sw_fnv1a(unsigned long long h, const void *data, unsigned long len) {
-  const unsigned char *p = data;
-  for (unsigned long i = 0; i < len; i++) h = (h ^ p[i]) * 1099511628211ULL;
-  return h;
-}
 
 typedef struct {
   sw_study *study;
@@ -287,7 +282,7 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
   long scene_len = 0;
   js_status st = read_all(study->scene, &scene_text, &scene_len, err);
   if (st != JS_OK) return st;
-  unsigned long long scene_hash = sw_fnv1a(SW_FNV_START, scene_text, (unsigned long)scene_len);
+  unsigned long long scene_hash = js_fnv1a(JS_FNV_START, scene_text, (unsigned long)scene_len);
   free(scene_text);
   sw_point *pts = calloc((size_t)total, sizeof *pts);
   if (!pts) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
@@ -332,10 +327,10 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
     bool has_seed = false;
     for (int i = 0; i < k; i++) has_seed |= !strcmp(items[i].key, "init.seed");
     if (study->replicates > 1 && !has_seed) {
-      unsigned long long h = SW_FNV_START;
+      unsigned long long h = JS_FNV_START;
       for (int i = 0; i < k; i++) {
-        h = sw_fnv1a(h, items[i].key, (unsigned long)strlen(items[i].key));
-        h = sw_fnv1a(h, items[i].value, (unsigned long)strlen(items[i].value));
+        h = js_fnv1a(h, items[i].key, (unsigned long)strlen(items[i].key));
+        h = js_fnv1a(h, items[i].value, (unsigned long)strlen(items[i].value));
       }
       snprintf(seed, sizeof seed, "%llu", (h + (unsigned long long)replicate) % 4294967296ULL);
       snprintf(items[k].key, 128, "init.seed");
@@ -353,9 +348,9 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
     for (int i = 0; i < k; i++) w += sprintf(w, "%s=%s\n", items[i].key, items[i].value);
     pts[p].canonical = text;
     pts[p].replicate = replicate;
-    unsigned long long h = sw_fnv1a(SW_FNV_START, text, (unsigned long)strlen(text));
-    h = sw_fnv1a(h, &replicate, sizeof replicate);
-    h = sw_fnv1a(h, &scene_hash, sizeof scene_hash);
+    unsigned long long h = js_fnv1a(JS_FNV_START, text, (unsigned long)strlen(text));
+    h = js_fnv1a(h, &replicate, sizeof replicate);
+    h = js_fnv1a(h, &scene_hash, sizeof scene_hash);
     snprintf(pts[p].id, sizeof pts[p].id, "%016llx", h);
   }
   *points = pts;

@@ -57,7 +57,3 @@ typedef struct {
  * deterministic order. *points is malloc'd; free with sw_points_free. */
 js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_points, js_error *err);
 void sw_points_free(sw_point *points, int n_points);
-
-/* FNV-1a 64 over bytes, continuing from h (start with SW_FNV_START). */
-unsigned long long sw_fnv1a(unsigned long long h, const void *data, unsigned long len);
-#define SW_FNV_START 1469598103934665603ULL
