@@ -500,8 +500,10 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   const js_process_config *pc = &cfg->process;
   double wall_mark = js_clock_s();
   double m_g_d = mgd(cfg);
-  long every_jet = (long)fmax(1.0, round(pc->jet_interval / sim->dt));
-  long every_jet_snap = pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / sim->dt)) : 0;
+  /* after a failed open there is no time step (dt = 0): nothing below runs, but no (long)inf either */
+  long every_jet = st == JS_OK ? (long)fmax(1.0, round(pc->jet_interval / sim->dt)) : 1;
+  long every_jet_snap =
+      st == JS_OK && pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / sim->dt)) : 0;
   while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r.interrupted) {
     js_stage stage = (js_stage)ps->stage;
     double now = js_clock_s(); /* charged every step, so that a checkpoint holds it up to date */

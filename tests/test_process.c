@@ -158,6 +158,19 @@ Test(process, force_mode_ends_at_the_set_load) {
   cr_expect(load >= 50 * w, "load %.4g N, 50 W = %.4g N", load, 50 * w);
 }
 
+/* A fill that cannot be made (more grains than the tube holds) stops the process before its
+ * first step: exit 2, naming init, and no run.h5. */
+Test(process, a_fill_that_does_not_fit_exits_2) {
+  char dir[64], msg[8192], path[128];
+  char *argv[] = {
+      (char *)th_jetsim(), "run",   (char *)SCENE,      "--out", fresh_dir(dir), "--quiet", "--set",
+      "init.mode=deposit", "--set", "tube.length=1e-3", NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "exit status: %s", msg);
+  cr_expect(strstr(msg, "do not fit") != NULL, "the error says why: %s", msg);
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  cr_expect(access(path, F_OK) != 0, "no run.h5 after a failed fill");
+}
+
 /* The ball starts clear of every grain under it, not only of the top on the axis: a grain near
  * the wall standing higher than the surface on the axis (as a narrow tube's rough surface has)
  * must not start inside the ball. */
