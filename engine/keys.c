@@ -112,7 +112,8 @@ static const js_key KEYS[] = {
     /* initial state */
     {"init.mode", NULL, JS_KEY_ENUM, "-", "lattice", 0, 0, 0, 0, "lattice|file|deposit", OFF(init.mode),
      "lattice: n_grains on a jittered cubic lattice; file: CSV of grains; deposit: n_grains dropped one by "
-     "one at random, each resting on those below (a dense pile that settles fast)"},
+     "one at random, each resting on those below (at rest from the start: a 2 ms settle; its jets differ, "
+     "doc/time-to-result.md)"},
     {"init.n_grains", NULL, JS_KEY_INT, "1", "1000", 1, 1e8, 0, 0, NULL, OFF(init.n_grains),
      "grain count (lattice and deposit modes)"},
     {"init.region", NULL, JS_KEY_ENUM, "-", "tube", 0, 0, 0, 0, "tube|box", OFF(init.region),

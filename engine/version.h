@@ -2,5 +2,6 @@
 /* The engine's version: in run.h5 (jetsim_version), `jetsim --version`, and the fingerprint of
  * a prepared state in process.cache_dir (a state written by another version is not reused).
  * 0.2.0: the overlap press, the stored compression and the early-V_jet rule (the process
- * state in checkpoints grew). */
-#define JS_VERSION "0.2.0"
+ * state in checkpoints grew). 0.3.0: the fall ends at rest, the ball starts clear of every
+ * grain, each stage's cost is recorded (the process state grew again). */
+#define JS_VERSION "0.3.0"
