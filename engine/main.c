@@ -14,6 +14,7 @@
 #include "h5io.h"
 #include "keys.h"
 #include "output.h"
+#include "process.h"
 #include "run.h"
 #include "scene.h"
 #include "sim.h"
@@ -169,7 +170,8 @@ static int cmd_run(int argc, char **argv) {
   js_run_options opt = {
       .out_dir = dir, .resume = a.resume != NULL, .quiet = a.quiet, .stop = &stop_requested};
   js_run_summary sum;
-  js_status st = js_run(&scene, &opt, &sum, &err);
+  js_status st =
+      scene.cfg.process.enabled ? js_process_run(&scene, &opt, &sum, &err) : js_run(&scene, &opt, &sum, &err);
   bool scene_process_enabled = scene.cfg.process.enabled;
   js_scene_free(&scene);
   if (st != JS_OK) return fail(&err);

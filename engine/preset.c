@@ -30,8 +30,8 @@ const char *const *js_preset_assignments(js_preset preset) {
   }
 }
 
-js_status js_preset_apply(js_scene *scene, js_error *err) {
-  const char *const *set = js_preset_assignments((js_preset)scene->cfg.numerics.preset);
+js_status js_preset_apply(js_config *cfg, const unsigned char *given, js_error *err) {
+  const char *const *set = js_preset_assignments((js_preset)cfg->numerics.preset);
   size_t n_keys;
   const js_key *table = js_keys(&n_keys);
   for (; set && *set; set++) {
@@ -39,8 +39,8 @@ js_status js_preset_apply(js_scene *scene, js_error *err) {
     const char *eq = strchr(*set, '=');
     snprintf(name, sizeof name, "%.*s", (int)(eq - *set), *set);
     const js_key *key = js_key_find(name);
-    if (scene->given[key - table]) continue; /* explicit keys win */
-    js_status st = js_key_set(&scene->cfg, key, eq + 1, err);
+    if (given[key - table]) continue; /* explicit keys win */
+    js_status st = js_key_set(cfg, key, eq + 1, err);
     if (st != JS_OK) return js_error_prefix(err, "numerics.preset"), st;
   }
   return JS_OK;

@@ -6,8 +6,8 @@
  *   converged  the study's references: t_c/200, 1e-4 m g D, 0.02 m/s
  * A preset sets its keys unless the scene or an override gives them explicitly. */
 
+#include "config.h"
 #include "error.h"
-#include "scene.h"
 
 typedef enum {
   JS_PRESET_NONE = 0,
@@ -16,8 +16,9 @@ typedef enum {
   JS_PRESET_CONVERGED = 3
 } js_preset;
 
-/* Applies scene->cfg.numerics.preset to the keys not in scene->given. */
-js_status js_preset_apply(js_scene *scene, js_error *err);
+/* Applies cfg->numerics.preset to the keys not marked in given (one flag per key of the table,
+ * js_keys: set by the scene file or an override). */
+js_status js_preset_apply(js_config *cfg, const unsigned char *given, js_error *err);
 
 /* The preset's "key=value" assignments, NULL-terminated; NULL for JS_PRESET_NONE. */
 const char *const *js_preset_assignments(js_preset preset);

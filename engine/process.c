@@ -20,13 +20,6 @@ const char *js_stage_name(js_stage stage) {
   return stage >= JS_STAGE_SETTLE && stage <= JS_STAGE_DONE ? names[stage] : "?";
 }
 
-enum { JET_COLS = 7 };
-static const char *const JET_NAMES[JET_COLS] = {"t",     "tip_z",      "L",         "v_jet",
-                                                "e_kin", "n_contacts", "jet_grains"};
-static const char *const JET_UNITS[JET_COLS] = {"s (after release)", "m", "m", "m/s", "J", "1", "1"};
-
-void js_process_jet_series_init(js_series *s) { js_series_init(s, "jet", JET_COLS, JET_NAMES, JET_UNITS); }
-
 static js_wall *find_wall(js_sim *sim, const char *name) {
   for (int k = 0; k < sim->walls.n; k++)
     if (!strcmp(sim->walls.w[k].name, name)) return &sim->walls.w[k];
@@ -141,7 +134,7 @@ static js_status jet_sample(js_runner *r, js_error *err) {
   js_jet_early_add(&ps->early, &rule, t, L, tip.jet_grains);
   double e_kin = kinetic_per_grain(sim) * sim->p.n;
   if (e_kin > ps->e_kin_peak) ps->e_kin_peak = e_kin, ps->t_e_kin_peak = t;
-  double row[JET_COLS] = {
+  double row[JS_JET_COLS] = {
       t, tip.tip_z, L, v_jet, e_kin, (double)sim->stats.n_contacts, (double)tip.jet_grains};
   return js_series_append(&r->jet, row, err);
 }
@@ -465,6 +458,7 @@ static void print_stage_costs(const js_sim *sim, bool cached) {
 
 js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
                          js_error *err) {
+  memset(summary, 0, sizeof *summary);
   const js_config *cfg = &scene->cfg;
   if (!cfg->tube.enabled || !cfg->ball.enabled)
     return js_error_set(err, JS_ERR_INPUT, "%s: process.enabled needs tube.enabled and ball.enabled",
@@ -556,6 +550,8 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
       }
     }
     if (st == JS_OK) st = js_runner_step(&r, err);
+    if (st == JS_OK && stage == JS_STAGE_JET)
+      ps->overlap_max_jet = fmax(ps->overlap_max_jet, sim->stats.max_overlap);
   }
   summary->steps = sim->step;
   summary->t_end = js_sim_time(sim);

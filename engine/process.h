@@ -33,9 +33,6 @@ typedef enum {
 
 const char *js_stage_name(js_stage stage);
 
-/* The jet's table: t after release, tip height, L, V_jet, E_k, contacts, grains in the jet. */
-void js_process_jet_series_init(js_series *s);
-
 /* The lowest centre height, at least z_min, at which a ball of the given radius on the axis
  * stands `clear` away from every grain of p. Exposed for tests. */
 double js_process_ball_start_z(const js_particles *p, double radius, double clear, double z_min);

@@ -8,8 +8,6 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "process.h"
-
 double js_clock_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -36,7 +34,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   r->scene = scene;
   r->opt = opt;
   js_series_init_main(&r->main);
-  js_process_jet_series_init(&r->jet);
+  js_series_init_jet(&r->jet);
   r->all[0] = &r->main, r->all[1] = &r->jet;
   r->progress = calloc(1, sizeof *r->progress); /* 32 KiB: not on the stack */
   if (!r->progress) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
@@ -134,7 +132,6 @@ void js_runner_close(js_runner *r) {
 
 js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary, js_error *err) {
   memset(summary, 0, sizeof *summary);
-  if (scene->cfg.process.enabled) return js_process_run(scene, opt, summary, err);
   js_runner r;
   js_status st = js_runner_open(&r, scene, opt, NULL, err);
   const long total = st == JS_OK ? (long)ceil(scene->cfg.run_time / r.sim.dt - 1e-9) : 0;

@@ -1,7 +1,7 @@
 #pragma once
 /* One `jetsim run`: a runner integrates the scene, sampling the time series, writing
- * snapshots and checkpoints as the output keys say, then run.h5. A plain scene runs for
- * run.time; a scene with process.enabled runs the paper's process (process.c). */
+ * snapshots and checkpoints as the output keys say, then run.h5. js_run runs a plain scene
+ * for run.time; the paper's process (process.h) drives the same runner through its stages. */
 
 #include <signal.h>
 #include <stdbool.h>

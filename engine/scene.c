@@ -183,7 +183,7 @@ js_status js_scene_open(js_scene *scene, const char *path, const char *const *se
                         js_error *err) {
   js_status st = js_scene_load(scene, path, err);
   for (int i = 0; st == JS_OK && i < n_sets; i++) st = js_scene_set(scene, sets[i], err);
-  if (st == JS_OK) st = js_preset_apply(scene, err);
+  if (st == JS_OK) st = js_preset_apply(&scene->cfg, scene->given, err);
   if (st == JS_OK) st = js_scene_validate(scene, err);
   if (st != JS_OK) js_scene_free(scene);
   return st;

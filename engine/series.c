@@ -47,6 +47,12 @@ static const char *const MAIN_UNITS[MAIN_COLS] = {"s", "1", "J", "J",        "J"
 
 void js_series_init_main(js_series *s) { js_series_init(s, "series", MAIN_COLS, MAIN_NAMES, MAIN_UNITS); }
 
+static const char *const JET_NAMES[JS_JET_COLS] = {"t",     "tip_z",      "L",         "v_jet",
+                                                   "e_kin", "n_contacts", "jet_grains"};
+static const char *const JET_UNITS[JS_JET_COLS] = {"s (after release)", "m", "m", "m/s", "J", "1", "1"};
+
+void js_series_init_jet(js_series *s) { js_series_init(s, "jet", JS_JET_COLS, JET_NAMES, JET_UNITS); }
+
 js_status js_series_sample(js_series *s, const js_sim *sim, const js_energy *e, js_error *err) {
   double work = 0.0;
   for (int k = 0; k < sim->walls.n; k++) work += sim->walls.w[k].work;

@@ -6,7 +6,6 @@
 
 #include "init.h"
 #include "models.h"
-#include "process.h"
 
 static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) {
   memset(sim, 0, sizeof *sim);
@@ -103,8 +102,7 @@ void js_sim_forces(js_sim *sim) {
   js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
   sim->stats = stats;
   js_process_state *ps = &sim->proc;
-  ps->overlap_max_run = fmax(ps->overlap_max_run, stats.max_overlap);
-  if (ps->stage == JS_STAGE_JET) ps->overlap_max_jet = fmax(ps->overlap_max_jet, stats.max_overlap);
+  ps->overlap_max_run = fmax(ps->overlap_max_run, stats.max_overlap); /* the jet stage's: process.c */
 }
 
 /* The first half kick and the drift: v += dt/2 F/m, w += dt/2 T/I, x += dt v, and the
