@@ -5,7 +5,8 @@
  * - a run checkpointed in memory at a step, restored, and continued ends exactly as the run
  *   that was not interrupted;
  * - `jetsim run` killed with SIGKILL after its first checkpoint and resumed with --resume
- *   writes the same /final state and /series as an uninterrupted run. */
+ *   writes the same /final state and /series as an uninterrupted run;
+ * - a short run ends in a pinned state (its hash), so that a change of the arithmetic shows. */
 
 #include <criterion/criterion.h>
 #include <math.h>
@@ -20,6 +21,7 @@
 
 #include "checkpoint.h"
 #include "h5io.h"
+#include "hash.h"
 #include "helpers.h"
 #include "scene.h"
 
@@ -67,6 +69,23 @@ Test(determinism, one_two_and_three_threads_are_bit_identical) {
   cr_expect(memcmp(a, b, bytes) == 0, "1 and 2 threads differ");
   cr_expect(memcmp(a, c, bytes) == 0, "1 and 3 threads differ");
   free(a), free(b), free(c);
+  js_scene_free(&scene);
+}
+
+/* The arithmetic itself, pinned: the FNV-1a of the final state (x, v, w in id order) after
+ * 500 steps of the determinism scene on one thread. Any change to the order or the form of a
+ * floating-point operation changes it. When a change is meant to (a new force term, another
+ * integration order), update GOLDEN in the same commit and say why in its message; when it is
+ * not, this test has found it. */
+Test(determinism, a_short_run_ends_in_the_pinned_state) {
+  static const unsigned long long GOLDEN = 0x4c42356fe6d31d30ULL;
+  js_scene scene;
+  load(&scene, NULL, 0);
+  double *a = run_steps(&scene.cfg, 500, 1);
+  size_t bytes = (size_t)scene.cfg.init.n_grains * 9 * sizeof(double);
+  unsigned long long h = js_fnv1a(JS_FNV_START, a, (unsigned long)bytes);
+  cr_expect_eq(h, GOLDEN, "final state hash 0x%016llx, pinned 0x%016llx", h, GOLDEN);
+  free(a);
   js_scene_free(&scene);
 }
 
