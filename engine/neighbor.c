@@ -262,3 +262,43 @@ js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double 
     memset(nb->hist, 0, (size_t)nb->n_pairs * sizeof(js_pair_history));
   return st;
 }
+
+js_status js_neighbors_validate(const js_neighbors *nb, const js_particles *p, double skin, js_error *err) {
+  const int n = p->n;
+  if (nb->row_start[0] != 0 || nb->row_start[n] != nb->n_pairs)
+    return js_error_set(err, JS_ERR_NUMERIC, "neighbour list: rows cover %d..%d of %d pairs",
+                        nb->row_start[0], nb->row_start[n], nb->n_pairs);
+  long want = 0;
+  for (int i = 0; i < n; i++) {
+    for (int j = i + 1; j < n; j++) {
+      double dx = p->x_ref[i][0] - p->x_ref[j][0], dy = p->x_ref[i][1] - p->x_ref[j][1];
+      double dz = p->x_ref[i][2] - p->x_ref[j][2], cut = p->radius[i] + p->radius[j] + skin;
+      bool near = dx * dx + dy * dy + dz * dz < cut * cut;
+      int listed = 0;
+      for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) listed += nb->partner[k] == j;
+      if (listed != (near ? 1 : 0))
+        return js_error_set(err, JS_ERR_NUMERIC,
+                            "neighbour list: pair (%d, %d) %s the cutoff is listed %d times", i, j,
+                            near ? "within" : "beyond", listed);
+      want += near;
+    }
+    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++)
+      if (nb->partner[k] <= i || nb->partner[k] >= n)
+        return js_error_set(err, JS_ERR_NUMERIC, "neighbour list: grain %d lists partner %d", i,
+                            nb->partner[k]);
+  }
+  if (want != nb->n_pairs)
+    return js_error_set(err, JS_ERR_NUMERIC, "neighbour list: %d pairs, the search finds %ld", nb->n_pairs,
+                        want);
+  for (int j = 0; j < n; j++)
+    for (int c = nb->col_start[j]; c < nb->col_start[j + 1]; c++) {
+      int k = nb->col_pair[c];
+      if (k < 0 || k >= nb->n_pairs || nb->partner[k] != j)
+        return js_error_set(err, JS_ERR_NUMERIC,
+                            "neighbour list: the transposed index of grain %d holds pair %d", j, k);
+    }
+  if (nb->col_start[n] != nb->n_pairs)
+    return js_error_set(err, JS_ERR_NUMERIC, "neighbour list: the transposed index holds %d of %d pairs",
+                        nb->col_start[n], nb->n_pairs);
+  return JS_OK;
+}

@@ -57,3 +57,9 @@ js_status js_neighbors_build_from_ref(js_neighbors *nb, js_particles *p, double 
 /* Finds the pair (i, j) in the current list: its index, or -1. *flipped is set when the list
  * holds it as (j, i). */
 int js_neighbors_find(const js_neighbors *nb, int i, int j, bool *flipped);
+
+/* Checks the list against an O(n^2) search from x_ref (the positions it was built from): every
+ * pair within R_i + R_j + skin is listed once, as (lower, higher) storage index, and no other
+ * pair is; the transposed index holds each pair once under its partner. For tests: the first
+ * difference goes to err (JS_ERR_NUMERIC). */
+js_status js_neighbors_validate(const js_neighbors *nb, const js_particles *p, double skin, js_error *err);
