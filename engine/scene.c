@@ -107,14 +107,9 @@ js_status js_scene_load(js_scene *scene, const char *path, js_error *err) {
   }
   js_ini_file reader = {.file = f, .line = 0};
   parse_ctx ctx = {.scene = scene, .reader = &reader, .err = err, .seen = scene->given};
-  int rc = js_ini_parse_counting(&reader, on_key, &ctx);
+  st = js_ini_parse_file(&reader, on_key, &ctx, &ctx.failed, path, err);
   fclose(f);
-  if (ctx.failed) return JS_ERR_INPUT;
-  if (rc > 0)
-    return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path,
-                        rc);
-  if (rc < 0) return js_error_set(err, JS_ERR_IO, "%s: cannot parse scene file", path);
-  return JS_OK;
+  return st;
 }
 
 js_status js_scene_set(js_scene *scene, const char *assignment, js_error *err) {

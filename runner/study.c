@@ -193,14 +193,11 @@ static js_status load(sw_study *study, const char *path, js_error *err) {
   snprintf(study->path, sizeof study->path, "%s", path);
   FILE *f = fopen(path, "r");
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open study file", path);
-  js_ini_file rd = {f, 0};
+  js_ini_file rd = {.file = f};
   ctx c = {study, &rd, err, 0};
-  int rc = js_ini_parse_counting(&rd, on_key, &c);
+  js_status st = js_ini_parse_file(&rd, on_key, &c, &c.failed, path, err);
   fclose(f);
-  if (c.failed) return JS_ERR_INPUT;
-  if (rc > 0)
-    return js_error_set(err, JS_ERR_INPUT, "%s:%d: malformed line (expected [section] or key = value)", path,
-                        rc);
+  if (st != JS_OK) return st;
   if (!study->name[0]) return js_error_set(err, JS_ERR_INPUT, "%s: [study] name is missing", path);
   for (const char *p = study->name; *p; p++)
     if (!isalnum((unsigned char)*p) && *p != '-' && *p != '_')

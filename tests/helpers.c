@@ -106,6 +106,13 @@ const char *th_jetsim(void) {
   return p ? p : "bin/jetsim";
 }
 
+const char *th_bin(const char *name, char *buf, size_t len) {
+  snprintf(buf, len, "%s", th_jetsim());
+  char *slash = strrchr(buf, '/');
+  snprintf(slash ? slash + 1 : buf, len - (size_t)(slash ? slash + 1 - buf : 0), "%s", name);
+  return buf;
+}
+
 const char *th_write_file(char *buf, int len, const char *name, const char *text) {
   char dir[] = "/tmp/jetsim-test-XXXXXX";
   cr_assert_not_null(mkdtemp(dir));

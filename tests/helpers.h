@@ -3,6 +3,7 @@
  * interpolation, running the jetsim binary as a child process. */
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "config.h"
 #include "sim.h"
@@ -32,6 +33,9 @@ int th_spawn(char *const argv[], char *err_out, int len);
 
 /* Path of the jetsim binary under test (env JETSIM, default bin/jetsim). */
 const char *th_jetsim(void);
+
+/* Path of another binary beside it (jetsweep, jetplot), written into buf. */
+const char *th_bin(const char *name, char *buf, size_t len);
 
 /* Writes text to a fresh file in a temporary directory; returns its path (static buffer
  * per call site is not needed: the caller gives buf). */

@@ -22,12 +22,6 @@
 #include "helpers.h"
 #include "study.h"
 
-static const char *bin(const char *name, char *buf, size_t len) {
-  snprintf(buf, len, "%s", th_jetsim());
-  strcpy(strrchr(buf, '/') + 1, name);
-  return buf;
-}
-
 static void expand(const char *text, sw_point **pts, int *n) {
   char path[1024];
   th_write_file(path, sizeof path, "s.study", text);
@@ -124,7 +118,7 @@ Test(runner, bad_study_files_name_file_line_key) {
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     char text[2048], path[1024], msg[4096], jetsweep[1024];
     th_write_file(path, sizeof path, "bad.study", study_text(cases[k][0], text, sizeof text));
-    char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
+    char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
     cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "case %zu: %s", k, msg);
     cr_expect(strstr(msg, "bad.study") && strstr(msg, cases[k][1]), "case %zu: message lacks '%s': %s", k,
               cases[k][1], msg);
@@ -170,7 +164,7 @@ static void sweep_dirs(char *dir, char db[1100], char out[1100], char jetsweep[1
   cr_assert_not_null(mkdtemp(dir));
   snprintf(db, 1100, "%s/r.db", dir);
   snprintf(out, 1100, "%s/out", dir);
-  bin("jetsweep", jetsweep, 1024);
+  th_bin("jetsweep", jetsweep, 1024);
 }
 
 /* A fresh directory from the mkdtemp template dir with a database opened in it (path: its
@@ -354,7 +348,7 @@ Test(runner, a_bad_study_leaves_the_database_untouched) {
   cr_assert_not_null(mkdtemp(dir));
   snprintf(db, sizeof db, "%s/r.db", dir);
   th_write_file(path, sizeof path, "bad.study", study_text("[sweep]\nrho = -1\n", text, sizeof text));
-  char *argv[] = {(char *)bin("jetsweep", jetsweep, sizeof jetsweep), "run", path, "--db", db, NULL};
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "run", path, "--db", db, NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
   cr_expect(access(db, F_OK) != 0, "a study that does not parse must not touch the database");
 }

@@ -35,6 +35,13 @@ static const bad_case CASES[] = {
     {"cohesion collapse", "[grain]\ncohesion = 1e6\n", "grain.cohesion", "collapse"},
     {"region without its wall", "[init]\nregion = box\n", "scene.scene", "box.enabled"},
     {"tube narrower than a grain", "[tube]\nenabled = on\ndiameter = 1e-4\n", "scene.scene", "tube.diameter"},
+    /* a comment past the parser's 199 characters used to end in a key of its own */
+    {"line too long",
+     "[grain]\n# "
+     "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx"
+     "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx "
+     "density = 9000\n",
+     "scene.scene:2", "longer than 199"},
 };
 
 /* A valid scene is "[tube]\nenabled = on\n" plus the case's lines (tube cases bring their own). */
@@ -63,6 +70,29 @@ Test(scene, each_bad_scene_exits_2_naming_file_line_key) {
     cr_expect(strncmp(msg, "jetsim: error: ", 15) == 0 && strchr(msg, '\n') == msg + strlen(msg) - 1,
               "%s: not one error line: %s", CASES[i].what, msg);
   }
+}
+
+/* 199 characters are read whole; a study's line beyond that is refused at its line, never
+ * split into a second line (a sweep list of 300 values was refused as "swept twice" at a line
+ * that did not exist). */
+Test(scene, long_lines_are_read_whole_or_refused) {
+  char path[1024], msg[4096], text[1024];
+  char line[200];
+  memset(line, 'x', 199), line[0] = '#', line[199] = '\0';
+  snprintf(text, sizeof text, "[grain]\n%s\ndensity = 3000\n[tube]\nenabled = on\n", line);
+  th_write_file(path, sizeof path, "ok.scene", text);
+  cr_expect_eq(run_info(path, NULL, msg, sizeof msg), 0, "a 199-character line: %s", msg);
+  char *study = malloc(8192);
+  int k = snprintf(study, 8192, "[study]\nname = long\nscene = ok.scene\n[sweep]\nrho = 1");
+  for (int v = 2; v <= 300; v++) k += snprintf(study + k, (size_t)(8192 - k), ", %d", v);
+  snprintf(study + k, (size_t)(8192 - k), "\n");
+  char spath[1024];
+  th_write_file(spath, sizeof spath, "long.study", study);
+  free(study);
+  char jetsweep[1024];
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", spath, NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "long.study:5") && strstr(msg, "longer than 199"), "%s", msg);
 }
 
 Test(scene, bad_overrides_exit_2) {
