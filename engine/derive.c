@@ -48,6 +48,15 @@ static js_status check_cohesion(const js_contact_pair *p, double k_ced, const ch
                       kind, p->k_cohesion, p->kn, k_ced * p->kn / p->k_cohesion);
 }
 
+/* A derived quantity must be finite and positive (or zero where zero_ok). */
+static js_status check_finite(const char *name, double v, bool zero_ok, js_error *err) {
+  if (isfinite(v) && (v > 0 || (zero_ok && v == 0))) return JS_OK;
+  return js_error_set(err, JS_ERR_INPUT,
+                      "the grain and contact keys give %s = %g: not a finite positive number (a value far "
+                      "outside its physical range?)",
+                      name, v);
+}
+
 js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   const js_grain_config *g = &cfg->grain;
   js_material wm = js_config_wall_material(cfg);
@@ -90,7 +99,14 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   js_contact_pair pp_mixed =
       js_contact_law_eval(&out->pp, out->r_min * out->r_max / (out->r_min + out->r_max),
                           m_min * m_max / (m_min + m_max), cm, false);
-  js_status st = check_cohesion(&pp_mixed, out->pp.k_ced, "grain-grain", err);
+  /* values each in range can still overflow together (rho = 1e308 makes every mass inf): refuse
+   * them here, not at the first step */
+  js_status st = check_finite("k_n (grain-grain)", out->pp_min.kn, false, err);
+  if (st == JS_OK) st = check_finite("k_n (grain-wall)", out->pw_min.kn, false, err);
+  if (st == JS_OK) st = check_finite("m* of the smallest grains", m_min / 2, false, err);
+  if (st == JS_OK) st = check_finite("gamma_n", out->pp_min.gamma_n, true, err);
+  if (st == JS_OK) st = check_finite("k_n (smallest with largest grain)", pp_mixed.kn, false, err);
+  if (st == JS_OK) st = check_cohesion(&pp_mixed, out->pp.k_ced, "grain-grain", err);
   if (st == JS_OK && out->has_walls) st = check_cohesion(&out->pw_min, out->pw.k_ced, "grain-wall", err);
   if (st != JS_OK) return st;
 
@@ -100,5 +116,6 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   double nu = g->mat.poisson_ratio;
   double shear = g->mat.youngs_modulus / (2 * (1 + nu));
   out->t_rayleigh = M_PI * out->r_min * sqrt(rho / shear) / (0.1631 * nu + 0.8766);
-  return JS_OK;
+  st = check_finite("the contact time", out->t_contact, false, err);
+  return st == JS_OK ? check_finite("the time step", out->dt, false, err) : st;
 }

@@ -261,8 +261,13 @@ static int in_range(const js_key *key, double v) {
   return 1;
 }
 
-/* strtod over the whole text; rejects empty text, trailing garbage and NaN. */
+/* strtod over the whole text; rejects empty text, trailing garbage, NaN and hexadecimal
+ * (strtod reads "0x10" as 16, which no scene means). */
 static int parse_double(const char *text, double *out) {
+  const char *s = text;
+  while (*s == ' ' || *s == '\t') s++;
+  if (*s == '+' || *s == '-') s++;
+  if (s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) return 0;
   char *end;
   errno = 0;
   double v = strtod(text, &end);

@@ -35,6 +35,10 @@ static const bad_case CASES[] = {
     {"cohesion collapse", "[grain]\ncohesion = 1e6\n", "grain.cohesion", "collapse"},
     {"region without its wall", "[init]\nregion = box\n", "scene.scene", "box.enabled"},
     {"tube narrower than a grain", "[tube]\nenabled = on\ndiameter = 1e-4\n", "scene.scene", "tube.diameter"},
+    {"hexadecimal", "[grain]\ndensity = 0x10\n", "scene.scene:2", "grain.density"},
+    /* each in its range, together beyond a double: refused at set-up, not at the first step */
+    {"overflow at set-up", "[grain]\ndensity = 1e308\n", "grain and contact keys", "not a finite"},
+    {"underflow at set-up", "[grain]\ndensity = 1e-300\n", "grain and contact keys", "not a finite"},
     /* a comment past the parser's 199 characters used to end in a key of its own */
     {"line too long",
      "[grain]\n# "
