@@ -125,6 +125,12 @@ js_status js_scene_set(js_scene *scene, const char *assignment, js_error *err) {
   if (!key)
     return js_error_set(err, JS_ERR_INPUT, "--set '%s': unknown key '%s' (see `jetsim keys`)", assignment,
                         name);
+  /* an override given twice is a mistake, whichever was meant (alias and full name alike) */
+  for (const char *o = scene->overrides; *o; o = strchr(o, '\n') + 1) {
+    size_t len = strlen(key->name);
+    if (!strncmp(o, key->name, len) && o[len] == '=')
+      return js_error_set(err, JS_ERR_INPUT, "--set '%s': %s is set twice", assignment, key->name);
+  }
   js_status st = js_key_set(&scene->cfg, key, eq + 1, err);
   if (st != JS_OK) {
     js_error_prefix(err, "--set %s", assignment);

@@ -111,6 +111,11 @@ Test(scene, bad_overrides_exit_2) {
     cr_expect_eq(rc, 2, "--set %s: exit %d", sets[i][0], rc);
     cr_expect(strstr(msg, sets[i][1]) != NULL, "--set %s: %s", sets[i][0], msg);
   }
+  /* the same key twice (here by alias and by name) keeps neither silently */
+  char *argv[] = {(char *)th_jetsim(),  "info", path, "--set", "rho=1000", "--set",
+                  "grain.density=2000", NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "grain.density is set twice") != NULL, "%s", msg);
 }
 
 Test(scene, missing_file_is_an_io_error) {
