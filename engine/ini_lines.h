@@ -12,9 +12,11 @@
 
 typedef struct {
   FILE *file;
-  int line;     /* number of the line read last: the one the handler is called for */
-  int too_long; /* the first line longer than the parser's buffer, or 0 */
-  int limit;    /* the longest line the parser takes, in characters */
+  int line;      /* number of the line read last: the one the handler is called for */
+  int too_long;  /* the first line longer than the parser's buffer, or 0 */
+  int limit;     /* the longest line the parser takes, in characters */
+  int nul;       /* the line of a NUL byte, or 0 */
+  int malformed; /* the first line inih cannot take, or 0 */
 } js_ini_file;
 
 /* Parses f->file with handler, counting lines into f->line. path names the file in errors.

@@ -56,6 +56,8 @@ static int parse_values(ctx *c, const char *key, const char *text, sw_axis *axis
   while (isspace((unsigned char)*text)) text++;
   int log = !strncmp(text, "logspace(", 9), lin = !strncmp(text, "linspace(", 9);
   if (log || lin) {
+    const js_key *k = js_key_find(key);
+    const bool whole = k && (k->type == JS_KEY_INT || k->type == JS_KEY_LONG);
     double a, b;
     int n;
     char tail;
@@ -68,6 +70,8 @@ static int parse_values(ctx *c, const char *key, const char *text, sw_axis *axis
       double v = log ? exp(log10(a) * M_LN10 * (1 - f) + log10(b) * M_LN10 * f) : a + (b - a) * f;
       if (i == 0) v = a; /* both ends are exact */
       if (i == n - 1) v = b;
+      if (whole && fabs(v - round(v)) <= 1e-9 * fmax(1.0, fabs(v)))
+        v = round(v); /* a whole-number key: 15.000000000000002 is 15 */
       snprintf(axis->values[axis->n++], 64, "%.17g", v);
     }
     return 0;
@@ -117,6 +121,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
   if (c->failed) return 1;
   sw_study *s = c->study;
   if (!strcmp(section, "study")) {
+    if ((!strcmp(name, "name") && s->name[0]) || (!strcmp(name, "scene") && s->scene[0]))
+      return fail(c, "key 'study.%s' given twice%s", name, "");
     if (!strcmp(name, "name"))
       snprintf(s->name, sizeof s->name, "%s", value);
     else if (!strcmp(name, "scene")) {

@@ -105,6 +105,21 @@ Test(runner, ids_are_stable_across_reordering_and_spelling) {
   sw_points_free(q, m);
 }
 
+/* linspace over a whole-number key gives whole numbers (15, not 15.000000000000002) */
+Test(runner, linspace_over_a_whole_number_key) {
+  char text[2048];
+  sw_point *p;
+  int n;
+  expand(study_text("[sweep]\ninit.seed = linspace(1, 101, 101)\n", text, sizeof text), &p, &n);
+  cr_assert_eq(n, 101);
+  for (int i = 0; i < n; i++) {
+    char want[32];
+    snprintf(want, sizeof want, "init.seed=%d\n", i + 1);
+    cr_expect(strstr(p[i].canonical, want) != NULL, "point %d: %s", i, p[i].canonical);
+  }
+  sw_points_free(p, n);
+}
+
 Test(runner, bad_study_files_name_file_line_key) {
   static const char *cases[][2] = {
       {"[sweep]\nrho = 1000, heavy\n", "grain.density"},
@@ -114,6 +129,9 @@ Test(runner, bad_study_files_name_file_line_key) {
       {"[sweep]\nE = linspace(1, 2)\n", "linspace(a, b, n)"},
       {"[fixed]\nrho = 1000\n[sweep]\nrho = 2000, 3000\n", "both fixed and swept"},
       {"[sweeps]\nrho = 1\n", "unknown section [sweeps]"},
+      {"[study]\nname = u\n", "study.name' given twice"},
+      /* an unterminated header is the error, not the key after it */
+      {"[sweep\nrho = 1, 2\n", "bad.study:4: malformed line"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     char text[2048], path[1024], msg[4096], jetsweep[1024];

@@ -99,6 +99,19 @@ Test(scene, long_lines_are_read_whole_or_refused) {
   cr_expect(strstr(msg, "long.study:5") && strstr(msg, "longer than 199"), "%s", msg);
 }
 
+/* A NUL byte inside a value cut it short ("rho = 15\0 00" ran with rho = 15): refused. */
+Test(scene, a_nul_byte_is_refused) {
+  char path[1024], msg[4096];
+  static const char text[] = "[grain]\ndensity = 15\0 00\n[tube]\nenabled = on\n";
+  th_write_file(path, sizeof path, "nul.scene", "");
+  FILE *f = fopen(path, "wb");
+  cr_assert_not_null(f);
+  fwrite(text, 1, sizeof text - 1, f);
+  fclose(f);
+  cr_expect_eq(run_info(path, NULL, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "nul.scene:2") && strstr(msg, "NUL"), "%s", msg);
+}
+
 Test(scene, bad_overrides_exit_2) {
   char path[1024], msg[4096];
   th_write_file(path, sizeof path, "ok.scene", "[grain]\ndensity = 2500\n[tube]\nenabled = on\n");
