@@ -126,6 +126,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
     if (!strcmp(name, "name"))
       snprintf(s->name, sizeof s->name, "%s", value);
     else if (!strcmp(name, "scene")) {
+      s->scene_line = c->rd->line;
       char dir[SW_TEXT];
       snprintf(dir, sizeof dir, "%s", s->path);
       if (value[0] == '/')
@@ -284,7 +285,10 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
   char *scene_text = NULL;
   long scene_len = 0;
   js_status st = read_all(study->scene, &scene_text, &scene_len, err);
-  if (st != JS_OK) return st;
+  if (st != JS_OK) {
+    js_error_prefix(err, "%s:%d: study.scene", study->path, study->scene_line);
+    return st;
+  }
   unsigned long long scene_hash = js_fnv1a(JS_FNV_START, scene_text, (unsigned long)scene_len);
   free(scene_text);
   sw_point *pts = calloc((size_t)total, sizeof *pts);

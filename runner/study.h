@@ -33,6 +33,7 @@ typedef struct {
   char path[SW_TEXT];
   char name[128];
   char scene[SW_TEXT]; /* resolved path of the scene file */
+  int scene_line;      /* the study file's line that names it */
   int replicates;
   bool fit_beta;
   int n_fixed;

@@ -105,6 +105,16 @@ Test(runner, ids_are_stable_across_reordering_and_spelling) {
   sw_points_free(q, m);
 }
 
+/* A study whose scene is missing names its own line as well as the scene. */
+Test(runner, a_missing_scene_names_the_study_line) {
+  char path[1024], msg[4096], jetsweep[1024];
+  th_write_file(path, sizeof path, "lost.study",
+                "[study]\nname = lost\n\nscene = nowhere.scene\n[sweep]\nrho = 1, 2\n");
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 4, "%s", msg);
+  cr_expect(strstr(msg, "lost.study:4: study.scene") && strstr(msg, "nowhere.scene"), "%s", msg);
+}
+
 /* linspace over a whole-number key gives whole numbers (15, not 15.000000000000002) */
 Test(runner, linspace_over_a_whole_number_key) {
   char text[2048];
