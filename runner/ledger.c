@@ -67,8 +67,9 @@ js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_erro
                          -1, &s, NULL) != SQLITE_OK ||
       sqlite3_prepare_v2(
           db,
-          "UPDATE runs SET status = 'interrupted', pid = NULL WHERE id = ?1 AND status = 'running' "
-          "AND pid IS ?2 AND lease_start IS ?3",
+          /* the runner died, not the engine: its claim was no attempt of the run's own */
+          "UPDATE runs SET status = 'interrupted', pid = NULL, attempts = max(attempts - 1, 0) WHERE id = ?1 "
+          "AND status = 'running' AND pid IS ?2 AND lease_start IS ?3",
           -1, &u, NULL) != SQLITE_OK)
     st = db_fail(db, err);
   if (st == JS_OK) sqlite3_bind_int64(s, 1, study_id);

@@ -225,7 +225,8 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "second runner: %s", msg);
   cr_expect(strstr(msg, "2 interrupted runs to resume") != NULL, "the dead runner's runs must be found: %s",
             msg);
-  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE attempts = 2"), 2, "each run resumed once");
+  /* the killed runner's claim is given back: only an engine's own failure is an attempt */
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE attempts = 1"), 2, "each run claimed once more");
   cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 2, "%s", msg);
   cr_expect_eq(db_int(db, "SELECT count(*) FROM results WHERE v_jet_early > 0"), 2);
   cr_expect_eq(db_int(db, "SELECT count(*) FROM fits"), 2);
@@ -297,13 +298,23 @@ Test(runner, a_runner_killed_before_during_or_after_ingesting_loses_and_repeats_
     cr_expect_eq(done, m == 2 ? 1 : 0, "%s: %lld runs done at the kill", moments[m], done);
     cr_expect_eq(db_int(mdb, "SELECT count(*) FROM results"), m == 2 ? 1 : 0,
                  "%s: a results row without its done run (or lost)", moments[m]);
+    /* when the recorded run started (ms), to see below that it is never started again */
+    long long started =
+        db_int(mdb, "SELECT coalesce(max(CAST(started * 1000 AS INTEGER)), -1) FROM runs WHERE "
+                    "status = 'done'");
     cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s: restart: %s", moments[m], msg);
     cr_expect_eq(db_int(mdb, "SELECT count(*) FROM runs WHERE status = 'done'"), 2, "%s: %s", moments[m],
                  msg);
     cr_expect_eq(db_int(mdb, "SELECT count(*) FROM results"), 2, "%s", moments[m]);
     /* after the commit the recorded run is never run again */
-    cr_expect_eq(db_int(mdb, "SELECT count(*) FROM runs WHERE attempts = 1"), m == 2 ? 1 : 0, "%s",
-                 moments[m]);
+    if (m == 2) {
+      char q[160];
+      snprintf(q, sizeof q, "SELECT count(*) FROM runs WHERE CAST(started * 1000 AS INTEGER) = %lld",
+               started);
+      cr_expect_eq(db_int(mdb, q), 1, "%s: the recorded run was started again", moments[m]);
+    }
+    /* the killed runner's claims were given back: every run ends with one attempt */
+    cr_expect_eq(db_int(mdb, "SELECT count(*) FROM runs WHERE attempts = 1"), 2, "%s", moments[m]);
     cr_expect_eq(db_int(mdb, "SELECT count(*) FROM pragma_integrity_check WHERE integrity_check = 'ok'"), 1);
     cr_expect_eq(results_differ(mdb, db), 0, "%s: results differ from the uninterrupted sweep's", moments[m]);
   }
@@ -532,7 +543,8 @@ Test(runner, leases_of_other_hosts_expire_with_their_heartbeat) {
   snprintf(
       sql, sizeof sql,
       "INSERT INTO runs(id, study_id, point, replicate, status, pid, host, lease_start, heartbeat) VALUES "
-      "('dead', 1, '', 0, 'running', 999999999, '%s', 1, %.3f);",
+      "('dead', 1, '', 0, 'running', 999999999, '%s', 1, %.3f);"
+      "UPDATE runs SET attempts = 3;",
       host, sw_now());
   cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
   int found = 0;
@@ -542,6 +554,11 @@ Test(runner, leases_of_other_hosts_expire_with_their_heartbeat) {
   cr_expect_eq(db_int(path, "SELECT count(*) FROM runs WHERE id = 'fresh' AND status = 'running'"), 1);
   cr_expect_eq(
       db_int(path, "SELECT count(*) FROM runs WHERE id IN ('stale', 'dead') AND status = 'interrupted'"), 2);
+  /* a dead runner's claim is not an attempt of the run: three runner kills must not use up the
+   * retry budget of an engine's own crash */
+  cr_expect_eq(db_int(path, "SELECT count(*) FROM runs WHERE id IN ('stale', 'dead') AND attempts = 2"), 2,
+               "the recovered runs get their claim back");
+  cr_expect_eq(db_int(path, "SELECT attempts FROM runs WHERE id = 'fresh'"), 3, "a live run keeps its count");
 }
 
 Test(runner, a_run_without_a_jet_is_flagged_shown_and_left_out_of_the_fit, .timeout = 600) {
