@@ -264,8 +264,9 @@ static double mgd(const js_config *cfg) {
 
 /* fall.end = rest: the pile is at rest in the falling frame by the settle's own measure (at
  * least settle.min_time into the fall, kinetic energy per grain below settle.ke_per_grain x
- * m g D). Without gravity and with the ball and tube falling with it, nothing changes after
- * that, so the rest of the fall is skipped (the accuracy study prices it, doc/time-to-result.md). */
+ * m g D). Without gravity and with the ball and tube falling with it, nothing drives it after
+ * that: the rest of the fall would only let the stored compression creep (doc/time-to-result.md
+ * measures the difference). */
 static bool fall_at_rest(const js_sim *sim) {
   const js_process_config *pc = &sim->cfg.process;
   return sim->step % CHECK_EVERY == 0 && js_sim_time(sim) - sim->proc.stage_start >= pc->settle_min_time &&
