@@ -210,8 +210,8 @@ static int cmd_plan(args *a) {
   js_error err = {0};
   sw_point *pts;
   int n;
-  if (sw_study_load(&study, a->study, &err) != JS_OK || sw_study_expand(&study, &pts, &n, &err) != JS_OK)
-    return fail(&err);
+  if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
+  if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
   sqlite3 *db = NULL;
   long long sid = -1;
   if (access(a->db, R_OK) == 0 && sw_db_open(&db, a->db, &err) == JS_OK) sid = study_row(db, study.name);
@@ -300,8 +300,8 @@ static int cmd_run(args *a) {
   js_error err = {0};
   sw_point *pts;
   int n, added, recovered;
-  if (sw_study_load(&study, a->study, &err) != JS_OK || sw_study_expand(&study, &pts, &n, &err) != JS_OK)
-    return fail(&err);
+  if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
+  if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
   sqlite3 *db;
   long long sid;
   if (sw_db_open(&db, a->db, &err) != JS_OK || sw_db_study(db, &study, &sid, &err) != JS_OK ||
