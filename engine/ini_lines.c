@@ -6,6 +6,7 @@
  * '=' or ':' (inih's own rules). inih goes on after a line it cannot take, and a handler's
  * error on a later line would then be reported instead of it: the reader stops there first. */
 static int well_formed(const char *s) {
+  if (!strncmp(s, "\xEF\xBB\xBF", 3)) s += 3; /* a UTF-8 byte order mark, which inih skips */
   while (*s == ' ' || *s == '\t' || *s == '\r') s++;
   if (*s == '\0' || *s == '\n' || *s == ';' || *s == '#') return 1;
   if (*s == '[') return strchr(s, ']') != NULL;

@@ -99,6 +99,14 @@ Test(scene, long_lines_are_read_whole_or_refused) {
   cr_expect(strstr(msg, "long.study:5") && strstr(msg, "longer than 199"), "%s", msg);
 }
 
+/* A UTF-8 byte order mark before the first line (some editors write one) is no malformed line. */
+Test(scene, a_byte_order_mark_is_accepted) {
+  char path[1024], msg[4096];
+  th_write_file(path, sizeof path, "bom.scene",
+                "\xEF\xBB\xBF[grain]\ndensity = 3000\n[tube]\nenabled = on\n");
+  cr_expect_eq(run_info(path, NULL, msg, sizeof msg), 0, "%s", msg);
+}
+
 /* A NUL byte inside a value cut it short ("rho = 15\0 00" ran with rho = 15): refused. */
 Test(scene, a_nul_byte_is_refused) {
   char path[1024], msg[4096];
