@@ -320,7 +320,6 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_stage done = (js_stage)ps->stage;
   double t = js_sim_time(sim), ke = kinetic_per_grain(sim) / mgd(&sim->cfg);
   ps->stage_time[done] = t - ps->stage_start;
-  ps->stage_steps[done] = (double)lround(ps->stage_time[done] / sim->dt);
   js_wall *ball = find_wall(sim, "ball");
   if (done == JS_STAGE_SETTLE) {
     ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = packing_fraction(sim);
@@ -376,12 +375,19 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
   return JS_OK;
 }
 
+/* The steps a stage took: its simulated time in steps (every stage ends on a step). */
+static double stage_steps(const js_process_state *ps, int stage, double dt) {
+  return (double)lround(ps->stage_time[stage] / dt);
+}
+
 typedef struct {
   const js_process_state *ps;
+  double dt;
 } jet_summary;
 
 static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   const js_process_state *ps = ((const jet_summary *)ctx)->ps;
+  const double dt = ((const jet_summary *)ctx)->dt;
   struct {
     const char *name;
     double v;
@@ -426,7 +432,7 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
     const char *stage = js_stage_name((js_stage)k);
     const char *what[3] = {"time", "steps", "wall_s"};
-    const double v[3] = {ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k]};
+    const double v[3] = {ps->stage_time[k], stage_steps(ps, k, dt), ps->stage_wall[k]};
     for (int q = 0; st == JS_OK && q < 3; q++) {
       char name[48];
       snprintf(name, sizeof name, "cost_%s_%s", stage, what[q]);
@@ -436,24 +442,28 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   return st;
 }
 
+/* One row of the stage table. */
+static void cost_row(const char *name, double time, double steps, double wall, double total_wall,
+                     bool cached) {
+  fprintf(stderr, "jetsim: %-6s %8.3f ms %9.0f %7.1f s %6.1f %%%s\n", name, 1e3 * time, steps, wall,
+          total_wall > 0 ? 100.0 * wall / total_wall : 0.0,
+          cached ? "  (prepared state from process.cache_dir)" : "");
+}
+
 /* The table a user reads at the end of a run: what each stage simulated and cost. */
 static void print_stage_costs(const js_sim *sim, bool cached) {
   const js_process_state *ps = &sim->proc;
   double wall = ps->fill_wall, steps = 0, time = 0;
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    wall += ps->stage_wall[k], steps += ps->stage_steps[k], time += ps->stage_time[k];
+    wall += ps->stage_wall[k], steps += stage_steps(ps, k, sim->dt), time += ps->stage_time[k];
   fprintf(stderr,
           "jetsim: stage    simulated     steps    wall     share   (dt = %.4g s for every stage: "
           "numerics.dt_fraction of the stiffest contact's duration)\n",
           sim->dt);
-  fprintf(stderr, "jetsim: %-6s %8.3f ms %9.0f %7.1f s %6.1f %%%s\n", "fill", 0.0, 0.0, ps->fill_wall,
-          wall > 0 ? 100.0 * ps->fill_wall / wall : 0.0,
-          cached ? "  (prepared state from process.cache_dir)" : "");
+  cost_row("fill", 0.0, 0.0, ps->fill_wall, wall, cached);
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    fprintf(stderr, "jetsim: %-6s %8.3f ms %9.0f %7.1f s %6.1f %%%s\n", js_stage_name((js_stage)k),
-            1e3 * ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k],
-            wall > 0 ? 100.0 * ps->stage_wall[k] / wall : 0.0,
-            cached && k <= JS_STAGE_HOLD ? "  (prepared state from process.cache_dir)" : "");
+    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], stage_steps(ps, k, sim->dt), ps->stage_wall[k],
+             wall, cached && k <= JS_STAGE_HOLD);
   fprintf(stderr, "jetsim: total  %8.3f ms %9.0f %7.1f s\n", 1e3 * time, steps, wall);
 }
 
@@ -491,6 +501,8 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     ps->fill_wall = 0.0;
     for (int k = JS_STAGE_SETTLE; k <= JS_STAGE_HOLD; k++) ps->stage_wall[k] = 0.0;
   }
+  if (st == JS_OK)
+    ps->overlap_max_run = fmax(ps->overlap_max_run, sim->stats.max_overlap); /* the first forces */
   r.note = progress_note;
   const js_process_config *pc = &cfg->process;
   double wall_mark = js_clock_s();
@@ -551,6 +563,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
       }
     }
     if (st == JS_OK) st = js_runner_step(&r, err);
+    if (st == JS_OK) ps->overlap_max_run = fmax(ps->overlap_max_run, sim->stats.max_overlap);
     if (st == JS_OK && stage == JS_STAGE_JET)
       ps->overlap_max_jet = fmax(ps->overlap_max_jet, sim->stats.max_overlap);
   }
@@ -562,7 +575,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->t_v_jet_early = ps->early.t_max;
   summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
-  jet_summary js = {ps};
+  jet_summary js = {ps, sim->dt};
   if (st == JS_OK && !r.interrupted && !opt->quiet) print_stage_costs(sim, cached);
   if (st == JS_OK && !r.interrupted) st = js_runner_finish(&r, write_summary, &js, err);
   js_runner_close(&r);

@@ -101,8 +101,6 @@ void js_sim_forces(js_sim *sim) {
                    sim->cfg.numerics.impact_correction, sim->dt, sim->gravity, &stats);
   js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
   sim->stats = stats;
-  js_process_state *ps = &sim->proc;
-  ps->overlap_max_run = fmax(ps->overlap_max_run, stats.max_overlap); /* the jet stage's: process.c */
 }
 
 /* The first half kick and the drift: v += dt/2 F/m, w += dt/2 T/I, x += dt v, and the

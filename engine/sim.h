@@ -41,15 +41,17 @@ typedef struct {
   double settle_end_t, settle_end_ke;              /* s; kinetic energy per grain / (m g D) at the end */
   double press_end_t, press_end_z, press_end_load; /* s, m (ball centre), N */
   double hold_end_t, hold_end_ke;
-  /* delta / R, the largest overlap at any step (not only at samples): whole run, jet stage */
+  /* delta / R, the largest overlap at any step (not only at samples): whole run, jet stage;
+   * process.c keeps them from each step's contact statistics */
   double overlap_max_run, overlap_max_jet;
   double e_kin_peak, t_e_kin_peak;   /* J, s after release: the largest kinetic energy in the jet stage */
   js_compression press_end, release; /* the compression the pile stores at those two moments */
   double press_end_reason;           /* what ended the press: 1 its mode's criterion, 2 press.overlap_limit */
   double hold_overlap;               /* D, the mean overlap the hold keeps (overlap mode) */
-  /* what each stage (js_stage order: settle, press, hold, fall, jet) cost: simulated seconds,
-   * steps and wall seconds of this run (0 wall for stages a cached prepared state spared) */
-  double stage_time[5], stage_steps[5], stage_wall[5];
+  /* what each stage (js_stage order: settle, press, hold, fall, jet) cost: simulated seconds
+   * (its steps follow from dt) and wall seconds of this run (0 wall for stages a cached
+   * prepared state spared) */
+  double stage_time[5], stage_wall[5];
   double settle_packing; /* packing fraction of the settled pile away from floor and surface (process.c) */
   double fall_end_ke;    /* kinetic energy per grain / (m g D) at the end of the fall */
   double fill_wall;      /* wall seconds of the fill: making the grains, their lists, first forces */

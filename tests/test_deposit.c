@@ -24,12 +24,6 @@ static js_particles fill(const char *const *sets, int n_sets, js_config *cfg_out
   return p;
 }
 
-static double dist(const js_particles *p, int i, int j) {
-  double d2 = 0;
-  for (int q = 0; q < 3; q++) d2 += (p->x[i][q] - p->x[j][q]) * (p->x[i][q] - p->x[j][q]);
-  return sqrt(d2);
-}
-
 static void expect_a_resting_pile(const char *spread) {
   js_config cfg;
   const char *sets[] = {"init.mode=deposit", spread};
@@ -47,7 +41,7 @@ static void expect_a_resting_pile(const char *spread) {
         (p.x[i][2] - r < cfg.tube.bottom_z + 1e-4 * r) + (hypot(p.x[i][0], p.x[i][1]) + r > rt - 1e-4 * r);
     for (int j = 0; j < p.n; j++) {
       if (j == i) continue;
-      double gap = dist(&p, i, j) - r - p.radius[j];
+      double gap = -js_pair_overlap(&p, i, j);
       worst = fmax(worst, -gap / fmin(r, p.radius[j]));
       if (gap < 1e-4 * r && p.x[j][2] < p.x[i][2]) supports++;
     }
