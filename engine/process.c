@@ -483,14 +483,13 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   }
   if (st != JS_OK) return st;
   js_runner r;
-  double t_open = js_clock_s();
   st = js_runner_open(&r, scene, opt, cached ? cache : NULL, err);
   js_sim *sim = &r.sim;
   js_process_state *ps = &sim->proc;
   if (st == JS_OK && !opt->resume && !cached) {
     find_wall(sim, "ball")->active = false; /* the ball exists from the press on */
     ps->stage = JS_STAGE_SETTLE;
-    ps->fill_wall = js_clock_s() - t_open;
+    ps->fill_wall = js_clock_s() - r.t0; /* from the run's own start, as its wall_seconds */
     if (!opt->quiet)
       fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n,
               cfg->init.mode == JS_INIT_DEPOSIT ? "deposit"
