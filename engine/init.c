@@ -49,6 +49,8 @@ static js_status read_file(const js_config *cfg, js_particles *p, int *count, js
   char line[1024];
   int lineno = 0, n = 0;
   js_status st = JS_OK;
+  const double r_mean = 0.5 * cfg->grain.diameter, spread = cfg->grain.radius_spread;
+  const double r_lo = r_mean * (1 - spread) * (1 - 1e-9), r_hi = r_mean * (1 + spread) * (1 + 1e-9);
   while (fgets(line, sizeof line, f)) {
     lineno++;
     double v[10];
@@ -59,9 +61,14 @@ static js_status read_file(const js_config *cfg, js_particles *p, int *count, js
                         path, lineno);
       break;
     }
-    double r = k == 10 ? v[9] : 0.5 * cfg->grain.diameter;
-    if (!(r > 0)) {
-      st = js_error_set(err, JS_ERR_INPUT, "%s:%d: radius must be positive", path, lineno);
+    double r = k == 10 ? v[9] : r_mean;
+    /* the cell grid, the skin and dt are sized from grain.diameter and grain.radius_spread:
+     * a radius outside them would be missed by the neighbour search or resolved too coarsely */
+    if (!(r >= r_lo && r <= r_hi)) {
+      st = js_error_set(err, JS_ERR_INPUT,
+                        "%s:%d: radius %g m is outside the %g .. %g m that grain.diameter and "
+                        "grain.radius_spread allow",
+                        path, lineno, r, r_mean * (1 - spread), r_mean * (1 + spread));
       break;
     }
     if (p) {

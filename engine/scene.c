@@ -174,7 +174,8 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
   } else if (c->init.file[0] == '\0') {
     return js_error_set(err, JS_ERR_INPUT, "%s: init.mode = file needs init.file", p);
   }
-  if (!(c->output.series_interval <= c->run_time))
+  /* run.time is the plain run's length; the process ends by its stages instead */
+  if (!c->process.enabled && !(c->output.series_interval <= c->run_time))
     return js_error_set(err, JS_ERR_INPUT, "%s: output.series_interval (%g s) is longer than run.time (%g s)",
                         p, c->output.series_interval, c->run_time);
   return JS_OK;

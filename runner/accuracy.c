@@ -18,6 +18,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "db.h"
 #include "spawn.h"
 
 typedef struct {
@@ -58,8 +59,9 @@ static js_status collect(sqlite3 *db, const sw_study *study, long long study_id,
   memset(t, 0, sizeof *t);
   for (int a = 0; a < study->n_axes; a++)
     if (study->axes[a].vary) {
-      t->cells[t->n] = calloc((size_t)study->axes[a].n, sizeof(cell));
-      t->axis[t->n++] = a;
+      t->axis[t->n] = a;
+      if (!(t->cells[t->n++] = calloc((size_t)study->axes[a].n, sizeof(cell))))
+        return js_error_set(err, JS_ERR_NOMEM, "out of memory");
     }
   if (t->n == 0) return js_error_set(err, JS_ERR_INPUT, "%s: no [vary] keys: nothing to report", study->path);
   sqlite3_stmt *s;
@@ -69,9 +71,11 @@ static js_status collect(sqlite3 *db, const sw_study *study, long long study_id,
           "FROM runs r JOIN results x ON x.run_id = r.id WHERE r.study_id = ?1 AND r.status = 'done' "
           "AND x.v_jet_early IS NOT NULL",
           -1, &s, NULL) != SQLITE_OK)
-    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    return sw_db_fail(db, err);
   sqlite3_bind_int64(s, 1, study_id);
-  while (sqlite3_step(s) == SQLITE_ROW) {
+  bool row = true;
+  js_status st;
+  while ((st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
     const char *point = (const char *)sqlite3_column_text(s, 0);
     int changed = -1, n_changed = 0, index[SW_MAX_AXES] = {0};
     for (int v = 0; v < t->n; v++) {
@@ -99,7 +103,7 @@ static js_status collect(sqlite3 *db, const sw_study *study, long long study_id,
     }
   }
   sqlite3_finalize(s);
-  return JS_OK;
+  return st;
 }
 
 /* Relative error of a against the reference r, and whether it exceeds twice its standard error. */

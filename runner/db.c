@@ -1,5 +1,6 @@
 #include "db.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,16 +14,21 @@ enum { SCHEMA_VERSION = 4 };
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
   if (sqlite3_exec(db, sql, NULL, NULL, &msg) != SQLITE_OK) {
-    js_status st = js_error_set(err, JS_ERR_IO, "database: %s", msg ? msg : sqlite3_errmsg(db));
+    js_status st = js_error_set(err, JS_ERR_IO, "database %s: %s", sqlite3_db_filename(db, "main"),
+                                msg ? msg : sqlite3_errmsg(db));
     sqlite3_free(msg);
     return st;
   }
   return JS_OK;
 }
 
+js_status sw_db_fail(sqlite3 *db, js_error *err) {
+  return js_error_set(err, JS_ERR_IO, "database %s: %s", sqlite3_db_filename(db, "main"), sqlite3_errmsg(db));
+}
+
 js_status sw_db_prepare(sqlite3 *db, const char *sql, sqlite3_stmt **s, js_error *err) {
   if (sqlite3_prepare_v2(db, sql, -1, s, NULL) == SQLITE_OK) return JS_OK;
-  return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  return sw_db_fail(db, err);
 }
 
 static int user_version(sqlite3 *db) {
@@ -142,8 +148,7 @@ js_status sw_db_study(sqlite3 *db, const sw_study *study, long long *study_id, j
                     "ON CONFLICT(name) DO UPDATE SET file = ?2, scene = ?3 RETURNING id";
   js_status st = sw_db_begin(db, err);
   if (st != JS_OK) return st;
-  if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK)
-    return sw_db_end(db, js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db)), err);
+  if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) return sw_db_end(db, sw_db_fail(db, err), err);
   sqlite3_bind_text(s, 1, study->name, -1, SQLITE_STATIC);
   sqlite3_bind_text(s, 2, study->path, -1, SQLITE_STATIC);
   sqlite3_bind_text(s, 3, study->scene, -1, SQLITE_STATIC);
@@ -151,7 +156,7 @@ js_status sw_db_study(sqlite3 *db, const sw_study *study, long long *study_id, j
   if (sqlite3_step(s) == SQLITE_ROW)
     *study_id = sqlite3_column_int64(s, 0);
   else
-    st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    st = sw_db_fail(db, err);
   sqlite3_finalize(s);
   return sw_db_end(db, st, err);
 }
@@ -170,14 +175,13 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
       sqlite3_prepare_v2(
           db, "INSERT OR IGNORE INTO params(run_id, key, value_real, value_text) VALUES (?1, ?2, ?3, ?4)", -1,
           &param, NULL) != SQLITE_OK)
-    st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    st = sw_db_fail(db, err);
   for (int i = 0; st == JS_OK && i < n; i++) {
     sqlite3_bind_text(run, 1, points[i].id, -1, SQLITE_STATIC);
     sqlite3_bind_int64(run, 2, study_id);
     sqlite3_bind_text(run, 3, points[i].canonical, -1, SQLITE_STATIC);
     sqlite3_bind_int(run, 4, points[i].replicate);
-    if (sqlite3_step(run) != SQLITE_DONE)
-      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    if (sqlite3_step(run) != SQLITE_DONE) st = sw_db_fail(db, err);
     *added += sqlite3_changes(db) > 0;
     sqlite3_reset(run);
     /* parameters, typed: one row per "key=value" line */
@@ -195,8 +199,7 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
       else
         sqlite3_bind_null(param, 3);
       sqlite3_bind_text(param, 4, eq + 1, -1, SQLITE_TRANSIENT);
-      if (sqlite3_step(param) != SQLITE_DONE)
-        st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+      if (sqlite3_step(param) != SQLITE_DONE) st = sw_db_fail(db, err);
       sqlite3_reset(param);
     }
     free(copy);
@@ -204,4 +207,103 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
   sqlite3_finalize(run);
   sqlite3_finalize(param);
   return sw_db_end(db, st, err);
+}
+
+js_status sw_db_step(sqlite3 *db, sqlite3_stmt *s, bool *row, js_error *err) {
+  int rc = sqlite3_step(s);
+  *row = rc == SQLITE_ROW;
+  if (rc == SQLITE_ROW || rc == SQLITE_DONE) return JS_OK;
+  return sw_db_fail(db, err);
+}
+
+js_status sw_db_study_id(sqlite3 *db, const char *name, long long *study_id, js_error *err) {
+  sqlite3_stmt *s;
+  bool row = false;
+  *study_id = -1;
+  js_status st = sw_db_prepare(db, "SELECT id FROM studies WHERE name = ?1", &s, err);
+  if (st == JS_OK) sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+  if (st == JS_OK) st = sw_db_step(db, s, &row, err);
+  if (st == JS_OK && row) *study_id = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  return st;
+}
+
+js_status sw_db_run_exists(sqlite3 *db, const char *run_id, bool *exists, js_error *err) {
+  sqlite3_stmt *s;
+  *exists = false;
+  js_status st = sw_db_prepare(db, "SELECT 1 FROM runs WHERE id = ?1", &s, err);
+  if (st == JS_OK) sqlite3_bind_text(s, 1, run_id, -1, SQLITE_STATIC);
+  if (st == JS_OK) st = sw_db_step(db, s, exists, err);
+  sqlite3_finalize(s);
+  return st;
+}
+
+js_status sw_db_each_run(sqlite3 *db, long long study_id,
+                         void (*each)(void *user, const char *id, const char *point), void *user,
+                         js_error *err) {
+  sqlite3_stmt *s;
+  bool row = true;
+  js_status st = sw_db_prepare(db, "SELECT id, point FROM runs WHERE study_id = ?1 ORDER BY rowid", &s, err);
+  if (st == JS_OK) sqlite3_bind_int64(s, 1, study_id);
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row)
+    each(user, (const char *)sqlite3_column_text(s, 0), (const char *)sqlite3_column_text(s, 1));
+  sqlite3_finalize(s);
+  return st;
+}
+
+js_status sw_db_each_status(sqlite3 *db, const char *study,
+                            void (*each)(void *user, const sw_status_counts *c), void *user, js_error *err) {
+  sqlite3_stmt *s;
+  bool row = true;
+  js_status st = sw_db_prepare(
+      db,
+      "SELECT s.name, sum(r.status = 'done'), sum(r.status = 'failed'), sum(r.status = 'running'), "
+      "sum(r.status = 'pending'), sum(r.status = 'interrupted'), count(r.id) FROM studies s "
+      "LEFT JOIN runs r ON r.study_id = s.id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.id ORDER BY s.name",
+      &s, err);
+  if (st == JS_OK && study) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
+    sw_status_counts c = {(const char *)sqlite3_column_text(s, 0),
+                          sqlite3_column_int(s, 1),
+                          sqlite3_column_int(s, 2),
+                          sqlite3_column_int(s, 3),
+                          sqlite3_column_int(s, 4),
+                          sqlite3_column_int(s, 5),
+                          sqlite3_column_int(s, 6)};
+    each(user, &c);
+  }
+  sqlite3_finalize(s);
+  return st;
+}
+
+static double column_or_nan(sqlite3_stmt *s, int k) {
+  return sqlite3_column_type(s, k) == SQLITE_NULL ? NAN : sqlite3_column_double(s, k);
+}
+
+js_status sw_db_each_result(sqlite3 *db, const char *study,
+                            void (*each)(void *user, const sw_result_row *row), void *user, js_error *err) {
+  sqlite3_stmt *s;
+  bool row = true;
+  js_status st = sw_db_prepare(db,
+                               "SELECT run, status, point, failure, v_jet_early, t_v_jet_early, omega_n, "
+                               "release_ball_load, jet_formed FROM run_view WHERE study = ?1 "
+                               "ORDER BY point, replicate",
+                               &s, err);
+  if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
+    const char *failure = (const char *)sqlite3_column_text(s, 3);
+    sw_result_row r = {.run = (const char *)sqlite3_column_text(s, 0),
+                       .status = (const char *)sqlite3_column_text(s, 1),
+                       .point = (const char *)sqlite3_column_text(s, 2),
+                       .failure = failure ? failure : "",
+                       .v_jet_early = column_or_nan(s, 4),
+                       .t_v_jet_early = column_or_nan(s, 5),
+                       .omega_n = column_or_nan(s, 6),
+                       .release_ball_load = column_or_nan(s, 7),
+                       .jet_formed =
+                           sqlite3_column_type(s, 8) == SQLITE_NULL ? -1 : sqlite3_column_int(s, 8)};
+    each(user, &r);
+  }
+  sqlite3_finalize(s);
+  return st;
 }

@@ -15,6 +15,9 @@ void sw_db_close(sqlite3 *db);
 /* Runs SQL without results; err names the statement's failure. */
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err);
 
+/* An I/O error naming the database file and SQLite's last message. */
+js_status sw_db_fail(sqlite3 *db, js_error *err);
+
 /* Prepares one statement into *s (the caller finalizes it, also after a failure: *s is then
  * NULL); a failure is an I/O error naming SQLite's message. */
 js_status sw_db_prepare(sqlite3 *db, const char *sql, sqlite3_stmt **s, js_error *err);
@@ -33,3 +36,39 @@ js_status sw_db_study(sqlite3 *db, const sw_study *study, long long *study_id, j
  * they are. *added counts the new ones. */
 js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *points, int n, int *added,
                            js_error *err);
+
+/* Steps s: JS_OK with *row true for a row, false at the end; any other outcome (a damaged
+ * file, a lock held too long) is an I/O error naming SQLite's message. */
+js_status sw_db_step(sqlite3 *db, sqlite3_stmt *s, bool *row, js_error *err);
+
+/* The row id of the study called name, or -1 when it is not in the database. */
+js_status sw_db_study_id(sqlite3 *db, const char *name, long long *study_id, js_error *err);
+
+/* Whether a run with this id is in the database (of any study). */
+js_status sw_db_run_exists(sqlite3 *db, const char *run_id, bool *exists, js_error *err);
+
+/* Calls each(user, id, point) for every run of the study, in the order they were added. */
+js_status sw_db_each_run(sqlite3 *db, long long study_id,
+                         void (*each)(void *user, const char *id, const char *point), void *user,
+                         js_error *err);
+
+/* How many runs of a study are in each state. */
+typedef struct {
+  const char *study;
+  int done, failed, running, pending, interrupted, total;
+} sw_status_counts;
+
+/* Calls each(user, counts) per study (only the one called study when it is not NULL), by name. */
+js_status sw_db_each_status(sqlite3 *db, const char *study,
+                            void (*each)(void *user, const sw_status_counts *c), void *user, js_error *err);
+
+/* One run of a study with its results; a number that is NULL in the database is NaN. */
+typedef struct {
+  const char *run, *status, *point, *failure; /* failure: "" when none */
+  double v_jet_early, t_v_jet_early, omega_n, release_ball_load;
+  int jet_formed; /* 1, 0, or -1 when not recorded */
+} sw_result_row;
+
+/* Calls each(user, row) for every run of the study, by point and replicate. */
+js_status sw_db_each_result(sqlite3 *db, const char *study,
+                            void (*each)(void *user, const sw_result_row *row), void *user, js_error *err);

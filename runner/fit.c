@@ -66,7 +66,7 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
     x[n] = sqlite3_column_double(s, 0), y[n] = sqlite3_column_double(s, 1);
     n++;
   }
-  if (st == JS_OK && rc != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  if (st == JS_OK && rc != SQLITE_DONE) st = sw_db_fail(db, err);
   sqlite3_finalize(s);
   if (st == JS_OK) st = sw_fit_compute(x, y, n, fit, err);
   free(x), free(y);
@@ -83,7 +83,7 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
     if (sqlite3_step(s) == SQLITE_ROW)
       fit->no_jet = sqlite3_column_int(s, 0);
     else
-      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+      st = sw_db_fail(db, err);
   }
   sqlite3_finalize(s);
   if (st != JS_OK) return st;
@@ -94,7 +94,7 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
       "beta_ci95, no_jet) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)";
   for (int k = 0; k < 2 && st == JS_OK; k++) {
     if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
-      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+      st = sw_db_fail(db, err);
       break;
     }
     sqlite3_bind_int64(s, 1, study_id);
@@ -107,7 +107,7 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
     sqlite3_bind_double(s, 9, (double)time(NULL));
     if (!k) sqlite3_bind_double(s, 10, fit->beta_ci95);
     sqlite3_bind_int(s, 11, fit->no_jet);
-    if (sqlite3_step(s) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
     sqlite3_finalize(s);
   }
   return sw_db_end(db, st, err);

@@ -49,10 +49,6 @@ void sw_lease_self(sw_lease *lease, const char *backend, char *host) {
   *lease = (sw_lease){.backend = backend, .pid = getpid(), .ticks = sw_start_ticks(getpid()), .host = host};
 }
 
-static js_status db_fail(sqlite3 *db, js_error *err) {
-  return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
-}
-
 js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_error *err) {
   *found = 0;
   char host[256];
@@ -71,9 +67,10 @@ js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_erro
           "UPDATE runs SET status = 'interrupted', pid = NULL, attempts = max(attempts - 1, 0) WHERE id = ?1 "
           "AND status = 'running' AND pid IS ?2 AND lease_start IS ?3",
           -1, &u, NULL) != SQLITE_OK)
-    st = db_fail(db, err);
+    st = sw_db_fail(db, err);
   if (st == JS_OK) sqlite3_bind_int64(s, 1, study_id);
-  while (st == JS_OK && sqlite3_step(s) == SQLITE_ROW) {
+  bool row = true;
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
     long long pid = sqlite3_column_int64(s, 1);
     double lease = sqlite3_column_double(s, 2);
     const char *run_host = (const char *)sqlite3_column_text(s, 3);
@@ -90,7 +87,7 @@ js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_erro
     if (sqlite3_step(u) == SQLITE_DONE)
       *found += sqlite3_changes(db);
     else
-      st = db_fail(db, err);
+      st = sw_db_fail(db, err);
     sqlite3_reset(u);
   }
   sqlite3_finalize(s);
@@ -107,12 +104,12 @@ js_status sw_ledger_heartbeat(sqlite3 *db, const sw_lease *lease, js_error *err)
           "UPDATE runs SET heartbeat = ?4 WHERE status = 'running' AND pid = ?1 AND lease_start = ?2 "
           "AND host = ?3",
           -1, &s, NULL) != SQLITE_OK)
-    return sw_db_end(db, db_fail(db, err), err);
+    return sw_db_end(db, sw_db_fail(db, err), err);
   sqlite3_bind_int64(s, 1, lease->pid);
   sqlite3_bind_double(s, 2, (double)lease->ticks);
   sqlite3_bind_text(s, 3, lease->host, -1, SQLITE_STATIC);
   sqlite3_bind_double(s, 4, sw_now());
-  if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+  if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
   sqlite3_finalize(s);
   return sw_db_end(db, st, err);
 }
@@ -131,22 +128,26 @@ js_status sw_ledger_claim(sqlite3 *db, long long study_id, int retries, const sw
           "started = ?6, heartbeat = ?6, slurm_job = NULL, slurm_task = NULL, attempts = attempts + 1 "
           "WHERE id = ?1",
           -1, &u, NULL) != SQLITE_OK)
-    st = db_fail(db, err);
+    st = sw_db_fail(db, err);
   if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
     sqlite3_bind_int(s, 2, retries);
     sqlite3_bind_int(s, 3, max);
   }
-  while (st == JS_OK && *n < max && sqlite3_step(s) == SQLITE_ROW) {
+  bool row = true;
+  while (st == JS_OK && *n < max && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
     snprintf(ids[*n], 17, "%s", (const char *)sqlite3_column_text(s, 0));
-    points[*n] = strdup((const char *)sqlite3_column_text(s, 1));
+    if (!(points[*n] = strdup((const char *)sqlite3_column_text(s, 1)))) {
+      st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+      break;
+    }
     sqlite3_bind_text(u, 1, ids[*n], -1, SQLITE_STATIC);
     sqlite3_bind_text(u, 2, lease->backend, -1, SQLITE_STATIC);
     sqlite3_bind_int64(u, 3, lease->pid);
     sqlite3_bind_text(u, 4, lease->host, -1, SQLITE_STATIC);
     sqlite3_bind_double(u, 5, (double)lease->ticks);
     sqlite3_bind_double(u, 6, sw_now());
-    if (sqlite3_step(u) != SQLITE_DONE) st = db_fail(db, err);
+    if (sqlite3_step(u) != SQLITE_DONE) st = sw_db_fail(db, err);
     sqlite3_reset(u);
     ++*n;
   }
@@ -259,15 +260,17 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
   js_status st = JS_OK;
   if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
   sqlite3_stmt *s;
-  if (!failure) {
-    sqlite3_prepare_v2(db,
+  if (!failure && (st = sw_db_prepare(
+                       db,
                        "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, "
                        "omega_n, n_grains, steps, e_kin_peak, t_e_kin_peak, jet_formed, press_overlap_mean, "
                        "press_overlap_max, press_elastic_per_grain, press_ball_load, release_overlap_mean, "
                        "release_overlap_max, release_elastic_per_grain, release_ball_load) "
                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
                        "?18, ?19)",
-                       -1, &s, NULL);
+                       &s, err)) != JS_OK)
+    sqlite3_finalize(s);
+  else if (!failure) {
     sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
     bind_or_null(s, 2, a.v_jet);
     bind_or_null(s, 3, a.t_v_jet);
@@ -279,12 +282,12 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     bind_or_null(s, 9, a.ek_peak);
     bind_or_null(s, 10, a.t_ek_peak);
     for (int k = 0; k < N_PROCESS_ATTRS; k++) bind_or_null(s, 11 + k, a.process[k]);
-    if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+    if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
     sqlite3_finalize(s);
     fault_point("during-ingest"); /* the results row written, the transaction still open */
   }
+  char tail[2048] = "", artifact_path[2100];
   if (st == JS_OK) {
-    char tail[2048] = "", artifact_path[2100];
     if (failure) {
       log_tail(dir, tail, 600);
       if (o->note) {
@@ -293,11 +296,13 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
       }
     }
     snprintf(artifact_path, sizeof artifact_path, "%s/run.h5", dir);
-    sqlite3_prepare_v2(
+    st = sw_db_prepare(
         db,
         "UPDATE runs SET status = ?5, pid = NULL, finished = ?6, exit_code = ?2, wall_s = ?3, "
         "cpu_s = ?4, failure = ?7, error = ?8, artifact = ?9, engine_version = ?10 WHERE id = ?1",
-        -1, &s, NULL);
+        &s, err);
+  }
+  if (st == JS_OK) {
     sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
     sqlite3_bind_int(s, 2, o->code);
     bind_or_null(s, 3, o->wall_s);
@@ -310,7 +315,7 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     }
     sqlite3_bind_text(s, 9, artifact_path, -1, SQLITE_TRANSIENT);
     if (!failure) sqlite3_bind_text(s, 10, a.version, -1, SQLITE_TRANSIENT);
-    if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+    if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
     sqlite3_finalize(s);
   }
   st = sw_db_end(db, st, err);
@@ -331,26 +336,29 @@ js_status sw_ledger_interrupt(sqlite3 *db, const char *id, bool not_an_attempt, 
                          "UPDATE runs SET status = 'interrupted', pid = NULL, attempts = attempts - ?2 "
                          "WHERE id = ?1 AND status = 'running'",
                          -1, &s, NULL) != SQLITE_OK)
-    return sw_db_end(db, db_fail(db, err), err);
+    return sw_db_end(db, sw_db_fail(db, err), err);
   sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
   sqlite3_bind_int(s, 2, not_an_attempt ? 1 : 0);
-  if (sqlite3_step(s) != SQLITE_DONE) st = db_fail(db, err);
+  if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
   sqlite3_finalize(s);
   st = sw_db_end(db, st, err);
   if (st == JS_OK && !not_an_attempt) counts->interrupted++;
   return st;
 }
 
-int sw_ledger_runnable(sqlite3 *db, long long study_id, int retries) {
+js_status sw_ledger_runnable(sqlite3 *db, long long study_id, int retries, int *n, js_error *err) {
   sqlite3_stmt *s;
-  int n = 0;
-  if (sqlite3_prepare_v2(db, "SELECT count(*) FROM runs WHERE " RUNNABLE_SQL, -1, &s, NULL) == SQLITE_OK) {
+  bool row = false;
+  *n = 0;
+  js_status st = sw_db_prepare(db, "SELECT count(*) FROM runs WHERE " RUNNABLE_SQL, &s, err);
+  if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
     sqlite3_bind_int(s, 2, retries);
-    if (sqlite3_step(s) == SQLITE_ROW) n = sqlite3_column_int(s, 0);
+    st = sw_db_step(db, s, &row, err);
   }
+  if (st == JS_OK && row) *n = sqlite3_column_int(s, 0);
   sqlite3_finalize(s);
-  return n;
+  return st;
 }
 
 js_status sw_ledger_failed_for_good(sqlite3 *db, long long study_id, int retries, int *n, js_error *err) {
@@ -362,11 +370,105 @@ js_status sw_ledger_failed_for_good(sqlite3 *db, long long study_id, int retries
   if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
     sqlite3_bind_int(s, 2, retries);
-    if (sqlite3_step(s) == SQLITE_ROW)
-      *n = sqlite3_column_int(s, 0);
-    else
-      st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+    bool row = false;
+    st = sw_db_step(db, s, &row, err);
+    if (st == JS_OK && row) *n = sqlite3_column_int(s, 0);
   }
   sqlite3_finalize(s);
+  return st;
+}
+
+js_status sw_ledger_set_slurm_jobs(sqlite3 *db, char (*ids)[17], int n, long long job, js_error *err) {
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
+  sqlite3_stmt *u;
+  js_status st = sw_db_prepare(db, "UPDATE runs SET slurm_job = ?2, slurm_task = ?3 WHERE id = ?1", &u, err);
+  for (int k = 0; st == JS_OK && k < n; k++) {
+    sqlite3_bind_text(u, 1, ids[k], -1, SQLITE_STATIC);
+    sqlite3_bind_int64(u, 2, job);
+    sqlite3_bind_int(u, 3, k);
+    if (sqlite3_step(u) != SQLITE_DONE) st = sw_db_fail(db, err);
+    sqlite3_reset(u);
+  }
+  sqlite3_finalize(u);
+  return sw_db_end(db, st, err);
+}
+
+js_status sw_ledger_set_artifact(sqlite3 *db, const char *id, const char *artifact, js_error *err) {
+  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
+  sqlite3_stmt *u;
+  js_status st = sw_db_prepare(db, "UPDATE runs SET artifact = ?2 WHERE id = ?1", &u, err);
+  if (st == JS_OK) {
+    sqlite3_bind_text(u, 1, id, -1, SQLITE_STATIC);
+    sqlite3_bind_text(u, 2, artifact, -1, SQLITE_TRANSIENT);
+    if (sqlite3_step(u) != SQLITE_DONE) st = sw_db_fail(db, err);
+  }
+  sqlite3_finalize(u);
+  return sw_db_end(db, st, err);
+}
+
+/* Grows *rows (of size elem) to hold one more than n; false when out of memory. */
+static bool grow(void **rows, int n, int *cap, size_t elem) {
+  if (n < *cap) return true;
+  int more = *cap ? 2 * *cap : 64;
+  void *bigger = realloc(*rows, (size_t)more * elem);
+  if (!bigger) return false;
+  *rows = bigger, *cap = more;
+  return true;
+}
+
+js_status sw_ledger_slurm_running(sqlite3 *db, long long study_id, sw_slurm_run **runs, int *n,
+                                  js_error *err) {
+  sqlite3_stmt *q;
+  *runs = NULL, *n = 0;
+  int cap = 0;
+  bool row = true;
+  js_status st =
+      sw_db_prepare(db,
+                    "SELECT id, slurm_job, slurm_task, artifact, pid, lease_start, host FROM runs "
+                    "WHERE study_id = ?1 AND status = 'running' AND backend = 'slurm' ORDER BY rowid",
+                    &q, err);
+  if (st == JS_OK) sqlite3_bind_int64(q, 1, study_id);
+  while (st == JS_OK && (st = sw_db_step(db, q, &row, err)) == JS_OK && row) {
+    if (!grow((void **)runs, *n, &cap, sizeof **runs)) {
+      st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+      break;
+    }
+    sw_slurm_run *r = &(*runs)[(*n)++];
+    const char *artifact = (const char *)sqlite3_column_text(q, 3),
+               *host = (const char *)sqlite3_column_text(q, 6);
+    snprintf(r->id, sizeof r->id, "%s", (const char *)sqlite3_column_text(q, 0));
+    r->has_job = sqlite3_column_type(q, 1) != SQLITE_NULL;
+    r->job = sqlite3_column_int64(q, 1);
+    r->task = sqlite3_column_int(q, 2);
+    snprintf(r->artifact, sizeof r->artifact, "%s", artifact ? artifact : "");
+    r->pid = sqlite3_column_int64(q, 4);
+    r->ticks = (long long)sqlite3_column_double(q, 5);
+    snprintf(r->host, sizeof r->host, "%s", host ? host : "");
+  }
+  sqlite3_finalize(q);
+  if (st != JS_OK) free(*runs), *runs = NULL, *n = 0;
+  return st;
+}
+
+js_status sw_ledger_slurm_jobs(sqlite3 *db, long long study_id, long long **jobs, int *n, js_error *err) {
+  sqlite3_stmt *q;
+  *jobs = NULL, *n = 0;
+  int cap = 0;
+  bool row = true;
+  js_status st =
+      sw_db_prepare(db,
+                    "SELECT DISTINCT slurm_job FROM runs WHERE study_id = ?1 AND status = 'running' "
+                    "AND backend = 'slurm' AND slurm_job IS NOT NULL ORDER BY slurm_job",
+                    &q, err);
+  if (st == JS_OK) sqlite3_bind_int64(q, 1, study_id);
+  while (st == JS_OK && (st = sw_db_step(db, q, &row, err)) == JS_OK && row) {
+    if (!grow((void **)jobs, *n, &cap, sizeof **jobs)) {
+      st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+      break;
+    }
+    (*jobs)[(*n)++] = sqlite3_column_int64(q, 0);
+  }
+  sqlite3_finalize(q);
+  if (st != JS_OK) free(*jobs), *jobs = NULL, *n = 0;
   return st;
 }

@@ -68,8 +68,31 @@ js_status sw_ledger_interrupt(sqlite3 *db, const char *id, bool not_an_attempt, 
                               js_error *err);
 
 /* How many runs of the study are runnable. */
-int sw_ledger_runnable(sqlite3 *db, long long study_id, int retries);
+js_status sw_ledger_runnable(sqlite3 *db, long long study_id, int retries, int *n, js_error *err);
 
 /* Into *n, the study's runs that failed for good: failed with a class that is not retried, or
  * with no retries left (more than `retries` attempts). */
 js_status sw_ledger_failed_for_good(sqlite3 *db, long long study_id, int retries, int *n, js_error *err);
+
+/* Slurm: the array job and task index of each of n submitted runs (task k = ids[k]). */
+js_status sw_ledger_set_slurm_jobs(sqlite3 *db, char (*ids)[17], int n, long long job, js_error *err);
+
+/* The artifact a run will leave (its run.h5), known before it has run. */
+js_status sw_ledger_set_artifact(sqlite3 *db, const char *id, const char *artifact, js_error *err);
+
+/* A running Slurm run of a study, as the database knows it. */
+typedef struct {
+  char id[17];
+  char artifact[4096]; /* "" when not recorded */
+  char host[256];      /* of the runner that claimed it */
+  long long job, pid, ticks;
+  int task;
+  bool has_job; /* false: claimed, not yet submitted */
+} sw_slurm_run;
+
+/* The study's running Slurm runs (*runs malloc'd, the caller frees it). */
+js_status sw_ledger_slurm_running(sqlite3 *db, long long study_id, sw_slurm_run **runs, int *n,
+                                  js_error *err);
+
+/* The distinct array jobs of the study's running Slurm runs (*jobs malloc'd). */
+js_status sw_ledger_slurm_jobs(sqlite3 *db, long long study_id, long long **jobs, int *n, js_error *err);

@@ -37,13 +37,15 @@ static js_status launch(const sw_sweep *s, const char *point, job *j, js_error *
   if (st != JS_OK) return st;
   char *argv[SW_MAX_ARGS], *storage;
   int n = sw_engine_args(s->opt->jetsim, s->study->scene, point, s->opt->threads, argv, &storage);
-  pid_t pid = fork();
+  pid_t parent = getpid(), pid = fork();
   if (pid < 0) {
     free(storage);
     return js_error_set(err, JS_ERR_IO, "fork: %s", strerror(errno));
   }
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGTERM); /* a runner that dies takes its engines down cleanly */
+    /* a runner that died between fork and prctl sent no signal: the engine is an orphan */
+    if (getppid() != parent) _exit(127);
     sw_engine_exec(argv, n, j->dir);
   }
   free(storage);

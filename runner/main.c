@@ -194,15 +194,19 @@ static void default_jetsim(char *buf, size_t len) {
   }
 }
 
-static long long study_row(sqlite3 *db, const char *name) {
-  sqlite3_stmt *s;
-  long long id = -1;
-  if (sqlite3_prepare_v2(db, "SELECT id FROM studies WHERE name = ?1", -1, &s, NULL) == SQLITE_OK) {
-    sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
-    if (sqlite3_step(s) == SQLITE_ROW) id = sqlite3_column_int64(s, 0);
-  }
-  sqlite3_finalize(s);
-  return id;
+/* plan's listing of the runs of the study that are no longer in its file */
+typedef struct {
+  const sw_point *pts;
+  int n;
+} plan_file;
+
+static void print_if_not_in_file(void *user, const char *id, const char *point) {
+  const plan_file *f = user;
+  for (int i = 0; i < f->n; i++)
+    if (!strcmp(f->pts[i].id, id)) return;
+  char line[2048];
+  sw_report_one_line(point, line, sizeof line);
+  printf("%s  --   %-9s %s\n", id, "not in file (kept)", line);
 }
 
 static int cmd_plan(args *a) {
@@ -214,41 +218,27 @@ static int cmd_plan(args *a) {
   if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
   sqlite3 *db = NULL;
   long long sid = -1;
-  if (access(a->db, R_OK) == 0 && sw_db_open(&db, a->db, &err) == JS_OK) sid = study_row(db, study.name);
-  printf("study %s: %d points on %s\n", study.name, n, study.scene);
-  for (int i = 0; i < n; i++) {
+  js_status st = JS_OK;
+  if (access(a->db, R_OK) == 0) {
+    st = sw_db_open(&db, a->db, &err);
+    if (st == JS_OK) st = sw_db_study_id(db, study.name, &sid, &err);
+  }
+  if (st == JS_OK) printf("study %s: %d points on %s\n", study.name, n, study.scene);
+  for (int i = 0; st == JS_OK && i < n; i++) {
     char line[2048];
     sw_report_one_line(pts[i].canonical, line, sizeof line);
-    const char *state = "";
-    if (sid >= 0) {
-      sqlite3_stmt *s;
-      sqlite3_prepare_v2(db, "SELECT status FROM runs WHERE id = ?1", -1, &s, NULL);
-      sqlite3_bind_text(s, 1, pts[i].id, -1, SQLITE_STATIC);
-      state = sqlite3_step(s) == SQLITE_ROW ? "unchanged" : "new";
-      sqlite3_finalize(s);
-    }
-    printf("%s  r%-3d %-9s %s\n", pts[i].id, pts[i].replicate, state, line);
+    bool known = false;
+    if (sid >= 0) st = sw_db_run_exists(db, pts[i].id, &known, &err);
+    const char *state = sid < 0 ? "" : known ? "unchanged" : "new";
+    if (st == JS_OK) printf("%s  r%-3d %-9s %s\n", pts[i].id, pts[i].replicate, state, line);
   }
-  if (sid >= 0) { /* runs of the study no longer in the file: kept, never deleted */
-    sqlite3_stmt *s;
-    sqlite3_prepare_v2(db, "SELECT id, point FROM runs WHERE study_id = ?1 ORDER BY rowid", -1, &s, NULL);
-    sqlite3_bind_int64(s, 1, sid);
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      const char *id = (const char *)sqlite3_column_text(s, 0);
-      int in_file = 0;
-      for (int i = 0; i < n && !in_file; i++) in_file = !strcmp(pts[i].id, id);
-      if (!in_file) {
-        char line[2048];
-        sw_report_one_line((const char *)sqlite3_column_text(s, 1), line, sizeof line);
-        printf("%s  --   %-9s %s\n", id, "not in file (kept)", line);
-      }
-    }
-    sqlite3_finalize(s);
-  }
+  /* runs of the study no longer in the file: kept, never deleted */
+  plan_file in_file = {pts, n};
+  if (st == JS_OK && sid >= 0) st = sw_db_each_run(db, sid, print_if_not_in_file, &in_file, &err);
   if (db) sw_db_close(db);
   sw_points_free(pts, n);
   sw_study_free(&study);
-  return 0;
+  return st == JS_OK ? 0 : fail(&err);
 }
 
 static void print_fit(const sw_fit *f) {
@@ -379,89 +369,73 @@ static int open_existing(args *a, sqlite3 **db, js_error *err) {
 
 /* The existing database and, when a->study is given, that study in it: an unknown study is
  * an input error (exit 2), never an empty answer. */
-static int open_named(args *a, sqlite3 **db, js_error *err) {
+static int open_named(args *a, sqlite3 **db, long long *sid, js_error *err) {
   if (!open_existing(a, db, err)) return 0;
-  if (!a->study || study_row(*db, a->study) >= 0) return 1;
+  *sid = -1;
+  if (a->study && sw_db_study_id(*db, a->study, sid, err) != JS_OK) return sw_db_close(*db), 0;
+  if (!a->study || *sid >= 0) return 1;
   js_error_set(err, JS_ERR_INPUT, "study '%s' is not in %s", a->study, a->db);
   sw_db_close(*db);
   return 0;
 }
 
+static void print_status(void *user, const sw_status_counts *c) {
+  (void)user;
+  printf("%-24s %6d %6d %8d %8d %12d %6d\n", c->study, c->done, c->failed, c->running, c->pending,
+         c->interrupted, c->total);
+}
+
 static int cmd_status(args *a) {
   sqlite3 *db;
+  long long sid;
   js_error err = {0};
-  if (!open_named(a, &db, &err)) return fail(&err);
-  sqlite3_stmt *s;
-  sqlite3_prepare_v2(
-      db,
-      "SELECT s.name, sum(r.status = 'done'), sum(r.status = 'failed'), sum(r.status = 'running'), "
-      "sum(r.status = 'pending'), sum(r.status = 'interrupted'), count(r.id) FROM studies s "
-      "LEFT JOIN runs r ON r.study_id = s.id WHERE ?1 IS NULL OR s.name = ?1 GROUP BY s.id ORDER BY s.name",
-      -1, &s, NULL);
-  if (a->study) sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
+  if (!open_named(a, &db, &sid, &err)) return fail(&err);
   printf("%-24s %6s %6s %8s %8s %12s %6s\n", "study", "done", "failed", "running", "pending", "interrupted",
          "total");
-  while (sqlite3_step(s) == SQLITE_ROW)
-    printf("%-24s %6d %6d %8d %8d %12d %6d\n", sqlite3_column_text(s, 0), sqlite3_column_int(s, 1),
-           sqlite3_column_int(s, 2), sqlite3_column_int(s, 3), sqlite3_column_int(s, 4),
-           sqlite3_column_int(s, 5), sqlite3_column_int(s, 6));
-  sqlite3_finalize(s);
+  int rc = sw_db_each_status(db, a->study, print_status, NULL, &err) == JS_OK ? 0 : fail(&err);
   sw_db_close(db);
-  return 0;
+  return rc;
+}
+
+static void print_result(void *user, const sw_result_row *r) {
+  (void)user;
+  char line[2048], load[32] = "-";
+  sw_report_one_line(r->point, line, sizeof line);
+  if (!isnan(r->release_ball_load)) snprintf(load, sizeof load, "%.3g", r->release_ball_load);
+  if (!isnan(r->v_jet_early))
+    printf("%-16s %-11s %12.5g %12.4g %14.6g %10s  %s\n", r->run, r->status, r->v_jet_early,
+           1e3 * r->t_v_jet_early, r->omega_n, load, line);
+  else if (r->jet_formed == 0)
+    printf("%-16s %-11s %12s %12s %14.6g %10s  %s\n", r->run, "done", "no jet", "-", r->omega_n, load, line);
+  else
+    printf("%-16s %-11s %12s %12s %14s %10s  %s %s\n", r->run, r->status, "-", "-", "-", load, line,
+           r->failure);
 }
 
 static int cmd_results(args *a) {
   sqlite3 *db;
+  long long sid;
   js_error err = {0};
-  if (!open_named(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &sid, &err)) return fail(&err);
+  js_status st;
   if (a->csv) {
-    sw_report_csv(db, a->study, stdout);
-    sw_db_close(db);
-    return 0;
+    st = sw_report_csv(db, a->study, stdout, &err);
+  } else {
+    printf("%-16s %-11s %12s %12s %14s %10s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)",
+           "sqrt(kn/m*)", "load (W)", "overrides");
+    st = sw_db_each_result(db, a->study, print_result, NULL, &err);
+    if (st == JS_OK) st = print_points(db, a->study, &err);
   }
-  sqlite3_stmt *s;
-  if (sqlite3_prepare_v2(
-          db,
-          "SELECT run, status, point, v_jet_early, t_v_jet_early, omega_n, failure, jet_formed, "
-          "release_ball_load FROM run_view WHERE study = ?1 ORDER BY point, replicate",
-          -1, &s, NULL) != SQLITE_OK) {
-    js_error_set(&err, JS_ERR_IO, "%s: %s", a->db, sqlite3_errmsg(db));
-    sw_db_close(db);
-    return fail(&err);
-  }
-  sqlite3_bind_text(s, 1, a->study, -1, SQLITE_STATIC);
-  printf("%-16s %-11s %12s %12s %14s %10s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)", "sqrt(kn/m*)",
-         "load (W)", "overrides");
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    char line[2048], load[32] = "-";
-    sw_report_one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
-    const char *failure =
-        sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
-    if (sqlite3_column_type(s, 8) != SQLITE_NULL)
-      snprintf(load, sizeof load, "%.3g", sqlite3_column_double(s, 8));
-    bool no_jet = sqlite3_column_type(s, 7) != SQLITE_NULL && sqlite3_column_int(s, 7) == 0;
-    if (sqlite3_column_type(s, 3) != SQLITE_NULL)
-      printf("%-16s %-11s %12.5g %12.4g %14.6g %10s  %s\n", sqlite3_column_text(s, 0),
-             sqlite3_column_text(s, 1), sqlite3_column_double(s, 3), 1e3 * sqlite3_column_double(s, 4),
-             sqlite3_column_double(s, 5), load, line);
-    else if (no_jet)
-      printf("%-16s %-11s %12s %12s %14.6g %10s  %s\n", sqlite3_column_text(s, 0), "done", "no jet", "-",
-             sqlite3_column_double(s, 5), load, line);
-    else
-      printf("%-16s %-11s %12s %12s %14s %10s  %s %s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1),
-             "-", "-", "-", load, line, failure);
-  }
-  sqlite3_finalize(s);
-  int rc = print_points(db, a->study, &err) == JS_OK ? 0 : fail(&err);
   sw_db_close(db);
-  return rc;
+  return st == JS_OK ? 0 : fail(&err);
 }
 
 static int cmd_export(args *a) {
   if (!a->csv_file) return usage_error("export needs --csv FILE", NULL);
   sqlite3 *db;
+  long long sid;
   js_error err = {0};
-  if (!open_named(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &sid, &err)) return fail(&err);
   int rc = sw_report_export(db, a->study, a->csv_file, &err) == JS_OK ? 0 : fail(&err);
   sw_db_close(db);
   return rc;
@@ -469,8 +443,9 @@ static int cmd_export(args *a) {
 
 static int cmd_plot(args *a) {
   sqlite3 *db;
+  long long sid;
   js_error err = {0};
-  if (!open_named(a, &db, &err)) return fail(&err);
+  if (!open_named(a, &db, &sid, &err)) return fail(&err);
   const char *dir = a->plots ? a->plots : "results/plots";
   int rc = sw_report_plot(db, a->study, dir, &err) == JS_OK ? 0 : fail(&err);
   if (rc == 0) printf("jetsweep: plots of %s in %s\n", a->study, dir);
@@ -480,9 +455,9 @@ static int cmd_plot(args *a) {
 
 static int cmd_fit(args *a) {
   sqlite3 *db;
+  long long sid;
   js_error err = {0};
-  if (!open_named(a, &db, &err)) return fail(&err);
-  long long sid = study_row(db, a->study);
+  if (!open_named(a, &db, &sid, &err)) return fail(&err);
   sw_fit f;
   int rc = sw_fit_study(db, sid, &f, &err) == JS_OK ? (print_fit(&f), 0) : fail(&err);
   sw_db_close(db);
@@ -495,7 +470,8 @@ static int open_study(args *a, sw_study *study, sqlite3 **db, long long *sid) {
   js_error err = {0};
   if (sw_study_load(study, a->study, &err) != JS_OK) return fail(&err);
   if (!open_existing(a, db, &err)) return sw_study_free(study), fail(&err);
-  *sid = study_row(*db, study->name);
+  if (sw_db_study_id(*db, study->name, sid, &err) != JS_OK)
+    return sw_db_close(*db), sw_study_free(study), fail(&err);
   return 0;
 }
 

@@ -109,7 +109,7 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
     pg->n_jet++;
     pg->v_mean += sqlite3_column_double(s, 2);
   }
-  if (st == JS_OK && rc != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
+  if (st == JS_OK && rc != SQLITE_DONE) st = sw_db_fail(db, err);
   sqlite3_finalize(s);
   if (st == JS_OK && *n > 0 && !(sum2 = calloc((size_t)*n, sizeof *sum2)))
     st = js_error_set(err, JS_ERR_NOMEM, "out of memory");

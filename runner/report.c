@@ -1,5 +1,7 @@
 #include "report.h"
 
+#include "csv.h"
+#include "db.h"
 #include "replicates.h"
 #include "spawn.h"
 
@@ -17,26 +19,29 @@ void sw_report_one_line(const char *point, char *out, size_t len) {
     if (*p == '\n') *p = p[1] ? ' ' : '\0';
 }
 
-void sw_report_csv(sqlite3 *db, const char *study, FILE *out) {
-  sqlite3_stmt *s;
-  sqlite3_prepare_v2(db,
-                     "SELECT run, status, point, v_jet_early, t_v_jet_early, omega_n, failure FROM run_view "
-                     "WHERE study = ?1 ORDER BY point, replicate",
-                     -1, &s, NULL);
-  sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
-  fprintf(out, "run,status,overrides,v_jet_early_m_s,t_v_jet_early_s,sqrt_kn_over_mstar_1_s,failure\n");
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    char line[2048], v[64] = "", t[64] = "", w[64] = "";
-    sw_report_one_line((const char *)sqlite3_column_text(s, 2), line, sizeof line);
-    if (sqlite3_column_type(s, 3) != SQLITE_NULL) snprintf(v, sizeof v, "%.9g", sqlite3_column_double(s, 3));
-    if (sqlite3_column_type(s, 4) != SQLITE_NULL) snprintf(t, sizeof t, "%.9g", sqlite3_column_double(s, 4));
-    if (sqlite3_column_type(s, 5) != SQLITE_NULL) snprintf(w, sizeof w, "%.9g", sqlite3_column_double(s, 5));
-    const char *failure =
-        sqlite3_column_type(s, 6) == SQLITE_NULL ? "" : (const char *)sqlite3_column_text(s, 6);
-    fprintf(out, "%s,%s,\"%s\",%s,%s,%s,%s\n", sqlite3_column_text(s, 0), sqlite3_column_text(s, 1), line, v,
-            t, w, failure);
-  }
-  sqlite3_finalize(s);
+static void csv_row(void *user, const sw_result_row *r) {
+  FILE *out = user;
+  char line[2048];
+  sw_report_one_line(r->point, line, sizeof line);
+  sw_csv_text(out, r->run);
+  fputc(',', out);
+  sw_csv_text(out, r->status);
+  fputc(',', out);
+  sw_csv_text(out, line);
+  fputc(',', out);
+  sw_csv_number(out, r->v_jet_early);
+  fputc(',', out);
+  sw_csv_number(out, r->t_v_jet_early);
+  fputc(',', out);
+  sw_csv_number(out, r->omega_n);
+  fputc(',', out);
+  sw_csv_text(out, r->failure);
+  fputc('\n', out);
+}
+
+js_status sw_report_csv(sqlite3 *db, const char *study, FILE *out, js_error *err) {
+  fputs("run,status,overrides,v_jet_early_m_s,t_v_jet_early_s,sqrt_kn_over_mstar_1_s,failure\n", out);
+  return sw_db_each_result(db, study, csv_row, out, err);
 }
 
 js_status sw_report_export(sqlite3 *db, const char *study, const char *path, js_error *err) {
@@ -44,9 +49,12 @@ js_status sw_report_export(sqlite3 *db, const char *study, const char *path, js_
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
-  sw_report_csv(db, study, f);
-  if (fclose(f) != 0 || rename(tmp, path) != 0) return js_error_set(err, JS_ERR_IO, "%s: write failed", path);
-  return JS_OK;
+  js_status st = sw_report_csv(db, study, f, err);
+  if (fclose(f) != 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: write failed", tmp);
+  if (st == JS_OK && rename(tmp, path) != 0)
+    st = js_error_set(err, JS_ERR_IO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
+  if (st != JS_OK) unlink(tmp);
+  return st;
 }
 
 static int run_gnuplot(const char *script) {
@@ -64,22 +72,27 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   fprintf(gp, "set terminal pngcairo size 900,600\nset grid\nset ylabel 'early V_{jet} (m/s)'\n");
   /* the swept keys: those with more than one value among the study's done runs */
   sqlite3_stmt *keys;
-  sqlite3_prepare_v2(
+  js_status st = sw_db_prepare(
       db,
-      "SELECT p.key FROM params p JOIN runs r ON r.id = p.run_id JOIN studies s ON s.id = r.study_id "
-      "WHERE s.name = ?1 AND r.status = 'done' AND p.value_real IS NOT NULL GROUP BY p.key "
-      "HAVING count(DISTINCT p.value_real) > 1 ORDER BY p.key",
-      -1, &keys, NULL);
+      "SELECT p.key FROM params p JOIN runs r ON r.id = p.run_id JOIN studies s ON s.id = "
+      "r.study_id WHERE s.name = ?1 AND r.status = 'done' AND p.value_real IS NOT NULL GROUP BY "
+      "p.key HAVING count(DISTINCT p.value_real) > 1 ORDER BY p.key",
+      &keys, err);
+  if (st != JS_OK) {
+    sqlite3_finalize(keys), fclose(gp);
+    return st;
+  }
   sqlite3_bind_text(keys, 1, study, -1, SQLITE_STATIC);
   sw_point_group *g;
   int n_groups, plots = 0;
-  js_status st = sw_replicates_collect(db, study, &g, &n_groups, err);
+  st = sw_replicates_collect(db, study, &g, &n_groups, err);
   if (st != JS_OK) {
     sqlite3_finalize(keys), fclose(gp);
     return st;
   }
   /* one point per group (the seeds of a point): the mean with its 95 % CI as the error bar */
-  while (sqlite3_step(keys) == SQLITE_ROW) {
+  bool row = true;
+  while ((st = sw_db_step(db, keys, &row, err)) == JS_OK && row) {
     const char *key = (const char *)sqlite3_column_text(keys, 0);
     if (!strcmp(key, "init.seed")) continue;
     snprintf(data, sizeof data, "%s/%s-vjet-%s.dat", dir, study, key);
@@ -109,13 +122,17 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   if (d) fclose(d);
   sw_replicates_free(g, n_groups);
   double beta = NAN;
-  sqlite3_stmt *s;
-  if (sqlite3_prepare_v2(db, "SELECT beta FROM fit_view WHERE study = ?1 AND kind = 'origin'", -1, &s,
-                         NULL) == SQLITE_OK) {
-    sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
-    if (sqlite3_step(s) == SQLITE_ROW) beta = sqlite3_column_double(s, 0);
-  }
+  sqlite3_stmt *s = NULL;
+  if (st == JS_OK)
+    st = sw_db_prepare(db, "SELECT beta FROM fit_view WHERE study = ?1 AND kind = 'origin'", &s, err);
+  if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
+  if (st == JS_OK) st = sw_db_step(db, s, &row, err);
+  if (st == JS_OK && row) beta = sqlite3_column_double(s, 0);
   sqlite3_finalize(s);
+  if (st != JS_OK) {
+    fclose(gp);
+    return st;
+  }
   if (n > 0) {
     fprintf(
         gp,

@@ -9,8 +9,9 @@
 /* A point's "key=value" lines joined by spaces into out. */
 void sw_report_one_line(const char *point, char *out, size_t len);
 
-/* One row per run: id, status, overrides, V_jet, its time, sqrt(k_n/m*), failure. */
-void sw_report_csv(sqlite3 *db, const char *study, FILE *out);
+/* One row per run: id, status, overrides, V_jet, its time, sqrt(k_n/m*), failure; RFC 4180
+ * quoting, numbers as the database holds them (csv.h). The one CSV writer of jetsweep. */
+js_status sw_report_csv(sqlite3 *db, const char *study, FILE *out, js_error *err);
 
 /* Writes path atomically (path.tmp, then rename). */
 js_status sw_report_export(sqlite3 *db, const char *study, const char *path, js_error *err);

@@ -27,9 +27,10 @@ js_status sw_sched_run(const sw_sweep *s, sw_backend *b, js_error *err) {
   for (;;) {
     bool stopping = opt->stop && *opt->stop;
     int started = 0;
+    int runnable = 0;
     st = b->ops->watch(b->self, s, &active, err);
-    if (total < 0)
-      total = active + sw_ledger_runnable(s->db, s->study_id, opt->retries); /* this sweep's runs */
+    if (st == JS_OK) st = sw_ledger_runnable(s->db, s->study_id, opt->retries, &runnable, err);
+    if (total < 0) total = active + runnable; /* this sweep's runs */
     if (st == JS_OK && !stopping) st = b->ops->start(b->self, s, &started, err);
     active += started;
     if (st != JS_OK || opt->detach) break;
@@ -37,12 +38,12 @@ js_status sw_sched_run(const sw_sweep *s, sw_backend *b, js_error *err) {
       stop_sent = true;
       if (!b->ops->stop(b->self, s)) break;
     }
-    if (active == 0 &&
-        (stopping || (started == 0 && sw_ledger_runnable(s->db, s->study_id, opt->retries) == 0)))
+    if (started > 0 && (st = sw_ledger_runnable(s->db, s->study_id, opt->retries, &runnable, err)) != JS_OK)
       break;
+    if (active == 0 && (stopping || (started == 0 && runnable == 0))) break;
     double now = sw_now();
     if (!opt->quiet && now - last >= every) {
-      progress(s->counts, active, sw_ledger_runnable(s->db, s->study_id, opt->retries), total, t0);
+      progress(s->counts, active, runnable, total, t0);
       last = now;
     }
     usleep((useconds_t)(1e6 * b->ops->pause_s(b->self)));

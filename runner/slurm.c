@@ -45,8 +45,8 @@ typedef struct {
  * its exit status, or -1 when it could not be started or was killed. */
 static int slurm_cmd(char *const argv[], char *const env[], char **out) {
   int fd[2];
-  *out = calloc(1, 1);
-  if (pipe(fd) != 0) return -1;
+  *out = calloc(1, 1); /* NULL when out of memory: the helpers below take NULL as no output */
+  if (!*out || pipe(fd) != 0) return -1;
   pid_t pid = fork();
   if (pid < 0) {
     close(fd[0]), close(fd[1]);
@@ -61,21 +61,24 @@ static int slurm_cmd(char *const argv[], char *const env[], char **out) {
     _exit(127);
   }
   close(fd[1]);
-  size_t len = 0, cap = 4096;
-  char *buf = malloc(cap);
+  size_t len = 0, cap = 1; /* *out (1 byte) grows as the output comes */
+  char *buf = *out;
   ssize_t got;
   char spill[4096];
   for (;;) {
-    bool full = len + 1 == cap; /* at OUTPUT_MAX: the rest is read (so that the child ends) and dropped */
+    if (len + 1 == cap && cap < OUTPUT_MAX) {
+      char *bigger = realloc(buf, cap < 4096 ? 4096 : cap * 2);
+      if (bigger) buf = bigger, cap = cap < 4096 ? 4096 : cap * 2;
+    }
+    /* full (OUTPUT_MAX, or out of memory): the rest is read, so that the child ends, and dropped */
+    bool full = len + 1 == cap;
     got = full ? read(fd[0], spill, sizeof spill) : read(fd[0], buf + len, cap - len - 1);
     if (got < 0 && errno == EINTR) continue;
     if (got <= 0) break;
     if (!full) len += (size_t)got;
-    if (len + 1 == cap && cap < OUTPUT_MAX) buf = realloc(buf, cap *= 2);
   }
   buf[len] = '\0';
   close(fd[0]);
-  free(*out);
   *out = buf;
   int status = 0;
   pid_t r;
@@ -86,6 +89,7 @@ static int slurm_cmd(char *const argv[], char *const env[], char **out) {
 
 /* The first line of a command's output, for a message. */
 static const char *first_line(char *text) {
+  if (!text) return "(no output)";
   char *nl = strchr(text, '\n');
   if (nl) *nl = '\0';
   return text[0] ? text : "(no output)";
@@ -93,9 +97,9 @@ static const char *first_line(char *text) {
 
 /* Slurm's answer when the controller cannot be reached: worth waiting for. */
 static bool unreachable(const char *text) {
-  return strstr(text, "Unable to contact") || strstr(text, "Socket timed out") ||
-         strstr(text, "Connection refused") || strstr(text, "Zero Bytes were transmitted") ||
-         strstr(text, "Communication connection failure");
+  return text && (strstr(text, "Unable to contact") || strstr(text, "Socket timed out") ||
+                  strstr(text, "Connection refused") || strstr(text, "Zero Bytes were transmitted") ||
+                  strstr(text, "Communication connection failure"));
 }
 
 static void back_off(slurm_backend *b, const char *what, const char *text) {
@@ -106,7 +110,7 @@ static void back_off(slurm_backend *b, const char *what, const char *text) {
 static bool read_max_array(slurm_backend *b) {
   char *argv[] = {"scontrol", "show", "config", NULL}, *out;
   int rc = slurm_cmd(argv, NULL, &out);
-  char *p = rc == 0 ? strstr(out, "MaxArraySize") : NULL;
+  char *p = rc == 0 && out ? strstr(out, "MaxArraySize") : NULL;
   if (p && (p = strchr(p, '='))) b->max_array = atoi(p + 1);
   if (rc != 0) back_off(b, "scontrol show config", first_line(out));
   free(out);
@@ -133,6 +137,7 @@ static js_status write_argv(const slurm_backend *b, const sw_sweep *s, const cha
   size_t len = 0;
   for (int k = 0; k < n; k++) len += strlen(argv[k]) + 1;
   char *text = malloc(len + 1), *p = text;
+  if (!text) return free(storage), js_error_set(err, JS_ERR_NOMEM, "out of memory");
   for (int k = 0; k < n; k++) p += sprintf(p, "%s\n", argv[k]);
   char path[PATH_MAX + 8];
   snprintf(path, sizeof path, "%s/argv", dir);
@@ -147,39 +152,6 @@ static const char TASK_SCRIPT[] =
     "# jetsweep array task: the run of this task index, read from the manifest\n"
     "exec \"$JETSWEEP_BIN\" task \"$JETSWEEP_MANIFEST\"\n";
 
-static js_status record_jobs(sqlite3 *db, char (*ids)[17], int n, long long job, js_error *err) {
-  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
-  sqlite3_stmt *u;
-  js_status st = JS_OK;
-  if (sqlite3_prepare_v2(db, "UPDATE runs SET slurm_job = ?2, slurm_task = ?3 WHERE id = ?1", -1, &u, NULL) !=
-      SQLITE_OK)
-    return sw_db_end(db, js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db)), err);
-  for (int k = 0; st == JS_OK && k < n; k++) {
-    sqlite3_bind_text(u, 1, ids[k], -1, SQLITE_STATIC);
-    sqlite3_bind_int64(u, 2, job);
-    sqlite3_bind_int(u, 3, k);
-    if (sqlite3_step(u) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
-    sqlite3_reset(u);
-  }
-  sqlite3_finalize(u);
-  return sw_db_end(db, st, err);
-}
-
-static js_status set_artifact(sqlite3 *db, const char *id, const char *dir, js_error *err) {
-  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
-  sqlite3_stmt *u;
-  js_status st = JS_OK;
-  char path[PATH_MAX + 8];
-  snprintf(path, sizeof path, "%s/run.h5", dir);
-  if (sqlite3_prepare_v2(db, "UPDATE runs SET artifact = ?2 WHERE id = ?1", -1, &u, NULL) != SQLITE_OK)
-    return sw_db_end(db, js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db)), err);
-  sqlite3_bind_text(u, 1, id, -1, SQLITE_STATIC);
-  sqlite3_bind_text(u, 2, path, -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(u) != SQLITE_DONE) st = js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(db));
-  sqlite3_finalize(u);
-  return sw_db_end(db, st, err);
-}
-
 /* Submits one array of n claimed runs; on a controller that cannot be reached the runs are
  * handed back (interrupted, the attempt not counted) and *later is set. */
 static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], char **points, int n,
@@ -191,12 +163,15 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
   if (st == JS_OK) st = write_file_atomic(script, TASK_SCRIPT, err);
   size_t cap = (size_t)n * (PATH_MAX + 1) + 1, used = 0;
   char *lines = malloc(cap);
-  lines[0] = '\0';
+  if (!lines && st == JS_OK) st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  if (lines) lines[0] = '\0';
   for (int k = 0; st == JS_OK && k < n; k++) {
     snprintf(dir, sizeof dir, "%s/%s/%s", b->out, s->study->name, ids[k]);
     st = js_make_dirs(dir, err);
     if (st == JS_OK) st = write_argv(b, s, points[k], dir, err);
-    if (st == JS_OK) st = set_artifact(s->db, ids[k], dir, err);
+    char artifact[PATH_MAX + 8];
+    snprintf(artifact, sizeof artifact, "%s/run.h5", dir);
+    if (st == JS_OK) st = sw_ledger_set_artifact(s->db, ids[k], artifact, err);
     used += (size_t)snprintf(lines + used, cap - used, "%s\n", dir);
   }
   snprintf(manifest, sizeof manifest, "%s/manifest-%s.txt", slurm_dir, ids[0]);
@@ -228,7 +203,7 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
   int rc = slurm_cmd(argv, env, &out);
   long long job = rc == 0 ? atoll(out) : 0; /* --parsable: "JOBID" or "JOBID;CLUSTER" */
   if (job > 0) {
-    st = record_jobs(s->db, ids, n, job, err);
+    st = sw_ledger_set_slurm_jobs(s->db, ids, n, job, err);
     if (st == JS_OK) s->counts->ran += n;
     fprintf(stderr, "jetsweep: slurm: submitted %d runs as array job %lld\n", n, job);
   } else {
@@ -250,7 +225,7 @@ static js_status slurm_start(void *self, const sw_sweep *s, int *started, js_err
   int chunk = b->max_array < 10000 ? b->max_array : 10000;
   char(*ids)[17] = malloc((size_t)chunk * sizeof *ids);
   char **points = malloc((size_t)chunk * sizeof *points);
-  js_status st = JS_OK;
+  js_status st = ids && points ? JS_OK : js_error_set(err, JS_ERR_NOMEM, "out of memory");
   bool later = false;
   while (st == JS_OK && !later) {
     int n;
@@ -271,14 +246,19 @@ typedef struct {
   char state[32];
 } task_state;
 
+/* Returns the number of tasks, or -1 when out of memory. */
 static int parse_squeue(char *text, task_state **out) {
-  int n = 0, cap = 64;
-  task_state *t = malloc((size_t)cap * sizeof *t);
+  int n = 0, cap = 0;
+  task_state *t = NULL;
   char *save = NULL;
   for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
     task_state x;
     if (sscanf(line, "%lld %d %31s", &x.job, &x.task, x.state) != 3) continue; /* "N/A" tasks are not ours */
-    if (n == cap) t = realloc(t, (size_t)(cap *= 2) * sizeof *t);
+    if (n == cap) {
+      task_state *bigger = realloc(t, (size_t)(cap = cap ? 2 * cap : 64) * sizeof *t);
+      if (!bigger) return free(t), *out = NULL, -1;
+      t = bigger;
+    }
     t[n++] = x;
   }
   *out = t;
@@ -345,67 +325,42 @@ static js_status resolve(const sw_sweep *s, const char *id, const char *dir, lon
 
 static js_status slurm_watch(void *self, const sw_sweep *s, int *active, js_error *err) {
   slurm_backend *b = self;
-  sqlite3_stmt *q;
   *active = 0;
-  if (sqlite3_prepare_v2(s->db,
-                         "SELECT id, slurm_job, slurm_task, artifact, pid, lease_start, host FROM runs WHERE "
-                         "study_id = ?1 AND status = 'running' AND backend = 'slurm' ORDER BY rowid",
-                         -1, &q, NULL) != SQLITE_OK)
-    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(s->db));
-  sqlite3_bind_int64(q, 1, s->study_id);
-  int n = 0, cap = 64;
-  struct row {
-    char id[17], dir[PATH_MAX];
-    long long job, pid, ticks;
-    int task;
-    bool has_job, here;
-  } *rows = malloc((size_t)cap * sizeof *rows);
-  while (sqlite3_step(q) == SQLITE_ROW) {
-    if (n == cap) rows = realloc(rows, (size_t)(cap *= 2) * sizeof *rows);
-    struct row *r = &rows[n++];
-    snprintf(r->id, sizeof r->id, "%s", (const char *)sqlite3_column_text(q, 0));
-    r->has_job = sqlite3_column_type(q, 1) != SQLITE_NULL;
-    r->job = sqlite3_column_int64(q, 1);
-    r->task = sqlite3_column_int(q, 2);
-    const char *artifact = (const char *)sqlite3_column_text(q, 3);
-    snprintf(r->dir, sizeof r->dir, "%s", artifact ? artifact : "");
-    char *slash = strrchr(r->dir, '/');
-    if (slash) *slash = '\0';
-    r->pid = sqlite3_column_int64(q, 4);
-    r->ticks = (long long)sqlite3_column_double(q, 5);
-    r->here = sqlite3_column_text(q, 6) && !strcmp((const char *)sqlite3_column_text(q, 6), b->host);
-  }
-  sqlite3_finalize(q);
-  js_status st = JS_OK;
-  if (n > 0) {
-    /* squeue first, the exit files after: a task squeue calls ended has written its file */
-    char name[160], *out;
-    snprintf(name, sizeof name, "--name=jetsweep-%s", s->study->name);
-    char *argv[] = {"squeue", "--noheader", "--array", "--states=all", name, "--format=%F %K %T", NULL};
-    int rc = slurm_cmd(argv, NULL, &out);
-    if (rc != 0) {
-      back_off(b, "squeue", first_line(out));
-      *active = n;
-    } else {
-      b->pause_s = b->poll_s;
-      task_state *tasks;
-      int nt = parse_squeue(out, &tasks);
-      for (int k = 0; st == JS_OK && k < n; k++) {
-        struct row *r = &rows[k];
-        bool still = true;
-        if (!r->has_job) /* claimed, not yet submitted: by a live runner, or lost with a dead one */
-          still = r->here && sw_start_ticks(r->pid) == r->ticks;
-        if (!r->has_job && !still)
-          st = sw_ledger_interrupt(s->db, r->id, true, s->counts, err);
-        else if (r->has_job)
-          st =
-              resolve(s, r->id, r->dir, r->job, r->task, find_state(tasks, nt, r->job, r->task), &still, err);
-        *active += still;
-      }
-      free(tasks);
+  sw_slurm_run *rows;
+  int n;
+  js_status st = sw_ledger_slurm_running(s->db, s->study_id, &rows, &n, err);
+  if (st != JS_OK || n == 0) return free(rows), st;
+  /* squeue first, the exit files after: a task squeue calls ended has written its file */
+  char name[160], *out;
+  snprintf(name, sizeof name, "--name=jetsweep-%s", s->study->name);
+  char *argv[] = {"squeue", "--noheader", "--array", "--states=all", name, "--format=%F %K %T", NULL};
+  int rc = slurm_cmd(argv, NULL, &out);
+  if (rc != 0) {
+    back_off(b, "squeue", first_line(out));
+    *active = n;
+  } else {
+    b->pause_s = b->poll_s;
+    task_state *tasks;
+    int nt = parse_squeue(out, &tasks);
+    if (nt < 0) st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+    for (int k = 0; st == JS_OK && k < n; k++) {
+      sw_slurm_run *r = &rows[k];
+      char dir[sizeof r->artifact];
+      snprintf(dir, sizeof dir, "%s", r->artifact);
+      char *slash = strrchr(dir, '/');
+      if (slash) *slash = '\0';
+      bool still = true;
+      if (!r->has_job) /* claimed, not yet submitted: by a live runner, or lost with a dead one */
+        still = !strcmp(r->host, b->host) && sw_start_ticks(r->pid) == r->ticks;
+      if (!r->has_job && !still)
+        st = sw_ledger_interrupt(s->db, r->id, true, s->counts, err);
+      else if (r->has_job)
+        st = resolve(s, r->id, dir, r->job, r->task, find_state(tasks, nt, r->job, r->task), &still, err);
+      *active += still;
     }
-    free(out);
+    free(tasks);
   }
+  free(out);
   free(rows);
   return st;
 }
@@ -452,30 +407,30 @@ js_status sw_slurm_backend(sw_backend *b, const sw_sweep *s, js_error *err) {
   return JS_OK;
 }
 
+/* scancel takes the jobs in batches of this many, so that no argv grows without bound */
+enum { CANCEL_BATCH = 200 };
+
 js_status sw_slurm_cancel(const sw_sweep *s, int *cancelled, js_error *err) {
   *cancelled = 0;
-  sqlite3_stmt *q;
-  if (sqlite3_prepare_v2(s->db,
-                         "SELECT DISTINCT slurm_job FROM runs WHERE study_id = ?1 AND status = 'running' AND "
-                         "backend = 'slurm' AND slurm_job IS NOT NULL",
-                         -1, &q, NULL) != SQLITE_OK)
-    return js_error_set(err, JS_ERR_IO, "database: %s", sqlite3_errmsg(s->db));
-  sqlite3_bind_int64(q, 1, s->study_id);
-  char *argv[256], ids[255][24];
-  int n = 0;
-  argv[n++] = "scancel";
-  while (n < 255 && sqlite3_step(q) == SQLITE_ROW) {
-    snprintf(ids[n - 1], sizeof ids[0], "%lld", sqlite3_column_int64(q, 0));
-    argv[n] = ids[n - 1];
-    n++;
+  long long *jobs;
+  int n;
+  js_status st = sw_ledger_slurm_jobs(s->db, s->study_id, &jobs, &n, err);
+  for (int from = 0; st == JS_OK && from < n; from += CANCEL_BATCH) {
+    int batch = n - from < CANCEL_BATCH ? n - from : CANCEL_BATCH;
+    char *argv[CANCEL_BATCH + 2], ids[CANCEL_BATCH][24], *out;
+    argv[0] = "scancel";
+    for (int k = 0; k < batch; k++) {
+      snprintf(ids[k], sizeof ids[k], "%lld", jobs[from + k]);
+      argv[k + 1] = ids[k];
+    }
+    argv[batch + 1] = NULL;
+    int rc = slurm_cmd(argv, NULL, &out);
+    if (rc == 0)
+      *cancelled += batch;
+    else
+      st = js_error_set(err, JS_ERR_IO, "scancel: %s", first_line(out));
+    free(out);
   }
-  argv[n] = NULL;
-  sqlite3_finalize(q);
-  if (n == 1) return JS_OK;
-  char *out;
-  int rc = slurm_cmd(argv, NULL, &out);
-  js_status st = rc == 0 ? JS_OK : js_error_set(err, JS_ERR_IO, "scancel: %s", first_line(out));
-  free(out);
-  *cancelled = n - 1;
+  free(jobs);
   return st;
 }

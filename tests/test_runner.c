@@ -662,3 +662,89 @@ Test(runner, a_stale_or_damaged_checkpoint_is_not_resumed) {
   fclose(f);
   cr_expect(!sw_has_checkpoint(dir), "a damaged checkpoint is not one either");
 }
+
+/* A database with a study "t" and one done run whose point and results hold the given text
+ * and numbers; returns its path in path. */
+static void database_with_one_run(char *dir, char path[1100], const char *point, double v_jet) {
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  char sql[1024];
+  char *quoted = sqlite3_mprintf("%Q", point);
+  snprintf(sql, sizeof sql,
+           "INSERT INTO studies(name, file, scene, created) VALUES ('t', 'f', 'c', 0);"
+           "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('0123456789abcdef', 1, %s, 0, "
+           "'done');"
+           "INSERT INTO results(run_id, v_jet_early, t_v_jet_early, omega_n, jet_formed) VALUES "
+           "('0123456789abcdef', %.17g, 1e-3, 3e5, 1);",
+           quoted, v_jet);
+  sqlite3_free(quoted);
+  cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  sw_db_close(db);
+}
+
+/* The CSV of results and export: RFC 4180 quoting (a quote inside a value is doubled, a comma
+ * or a newline quotes the field) and numbers that read back to the database's double. */
+Test(runner, csv_quotes_by_rfc4180_and_numbers_round_trip) {
+  char dir[] = "/tmp/jetsweep-csv-XXXXXX", path[1100], msg[8192], jetsweep[1024], csv[1200];
+  const double v = 0.1 + 0.2; /* 0.30000000000000004: %.9g would write 0.3 */
+  database_with_one_run(dir, path, "init.file=a \"b\", c.csv\n", v);
+  char *res[] = {
+      (char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "results", "t", "--db", path, "--csv", NULL};
+  cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, ",\"init.file=a \"\"b\"\", c.csv\",0.30000000000000004,0.001,300000,\n") != NULL,
+            "%s", msg);
+  snprintf(csv, sizeof csv, "%s/r.csv", dir);
+  char *exp[] = {jetsweep, "export", "t", "--db", path, "--csv", csv, NULL};
+  cr_assert_eq(th_spawn(exp, msg, sizeof msg), 0, "%s", msg);
+  FILE *f = fopen(csv, "r");
+  cr_assert_not_null(f);
+  char line[2][512] = {"", ""};
+  cr_assert_not_null(fgets(line[0], sizeof line[0], f));
+  cr_assert_not_null(fgets(line[1], sizeof line[1], f));
+  fclose(f);
+  /* the V_jet field: after the quoted overrides */
+  const char *field = strstr(line[1], "c.csv\",");
+  cr_assert_not_null(field, "%s", line[1]);
+  cr_expect(strtod(field + 7, NULL) == v, "export must give back the stored double: %s", line[1]);
+}
+
+/* A damaged database answers with an error naming it (exit 4), never with an empty table and
+ * exit 0: status, results, export, fit, plan and run. */
+Test(runner, a_damaged_database_is_an_error_naming_it) {
+  char dir[] = "/tmp/jetsweep-damaged-XXXXXX", path[1100], msg[8192], jetsweep[1024], csv[1200];
+  database_with_one_run(dir, path, "grain.density=2000\n", 1.0);
+  /* overwrite the root pages of the runs and results tables with garbage */
+  long long page = db_int(path, "PRAGMA page_size");
+  long long roots[2] = {db_int(path, "SELECT rootpage FROM sqlite_master WHERE name = 'runs'"),
+                        db_int(path, "SELECT rootpage FROM sqlite_master WHERE name = 'results'")};
+  int fd = open(path, O_WRONLY);
+  cr_assert(fd >= 0 && page > 0 && roots[0] > 1 && roots[1] > 1);
+  char junk[65536];
+  memset(junk, 0x5a, sizeof junk);
+  for (int k = 0; k < 2; k++)
+    cr_assert_eq(pwrite(fd, junk, (size_t)page, (off_t)((roots[k] - 1) * page)), page);
+  close(fd);
+  th_bin("jetsweep", jetsweep, sizeof jetsweep);
+  snprintf(csv, sizeof csv, "%s/r.csv", dir);
+  char study[1100], cwd[1024], scene_line[1300];
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  snprintf(scene_line, sizeof scene_line,
+           "[study]\nname = t\nscene = %s/studies/scenes/quick.scene\n[sweep]\nrho = 1000, 2000\n", cwd);
+  th_write_file(study, sizeof study, "t.study", scene_line);
+  char *cmds[][9] = {
+      {jetsweep, "status", "--db", path, NULL},
+      {jetsweep, "status", "t", "--db", path, NULL},
+      {jetsweep, "results", "t", "--db", path, NULL},
+      {jetsweep, "results", "t", "--csv", "--db", path, NULL},
+      {jetsweep, "export", "t", "--csv", csv, "--db", path, NULL},
+      {jetsweep, "fit", "t", "--db", path, NULL},
+      {jetsweep, "plan", study, "--db", path, NULL},
+      {jetsweep, "run", study, "--db", path, "--out", dir, NULL},
+  };
+  for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++) {
+    int rc = th_spawn(cmds[k], msg, sizeof msg);
+    cr_expect_eq(rc, 4, "%s %s: exit %d: %s", cmds[k][1], cmds[k][2], rc, msg);
+    cr_expect(strstr(msg, "malformed") && strstr(msg, path), "%s %s: the message must name the database: %s",
+              cmds[k][1], cmds[k][2], msg);
+  }
+}

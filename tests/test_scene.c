@@ -210,3 +210,40 @@ Test(scene, a_preset_sets_its_keys_and_explicit_keys_win) {
     js_scene_free(&scene);
   }
 }
+
+/* Grains read from a file are checked against the radii that size the cell grid, the skin and
+ * dt (grain.diameter, grain.radius_spread): a grain three times too big was read and missed
+ * by the neighbour search. */
+Test(scene, a_grain_file_radius_outside_the_grain_keys_is_refused) {
+  char scene[1024], dir[1024], csv[1100], msg[4096];
+  th_write_file(scene, sizeof scene, "file.scene",
+                "[grain]\ndiameter = 1e-3\n[init]\nmode = file\nfile = grains.csv\nregion = box\n"
+                "[box]\nenabled = on\n");
+  snprintf(dir, sizeof dir, "%s", scene);
+  *strrchr(dir, '/') = '\0';
+  snprintf(csv, sizeof csv, "%s/grains.csv", dir);
+  FILE *f = fopen(csv, "w");
+  cr_assert_not_null(f);
+  fputs("0,0,0.001,0,0,0,0,0,0,0.0005\n0,0,0.004,0,0,0,0,0,0,0.0015\n", f);
+  fclose(f);
+  cr_expect_eq(run_info(scene, NULL, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "grains.csv:2") && strstr(msg, "grain.radius_spread"), "%s", msg);
+  /* the same grain is accepted once the spread allows it */
+  cr_expect_eq(run_info(scene, "grain.radius_spread=0.5", msg, sizeof msg), 2, "%s", msg);
+  f = fopen(csv, "w");
+  cr_assert_not_null(f);
+  fputs("0,0,0.001,0,0,0,0,0,0,0.0005\n0,0,0.004,0,0,0,0,0,0,0.00074\n", f);
+  fclose(f);
+  cr_expect_eq(run_info(scene, "grain.radius_spread=0.5", msg, sizeof msg), 0, "%s", msg);
+}
+
+/* output.series_interval is checked against run.time in a plain run; the process, which
+ * leaves run.time unused, takes a series interval longer than it. */
+Test(scene, series_interval_is_checked_against_run_time_only_in_plain_runs) {
+  char path[1024], msg[4096];
+  th_write_file(path, sizeof path, "s.scene",
+                "[run]\ntime = 1e-4\n[output]\nseries_interval = 1e-3\n[tube]\nenabled = on\n");
+  cr_expect_eq(run_info(path, NULL, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "output.series_interval") != NULL, "%s", msg);
+  cr_expect_eq(run_info(path, "process.enabled=on", msg, sizeof msg), 0, "%s", msg);
+}
