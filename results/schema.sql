@@ -1,4 +1,4 @@
--- jetsweep's results database (results/results.db), schema version 4 (PRAGMA user_version;
+-- jetsweep's results database (results/results.db), schema version 5 (PRAGMA user_version;
 -- runner/db.c migrates older files).
 -- Written only by jetsweep (one writer, WAL); engines never open it.
 
@@ -11,7 +11,7 @@ CREATE TABLE studies (
 );
 
 CREATE TABLE runs (
-  id TEXT PRIMARY KEY,          -- hash of the canonical point, the replicate and the scene's bytes
+  id TEXT PRIMARY KEY,          -- hash of the study's name and of the canonical point, replicate, scene bytes
   study_id INTEGER NOT NULL REFERENCES studies(id),
   point TEXT NOT NULL,          -- canonical overrides, "key=value" lines, keys sorted
   replicate INTEGER NOT NULL,

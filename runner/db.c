@@ -9,7 +9,7 @@
 
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
-enum { SCHEMA_VERSION = 4 };
+enum { SCHEMA_VERSION = 5 };
 
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
@@ -74,7 +74,50 @@ static const char *const MIGRATIONS[SCHEMA_VERSION] = {
           "f.fitted,"
           "         f.beta_ci95, f.no_jet"
           "  FROM fits f JOIN studies s ON s.id = f.study_id;",
+    [4] = NULL, /* rekey_runs: run ids gain the study's name */
 };
+
+/* Schema 4 -> 5: a run's id was its point's hash alone, so that a second study sharing a point
+ * with a first on the same scene found the run taken and ran nothing. Every id becomes
+ * sw_run_id(old id, study name), in runs and in the tables that refer to it. (An interrupted
+ * run's checkpoint stays in the directory named by its old id: it starts again.) */
+static js_status rekey_runs(sqlite3 *db, js_error *err) {
+  sqlite3_stmt *q = NULL, *u[3] = {NULL, NULL, NULL};
+  static const char *const UPDATES[3] = {"UPDATE params SET run_id = ?2 WHERE run_id = ?1",
+                                         "UPDATE results SET run_id = ?2 WHERE run_id = ?1",
+                                         "UPDATE runs SET id = ?2 WHERE id = ?1"};
+  js_status st = sw_db_exec(db, "PRAGMA defer_foreign_keys = ON", err);
+  if (st == JS_OK)
+    st = sw_db_prepare(db, "SELECT r.id, s.name FROM runs r JOIN studies s ON s.id = r.study_id", &q, err);
+  for (int k = 0; k < 3 && st == JS_OK; k++) st = sw_db_prepare(db, UPDATES[k], &u[k], err);
+  int n = 0, cap = 0;
+  char(*ids)[2][17] = NULL;
+  bool row = true;
+  while (st == JS_OK && (st = sw_db_step(db, q, &row, err)) == JS_OK && row) {
+    if (n == cap) {
+      void *bigger = realloc(ids, (size_t)(cap = cap ? 2 * cap : 256) * sizeof *ids);
+      if (!bigger) {
+        st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+        break;
+      }
+      ids = bigger;
+    }
+    snprintf(ids[n][0], 17, "%s", (const char *)sqlite3_column_text(q, 0));
+    sw_run_id(ids[n][0], (const char *)sqlite3_column_text(q, 1), ids[n][1]);
+    n++;
+  }
+  for (int i = 0; i < n && st == JS_OK; i++)
+    for (int k = 0; k < 3 && st == JS_OK; k++) {
+      sqlite3_bind_text(u[k], 1, ids[i][0], -1, SQLITE_STATIC);
+      sqlite3_bind_text(u[k], 2, ids[i][1], -1, SQLITE_STATIC);
+      if (sqlite3_step(u[k]) != SQLITE_DONE) st = sw_db_fail(db, err);
+      sqlite3_reset(u[k]);
+    }
+  free(ids);
+  sqlite3_finalize(q);
+  for (int k = 0; k < 3; k++) sqlite3_finalize(u[k]);
+  return st;
+}
 
 /* Brings the database from version v to SCHEMA_VERSION in one transaction. */
 static js_status migrate(sqlite3 *db, const char *path, js_error *err) {
@@ -87,7 +130,7 @@ static js_status migrate(sqlite3 *db, const char *path, js_error *err) {
   }
   for (; st == JS_OK && v < SCHEMA_VERSION; v++) {
     js_error why = {0};
-    st = sw_db_exec(db, MIGRATIONS[v], &why);
+    st = MIGRATIONS[v] ? sw_db_exec(db, MIGRATIONS[v], &why) : rekey_runs(db, &why);
     if (st != JS_OK)
       js_error_set(err, JS_ERR_IO, "%s: migration from schema version %d failed: %s", path, v, why.msg);
   }

@@ -358,11 +358,20 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
     unsigned long long h = js_fnv1a(JS_FNV_START, text, (unsigned long)strlen(text));
     h = js_fnv1a(h, &replicate, sizeof replicate);
     h = js_fnv1a(h, &scene_hash, sizeof scene_hash);
-    snprintf(pts[p].id, sizeof pts[p].id, "%016llx", h);
+    char point_hash[17];
+    snprintf(point_hash, sizeof point_hash, "%016llx", h);
+    sw_run_id(point_hash, study->name, pts[p].id);
   }
   *points = pts;
   *n_points = (int)total;
   return JS_OK;
+}
+
+void sw_run_id(const char *point_hash, const char *study, char id[17]) {
+  unsigned long long h = js_fnv1a(JS_FNV_START, point_hash, (unsigned long)strlen(point_hash));
+  h = js_fnv1a(h, "\n", 1);
+  h = js_fnv1a(h, study, (unsigned long)strlen(study));
+  snprintf(id, 17, "%016llx", h);
 }
 
 void sw_points_free(sw_point *points, int n_points) {

@@ -51,8 +51,13 @@ void sw_study_free(sw_study *study);
 typedef struct {
   char *canonical; /* owned; e.g. "grain.density=1000\ngrain.youngs_modulus=1e8\n" */
   int replicate;
-  char id[17]; /* hex hash of canonical + replicate + the scene file's bytes */
+  char id[17]; /* sw_run_id of the point's hash (canonical + replicate + scene bytes) and the study */
 } sw_point;
+
+/* A run's id: the hash of its point's hash (16 hex digits) and the study's name, so that two
+ * studies that share a point on one scene each have their own run of it. The database
+ * migration from schema 4 rewrites older ids (the point's hash alone) with it. */
+void sw_run_id(const char *point_hash, const char *study, char id[17]);
 
 /* Expands the study into points (grid of axes and zip groups, times replicates), in a
  * deterministic order. *points is malloc'd; free with sw_points_free. */

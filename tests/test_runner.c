@@ -460,13 +460,19 @@ Test(runner, a_version_1_database_is_migrated) {
   sw_db_close(db);
   cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 4);
-  cr_expect_eq(
-      db_int(path, "SELECT count(*) FROM runs WHERE id = 'r' AND backend = 'local' AND slurm_job IS NULL"), 1,
-      "the run must survive with the new columns");
-  cr_expect_eq(db_int(path, "SELECT count(*) FROM run_view WHERE run = 'r' AND jet_formed IS NULL AND "
-                            "release_ball_load IS NULL"),
-               1, "version 4: the view shows whether a jet formed and the stored compression");
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 5);
+  /* version 5: the run's id has its study's name in it */
+  char id[17], sql[256];
+  sw_run_id("r", "s", id);
+  snprintf(sql, sizeof sql,
+           "SELECT count(*) FROM runs WHERE id = '%s' AND backend = 'local' AND slurm_job IS NULL", id);
+  cr_expect_eq(db_int(path, sql), 1, "the run must survive with the new columns and its new id");
+  snprintf(
+      sql, sizeof sql,
+      "SELECT count(*) FROM run_view WHERE run = '%s' AND jet_formed IS NULL AND release_ball_load IS NULL",
+      id);
+  cr_expect_eq(db_int(path, sql), 1,
+               "version 4: the view shows whether a jet formed and the stored compression");
   sqlite3 *check;
   cr_assert_eq(sqlite3_open(path, &check), SQLITE_OK);
   cr_expect_eq(sqlite3_exec(check, "SELECT beta_ci95, no_jet FROM fit_view", NULL, NULL, NULL), SQLITE_OK,
@@ -747,4 +753,28 @@ Test(runner, a_damaged_database_is_an_error_naming_it) {
     cr_expect(strstr(msg, "malformed") && strstr(msg, path), "%s %s: the message must name the database: %s",
               cmds[k][1], cmds[k][2], msg);
   }
+}
+
+/* Two studies that share a point on one scene each get their own run of it: the run id has
+ * the study's name in it (the second study used to find the run taken, run nothing and exit 0
+ * with no results). */
+Test(runner, two_studies_sharing_a_point_each_run_it, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-share-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024], cwd[1024];
+  char text[2][1400], path[2][1100];
+  sweep_dirs(dir, db, out, jetsweep);
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  for (int k = 0; k < 2; k++) {
+    snprintf(text[k], sizeof text[k],
+             "[study]\nname = share-%d\nscene = %s/studies/scenes/test-process.scene\n[sweep]\nrho = %s\n", k,
+             cwd, k ? "2000, 4000" : "2000");
+    th_write_file(path[k], sizeof path[k], "s.study", text[k]);
+    char *argv[] = {jetsweep, "run", path[k], "-j", "2", "--db", db, "--out", out, NULL};
+    cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "study %d: %s", k, msg);
+  }
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM run_view WHERE study = 'share-0' AND status = 'done'"), 1);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM run_view WHERE study = 'share-1' AND status = 'done'"), 2,
+               "the shared point must be run for the second study too");
+  char *res[] = {jetsweep, "results", "share-1", "--db", db, "--csv", NULL};
+  cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "grain.density=2000") && strstr(msg, "grain.density=4000"), "%s", msg);
 }
