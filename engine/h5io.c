@@ -3,7 +3,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-void js_h5_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
+void js_h5_quiet(void) {
+  /* HDF5 1.10 frees a file whose H5Fclose failed (a full disk) but keeps its id, and the
+   * library's own exit handler then closes it again and crashes. Its memory is the process's
+   * to the end anyway: no exit handler. Must come before any other HDF5 call. */
+  H5dont_atexit();
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
 
 hid_t js_h5_create(const char *path, js_error *err) {
   hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);

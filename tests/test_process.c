@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -362,4 +363,23 @@ Test(process, quick_scene_forms_a_jet) {
   cr_expect(attr(dir, "jet_formed") == 1 && v > 0.0, "no jet: V_jet = %g", v);
   cr_expect(most >= 10, "no cluster above the initial surface (%.0f grains)", most);
   free(grains);
+}
+
+/* A write that fails (a full disk, here a file size limit) ends the engine with exit 4 and one
+ * error line. It used to end in a segfault (exit 139) inside HDF5's exit handler, which closed
+ * again the file whose H5Fclose had failed; the runner then recorded a crash, not an I/O
+ * failure. */
+Test(process, a_write_that_fails_exits_4_not_a_crash, .timeout = 300) {
+  char dir[] = "/tmp/jetsim-full-XXXXXX", out[1100], msg[8192];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(out, sizeof out, "%s/run", dir);
+  signal(SIGXFSZ, SIG_IGN); /* a write past the limit fails with EFBIG, as on a full disk */
+  struct rlimit limit;
+  cr_assert_eq(getrlimit(RLIMIT_FSIZE, &limit), 0);
+  limit.rlim_cur = 150 * 1024; /* less than the first checkpoint */
+  cr_assert_eq(setrlimit(RLIMIT_FSIZE, &limit), 0);
+  char *argv[] = {(char *)th_jetsim(), "run", (char *)SCENE, "--out", out, "--quiet", NULL};
+  int rc = th_spawn(argv, msg, sizeof msg);
+  cr_expect_eq(rc, 4, "exit %d: %s", rc, msg);
+  cr_expect(strstr(msg, "jetsim: error: ") && strstr(msg, ".h5"), "the failed file must be named: %s", msg);
 }
