@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps check-makefile check-keys test test-unit asan validate stress test-slurm bench accuracy demo format format-check clean help
+.PHONY: all deps check-makefile check-keys test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -29,6 +29,7 @@ help:
 	@echo "                (3 densities x 3 seeds, the beta fit, pictures of one jet; ~3 min)"
 	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
 	@echo "make check-keys the key table in README.md is what jetsim keys prints (tests/check-keys.sh --update)"
+	@echo "make fuzz       the scene and study parsers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
@@ -117,6 +118,7 @@ test: deps
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
+	$(MAKE) fuzz-smoke
 	$(MAKE) validate
 	$(MAKE) stress
 	$(MAKE) test-slurm
@@ -155,8 +157,36 @@ format:
 format-check:
 	@clang-format --dry-run --Werror engine/*.c engine/*.h engine/tools/*.c runner/*.c runner/*.h tests/*.c tests/*.h tests/*/*.c && echo "format: ok"
 
+# The scene and study parsers under libFuzzer (tests/fuzz/fuzz_parsers.c), built with clang,
+# AddressSanitizer and UndefinedBehaviorSanitizer. fuzz-smoke runs it briefly in `make test`
+# from the files in studies/ as seeds; `make fuzz FUZZ_SECONDS=N` runs it longer (default 10
+# min) and keeps what it finds in build-fuzz/corpus. A finding is written as build-fuzz/crash-*.
+FUZZ_SECONDS ?= 600
+FUZZ_SMOKE_SECONDS ?= 30
+FUZZ_CFLAGS := -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
+               -fno-omit-frame-pointer
+$(BUILD)/fuzz_parsers: $(BUILD)/tests/fuzz/fuzz_parsers.o $(BUILD)/librunner.a $(BUILD)/libjetsim.a
+	$(CC) -fsanitize=fuzzer,address,undefined $(LDFLAGS) -o $@ $^ $(LDLIBS) -lsqlite3
+
+fuzz-build:
+	$(MAKE) CC=clang BUILD=build-fuzz BIN=build-fuzz/bin CFLAGS="$(FUZZ_CFLAGS)" build-fuzz/fuzz_parsers
+
+# seeds: the first byte picks the parser (even: scene, odd: study), as the target reads it
+fuzz-seeds:
+	@rm -rf build-fuzz/seeds && mkdir -p build-fuzz/seeds build-fuzz/corpus
+	@for f in studies/scenes/*.scene; do { printf '\000'; cat "$$f"; } > build-fuzz/seeds/$$(basename $$f); done
+	@for f in studies/*.study; do { printf '\001'; cat "$$f"; } > build-fuzz/seeds/$$(basename $$f); done
+
+fuzz-smoke: fuzz-build fuzz-seeds
+	build-fuzz/fuzz_parsers -max_total_time=$(FUZZ_SMOKE_SECONDS) -artifact_prefix=build-fuzz/ \
+	  -print_final_stats=1 build-fuzz/corpus build-fuzz/seeds
+
+fuzz: fuzz-build fuzz-seeds
+	build-fuzz/fuzz_parsers -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=build-fuzz/ \
+	  -print_final_stats=1 build-fuzz/corpus build-fuzz/seeds
+
 clean:
-	rm -rf build build-asan bin
+	rm -rf build build-asan build-fuzz bin
 
 -include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(VALIDATE_OBJ:.o=.d) $(BUILD)/engine/main.d $(RUNNER_OBJ:.o=.d) \
   $(BUILD)/tests/slurm/test_slurm.d $(BUILD)/tests/stress/test_stress.d

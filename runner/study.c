@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "hash.h"
 #include "ini_lines.h"
@@ -249,9 +250,13 @@ static int cmp_kv(const void *a, const void *b) { return strcmp(((const kv *)a)-
 static js_status read_all(const char *path, char **out, long *len, js_error *err) {
   FILE *f = fopen(path, "rb");
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open scene file", path);
-  fseek(f, 0, SEEK_END);
-  *len = ftell(f);
-  fseek(f, 0, SEEK_SET);
+  struct stat st;
+  /* a directory opens too, and its "size" is no file's (found by fuzzing: scene = scenes/) */
+  if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+    fclose(f);
+    return js_error_set(err, JS_ERR_IO, "%s: the scene is not a regular file", path);
+  }
+  *len = (long)st.st_size;
   *out = malloc((size_t)*len + 1);
   if (!*out || fread(*out, 1, (size_t)*len, f) != (size_t)*len) {
     fclose(f);

@@ -115,6 +115,16 @@ Test(runner, a_missing_scene_names_the_study_line) {
   cr_expect(strstr(msg, "lost.study:4: study.scene") && strstr(msg, "nowhere.scene"), "%s", msg);
 }
 
+/* A scene that is a directory (found by the fuzz target: "scene = scenes/") is refused at the
+ * study's line; it used to ask malloc for the directory's bogus size and abort. */
+Test(runner, a_scene_that_is_a_directory_is_refused) {
+  char path[1024], msg[4096], jetsweep[1024];
+  th_write_file(path, sizeof path, "dir.study", "[study]\nname = dir\nscene = .\n[sweep]\nrho = 1, 2\n");
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 4, "%s", msg);
+  cr_expect(strstr(msg, "dir.study:3: study.scene") && strstr(msg, "not a regular file"), "%s", msg);
+}
+
 /* linspace over a whole-number key gives whole numbers (15, not 15.000000000000002) */
 Test(runner, linspace_over_a_whole_number_key) {
   char text[2048];
