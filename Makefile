@@ -171,11 +171,13 @@ $(BUILD)/fuzz_parsers: $(BUILD)/tests/fuzz/fuzz_parsers.o $(BUILD)/librunner.a $
 fuzz-build:
 	$(MAKE) CC=clang BUILD=build-fuzz BIN=build-fuzz/bin CFLAGS="$(FUZZ_CFLAGS)" build-fuzz/fuzz_parsers
 
-# seeds: the first byte picks the parser (even: scene, odd: study), as the target reads it
+# seeds: the first byte picks the parser (even: scene, odd: study), as the target reads it;
+# tests/fuzz/seeds holds the bad inputs found by hand (long lines, NUL, hex, BOM, ...)
 fuzz-seeds:
 	@rm -rf build-fuzz/seeds && mkdir -p build-fuzz/seeds build-fuzz/corpus
 	@for f in studies/scenes/*.scene; do { printf '\000'; cat "$$f"; } > build-fuzz/seeds/$$(basename $$f); done
 	@for f in studies/*.study; do { printf '\001'; cat "$$f"; } > build-fuzz/seeds/$$(basename $$f); done
+	@cp tests/fuzz/seeds/* build-fuzz/seeds/
 
 fuzz-smoke: fuzz-build fuzz-seeds
 	build-fuzz/fuzz_parsers -max_total_time=$(FUZZ_SMOKE_SECONDS) -artifact_prefix=build-fuzz/ \
