@@ -17,18 +17,19 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps check-makefile check-keys test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
+.PHONY: all deps check-makefile check-keys check-man install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
 help:
 	@echo "make            build bin/jetsim (engine), bin/jetsweep (runner), bin/jetplot (pictures)"
 	@echo "make test       install missing packages, build, run the unit tests, the"
-	@echo "                ASan+UBSan build of them, the LIGGGHTS cross-checks and the format check"
+	@echo "                ASan+UBSan build of them, 30 s of fuzzing, the LIGGGHTS cross-checks, the hard"
+	@echo "                cases, the Slurm backend, and the checks of the docs and the format"
 	@echo "make demo       install missing packages, build, run studies/quick.study with jetsweep"
 	@echo "                (3 densities x 3 seeds, the beta fit, pictures of one jet; ~3 min)"
 	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
-	@echo "make check-keys the key table in README.md is what jetsim keys prints (tests/check-keys.sh --update)"
+	@echo "make check-keys doc/keys.md is what jetsim keys prints (tests/check-keys.sh --update)"
 	@echo "make fuzz       the scene and study parsers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
@@ -36,6 +37,8 @@ help:
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS (packing, jet, dilute cloud),"
 	@echo "                effect costs, cost against grain count (~4 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
+	@echo "make check-man  the man pages name every option of --help"
+	@echo "make install    PREFIX=DIR (default /usr/local): bin/ and the man pages"
 	@echo "make format     clang-format the sources"
 
 deps:
@@ -115,6 +118,7 @@ test: deps
 	$(MAKE) check-makefile
 	$(MAKE) all
 	$(MAKE) check-keys
+	$(MAKE) check-man
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -150,6 +154,17 @@ check-makefile:
 
 check-keys: $(BIN)/jetsim
 	@bash tests/check-keys.sh $(BIN)/jetsim
+
+# the man pages name every option and command of --help
+check-man: $(BIN)/jetsim $(BIN)/jetsweep
+	@bash tests/check-man.sh $(BIN)
+
+# make install PREFIX=DIR: the three programs in DIR/bin, the man pages in DIR/share/man/man1
+PREFIX ?= /usr/local
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
+	install -m 755 $(BIN)/jetsim $(BIN)/jetsweep $(BIN)/jetplot $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 doc/jetsim.1 doc/jetsweep.1 $(DESTDIR)$(PREFIX)/share/man/man1/
 
 format:
 	clang-format -i engine/*.c engine/*.h engine/tools/*.c runner/*.c runner/*.h tests/*.c tests/*.h tests/*/*.c

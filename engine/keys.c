@@ -149,7 +149,7 @@ static const js_key KEYS[] = {
      "give the dashpot its sub-step impulse when a contact begins or ends within a step (off: LIGGGHTS)"},
     {"numerics.preset", NULL, JS_KEY_ENUM, "-", "none", 0, 0, 0, 0, "none|fast|default|converged",
      OFF(numerics.preset),
-     "accuracy against cost, from studies/accuracy.study (README, Accuracy): sets the time step, skin and "
+     "accuracy against cost, from studies/accuracy.study (doc/accuracy.md): sets the time step, skin and "
      "preparation keys; keys given explicitly win"},
     /* the paper's process */
     {"process.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(process.enabled),

@@ -5,7 +5,7 @@
 
 #include "keys.h"
 
-/* From the accuracy study (README, "Accuracy against cost"): on the quick scene every choice
+/* From the accuracy study (doc/accuracy.md): on the quick scene every choice
  * keeps the jet stage's E_k peak within 0.2 % of its reference, and no choice moves V_jet
  * beyond its seed scatter; the time step is then bounded by the two-body closed forms
  * (tests/test_impact.c): t_c/30 keeps rebound ratio and contact time within 3 %, t_c/50

@@ -1,6 +1,6 @@
 #pragma once
 /* Named accuracy/cost settings (numerics.preset), chosen from the accuracy study
- * (studies/accuracy.study, `jetsweep report accuracy`; README, "Accuracy against cost"):
+ * (studies/accuracy.study, `jetsweep report accuracy`; doc/accuracy.md):
  *   fast       t_c/30 and quicker preparation (settle at 1e-2 m g D, press at 0.1 m/s)
  *   default    the engine's defaults: t_c/50, 1e-3 m g D, 0.05 m/s
  *   converged  the study's references: t_c/200, 1e-4 m g D, 0.02 m/s

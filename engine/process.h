@@ -1,5 +1,5 @@
 #pragma once
-/* The paper's process in one run (README, "The paper's process"; doc/press-and-jet.md,
+/* The paper's process in one run (doc/process.md; doc/press-and-jet.md,
  * doc/time-to-result.md):
  *   fill    init.*: a seeded lattice at rest, or (init.mode = deposit) grains dropped one by
  *           one onto the pile

@@ -18,7 +18,8 @@ echo "== jetsweep plot quick (V_jet against rho, and against sqrt(k_n/m*) with b
 "$bin/jetsweep" plot quick --db "$db" --plots results/demo-plots
 echo "== pictures of the rho = 2500, seed 1 jet (its snapshots, drawn by jetplot)"
 # the run directory is results/quick/<run id>; the id of that point comes from the database
-id=$("$bin/jetsweep" results quick --db "$db" --csv | awk -F, '$3 == "\"grain.density=2500 init.seed=1 jet.snapshot_interval=0.0005\"" { print $1 }')
+# (RFC 4180: the overrides field has no comma or quote, so it is not quoted)
+id=$("$bin/jetsweep" results quick --db "$db" --csv | awk -F, '$3 == "grain.density=2500 init.seed=1 jet.snapshot_interval=0.0005" { print $1 }')
 [ -n "$id" ] || { echo "demo: no run of rho = 2500, seed 1 in $db" >&2; exit 1; }
 rm -rf results/demo
 cp -r "results/quick/$id" results/demo

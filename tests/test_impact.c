@@ -107,6 +107,6 @@ Test(impact, tube_fine) { check(TUBE, 1.0 / 200, 0.005, 0.01); }
 Test(impact, tube_default) { check(TUBE, 1.0 / 50, 0.02, 0.02); }
 Test(impact, ball_fine) { check(BALL, 1.0 / 200, 0.005, 0.01); }
 Test(impact, ball_default) { check(BALL, 1.0 / 50, 0.02, 0.02); }
-/* numerics.preset = fast takes t_c/30 (README, "Accuracy against cost"): 5 % bounds there */
+/* numerics.preset = fast takes t_c/30 (doc/accuracy.md): 5 % bounds there */
 Test(impact, pair_fast_preset) { check(PAIR, 1.0 / 30, 0.05, 0.05); }
 Test(impact, plane_fast_preset) { check(PLANE, 1.0 / 30, 0.05, 0.05); }

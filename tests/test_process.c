@@ -135,7 +135,7 @@ Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
 }
 
 /* The overlap press stores a set compression, and the hold keeps it: with the ball fixed the pile
- * creeps away from it and the stored load can relax to a fraction of a pile weight (README,
+ * creeps away from it and the stored load can relax to a fraction of a pile weight (doc/process.md,
  * "The press"). Every process run reports its compression at press end and at release. */
 Test(process, overlap_press_stores_and_keeps_the_set_compression) {
   char dir[64], msg[8192];

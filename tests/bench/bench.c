@@ -138,7 +138,7 @@ static void write_lammps_input(const js_sim *sim, const bench_config *c, long st
 
 /* The same state, laws and step for LIGGGHTS 3.8: pair gran model hooke tangential history
  * derives k_n and the damping from E, nu, e and the characteristic velocity exactly as jetsim
- * does (README, Validation). */
+ * does (doc/validation.md). */
 static void write_liggghts_input(const js_sim *sim, const bench_config *c, long steps) {
   FILE *f = fopen(c->in_lgg, "w");
   if (!f) die("cannot write the LIGGGHTS input", NULL);

@@ -238,7 +238,7 @@ Test(slurm, detach_then_sync_ingests_every_run_once) {
                "a run was submitted twice");
   cr_expect_eq(query_int(db, "SELECT count(*) FROM results"), 2);
   /* one more sync: nothing to ingest, nothing to submit; the exit status says how the study
-   * stands: a point failed for good (README, "Exit status of jetsweep run") */
+   * stands: a point failed for good (doc/jetsweep.md, "Exit status of jetsweep run") */
   cr_assert_eq(sweep(out, sizeof out, "sync", path, "detach", NULL), 3, "%s", out);
   cr_expect(strstr(out, "ran 0, done 0, failed 0") != NULL, "a settled study was touched again: %s", out);
   cr_expect_eq(query_int(db, "SELECT count(DISTINCT slurm_job) FROM runs"), 1);

@@ -15,7 +15,7 @@
  * time step at 1/8 of the contact time either runs (and passes the above) or is stopped by a
  * guard with exit 3 and no complete run.h5, never a NaN written as a result.
  * The measured V_jet, overlap and wall time of every case are logged (--verbose) and kept in
- * README.md, "Hard cases". */
+ * doc/validation.md, "Hard cases stay stable". */
 
 #include <criterion/criterion.h>
 #include <criterion/parameterized.h>

@@ -8,7 +8,7 @@
  *    must reproduce LIGGGHTS to 1e-6: the same laws and the same integrator.
  * 2. jetsim's default scheme agrees with LIGGGHTS within 1 % at dt = t_c/200 (both converge).
  * 3. At dt = t_c/50 both are compared with the closed form (e, t_c) and their errors printed:
- *    LIGGGHTS' error there is the scheme's, see README.md ("Integration"). */
+ *    LIGGGHTS' error there is the scheme's, see doc/engine.md ("Integration"). */
 
 #include <criterion/criterion.h>
 #include <math.h>
