@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -787,4 +788,50 @@ Test(runner, two_studies_sharing_a_point_each_run_it, .timeout = 600) {
   char *res[] = {jetsweep, "results", "share-1", "--db", db, "--csv", NULL};
   cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "grain.density=2000") && strstr(msg, "grain.density=4000"), "%s", msg);
+}
+
+/* jetsweep cancel cancels every job of the study: it stopped at 254 (a fixed argv), silently.
+ * A stand-in scancel on PATH records what it is given. */
+Test(runner, cancel_reaches_every_slurm_job) {
+  char dir[] = "/tmp/jetsweep-cancel-XXXXXX", path[1100], msg[8192], jetsweep[1024], cwd[1024];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  cr_assert_eq(
+      sw_db_exec(db, "INSERT INTO studies(name, file, scene, created) VALUES ('t', 'f', 'c', 0)", &err),
+      JS_OK, "%s", err.msg);
+  enum { JOBS = 300 };
+  for (int k = 0; k < JOBS; k++) {
+    char sql[512];
+    snprintf(sql, sizeof sql,
+             "INSERT INTO runs(id, study_id, point, replicate, status, backend, slurm_job, slurm_task) "
+             "VALUES ('%016x', 1, 'p=%d', 0, 'running', 'slurm', %d, 0)",
+             k, k, 5000 + k);
+    cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  }
+  sw_db_close(db);
+  char fake[1200], log[1200], text[1500], study[1100], study_text_buf[1400], new_path[4096];
+  snprintf(fake, sizeof fake, "%s/scancel", dir);
+  snprintf(log, sizeof log, "%s/scancel.log", dir);
+  snprintf(text, sizeof text, "#!/bin/sh\nfor j in \"$@\"; do echo \"$j\" >> '%s'; done\n", log);
+  FILE *f = fopen(fake, "w");
+  cr_assert_not_null(f);
+  fputs(text, f);
+  fclose(f);
+  cr_assert_eq(chmod(fake, 0755), 0);
+  snprintf(new_path, sizeof new_path, "%s:%s", dir, getenv("PATH"));
+  setenv("PATH", new_path, 1);
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  snprintf(study_text_buf, sizeof study_text_buf,
+           "[study]\nname = t\nscene = %s/studies/scenes/quick.scene\n[sweep]\nrho = 1, 2\n", cwd);
+  th_write_file(study, sizeof study, "t.study", study_text_buf);
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "cancel", study, "--db", path, NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "cancelled 300 Slurm jobs") != NULL, "%s", msg);
+  f = fopen(log, "r");
+  cr_assert_not_null(f);
+  int n = 0, last = 0;
+  for (int job; fscanf(f, "%d", &job) == 1; n++) last = job;
+  fclose(f);
+  cr_expect_eq(n, JOBS, "scancel must be given every job");
+  cr_expect_eq(last, 5000 + JOBS - 1);
 }
