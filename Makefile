@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps check-makefile check-keys check-man install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
+.PHONY: all deps check-makefile check-keys check-man check-includes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -38,6 +38,7 @@ help:
 	@echo "                effect costs, cost against grain count (~4 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
 	@echo "make check-man  the man pages name every option of --help"
+	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
 	@echo "make install    PREFIX=DIR (default /usr/local): bin/ and the man pages"
 	@echo "make format     clang-format the sources"
 
@@ -119,6 +120,7 @@ test: deps
 	$(MAKE) all
 	$(MAKE) check-keys
 	$(MAKE) check-man
+	$(MAKE) check-includes
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -154,6 +156,10 @@ check-makefile:
 
 check-keys: $(BIN)/jetsim
 	@bash tests/check-keys.sh $(BIN)/jetsim
+
+# no include cycle in engine/ or runner/; runner/ and engine/tools/ use the engine through jetsim.h
+check-includes:
+	@bash tests/check-includes.sh
 
 # the man pages name every option and command of --help
 check-man: $(BIN)/jetsim $(BIN)/jetsweep

@@ -1,6 +1,29 @@
 #pragma once
-/* Running another program (gnuplot): fork/exec with an argv, never a shell. */
+/* Starting another program: fork and exec with an argv, never a shell. The one place where
+ * jetsim's tools and jetsweep start children (gnuplot, the engine, the Slurm commands). */
 
-/* Runs argv[0] (searched in PATH) with argv and waits; returns its exit status, or -1 when it
- * could not be started or was killed. */
+#include <stdbool.h>
+#include <sys/resource.h>
+#include <sys/types.h>
+
+typedef struct {
+  char *const *argv;    /* NULL-terminated; argv[0] is the program */
+  char *const *env;     /* extra "KEY=VALUE" entries, NULL-terminated, or NULL */
+  int out_fd;           /* the child's stdout and stderr, or -1 to keep the parent's */
+  bool search_path;     /* look argv[0] up in PATH (execvp) instead of taking it as a path */
+  bool die_with_parent; /* SIGTERM to the child when the parent dies (Linux PR_SET_PDEATHSIG) */
+} js_child;
+
+/* Forks and execs. In the child every descriptor but 0, 1, 2 is closed, SIGINT and SIGTERM
+ * are back to their defaults (an ignored signal stays ignored across exec), and a child that
+ * cannot exec writes one line on its stderr and exits 127. Returns the child's pid, or -1
+ * when fork fails (errno says why). */
+pid_t js_spawn(const js_child *child);
+
+/* Waits for pid (retrying on EINTR); returns its exit status, 128 + the signal that ended it,
+ * or -1 when it cannot be waited for. ru (may be NULL) receives its resource usage. */
+int js_wait(pid_t pid, struct rusage *ru);
+
+/* Runs argv[0] (searched in PATH) and waits; returns its exit status, or -1 when it could not
+ * be started or was ended by a signal. */
 int js_run_program(char *const argv[]);

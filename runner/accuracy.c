@@ -19,7 +19,7 @@
 #include <sys/stat.h>
 
 #include "db.h"
-#include "spawn.h"
+#include "jetsim.h"
 
 typedef struct {
   int n;

@@ -4,7 +4,7 @@
 #include <sqlite3.h>
 #include <stdio.h>
 
-#include "error.h"
+#include "jetsim.h"
 #include "study.h"
 
 /* Writes the table and the 1 % / 2 % / 5 % choices to out, and, when dir is not NULL, the plot

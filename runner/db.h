@@ -5,7 +5,7 @@
 #include <sqlite3.h>
 #include <stdbool.h>
 
-#include "error.h"
+#include "jetsim.h"
 #include "study.h"
 
 /* Opens (creating and migrating) the database at path. */

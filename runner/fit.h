@@ -5,7 +5,7 @@
 
 #include <sqlite3.h>
 
-#include "error.h"
+#include "jetsim.h"
 
 typedef struct {
   int n;                /* runs fitted: every done run with a jet (each seed its own point) */

@@ -2,7 +2,6 @@
 
 #include <errno.h>
 #include <fcntl.h>
-#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "checkpoint.h"
+#include "jetsim.h"
 
 bool sw_has_checkpoint(const char *dir) {
   char path[2 * JS_PATH_MAX];
@@ -22,6 +21,7 @@ int sw_engine_args(const char *jetsim, const char *scene, const char *point, int
                    char **storage) {
   size_t len = strlen(point);
   char *copy = malloc(len + 32);
+  if (!copy) return *storage = NULL, -1;
   memcpy(copy, point, len + 1);
   char *threads_text = copy + len + 1;
   snprintf(threads_text, 31, "%d", threads);
@@ -42,18 +42,18 @@ int sw_engine_args(const char *jetsim, const char *scene, const char *point, int
   return n;
 }
 
-_Noreturn void sw_engine_exec(char **argv, int n, const char *dir) {
+js_status sw_engine_start(char **argv, int n, const char *dir, bool die_with_parent, pid_t *pid,
+                          js_error *err) {
   argv[n++] = sw_has_checkpoint(dir) ? "--resume" : "--out";
   argv[n++] = (char *)dir;
   argv[n] = NULL;
   char log[2100];
   snprintf(log, sizeof log, "%s/engine.log", dir);
-  int fd = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
-  if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
-  for (int k = 3; k < 1024; k++) close(k); /* the database and anything else stay the runner's */
-  signal(SIGTERM, SIG_DFL);                /* an ignored signal would stay ignored across exec */
-  signal(SIGINT, SIG_DFL);
-  execv(argv[0], argv);
-  fprintf(stderr, "jetsweep: cannot start %s: %s\n", argv[0], strerror(errno));
-  _exit(127);
+  int fd = open(log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
+  if (fd < 0) return js_error_set(err, JS_ERR_IO, "%s: %s", log, strerror(errno));
+  *pid = js_spawn(&(js_child){.argv = argv, .out_fd = fd, .die_with_parent = die_with_parent});
+  int fork_errno = errno;
+  close(fd);
+  if (*pid < 0) return js_error_set(err, JS_ERR_IO, "fork: %s", strerror(fork_errno));
+  return JS_OK;
 }

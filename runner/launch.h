@@ -5,9 +5,9 @@
  * (DIR/engine.log, stdout and stderr). Always an argv for execv, never a shell string. */
 
 #include <stdbool.h>
+#include <sys/types.h>
 
-#include "error.h"
-#include "output.h" /* js_make_dirs */
+#include "jetsim.h"
 
 enum { SW_MAX_ARGS = 512 };
 
@@ -17,11 +17,14 @@ enum { SW_MAX_ARGS = 512 };
 bool sw_has_checkpoint(const char *dir);
 
 /* Fills argv[0..] with the engine's arguments up to (not including) --out/--resume; returns
- * their count. The --set values point into *storage (malloc'd; the caller frees it). */
+ * their count, or -1 when out of memory. The --set values point into *storage (malloc'd; the
+ * caller frees it). */
 int sw_engine_args(const char *jetsim, const char *scene, const char *point, int threads, char **argv,
                    char **storage);
 
-/* In a forked child: appends --out DIR or --resume DIR to argv[0..n-1], sends stdout and
- * stderr to DIR/engine.log, closes every other descriptor and execs the engine. Does not
- * return (exit 127 when the engine cannot start). */
-_Noreturn void sw_engine_exec(char **argv, int n, const char *dir);
+/* Starts the engine of the run in dir: appends --out DIR or --resume DIR to argv[0..n-1]
+ * (argv has room for three more), sends its stdout and stderr to DIR/engine.log, and, with
+ * die_with_parent, makes it stop (SIGTERM: it checkpoints) when this process dies. *pid is the
+ * engine's. */
+js_status sw_engine_start(char **argv, int n, const char *dir, bool die_with_parent, pid_t *pid,
+                          js_error *err);

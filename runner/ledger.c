@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "db.h"
-#include "h5io.h"
+#include "jetsim.h"
 
 /* which failure classes are tried again (up to --retries more attempts) */
 #define RETRYABLE_SQL "(failure IN ('crash', 'timeout', 'io', 'artifact') AND attempts <= ?2)"

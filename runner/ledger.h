@@ -9,7 +9,7 @@
 #include <sqlite3.h>
 #include <stdbool.h>
 
-#include "error.h"
+#include "jetsim.h"
 
 /* A lease whose runner is on another host counts as dead when its heartbeat is this old. */
 enum { SW_LEASE_TIMEOUT_S = 300 };

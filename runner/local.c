@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,18 +36,12 @@ static js_status launch(const sw_sweep *s, const char *point, job *j, js_error *
   if (st != JS_OK) return st;
   char *argv[SW_MAX_ARGS], *storage;
   int n = sw_engine_args(s->opt->jetsim, s->study->scene, point, s->opt->threads, argv, &storage);
-  pid_t parent = getpid(), pid = fork();
-  if (pid < 0) {
-    free(storage);
-    return js_error_set(err, JS_ERR_IO, "fork: %s", strerror(errno));
-  }
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM); /* a runner that dies takes its engines down cleanly */
-    /* a runner that died between fork and prctl sent no signal: the engine is an orphan */
-    if (getppid() != parent) _exit(127);
-    sw_engine_exec(argv, n, j->dir);
-  }
+  if (n < 0) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  pid_t pid;
+  /* a runner that dies takes its engines down cleanly (they checkpoint on SIGTERM) */
+  st = sw_engine_start(argv, n, j->dir, true, &pid, err);
   free(storage);
+  if (st != JS_OK) return st;
   j->pid = pid;
   j->started = sw_now();
   j->term_sent = 0;

@@ -14,7 +14,7 @@
 #include "accuracy.h"
 #include "db.h"
 #include "fit.h"
-#include "h5io.h"
+#include "jetsim.h"
 #include "replicates.h"
 #include "report.h"
 #include "sched.h"
@@ -292,12 +292,16 @@ static int cmd_run(args *a) {
   int n, added, recovered;
   if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
   if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
-  sqlite3 *db;
+  sqlite3 *db = NULL;
   long long sid;
   if (sw_db_open(&db, a->db, &err) != JS_OK || sw_db_study(db, &study, &sid, &err) != JS_OK ||
       sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK ||
-      sw_ledger_recover(db, sid, &recovered, &err) != JS_OK)
+      sw_ledger_recover(db, sid, &recovered, &err) != JS_OK) {
+    if (db) sw_db_close(db);
+    sw_points_free(pts, n);
+    sw_study_free(&study);
     return fail(&err);
+  }
   fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study.name, n,
           added, recovered);
   char jetsim[PATH_MAX];

@@ -6,7 +6,7 @@
 
 #include <sqlite3.h>
 
-#include "error.h"
+#include "jetsim.h"
 
 typedef struct {
   char *point;    /* the overrides without init.seed, "key=value" lines (owned) */

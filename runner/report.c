@@ -3,7 +3,7 @@
 #include "csv.h"
 #include "db.h"
 #include "replicates.h"
-#include "spawn.h"
+#include "jetsim.h"
 
 #include <errno.h>
 #include <math.h>

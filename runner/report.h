@@ -4,7 +4,7 @@
 #include <sqlite3.h>
 #include <stdio.h>
 
-#include "error.h"
+#include "jetsim.h"
 
 /* A point's "key=value" lines joined by spaces into out. */
 void sw_report_one_line(const char *point, char *out, size_t len);

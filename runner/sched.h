@@ -10,7 +10,7 @@
 #include <sqlite3.h>
 #include <stdbool.h>
 
-#include "error.h"
+#include "jetsim.h"
 #include "ledger.h"
 #include "study.h"
 

@@ -28,6 +28,7 @@
 #include "launch.h"
 #include "sched.h"
 #include "slurm.h"
+#include "jetsim.h"
 
 enum { MAX_POLL_S = 60, OUTPUT_MAX = 1 << 20 };
 
@@ -47,18 +48,10 @@ static int slurm_cmd(char *const argv[], char *const env[], char **out) {
   int fd[2];
   *out = calloc(1, 1); /* NULL when out of memory: the helpers below take NULL as no output */
   if (!*out || pipe(fd) != 0) return -1;
-  pid_t pid = fork();
+  pid_t pid = js_spawn(&(js_child){.argv = argv, .env = env, .out_fd = fd[1], .search_path = true});
   if (pid < 0) {
     close(fd[0]), close(fd[1]);
     return -1;
-  }
-  if (pid == 0) {
-    dup2(fd[1], 1), dup2(fd[1], 2);
-    for (int k = 3; k < 1024; k++) close(k);
-    for (int k = 0; env && env[k]; k++) putenv(env[k]);
-    execvp(argv[0], argv);
-    fprintf(stderr, "cannot start %s: %s\n", argv[0], strerror(errno));
-    _exit(127);
   }
   close(fd[1]);
   size_t len = 0, cap = 1; /* *out (1 byte) grows as the output comes */
@@ -80,11 +73,8 @@ static int slurm_cmd(char *const argv[], char *const env[], char **out) {
   buf[len] = '\0';
   close(fd[0]);
   *out = buf;
-  int status = 0;
-  pid_t r;
-  while ((r = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
-  }
-  return r == pid && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  int code = js_wait(pid, NULL);
+  return code >= 128 ? -1 : code;
 }
 
 /* The first line of a command's output, for a message. */

@@ -11,9 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "hash.h"
-#include "ini_lines.h"
-#include "keys.h"
+#include "jetsim.h"
 
 typedef struct {
   sw_study *study;

@@ -16,7 +16,7 @@
 
 #include <stdbool.h>
 
-#include "error.h"
+#include "jetsim.h"
 
 enum { SW_MAX_AXES = 32, SW_MAX_VALUES = 1024, SW_TEXT = 1024 };
 

@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "launch.h"
+#include "jetsim.h"
 #include "ledger.h"
 
 static int task_fail(const char *what, const char *detail) {
@@ -53,11 +54,13 @@ int sw_task_main(const char *manifest) {
   if (!f) return task_fail(path, strerror(errno));
   char *argv[SW_MAX_ARGS], line[4096];
   int n = 0;
+  bool out_of_memory = false;
   while (n < SW_MAX_ARGS - 3 && fgets(line, sizeof line, f)) {
     line[strcspn(line, "\n")] = '\0';
-    argv[n++] = strdup(line);
+    if (!(argv[n++] = strdup(line))) out_of_memory = true;
   }
   fclose(f);
+  if (out_of_memory) return task_fail(path, "out of memory");
   if (n < 3) return task_fail(path, "fewer than 3 arguments");
 
   snprintf(path, sizeof path, "%s/task.lock", dir);
@@ -71,16 +74,17 @@ int sw_task_main(const char *manifest) {
   signal(SIGTERM, SIG_IGN);
   signal(SIGINT, SIG_IGN);
   double t0 = sw_now();
-  pid_t pid = fork();
-  if (pid < 0) return task_fail("fork", strerror(errno));
-  if (pid == 0) sw_engine_exec(argv, n, dir);
-  int status;
+  pid_t pid;
+  js_error err = {0};
+  js_status st = sw_engine_start(argv, n, dir, false, &pid, &err);
   struct rusage ru;
-  while (wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
-  }
+  int code = st == JS_OK ? js_wait(pid, &ru) : -1;
   for (int k = 0; k < n; k++) free(argv[k]);
-  int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  if (WIFEXITED(status) && code < 128) {
+  if (st != JS_OK) return task_fail("engine", err.msg);
+  if (code < 0) return task_fail("wait4", strerror(errno));
+  /* below 128 the engine ended by itself: its exit file, for the runner. 128 + N (stopped by
+   * signal N after its checkpoint, or killed) leaves none: the runner asks Slurm instead */
+  if (code < 128) {
     double cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
                  (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     char tmp[PATH_MAX + 24];

@@ -15,8 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "h5io.h"
-#include "spawn.h"
+#include "jetsim.h"
 
 static int fail(const char *fmt, const char *arg) {
   fprintf(stderr, "jetplot: error: ");
