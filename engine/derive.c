@@ -21,8 +21,7 @@ static double damping_ratio(double e) {
   return fabs(l) / sqrt(l * l + M_PI * M_PI);
 }
 
-js_contact_pair js_contact_law_eval(const js_contact_law *law, double r_star, double m_star,
-                                    js_cohesion_model model, bool wall) {
+js_contact_pair js_contact_law_eval(const js_contact_law *law, double r_star, double m_star) {
   js_contact_pair p = {.r_star = r_star, .m_star = m_star};
   p.kn = law->kn_coef * pow(r_star, 0.4) * pow(m_star, 0.2);
   p.kt = law->kt_to_kn * p.kn;
@@ -30,9 +29,20 @@ js_contact_pair js_contact_law_eval(const js_contact_law *law, double r_star, do
   p.gamma_t = law->tangential_damping ? p.gamma_n : 0.0;
   double w2 = p.kn / m_star - pow(p.gamma_n / (2 * m_star), 2);
   p.t_contact = M_PI / sqrt(w2);
+  return p;
+}
+
+double js_cohesion_stiffness(const js_contact_law *law, double r_star, js_cohesion_model model, bool wall) {
   /* dA/ddelta at small overlap: SJKR2 4 pi R* (wall 2 pi R_i), SJKR 2 pi R* (wall 2 pi R_i) */
   double slope = wall ? 2 * M_PI * r_star : (model == JS_COHESION_SJKR2 ? 4 : 2) * M_PI * r_star;
-  p.k_cohesion = slope * law->k_ced;
+  return slope * law->k_ced;
+}
+
+/* The law for a contact of r_star and m_star, with its cohesion stiffness. */
+static js_contact_pair law_with_cohesion(const js_contact_law *law, double r_star, double m_star,
+                                         js_cohesion_model model, bool wall) {
+  js_contact_pair p = js_contact_law_eval(law, r_star, m_star);
+  p.k_cohesion = js_cohesion_stiffness(law, r_star, model, wall);
   return p;
 }
 
@@ -88,17 +98,16 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
                              .k_ced = wm.cohesion};
   js_cohesion_model cm = cfg->contact.cohesion_model;
   double m_mean = sphere_mass(out->r_mean, rho), m_min = sphere_mass(out->r_min, rho);
-  out->pp_mean = js_contact_law_eval(&out->pp, out->r_mean / 2, m_mean / 2, cm, false);
-  out->pw_mean = js_contact_law_eval(&out->pw, out->r_mean, m_mean, cm, true);
-  out->pp_min = js_contact_law_eval(&out->pp, out->r_min / 2, m_min / 2, cm, false);
-  out->pw_min = js_contact_law_eval(&out->pw, out->r_min, m_min, cm, true);
+  out->pp_mean = law_with_cohesion(&out->pp, out->r_mean / 2, m_mean / 2, cm, false);
+  out->pw_mean = law_with_cohesion(&out->pw, out->r_mean, m_mean, cm, true);
+  out->pp_min = law_with_cohesion(&out->pp, out->r_min / 2, m_min / 2, cm, false);
+  out->pw_min = law_with_cohesion(&out->pw, out->r_min, m_min, cm, true);
 
   /* For one density k_n / k_cohesion is the same for every equal pair and lowest for the most
    * unequal one, so the smallest-with-largest pair is the one to check. */
   double m_max = sphere_mass(out->r_max, rho);
-  js_contact_pair pp_mixed =
-      js_contact_law_eval(&out->pp, out->r_min * out->r_max / (out->r_min + out->r_max),
-                          m_min * m_max / (m_min + m_max), cm, false);
+  js_contact_pair pp_mixed = law_with_cohesion(&out->pp, out->r_min * out->r_max / (out->r_min + out->r_max),
+                                               m_min * m_max / (m_min + m_max), cm, false);
   /* values each in range can still overflow together (rho = 1e308 makes every mass inf): refuse
    * them here, not at the first step */
   js_status st = check_finite("k_n (grain-grain)", out->pp_min.kn, false, err);

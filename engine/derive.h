@@ -47,9 +47,14 @@ double js_hooke_kn(double e_star, double r_star, double m_star, double v_char);
 /* E* of two materials: [(1-nu_i^2)/E_i + (1-nu_j^2)/E_j]^-1. */
 double js_effective_modulus(double e_i, double nu_i, double e_j, double nu_j);
 
-/* The law's pair values at (R*, m*); cohesion_model selects the cohesion stiffness. */
-js_contact_pair js_contact_law_eval(const js_contact_law *law, double r_star, double m_star,
-                                    js_cohesion_model model, bool wall);
+/* The law's values for a contact of (R*, m*): k_n, k_t, the damping, the contact time
+ * (k_cohesion is left 0: js_cohesion_stiffness gives it, for the set-up checks). The kernels
+ * call it per contact when the radii differ. */
+js_contact_pair js_contact_law_eval(const js_contact_law *law, double r_star, double m_star);
+
+/* The cohesion stiffness k_CED dA/ddelta at small overlap of a contact of R*, for the model
+ * (a wall contact: R* = the grain's radius). */
+double js_cohesion_stiffness(const js_contact_law *law, double r_star, js_cohesion_model model, bool wall);
 
 /* Derives everything from cfg. Fails (JS_ERR_INPUT) when cohesion would collapse a contact:
  * k_cohesion >= k_n, i.e. k_CED >= k_n / (4 pi R*) for SJKR2 grain-grain. */

@@ -3,19 +3,7 @@
 #include <omp.h>
 #include <string.h>
 
-#include "models.h"
-
-js_effects js_effects_of(const js_config *cfg, const js_derived *d) {
-  js_effects e = {
-      .tangential = d->pp.mu_s > 0.0,
-      .rolling = d->pp.mu_r > 0.0,
-      .cohesion = d->pp.k_ced > 0.0
-                      ? (cfg->contact.cohesion_model == JS_COHESION_SJKR ? JS_COH_SJKR : JS_COH_SJKR2)
-                      : JS_COH_NONE,
-      .poly = cfg->grain.radius_spread > 0.0,
-  };
-  return e;
-}
+#include "contact.h"
 
 /* The contact of pair k (grain i and j = partner[k]): returns true and its force on i and
  * torques on i and j when the pair acts this step. Updates the pair's history; pairs out of
@@ -56,27 +44,11 @@ pair_eval(const int tang, const int roll, const int coh, const bool poly, js_nei
   g.ri = rad[i], g.rj = rad[j];
   for (int d = 0; d < 3; d++) g.vr[d] = p->vp[i][d] - p->vp[j][d];
   g.wi = p->wp[i], g.wj = p->wp[j];
-  js_coeffs c;
-  if (poly) {
-    const double r_star = rad[i] * rad[j] / rsum;
-    const double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
-    js_contact_pair pr = js_contact_law_eval(law, r_star, m_star, JS_COHESION_SJKR2, false);
-    c = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, r_star};
-  } else {
-    c = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
-                    law->mu_s, law->mu_r, law->k_ced,    mono->r_star};
-  }
+  const double r_star = poly ? rad[i] * rad[j] / rsum : mono->r_star;
+  const double m_star = poly ? p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]) : mono->m_star;
   js_contact_out out;
-  js_contact_force(tang, roll, coh, limit_force, &g, &c, tang ? nb->hist[k].shear : NULL, dt, &out);
-  if (correct) {
-    js_pair_history *h = &nb->hist[k];
-    if (h->delta_prev <= 0.0) {
-      const double fc = js_onset_correction(g.delta, out.vn, out.fd, dt);
-      for (int d = 0; d < 3; d++) out.f[d] += fc * g.n[d];
-    }
-    h->delta_prev = g.delta;
-    h->fd_prev = out.fd;
-  }
+  js_contact_eval(tang, roll, coh, poly, law, mono, r_star, m_star, limit_force, correct, &g,
+                  tang || correct ? &nb->hist[k] : NULL, dt, &out);
   for (int d = 0; d < 3; d++) f[d] = out.f[d], ti[d] = out.ti[d], tj[d] = out.tj[d];
   (*n_contacts)++;
   const double ov = g.delta / (g.ri < g.rj ? g.ri : g.rj);

@@ -4,23 +4,17 @@
  * chosen once at set-up, each summing the forces per grain in a fixed order. */
 
 #include "config.h"
+#include "contact.h" /* js_effects */
 #include "derive.h"
 #include "neighbor.h"
 #include "particles.h"
 #include "walls.h"
-
-typedef struct {
-  int tangential, rolling, cohesion, poly; /* cohesion: JS_COH_* */
-} js_effects;
 
 /* Sets p->f = m g + the grain-grain forces and p->t = their torques, summed in one fixed
  * order for any thread count (kernel.c). */
 typedef void (*js_pair_kernel)(js_neighbors *nb, js_particles *p, const js_contact_law *law,
                                const js_contact_pair *mono, bool limit_force, bool correct, double dt,
                                double gravity, js_contact_stats *stats);
-
-/* The effects a configuration calls for (grain-grain law). */
-js_effects js_effects_of(const js_config *cfg, const js_derived *d);
 
 /* The kernel compiled for exactly these effects. */
 js_pair_kernel js_pair_kernel_select(js_effects e);

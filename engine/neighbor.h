@@ -7,7 +7,7 @@
 #include <stdbool.h>
 
 #include "error.h"
-#include "models.h"
+#include "contact.h"
 #include "particles.h"
 
 typedef struct {

@@ -5,14 +5,15 @@
 #include <string.h>
 
 #include "init.h"
-#include "models.h"
+#include "contact.h"
 
 static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) {
   memset(sim, 0, sizeof *sim);
   sim->cfg = *cfg;
   js_status st = js_derive(cfg, &sim->d, err);
   if (st != JS_OK) return st;
-  sim->eff = js_effects_of(cfg, &sim->d);
+  sim->eff = js_effects_of(&sim->d.pp, cfg);
+  sim->wall_eff = js_effects_of(&sim->d.pw, cfg);
   sim->pair_kernel = js_pair_kernel_select(sim->eff);
   sim->dt = sim->d.dt;
   sim->gravity = cfg->gravity;
@@ -99,7 +100,8 @@ void js_sim_forces(js_sim *sim) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
   sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
                    sim->cfg.numerics.impact_correction, sim->dt, sim->gravity, &stats);
-  js_walls_force(&sim->walls, &sim->p, &sim->d, &sim->cfg, sim->dt, &stats);
+  js_walls_force(&sim->walls, &sim->p, &sim->d, sim->wall_eff, sim->cfg.contact.limit_force,
+                 sim->cfg.numerics.impact_correction, sim->dt, &stats);
   sim->stats = stats;
 }
 
@@ -193,7 +195,7 @@ js_status js_sim_step(js_sim *sim, js_error *err) {
   return JS_OK;
 }
 
-/* The potential of the cohesion force -k_CED A(delta) while overlapping (models.h):
+/* The potential of the cohesion force -k_CED A(delta) while overlapping (contact.h):
  * -k_CED * integral_0^delta A. Simpson's rule on 8 panels: exact for SJKR2 (A linear in delta)
  * and SJKR at a wall (quadratic), within 1e-6 for SJKR between grains (smooth in delta).
  * Without it every contact that forms would look like energy gained. */
@@ -221,7 +223,8 @@ js_energy js_sim_energy(const js_sim *sim) {
   /* elastic energy of the normal springs, 1/2 k_n delta^2, and the cohesion potential */
   const js_neighbors *nb = &sim->nb;
   const int coh_pp = sim->eff.cohesion;
-  const int coh_pw = sim->cfg.contact.cohesion_model == JS_COHESION_SJKR2 ? JS_COH_SJKR2 : JS_COH_SJKR;
+  /* the model's area law even where k_CED = 0 (the potential is then 0) */
+  const int coh_pw = 1 + (int)sim->cfg.contact.cohesion_model;
   for (int i = 0; i < p->n; i++)
     for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
       int j = nb->partner[k];
@@ -229,7 +232,7 @@ js_energy js_sim_energy(const js_sim *sim) {
       if (delta <= 0) continue;
       double r_star = p->radius[i] * p->radius[j] / (p->radius[i] + p->radius[j]);
       double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
-      double kn = js_contact_law_eval(&sim->d.pp, r_star, m_star, JS_COHESION_SJKR2, false).kn;
+      double kn = js_contact_law_eval(&sim->d.pp, r_star, m_star).kn;
       e.elastic += 0.5 * kn * delta * delta +
                    cohesion_potential(coh_pp, sim->d.pp.k_ced, p->radius[i], p->radius[j], r_star, delta);
     }
@@ -240,7 +243,7 @@ js_energy js_sim_energy(const js_sim *sim) {
       int i = w->cand[c];
       double gap, n[3];
       if (!js_wall_gap(w, p->x[i], p->radius[i], &gap, n) || gap >= 0) continue;
-      double kn = js_contact_law_eval(&sim->d.pw, p->radius[i], p->mass[i], JS_COHESION_SJKR2, true).kn;
+      double kn = js_contact_law_eval(&sim->d.pw, p->radius[i], p->mass[i]).kn;
       e.elastic += 0.5 * kn * gap * gap +
                    cohesion_potential(coh_pw, sim->d.pw.k_ced, p->radius[i], 0.0, p->radius[i], -gap);
     }

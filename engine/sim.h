@@ -62,7 +62,8 @@ enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };
 typedef struct {
   js_config cfg;
   js_derived d;
-  js_effects eff;
+  js_effects eff;      /* the grain-grain law's effects, chosen at set-up */
+  js_effects wall_eff; /* the grain-wall law's */
   js_pair_kernel pair_kernel;
   js_particles p;
   js_neighbors nb;

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "models.h"
+#include "contact.h"
 
 static js_wall *add_wall(js_walls *walls, js_wall_kind kind, const char *name) {
   js_wall *w = &walls->w[walls->n++];
@@ -216,25 +216,10 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
     for (int d = 0; d < 3; d++) g.vr[d] = p->vp[i][d] - w->velocity[d];
     g.wi = p->wp[i];
     g.wj = zero;
-    js_coeffs co;
-    if (poly) {
-      js_contact_pair pr = js_contact_law_eval(law, g.ri, p->mass[i], JS_COHESION_SJKR2, true);
-      co = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, g.ri};
-    } else {
-      co = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
-                       law->mu_s, law->mu_r, law->k_ced,    g.ri};
-    }
     js_contact_out out;
-    js_contact_force(tang, roll, coh, limit_force, &g, &co, tang ? w->hist[i].shear : NULL, dt, &out);
-    if (correct) {
-      js_pair_history *h = &w->hist[i];
-      if (h->delta_prev <= 0.0) {
-        double fc = js_onset_correction(g.delta, out.vn, out.fd, dt);
-        for (int d = 0; d < 3; d++) out.f[d] += fc * g.n[d];
-      }
-      h->delta_prev = g.delta;
-      h->fd_prev = out.fd;
-    }
+    /* a wall contact's R* is the grain's radius, its m* the grain's mass */
+    js_contact_eval(tang, roll, coh, poly, law, mono, g.ri, p->mass[i], limit_force, correct, &g,
+                    tang || correct ? &w->hist[i] : NULL, dt, &out);
     for (int d = 0; d < 3; d++) {
       p->f[i][d] += out.f[d];
       p->t[i][d] += out.ti[d];
@@ -275,16 +260,12 @@ static const wall_fn WALL_KERNELS[2][2][2][3] = {
      {{wall_1001, wall_1011, wall_1021}, {wall_1101, wall_1111, wall_1121}}},
 };
 
-void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, const js_config *cfg, double dt,
-                    js_contact_stats *stats) {
-  const js_contact_law *law = &d->pw;
-  int tang = law->mu_s > 0.0, roll = law->mu_r > 0.0;
-  int coh = law->k_ced > 0.0 ? (cfg->contact.cohesion_model == JS_COHESION_SJKR ? 2 : 1) : 0;
-  int poly = cfg->grain.radius_spread > 0.0;
-  wall_fn fn = WALL_KERNELS[poly][tang][roll][coh];
+void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, js_effects e, bool limit_force,
+                    bool correct, double dt, js_contact_stats *stats) {
+  wall_fn fn = WALL_KERNELS[e.poly][e.tangential][e.rolling][e.cohesion];
   for (int k = 0; k < walls->n; k++) {
     js_wall *w = &walls->w[k];
     if (!w->active) continue;
-    fn(w, p, law, &d->pw_mean, cfg->contact.limit_force, cfg->numerics.impact_correction, dt, stats);
+    fn(w, p, &d->pw, &d->pw_mean, limit_force, correct, dt, stats);
   }
 }

@@ -1,7 +1,8 @@
 #pragma once
-/* The contact force of one contact, with the effects chosen at compile time, so that a kernel
- * built without an effect does no work for it. Used by the grain-grain kernel (kernel.c) and
- * the wall kernel (walls.c), so both follow exactly the same laws.
+/* The contact law: the force of one contact, with the effects chosen at compile time, so that
+ * a kernel built without an effect does no work for it. The grain-grain kernel (kernel.c) and
+ * the wall kernel (walls.c) both evaluate a contact through js_contact_eval, so both follow
+ * exactly the same laws, corrections and history.
  * References (doc/physics.md): LIGGGHTS 3.8 normal_model_hooke.h (Hooke + viscous damping,
  * limitForce), tangential_model_history.h (shear history, projection, Coulomb truncation, no
  * damping while sliding), cohesion_model_sjkr2.h / sjkr.h (F = -k_CED A while overlapping;
@@ -11,7 +12,24 @@
 #include <math.h>
 #include <stdbool.h>
 
-enum { JS_COH_NONE = 0, JS_COH_SJKR2 = 1, JS_COH_SJKR = 2 };
+#include "config.h"
+#include "derive.h"
+
+/* The cohesion a kernel is built for: none, or the configured model (js_cohesion_model + 1). */
+enum { JS_COH_NONE = 0, JS_COH_SJKR2 = 1 + JS_COHESION_SJKR2, JS_COH_SJKR = 1 + JS_COHESION_SJKR };
+
+/* The effects a contact law calls for, chosen once at set-up: a kernel is compiled for each
+ * combination (2 x 2 x 3 x 2 for the grain pairs, as many for the walls). */
+typedef struct {
+  int tangential, rolling, cohesion, poly; /* cohesion: JS_COH_* */
+} js_effects;
+
+static inline js_effects js_effects_of(const js_contact_law *law, const js_config *cfg) {
+  return (js_effects){.tangential = law->mu_s > 0.0,
+                      .rolling = law->mu_r > 0.0,
+                      .cohesion = law->k_ced > 0.0 ? 1 + (int)cfg->contact.cohesion_model : JS_COH_NONE,
+                      .poly = cfg->grain.radius_spread > 0.0};
+}
 
 typedef struct {
   double kn, kt, gamma_n, gamma_t; /* N/m, N/m, kg/s, kg/s */
@@ -129,12 +147,12 @@ js_contact_force(const int tang, const int roll, const int coh, const bool limit
   }
 }
 
-/* The impact correction (see DESIGN.md, "Integration"): velocity Verlet delivers a force as
- * the trapezoid of its values at the step ends, which is exact for the spring but not for the
- * dashpot, whose force jumps when a contact begins or ends inside a step. The missing impulse
- * fd * (2s - 1) dt/2, with s the fraction of the step in contact, is added as a force of half
- * that size at the evaluation that sees the change: it then acts in both half kicks around
- * it. Onset: s from the overlap now and the one a step ago, estimated as delta + dt v_n. */
+/* The impact correction (doc/physics.md and doc/engine.md, "Integration"): velocity Verlet delivers a force
+ * as the trapezoid of its values at the step ends, which is exact for the spring but not for the dashpot,
+ * whose force jumps when a contact begins or ends inside a step. The missing impulse fd * (2s - 1) dt/2, with
+ * s the fraction of the step in contact, is added as a force of half that size at the evaluation that sees
+ * the change: it then acts in both half kicks around it. Onset: s from the overlap now and the one a step
+ * ago, estimated as delta + dt v_n. */
 static inline double js_onset_correction(double delta, double vn, double fd, double dt) {
   const double delta_old = delta + dt * vn;
   const double s = delta_old >= 0.0 ? 1.0 : delta / (delta - delta_old);
@@ -145,4 +163,31 @@ static inline double js_onset_correction(double delta, double vn, double fd, dou
 static inline double js_separation_correction(double delta_prev, double delta_now, double fd_prev) {
   const double s = delta_prev / (delta_prev - delta_now);
   return 0.5 * fd_prev * (2.0 * s - 1.0);
+}
+
+/* One contact in touch, the same for a grain pair and a grain on a wall: the coefficients (for
+ * this contact's r_star and m_star when the radii differ, else the law's mean ones, mono), the
+ * force and torques, the onset correction, and the history for the next step. h is the
+ * contact's history; it is used for the tangential spring (tang) and the correction. */
+static inline __attribute__((always_inline)) void
+js_contact_eval(const int tang, const int roll, const int coh, const bool poly, const js_contact_law *law,
+                const js_contact_pair *mono, double r_star, double m_star, bool limit_force, bool correct,
+                const js_contact_geom *g, js_pair_history *h, double dt, js_contact_out *out) {
+  js_coeffs c;
+  if (poly) {
+    const js_contact_pair pr = js_contact_law_eval(law, r_star, m_star);
+    c = (js_coeffs){pr.kn, pr.kt, pr.gamma_n, pr.gamma_t, law->mu_s, law->mu_r, law->k_ced, r_star};
+  } else {
+    c = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
+                    law->mu_s, law->mu_r, law->k_ced,    r_star};
+  }
+  js_contact_force(tang, roll, coh, limit_force, g, &c, tang ? h->shear : NULL, dt, out);
+  if (correct) {
+    if (h->delta_prev <= 0.0) {
+      const double fc = js_onset_correction(g->delta, out->vn, out->fd, dt);
+      for (int d = 0; d < 3; d++) out->f[d] += fc * g->n[d];
+    }
+    h->delta_prev = g->delta;
+    h->fd_prev = out->fd;
+  }
 }
