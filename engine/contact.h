@@ -165,14 +165,27 @@ static inline double js_separation_correction(double delta_prev, double delta_no
   return 0.5 * fd_prev * (2.0 * s - 1.0);
 }
 
+/* What every contact of one kernel call shares: its law and the step's settings. */
+typedef struct {
+  const js_contact_law *law;   /* the law: grain-grain or grain-wall */
+  const js_contact_pair *mono; /* its values for the mean grains, used when every radius is the same */
+  bool limit_force;            /* no attractive normal spring-dashpot force (LIGGGHTS limitForce) */
+  bool correct;                /* the impact correction at the onset and the end of a contact */
+  double dt;                   /* s, the time step */
+} js_contact_ctx;
+
 /* One contact in touch, the same for a grain pair and a grain on a wall: the coefficients (for
- * this contact's r_star and m_star when the radii differ, else the law's mean ones, mono), the
+ * this contact's r_star and m_star when the radii differ, else the law's mean ones), the
  * force and torques, the onset correction, and the history for the next step. h is the
  * contact's history; it is used for the tangential spring (tang) and the correction. */
-static inline __attribute__((always_inline)) void
-js_contact_eval(const int tang, const int roll, const int coh, const bool poly, const js_contact_law *law,
-                const js_contact_pair *mono, double r_star, double m_star, bool limit_force, bool correct,
-                const js_contact_geom *g, js_pair_history *h, double dt, js_contact_out *out) {
+static inline __attribute__((always_inline)) void js_contact_eval(const int tang, const int roll,
+                                                                  const int coh, const bool poly,
+                                                                  const js_contact_ctx *ctx, double r_star,
+                                                                  double m_star, const js_contact_geom *g,
+                                                                  js_pair_history *h, js_contact_out *out) {
+  const js_contact_law *law = ctx->law;
+  const js_contact_pair *mono = ctx->mono;
+  const double dt = ctx->dt;
   js_coeffs c;
   if (poly) {
     const js_contact_pair pr = js_contact_law_eval(law, r_star, m_star);
@@ -181,8 +194,8 @@ js_contact_eval(const int tang, const int roll, const int coh, const bool poly, 
     c = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
                     law->mu_s, law->mu_r, law->k_ced,    r_star};
   }
-  js_contact_force(tang, roll, coh, limit_force, g, &c, tang ? h->shear : NULL, dt, out);
-  if (correct) {
+  js_contact_force(tang, roll, coh, ctx->limit_force, g, &c, tang ? h->shear : NULL, dt, out);
+  if (ctx->correct) {
     if (h->delta_prev <= 0.0) {
       const double fc = js_onset_correction(g->delta, out->vn, out->fd, dt);
       for (int d = 0; d < 3; d++) out->f[d] += fc * g->n[d];

@@ -9,11 +9,11 @@
  * torques on i and j when the pair acts this step. Updates the pair's history; pairs out of
  * contact lose it (after the separation correction, the one case in which a pair that is
  * apart acts). */
-static inline __attribute__((always_inline)) bool
-pair_eval(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
-          const js_particles *p, const js_contact_law *law, const js_contact_pair *mono, bool limit_force,
-          bool correct, double dt, int i, int k, double f[3], double ti[3], double tj[3], long *n_contacts,
-          double *max_ov) {
+static inline __attribute__((always_inline)) bool pair_eval(const int tang, const int roll, const int coh,
+                                                            const bool poly, js_neighbors *nb,
+                                                            const js_particles *p, const js_contact_ctx *ctx,
+                                                            int i, int k, double f[3], double ti[3],
+                                                            double tj[3], long *n_contacts, double *max_ov) {
   const js_vec3 *x = p->x;
   const double *rad = p->radius;
   const int j = nb->partner[k];
@@ -26,7 +26,7 @@ pair_eval(const int tang, const int roll, const int coh, const bool poly, js_nei
     if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
       return false; /* apart now and at the last step: nothing to write */
     bool acts = false;
-    if (correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
+    if (ctx->correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
       const double r = sqrt(r2);
       const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
       f[0] = fc * dx, f[1] = fc * dy, f[2] = fc * dz;
@@ -44,11 +44,11 @@ pair_eval(const int tang, const int roll, const int coh, const bool poly, js_nei
   g.ri = rad[i], g.rj = rad[j];
   for (int d = 0; d < 3; d++) g.vr[d] = p->vp[i][d] - p->vp[j][d];
   g.wi = p->wp[i], g.wj = p->wp[j];
-  const double r_star = poly ? rad[i] * rad[j] / rsum : mono->r_star;
-  const double m_star = poly ? p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]) : mono->m_star;
+  const double r_star = poly ? rad[i] * rad[j] / rsum : ctx->mono->r_star;
+  const double m_star = poly ? p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]) : ctx->mono->m_star;
   js_contact_out out;
-  js_contact_eval(tang, roll, coh, poly, law, mono, r_star, m_star, limit_force, correct, &g,
-                  tang || correct ? &nb->hist[k] : NULL, dt, &out);
+  js_contact_eval(tang, roll, coh, poly, ctx, r_star, m_star, &g, tang || ctx->correct ? &nb->hist[k] : NULL,
+                  &out);
   for (int d = 0; d < 3; d++) f[d] = out.f[d], ti[d] = out.ti[d], tj[d] = out.tj[d];
   (*n_contacts)++;
   const double ov = g.delta / (g.ri < g.rj ? g.ri : g.rj);
@@ -80,10 +80,10 @@ static int block_start(const js_neighbors *nb, int n, int t, int T) {
  * into T blocks; a pair whose partner lies in a later block is computed first (phase 1) into
  * its slot, and after a barrier the later block starts its grains' sums from those slots
  * (they hold the lowest pair indices), then every block runs its own rows. */
-static inline __attribute__((always_inline)) void
-pair_loop(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb, js_particles *p,
-          const js_contact_law *law, const js_contact_pair *mono, bool limit_force, bool correct, double dt,
-          double gravity, js_contact_stats *stats) {
+static inline __attribute__((always_inline)) void pair_loop(const int tang, const int roll, const int coh,
+                                                            const bool poly, js_neighbors *nb,
+                                                            js_particles *p, const js_contact_ctx *ctx,
+                                                            double gravity, js_contact_stats *stats) {
   const int n = p->n;
   const bool torques = tang || roll;
   long n_contacts = 0;
@@ -97,8 +97,8 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
     for (int i = lo; i < hi && T > 1; i++)
       for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++)
         if (nb->partner[k] >= hi)
-          nb->touch[k] = pair_eval(tang, roll, coh, poly, nb, p, law, mono, limit_force, correct, dt, i, k,
-                                   nb->force[k], nb->torque_i[k], nb->torque_j[k], &n_contacts, &max_ov);
+          nb->touch[k] = pair_eval(tang, roll, coh, poly, nb, p, ctx, i, k, nb->force[k], nb->torque_i[k],
+                                   nb->torque_j[k], &n_contacts, &max_ov);
 #pragma omp barrier
     for (int i = lo; i < hi; i++) {
       double f[3] = {0.0, 0.0, -p->mass[i] * gravity}, tq[3] = {0.0, 0.0, 0.0};
@@ -127,9 +127,7 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
           continue;
         }
         double f[3], tqi[3], tqj[3];
-        if (!pair_eval(tang, roll, coh, poly, nb, p, law, mono, limit_force, correct, dt, i, k, f, tqi, tqj,
-                       &n_contacts, &max_ov))
-          continue;
+        if (!pair_eval(tang, roll, coh, poly, nb, p, ctx, i, k, f, tqi, tqj, &n_contacts, &max_ov)) continue;
         for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
         if (torques)
           for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
@@ -146,10 +144,9 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
 }
 
 #define PAIR_VARIANT(T, R, C, P)                                                                             \
-  static void pair_##T##R##C##P(js_neighbors *nb, js_particles *p, const js_contact_law *law,                \
-                                const js_contact_pair *mono, bool lf, bool cor, double dt, double g,         \
+  static void pair_##T##R##C##P(js_neighbors *nb, js_particles *p, const js_contact_ctx *ctx, double g,      \
                                 js_contact_stats *st) {                                                      \
-    pair_loop(T, R, C, P, nb, p, law, mono, lf, cor, dt, g, st);                                             \
+    pair_loop(T, R, C, P, nb, p, ctx, g, st);                                                                \
   }
 #define PAIR_VARIANTS_C(T, R, P) PAIR_VARIANT(T, R, 0, P) PAIR_VARIANT(T, R, 1, P) PAIR_VARIANT(T, R, 2, P)
 #define PAIR_VARIANTS_R(T, P)    PAIR_VARIANTS_C(T, 0, P) PAIR_VARIANTS_C(T, 1, P)

@@ -12,9 +12,8 @@
 
 /* Sets p->f = m g + the grain-grain forces and p->t = their torques, summed in one fixed
  * order for any thread count (kernel.c). */
-typedef void (*js_pair_kernel)(js_neighbors *nb, js_particles *p, const js_contact_law *law,
-                               const js_contact_pair *mono, bool limit_force, bool correct, double dt,
-                               double gravity, js_contact_stats *stats);
+typedef void (*js_pair_kernel)(js_neighbors *nb, js_particles *p, const js_contact_ctx *ctx, double gravity,
+                               js_contact_stats *stats);
 
 /* The kernel compiled for exactly these effects. */
 js_pair_kernel js_pair_kernel_select(js_effects e);

@@ -98,10 +98,11 @@ js_status js_sim_rebuild(js_sim *sim, js_error *err) {
 
 void js_sim_forces(js_sim *sim) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
-  sim->pair_kernel(&sim->nb, &sim->p, &sim->d.pp, &sim->d.pp_mean, sim->cfg.contact.limit_force,
-                   sim->cfg.numerics.impact_correction, sim->dt, sim->gravity, &stats);
-  js_walls_force(&sim->walls, &sim->p, &sim->d, sim->wall_eff, sim->cfg.contact.limit_force,
-                 sim->cfg.numerics.impact_correction, sim->dt, &stats);
+  const bool limit_force = sim->cfg.contact.limit_force, correct = sim->cfg.numerics.impact_correction;
+  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct, sim->dt};
+  const js_contact_ctx walls = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt};
+  sim->pair_kernel(&sim->nb, &sim->p, &pairs, sim->gravity, &stats);
+  js_walls_force(&sim->walls, &sim->p, sim->wall_eff, &walls, &stats);
   sim->stats = stats;
 }
 

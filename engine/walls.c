@@ -180,10 +180,11 @@ double js_walls_max_moved(const js_walls *walls) {
 /* One wall's contacts with the effects fixed at compile time. Grains of one wall's list are
  * distinct, so the loop writes each grain once; per-candidate force goes to fbuf for the
  * wall's total, summed in list order (deterministic). */
-static inline __attribute__((always_inline)) void
-wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wall *w, js_particles *p,
-          const js_contact_law *law, const js_contact_pair *mono, bool limit_force, bool correct, double dt,
-          js_contact_stats *stats) {
+static inline __attribute__((always_inline)) void wall_loop(const int tang, const int roll, const int coh,
+                                                            const bool poly, js_wall *w, js_particles *p,
+                                                            const js_contact_ctx *ctx,
+                                                            js_contact_stats *stats) {
+  const bool correct = ctx->correct;
   static const double zero[3] = {0, 0, 0};
   double fsum[3] = {0, 0, 0}, power = 0.0;
   long n_contacts = 0;
@@ -218,8 +219,8 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
     g.wj = zero;
     js_contact_out out;
     /* a wall contact's R* is the grain's radius, its m* the grain's mass */
-    js_contact_eval(tang, roll, coh, poly, law, mono, g.ri, p->mass[i], limit_force, correct, &g,
-                    tang || correct ? &w->hist[i] : NULL, dt, &out);
+    js_contact_eval(tang, roll, coh, poly, ctx, g.ri, p->mass[i], &g, tang || correct ? &w->hist[i] : NULL,
+                    &out);
     for (int d = 0; d < 3; d++) {
       p->f[i][d] += out.f[d];
       p->t[i][d] += out.ti[d];
@@ -231,17 +232,16 @@ wall_loop(const int tang, const int roll, const int coh, const bool poly, js_wal
     if (ov > max_ov) max_ov = ov, max_i = i;
   }
   for (int d = 0; d < 3; d++) w->force[d] = fsum[d];
-  w->work += power * dt;
+  w->work += power * ctx->dt;
   stats->n_contacts += n_contacts;
   stats->max_overlap = max_ov;
   stats->max_overlap_grain = max_i;
 }
 
 #define WALL_VARIANT(T, R, C, P)                                                                             \
-  static void wall_##T##R##C##P(js_wall *w, js_particles *p, const js_contact_law *law,                      \
-                                const js_contact_pair *mono, bool lf, bool cor, double dt,                   \
+  static void wall_##T##R##C##P(js_wall *w, js_particles *p, const js_contact_ctx *ctx,                      \
                                 js_contact_stats *st) {                                                      \
-    wall_loop(T, R, C, P, w, p, law, mono, lf, cor, dt, st);                                                 \
+    wall_loop(T, R, C, P, w, p, ctx, st);                                                                    \
   }
 #define WALL_VARIANTS_C(T, R, P) WALL_VARIANT(T, R, 0, P) WALL_VARIANT(T, R, 1, P) WALL_VARIANT(T, R, 2, P)
 #define WALL_VARIANTS_R(T, P)    WALL_VARIANTS_C(T, 0, P) WALL_VARIANTS_C(T, 1, P)
@@ -250,8 +250,7 @@ WALL_VARIANTS_R(1, 0)
 WALL_VARIANTS_R(0, 1)
 WALL_VARIANTS_R(1, 1)
 
-typedef void (*wall_fn)(js_wall *, js_particles *, const js_contact_law *, const js_contact_pair *, bool,
-                        bool, double, js_contact_stats *);
+typedef void (*wall_fn)(js_wall *, js_particles *, const js_contact_ctx *, js_contact_stats *);
 /* indexed [poly][tang][roll][coh] */
 static const wall_fn WALL_KERNELS[2][2][2][3] = {
     {{{wall_0000, wall_0010, wall_0020}, {wall_0100, wall_0110, wall_0120}},
@@ -260,12 +259,12 @@ static const wall_fn WALL_KERNELS[2][2][2][3] = {
      {{wall_1001, wall_1011, wall_1021}, {wall_1101, wall_1111, wall_1121}}},
 };
 
-void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, js_effects e, bool limit_force,
-                    bool correct, double dt, js_contact_stats *stats) {
+void js_walls_force(js_walls *walls, js_particles *p, js_effects e, const js_contact_ctx *ctx,
+                    js_contact_stats *stats) {
   wall_fn fn = WALL_KERNELS[e.poly][e.tangential][e.rolling][e.cohesion];
   for (int k = 0; k < walls->n; k++) {
     js_wall *w = &walls->w[k];
     if (!w->active) continue;
-    fn(w, p, &d->pw, &d->pw_mean, limit_force, correct, dt, stats);
+    fn(w, p, ctx, stats);
   }
 }

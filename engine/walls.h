@@ -72,9 +72,9 @@ typedef struct {
 
 /* Adds every active wall's contact forces and torques to p->f and p->t (walls in order),
  * fills wall->force, adds to wall->work, and updates stats. e: the wall law's effects, chosen
- * once at set-up (js_effects_of(&d->pw, cfg)); limit_force and correct as for the pairs. */
-void js_walls_force(js_walls *walls, js_particles *p, const js_derived *d, js_effects e, bool limit_force,
-                    bool correct, double dt, js_contact_stats *stats);
+ * once at set-up (js_effects_of(&d->pw, cfg)); ctx: the grain-wall law and the step. */
+void js_walls_force(js_walls *walls, js_particles *p, js_effects e, const js_contact_ctx *ctx,
+                    js_contact_stats *stats);
 
 /* Whether contacts need a js_pair_history (tangential spring or impact correction). */
 bool js_walls_need_history(const js_derived *d, const js_config *cfg);

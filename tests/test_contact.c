@@ -34,6 +34,8 @@ static long reference(js_sim *sim, js_effects e, js_effects we, sums *out) {
   js_particles *p = &sim->p;
   js_neighbors *nb = &sim->nb;
   const bool lf = sim->cfg.contact.limit_force, cor = sim->cfg.numerics.impact_correction;
+  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, lf, cor, sim->dt};
+  const js_contact_ctx walls = {&sim->d.pw, &sim->d.pw_mean, lf, cor, sim->dt};
   for (int i = 0; i < p->n; i++) {
     out->f[i][0] = out->f[i][1] = 0.0, out->f[i][2] = -p->mass[i] * sim->gravity;
     out->t[i][0] = out->t[i][1] = out->t[i][2] = 0.0;
@@ -60,8 +62,7 @@ static long reference(js_sim *sim, js_effects e, js_effects we, sums *out) {
       const double r_star = e.poly ? p->radius[i] * p->radius[j] / rsum : sim->d.pp_mean.r_star;
       const double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
       js_contact_out o;
-      js_contact_eval(e.tangential, e.rolling, e.cohesion, e.poly, &sim->d.pp, &sim->d.pp_mean, r_star,
-                      m_star, lf, cor, &g, h, sim->dt, &o);
+      js_contact_eval(e.tangential, e.rolling, e.cohesion, e.poly, &pairs, r_star, m_star, &g, h, &o);
       for (int d = 0; d < 3; d++) {
         out->f[i][d] += o.f[d], out->f[j][d] -= o.f[d];
         out->t[i][d] += o.ti[d], out->t[j][d] += o.tj[d];
@@ -90,8 +91,7 @@ static long reference(js_sim *sim, js_effects e, js_effects we, sums *out) {
       g.wi = p->wp[i], g.wj = zero;
       js_contact_out o;
       wall_contacts++;
-      js_contact_eval(we.tangential, we.rolling, we.cohesion, we.poly, &sim->d.pw, &sim->d.pw_mean, g.ri,
-                      p->mass[i], lf, cor, &g, h, sim->dt, &o);
+      js_contact_eval(we.tangential, we.rolling, we.cohesion, we.poly, &walls, g.ri, p->mass[i], &g, h, &o);
       for (int d = 0; d < 3; d++) out->f[i][d] += o.f[d], out->t[i][d] += o.ti[d];
     }
   }
