@@ -84,8 +84,14 @@ $(BUILD)/tests/%.o: override CFLAGS += -Iengine -Irunner -Itests
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/librunner.a $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lsqlite3 -lcriterion
 
-test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep $(BUILD)/unit_tests
+# allocation-failure injection for the runner's tests (tests/fault/failmalloc.c, LD_PRELOAD)
+$(BUILD)/failmalloc.so: tests/fault/failmalloc.c
+	@mkdir -p $(dir $@)
+	$(CC) -std=c17 -O1 -Wall -Wextra -Werror -shared -fPIC -o $@ $<
+
+test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep $(BUILD)/unit_tests $(BUILD)/failmalloc.so
 	JETSIM=$(abspath $(BIN)/jetsim) JETSIM_SANITIZED=$(JETSIM_SANITIZED) \
+	  FAILMALLOC=$(abspath $(BUILD)/failmalloc.so) \
 	  LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
 	  $(BUILD)/unit_tests --jobs 2
 

@@ -835,3 +835,67 @@ Test(runner, cancel_reaches_every_slurm_job) {
   cr_expect_eq(n, JOBS, "scancel must be given every job");
   cr_expect_eq(last, 5000 + JOBS - 1);
 }
+
+/* How many allocations argv makes, with the failing allocator preloaded but no limit. */
+static long allocations_of(char *const argv[], const char *dir) {
+  char count[1200], msg[4096];
+  snprintf(count, sizeof count, "%s/count", dir);
+  setenv("FAIL_MALLOC_COUNT", count, 1);
+  th_spawn(argv, msg, sizeof msg);
+  unsetenv("FAIL_MALLOC_COUNT");
+  FILE *f = fopen(count, "r");
+  long n = -1;
+  if (f && fscanf(f, "%ld", &n) != 1) n = -1;
+  if (f) fclose(f);
+  return n;
+}
+
+/* Every allocation of a query, failed in turn (tests/fault/failmalloc.c, after SQLite's
+ * fault.c): the command either ends with one error line and exit 4 or 5, or succeeds with the
+ * whole answer; never a crash, never a partial answer with exit 0. */
+Test(runner, every_allocation_failure_of_a_query_ends_cleanly, .timeout = 900) {
+  const char *lib = getenv("FAILMALLOC");
+  if (!lib || (getenv("JETSIM_SANITIZED") && atoi(getenv("JETSIM_SANITIZED"))))
+    cr_skip_test("no FAILMALLOC, or a sanitized build (the preload and ASan's allocator exclude each other)");
+  char dir[] = "/tmp/jetsweep-oom-XXXXXX", path[1100], jetsweep[1024], csv[1200];
+  database_with_one_run(dir, path, "grain.density=2000\n", 1.25);
+  th_bin("jetsweep", jetsweep, sizeof jetsweep);
+  snprintf(csv, sizeof csv, "%s/r.csv", dir);
+  char *cmds[][8] = {
+      {jetsweep, "status", "--db", path, NULL},
+      {jetsweep, "results", "t", "--db", path, NULL},
+      {jetsweep, "export", "t", "--csv", csv, "--db", path, NULL},
+  };
+  char *help[] = {jetsweep, "--help", NULL};
+  setenv("LD_PRELOAD", lib, 1);
+  const long base = allocations_of(help, dir); /* the libraries' own, before main */
+  cr_assert(base > 0, "the preloaded allocator did not count");
+  for (size_t c = 0; c < sizeof cmds / sizeof cmds[0]; c++) {
+    static char want[16384], got[16384];
+    const long total = allocations_of(cmds[c], dir);
+    cr_assert(total > base, "%s: %ld allocations", cmds[c][1], total);
+    unsetenv("LD_PRELOAD");
+    cr_assert_eq(th_spawn(cmds[c], want, sizeof want), 0, "%s", want);
+    setenv("LD_PRELOAD", lib, 1);
+    int failures = 0;
+    for (long n = base; n <= total; n++) {
+      char limit[32];
+      snprintf(limit, sizeof limit, "%ld", n);
+      setenv("FAIL_MALLOC_AFTER", limit, 1);
+      int rc = th_spawn(cmds[c], got, sizeof got);
+      unsetenv("FAIL_MALLOC_AFTER");
+      if (rc == 0) {
+        cr_expect_str_eq(got, want, "%s, allocation %ld failed: exit 0 with another answer", cmds[c][1],
+                         n - base);
+      } else {
+        failures++;
+        cr_expect(rc == 4 || rc == 5, "%s, allocation %ld failed: exit %d: %s", cmds[c][1], n - base, rc,
+                  got);
+        cr_expect(strstr(got, "jetsweep: error: ") != NULL, "%s, allocation %ld failed: no error line: %s",
+                  cmds[c][1], n - base, got);
+      }
+    }
+    cr_expect(failures > 0, "%s: no allocation failure was seen", cmds[c][1]);
+  }
+  unsetenv("LD_PRELOAD");
+}
