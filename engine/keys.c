@@ -189,8 +189,8 @@ static const js_key KEYS[] = {
     {"press.overlap_limit", NULL, JS_KEY_DOUBLE, "D", "0.045", 0, 0.5, 1, 0, NULL,
      OFF(process.press_overlap_limit),
      "overlap mode: the press also ends when any contact (walls too) overlaps by this many of its grain's "
-     "diameters: a grain caught in the ball-tube wedge; the ball then stays where it is through the hold "
-     "(press_end_reason = 2 in run.h5)"},
+     "diameters: a grain caught in the ball-tube wedge; the hold then only follows the pile down to the "
+     "overlap reached, never pushing while a contact is at the limit (press_end_reason = 2 in run.h5)"},
     {"press.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.press_max_time),
      "a press not ended after this is an error (exit 3)"},
     {"fall.mode", NULL, JS_KEY_ENUM, "-", "full", 0, 0, 0, 0, "full|short|skip", OFF(process.fall_mode),

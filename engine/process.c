@@ -238,12 +238,16 @@ static bool press_done(js_sim *sim) {
  * stands still, so that the pile can come to rest; outside it the ball moves at a speed
  * proportional to the error, a quarter of press.speed at the band's edge, at most press.speed
  * (a stiffer servo hunts: the pile's answer lags the ball). Returns whether the overlap is
- * within the tolerance. Called every CHECK_EVERY steps. */
-static bool hold_overlap(js_sim *sim) {
+ * within the tolerance. Called every CHECK_EVERY steps.
+ * follow_only (a press ended by press.overlap_limit, a grain caught at the ball): the ball only
+ * follows the pile down, to the overlap the press reached, and never backs off, so it cannot
+ * hunt around a caught grain; a pile above its target counts as kept. A fixed ball instead let
+ * such piles lose nearly all their compression in the hold (doc/press-and-jet.md). */
+static bool hold_overlap(js_sim *sim, bool follow_only) {
   const js_process_config *pc = &sim->cfg.process;
   double error = 1.0 - mean_overlap(sim) / sim->proc.hold_overlap; /* > 0: too little */
   double u = error / pc->press_tolerance;
-  bool inside = fabs(u) <= 1.0;
+  bool inside = fabs(u) <= 1.0 || (follow_only && u < 0);
   bool blocked = 0.5 * sim->stats.max_overlap >= pc->press_overlap_limit && u > 0;
   if (inside || blocked) u = 0.0; /* never squeeze a caught grain further: keep what there is */
   find_wall(sim, "ball")->velocity[2] = -pc->press_speed * fmax(-1.0, fmin(1.0, 0.25 * u));
@@ -329,7 +333,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
     ps->press_end = compression_now(sim, ball);
     if (ps->press_end_reason == 0) ps->press_end_reason = 1;
-    /* the hold keeps the target (the press reached it); after the limit the ball stays */
+    /* the hold keeps the target (the press reached it), or after the limit what it reached */
     ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
     if (ps->press_end_reason == 2 && !r->opt->quiet)
       fprintf(stderr,
@@ -518,11 +522,11 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     double t_stage = js_sim_time(sim) - ps->stage_start;
     if (stage == JS_STAGE_SETTLE || stage == JS_STAGE_HOLD) {
       bool kept = true; /* the stored overlap, in overlap mode */
-      /* a press ended by the overlap limit has a grain caught at the ball: moving the ball would
-       * free and catch it again, so the ball stays (and the pile keeps what it has) */
-      if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && ps->press_end_reason == 1 &&
+      /* after a press ended by the overlap limit (a grain caught at the ball) the ball only
+       * follows the pile down (hold_overlap) */
+      if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && ps->press_end_reason >= 1 &&
           sim->step % CHECK_EVERY == 0)
-        kept = hold_overlap(sim);
+        kept = hold_overlap(sim, ps->press_end_reason == 2);
       if (sim->step % CHECK_EVERY == 0 && kept && t_stage >= pc->settle_min_time &&
           kinetic_per_grain(sim) < pc->settle_ke * m_g_d) {
         st = next_stage(&r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);

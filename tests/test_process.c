@@ -365,6 +365,34 @@ Test(process, quick_scene_forms_a_jet) {
   free(grains);
 }
 
+/* A press ended by press.overlap_limit (a grain caught between ball and tube) keeps the
+ * compression it reached through the hold: the quick scene with mu_s = 0.9, seed 1, stops at
+ * the limit at 0.0029 D. With the ball fixed after the limit, the pile crept away from it and
+ * kept 1.1e-5 D and 0.08 pile weights at release; the hold now follows the pile down. */
+Test(process, a_press_stopped_by_the_overlap_limit_keeps_its_compression, .timeout = 600) {
+  const char *sanitized = getenv("JETSIM_SANITIZED");
+  if (sanitized && *sanitized) cr_skip_test("the quick scene takes minutes under the sanitizers");
+  char dir[64], msg[8192];
+  char *argv[] = {(char *)th_jetsim(),
+                  "run",
+                  "studies/scenes/quick.scene",
+                  "--out",
+                  fresh_dir(dir),
+                  "--quiet",
+                  "--set",
+                  "mu_s=0.9",
+                  "--set",
+                  "init.seed=1",
+                  NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  cr_assert_eq(attr(dir, "press_end_reason"), 2, "this case must stop at the limit");
+  double at_press = attr(dir, "press_end_overlap_mean"), at_release = attr(dir, "release_overlap_mean");
+  cr_expect(at_release >= 0.9 * at_press, "kept %.3g of %.3g D", at_release, at_press);
+  cr_expect(attr(dir, "release_ball_load") >= 0.9 * attr(dir, "press_end_ball_load"),
+            "ball load %.3g -> %.3g pile weights", attr(dir, "press_end_ball_load"),
+            attr(dir, "release_ball_load"));
+}
+
 /* A write that fails (a full disk, here a file size limit) ends the engine with exit 4 and one
  * error line. It used to end in a segfault (exit 139) inside HDF5's exit handler, which closed
  * again the file whose H5Fclose had failed; the runner then recorded a crash, not an I/O
