@@ -327,22 +327,29 @@ Test(process, prepared_state_from_the_cache_gives_the_same_jet) {
   free(a), free(b);
 }
 
-Test(process, quick_scene_forms_a_jet) {
+/* The quick scene run with one override (skipped under the sanitizers, where it takes
+ * minutes); the run must succeed. */
+static void run_quick(char dir[64], const char *set, const char *threads) {
   const char *sanitized = getenv("JETSIM_SANITIZED");
   if (sanitized && *sanitized) cr_skip_test("the quick scene takes minutes under the sanitizers");
-  char dir[64], msg[8192];
+  char msg[8192];
   char *argv[] = {(char *)th_jetsim(),
                   "run",
                   "studies/scenes/quick.scene",
                   "--out",
                   fresh_dir(dir),
                   "--quiet",
-                  "--threads",
-                  "2",
                   "--set",
-                  "jet.snapshot_interval=1e-3",
+                  (char *)set,
+                  "--threads",
+                  (char *)threads,
                   NULL};
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+}
+
+Test(process, quick_scene_forms_a_jet) {
+  char dir[64], msg[8192];
+  run_quick(dir, "jet.snapshot_interval=1e-3", "2");
   /* and its pictures: jetplot (next to jetsim) draws them with gnuplot */
   char jetplot[1024], png[1100];
   snprintf(jetplot, sizeof jetplot, "%s", th_jetsim());
@@ -370,21 +377,8 @@ Test(process, quick_scene_forms_a_jet) {
  * the limit at 0.0029 D. With the ball fixed after the limit, the pile crept away from it and
  * kept 1.1e-5 D and 0.08 pile weights at release; the hold now follows the pile down. */
 Test(process, a_press_stopped_by_the_overlap_limit_keeps_its_compression, .timeout = 600) {
-  const char *sanitized = getenv("JETSIM_SANITIZED");
-  if (sanitized && *sanitized) cr_skip_test("the quick scene takes minutes under the sanitizers");
-  char dir[64], msg[8192];
-  char *argv[] = {(char *)th_jetsim(),
-                  "run",
-                  "studies/scenes/quick.scene",
-                  "--out",
-                  fresh_dir(dir),
-                  "--quiet",
-                  "--set",
-                  "mu_s=0.9",
-                  "--set",
-                  "init.seed=1",
-                  NULL};
-  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  char dir[64];
+  run_quick(dir, "mu_s=0.9", "1"); /* seed 1, the scene's */
   cr_assert_eq(attr(dir, "press_end_reason"), 2, "this case must stop at the limit");
   double at_press = attr(dir, "press_end_overlap_mean"), at_release = attr(dir, "release_overlap_mean");
   cr_expect(at_release >= 0.9 * at_press, "kept %.3g of %.3g D", at_release, at_press);
