@@ -218,20 +218,21 @@ static void save_old(js_neighbors *nb) {
   }
 }
 
-js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max, bool sort,
-                             void **extra, const size_t *extra_size, int n_extra, int *old_of_new,
-                             js_error *err) {
+js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max,
+                             const js_reorder *reorder, js_error *err) {
   int n = p->n;
+  int *old_of_new = reorder->old_of_new;
   bool had_list = nb->rebuilds > 0;
   if (had_list) save_old(nb);
   for (int i = 0; i < n; i++) old_of_new[i] = i;
-  if (sort) {
+  if (reorder->sort) {
     js_status st = setup_grid(nb, p->x, n, 2 * r_max + skin, err);
     if (st != JS_OK) return st;
     bin_grains(nb, p->x, n);
     memcpy(old_of_new, nb->order, (size_t)n * sizeof(int));
     js_particles_permute(p, old_of_new, nb->scratch);
-    for (int e = 0; e < n_extra; e++) js_permute(extra[e], extra_size[e], n, old_of_new, nb->scratch);
+    for (int e = 0; e < reorder->n_extra; e++)
+      js_permute(reorder->extra[e], reorder->extra_size[e], n, old_of_new, nb->scratch);
   }
   memcpy(p->x_ref, p->x, (size_t)n * sizeof(js_vec3));
   js_status st = build_list(nb, p->x, p->radius, n, skin, r_max, err);

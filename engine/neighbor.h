@@ -40,14 +40,20 @@ typedef struct {
 js_status js_neighbors_alloc(js_neighbors *nb, int n_grains, bool with_history, js_error *err);
 void js_neighbors_free(js_neighbors *nb);
 
-/* Rebuilds the list for the grains' current positions with cutoff R_i + R_j + skin. When
- * sort is true the grains (and the per-grain arrays in extra[0..n_extra)) are first reordered
- * by cell, and old_of_new (n_grains) receives the permutation, else it is the identity.
- * Contact histories move to the new pairs. Sets x_ref = x. extra[e] holds per-grain
- * records of extra_size[e] bytes. */
-js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max, bool sort,
-                             void **extra, const size_t *extra_size, int n_extra, int *old_of_new,
-                             js_error *err);
+/* How a rebuild may reorder the grains (sorting by cell keeps neighbours close in memory). */
+typedef struct {
+  bool sort;                /* reorder the grains by cell before building */
+  int n_extra;              /* per-grain arrays moved along with the grains: */
+  void **extra;             /* extra[e] holds n_grains records ... */
+  const size_t *extra_size; /* ... of extra_size[e] bytes each */
+  int *old_of_new;          /* n_grains: receives the permutation (the identity without sort) */
+} js_reorder;
+
+/* Rebuilds the list for the grains' current positions with cutoff R_i + R_j + skin (r_max:
+ * the largest radius, which sets the cell size). Grains and extra arrays are reordered as
+ * reorder says. Contact histories move to the new pairs. Sets x_ref = x. */
+js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, double r_max,
+                             const js_reorder *reorder, js_error *err);
 
 /* Builds the list from x_ref without sorting, histories zeroed (used after a restart so that
  * the list is the one the interrupted run had). */

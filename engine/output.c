@@ -219,17 +219,17 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
   return st;
 }
 
-js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, js_series *const *series,
-                        int n_series, int n_snapshots, double wall_s, js_output_extra extra,
-                        const void *extra_ctx, js_error *err) {
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim,
+                        const js_output_contents *contents, js_error *err) {
   char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
   snprintf(path, sizeof path, "%s/run.h5", dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   hid_t f = js_h5_create(tmp, err);
   if (f < 0) return JS_ERR_IO;
   js_status st = js_output_keys(f, scene, sim, err);
-  for (int k = 0; st == JS_OK && k < n_series; k++) st = js_output_series(f, series[k], err);
-  if (st == JS_OK && extra) st = extra(f, extra_ctx, err);
+  for (int k = 0; st == JS_OK && k < contents->n_series; k++)
+    st = js_output_series(f, contents->series[k], err);
+  if (st == JS_OK && contents->extra) st = contents->extra(f, contents->extra_ctx, err);
   if (st == JS_OK) {
     hid_t g = H5Gcreate2(f, "final", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     st = g < 0 ? js_error_set(err, JS_ERR_IO, "HDF5: cannot create /final") : js_output_state(g, sim, err);
@@ -237,9 +237,9 @@ js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *si
   }
   if (st == JS_OK) st = js_h5_attr_long(f, "steps", sim->step, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "t_end", js_sim_time(sim), err);
-  if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", n_snapshots, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", contents->n_snapshots, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "list_rebuilds", sim->nb.rebuilds, err);
-  if (st == JS_OK) st = js_h5_attr_double(f, "wall_seconds", wall_s, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "wall_seconds", contents->wall_s, err);
   if (st == JS_OK) st = js_h5_attr_string(f, "status", "complete", err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
   if (st == JS_OK)

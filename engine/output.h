@@ -24,12 +24,20 @@ js_status js_output_state(hid_t loc, const js_sim *sim, js_error *err);
 js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
                              js_error *err);
 
-/* Writes dir/run.h5 atomically: every series of the list, and `extra` (may be NULL) adds
- * attributes to the root (the jet's summary). wall_s is the wall-clock time of the run. */
+/* What run.h5 holds besides the keys and the final state. */
 typedef js_status (*js_output_extra)(hid_t file, const void *ctx, js_error *err);
-js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim, js_series *const *series,
-                        int n_series, int n_snapshots, double wall_s, js_output_extra extra,
-                        const void *extra_ctx, js_error *err);
+typedef struct {
+  js_series *const *series; /* the run's series ... */
+  int n_series;             /* ... and their number */
+  int n_snapshots;          /* snapshots written (run.xdmf lists them) */
+  double wall_s;            /* wall-clock time of the run */
+  js_output_extra extra;    /* adds attributes to the root (the jet's summary), or NULL */
+  const void *extra_ctx;    /* what extra is called with */
+} js_output_contents;
+
+/* Writes dir/run.h5 atomically (as run.h5.tmp, renamed when complete). */
+js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *sim,
+                        const js_output_contents *contents, js_error *err);
 
 /* Writes the resolved keys as attributes of a /keys group (and the derived quantities as
  * root attributes). */

@@ -115,9 +115,11 @@ js_status js_runner_step(js_runner *r, js_error *err) {
 js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx, js_error *err) {
   js_status st = JS_OK;
   if (r->main.n == 0 || r->main.col[1][r->main.n - 1] != (double)r->sim.step) st = sample(r, err);
-  if (st == JS_OK)
-    st = js_output_run(r->opt->out_dir, r->scene, &r->sim, r->all, r->jet.n > 0 ? 2 : 1,
-                       r->progress->n_snapshots, js_clock_s() - r->t0, extra, ctx, err);
+  if (st == JS_OK) {
+    const js_output_contents contents = {
+        r->all, r->jet.n > 0 ? 2 : 1, r->progress->n_snapshots, js_clock_s() - r->t0, extra, ctx};
+    st = js_output_run(r->opt->out_dir, r->scene, &r->sim, &contents, err);
+  }
   if (st == JS_OK) js_checkpoint_remove_all(r->opt->out_dir);
   return st;
 }

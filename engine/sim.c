@@ -90,8 +90,8 @@ js_status js_sim_rebuild(js_sim *sim, js_error *err) {
       extra_size[n_extra] = sizeof(js_pair_history);
       extra[n_extra++] = sim->walls.w[k].hist;
     }
-  js_status st = js_neighbors_build(&sim->nb, &sim->p, sim->skin, sim->d.r_max, sort, extra, extra_size,
-                                    n_extra, sim->old_of_new, err);
+  const js_reorder reorder = {sort, n_extra, extra, extra_size, sim->old_of_new};
+  js_status st = js_neighbors_build(&sim->nb, &sim->p, sim->skin, sim->d.r_max, &reorder, err);
   if (st == JS_OK) js_walls_build(&sim->walls, sim->p.x, sim->p.radius, sim->p.n, sim->skin, false);
   return st;
 }
