@@ -94,13 +94,9 @@ static js_status rekey_runs(sqlite3 *db, js_error *err) {
   char(*ids)[2][17] = NULL;
   bool row = true;
   while (st == JS_OK && (st = sw_db_step(db, q, &row, err)) == JS_OK && row) {
-    if (n == cap) {
-      void *bigger = realloc(ids, (size_t)(cap = cap ? 2 * cap : 256) * sizeof *ids);
-      if (!bigger) {
-        st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
-        break;
-      }
-      ids = bigger;
+    if (!sw_grow_rows((void **)&ids, n, &cap, sizeof *ids)) {
+      st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+      break;
     }
     snprintf(ids[n][0], 17, "%s", (const char *)sqlite3_column_text(q, 0));
     sw_run_id(ids[n][0], (const char *)sqlite3_column_text(q, 1), ids[n][1]);
@@ -110,7 +106,7 @@ static js_status rekey_runs(sqlite3 *db, js_error *err) {
     for (int k = 0; k < 3 && st == JS_OK; k++) {
       sqlite3_bind_text(u[k], 1, ids[i][0], -1, SQLITE_STATIC);
       sqlite3_bind_text(u[k], 2, ids[i][1], -1, SQLITE_STATIC);
-      if (sqlite3_step(u[k]) != SQLITE_DONE) st = sw_db_fail(db, err);
+      st = sw_db_write(db, u[k], err);
       sqlite3_reset(u[k]);
     }
   free(ids);
@@ -224,12 +220,13 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
     sqlite3_bind_int64(run, 2, study_id);
     sqlite3_bind_text(run, 3, points[i].canonical, -1, SQLITE_STATIC);
     sqlite3_bind_int(run, 4, points[i].replicate);
-    if (sqlite3_step(run) != SQLITE_DONE) st = sw_db_fail(db, err);
+    st = sw_db_write(db, run, err);
     *added += sqlite3_changes(db) > 0;
     sqlite3_reset(run);
     /* parameters, typed: one row per "key=value" line */
     char *copy = strdup(points[i].canonical);
-    for (char *line = strtok(copy, "\n"); st == JS_OK && line; line = strtok(NULL, "\n")) {
+    if (!copy) st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+    for (char *line = copy ? strtok(copy, "\n") : NULL; st == JS_OK && line; line = strtok(NULL, "\n")) {
       char *eq = strchr(line, '=');
       if (!eq) continue;
       *eq = '\0';
@@ -242,7 +239,7 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
       else
         sqlite3_bind_null(param, 3);
       sqlite3_bind_text(param, 4, eq + 1, -1, SQLITE_TRANSIENT);
-      if (sqlite3_step(param) != SQLITE_DONE) st = sw_db_fail(db, err);
+      st = sw_db_write(db, param, err);
       sqlite3_reset(param);
     }
     free(copy);
@@ -257,6 +254,19 @@ js_status sw_db_step(sqlite3 *db, sqlite3_stmt *s, bool *row, js_error *err) {
   *row = rc == SQLITE_ROW;
   if (rc == SQLITE_ROW || rc == SQLITE_DONE) return JS_OK;
   return sw_db_fail(db, err);
+}
+
+js_status sw_db_write(sqlite3 *db, sqlite3_stmt *s, js_error *err) {
+  return sqlite3_step(s) == SQLITE_DONE ? JS_OK : sw_db_fail(db, err);
+}
+
+bool sw_grow_rows(void **rows, int n, int *cap, size_t elem) {
+  if (n < *cap) return true;
+  int more = *cap ? 2 * *cap : 64;
+  void *bigger = realloc(*rows, (size_t)more * elem);
+  if (!bigger) return false;
+  *rows = bigger, *cap = more;
+  return true;
 }
 
 js_status sw_db_study_id(sqlite3 *db, const char *name, long long *study_id, js_error *err) {

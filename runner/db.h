@@ -41,6 +41,14 @@ js_status sw_db_add_points(sqlite3 *db, long long study_id, const sw_point *poin
  * file, a lock held too long) is an I/O error naming SQLite's message. */
 js_status sw_db_step(sqlite3 *db, sqlite3_stmt *s, bool *row, js_error *err);
 
+/* Steps s, a statement that returns no rows (INSERT, UPDATE): JS_OK when it has run, else an
+ * I/O error as sw_db_step's. */
+js_status sw_db_write(sqlite3 *db, sqlite3_stmt *s, js_error *err);
+
+/* For the loops that collect a query's rows: makes room in *rows (elements of elem bytes) for
+ * row n, doubling *cap. False when out of memory (*rows is then unchanged). */
+bool sw_grow_rows(void **rows, int n, int *cap, size_t elem);
+
 /* The row id of the study called name, or -1 when it is not in the database. */
 js_status sw_db_study_id(sqlite3 *db, const char *name, long long *study_id, js_error *err);
 

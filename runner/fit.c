@@ -48,25 +48,19 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
                     &s, err) != JS_OK)
     return sqlite3_finalize(s), JS_ERR_IO;
   sqlite3_bind_int64(s, 1, study_id);
-  int n = 0, cap = 64, rc;
-  double *x = malloc(cap * sizeof(double)), *y = malloc(cap * sizeof(double));
-  js_status st = x && y ? JS_OK : js_error_set(err, JS_ERR_NOMEM, "out of memory");
-  while (st == JS_OK && (rc = sqlite3_step(s)) == SQLITE_ROW) {
-    if (n == cap) {
-      cap *= 2;
-      double *gx = realloc(x, cap * sizeof(double));
-      if (gx) x = gx;
-      double *gy = gx ? realloc(y, cap * sizeof(double)) : NULL;
-      if (gy) y = gy;
-      if (!gx || !gy) {
-        st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
-        break;
-      }
+  int n = 0, cap_x = 0, cap_y = 0;
+  double *x = NULL, *y = NULL;
+  js_status st = JS_OK;
+  bool row = true;
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
+    if (!sw_grow_rows((void **)&x, n, &cap_x, sizeof *x) ||
+        !sw_grow_rows((void **)&y, n, &cap_y, sizeof *y)) {
+      st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+      break;
     }
     x[n] = sqlite3_column_double(s, 0), y[n] = sqlite3_column_double(s, 1);
     n++;
   }
-  if (st == JS_OK && rc != SQLITE_DONE) st = sw_db_fail(db, err);
   sqlite3_finalize(s);
   if (st == JS_OK) st = sw_fit_compute(x, y, n, fit, err);
   free(x), free(y);
@@ -80,10 +74,8 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
                        &s, err);
   if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
-    if (sqlite3_step(s) == SQLITE_ROW)
-      fit->no_jet = sqlite3_column_int(s, 0);
-    else
-      st = sw_db_fail(db, err);
+    st = sw_db_step(db, s, &row, err);
+    if (st == JS_OK) fit->no_jet = row ? sqlite3_column_int(s, 0) : 0;
   }
   sqlite3_finalize(s);
   if (st != JS_OK) return st;
@@ -93,10 +85,7 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
       "INSERT OR REPLACE INTO fits(study_id, kind, beta, beta_se, intercept, intercept_se, r2, n, fitted, "
       "beta_ci95, no_jet) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)";
   for (int k = 0; k < 2 && st == JS_OK; k++) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s, NULL) != SQLITE_OK) {
-      st = sw_db_fail(db, err);
-      break;
-    }
+    if ((st = sw_db_prepare(db, sql, &s, err)) != JS_OK) break;
     sqlite3_bind_int64(s, 1, study_id);
     sqlite3_bind_text(s, 2, k ? "linear" : "origin", -1, SQLITE_STATIC);
     sqlite3_bind_double(s, 3, k ? fit->b : fit->beta);
@@ -107,7 +96,7 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
     sqlite3_bind_double(s, 9, (double)time(NULL));
     if (!k) sqlite3_bind_double(s, 10, fit->beta_ci95);
     sqlite3_bind_int(s, 11, fit->no_jet);
-    if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
+    st = sw_db_write(db, s, err);
     sqlite3_finalize(s);
   }
   return sw_db_end(db, st, err);

@@ -84,10 +84,7 @@ js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_erro
     sqlite3_bind_text(u, 1, (const char *)sqlite3_column_text(s, 0), -1, SQLITE_TRANSIENT);
     sqlite3_bind_value(u, 2, sqlite3_column_value(s, 1));
     sqlite3_bind_value(u, 3, sqlite3_column_value(s, 2));
-    if (sqlite3_step(u) == SQLITE_DONE)
-      *found += sqlite3_changes(db);
-    else
-      st = sw_db_fail(db, err);
+    if ((st = sw_db_write(db, u, err)) == JS_OK) *found += sqlite3_changes(db);
     sqlite3_reset(u);
   }
   sqlite3_finalize(s);
@@ -109,7 +106,7 @@ js_status sw_ledger_heartbeat(sqlite3 *db, const sw_lease *lease, js_error *err)
   sqlite3_bind_double(s, 2, (double)lease->ticks);
   sqlite3_bind_text(s, 3, lease->host, -1, SQLITE_STATIC);
   sqlite3_bind_double(s, 4, sw_now());
-  if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
+  st = sw_db_write(db, s, err);
   sqlite3_finalize(s);
   return sw_db_end(db, st, err);
 }
@@ -147,7 +144,7 @@ js_status sw_ledger_claim(sqlite3 *db, long long study_id, int retries, const sw
     sqlite3_bind_text(u, 4, lease->host, -1, SQLITE_STATIC);
     sqlite3_bind_double(u, 5, (double)lease->ticks);
     sqlite3_bind_double(u, 6, sw_now());
-    if (sqlite3_step(u) != SQLITE_DONE) st = sw_db_fail(db, err);
+    st = sw_db_write(db, u, err);
     sqlite3_reset(u);
     ++*n;
   }
@@ -282,7 +279,7 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     bind_or_null(s, 9, a.ek_peak);
     bind_or_null(s, 10, a.t_ek_peak);
     for (int k = 0; k < N_PROCESS_ATTRS; k++) bind_or_null(s, 11 + k, a.process[k]);
-    if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
+    st = sw_db_write(db, s, err);
     sqlite3_finalize(s);
     fault_point("during-ingest"); /* the results row written, the transaction still open */
   }
@@ -315,7 +312,7 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     }
     sqlite3_bind_text(s, 9, artifact_path, -1, SQLITE_TRANSIENT);
     if (!failure) sqlite3_bind_text(s, 10, a.version, -1, SQLITE_TRANSIENT);
-    if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
+    st = sw_db_write(db, s, err);
     sqlite3_finalize(s);
   }
   st = sw_db_end(db, st, err);
@@ -339,7 +336,7 @@ js_status sw_ledger_interrupt(sqlite3 *db, const char *id, bool not_an_attempt, 
     return sw_db_end(db, sw_db_fail(db, err), err);
   sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
   sqlite3_bind_int(s, 2, not_an_attempt ? 1 : 0);
-  if (sqlite3_step(s) != SQLITE_DONE) st = sw_db_fail(db, err);
+  st = sw_db_write(db, s, err);
   sqlite3_finalize(s);
   st = sw_db_end(db, st, err);
   if (st == JS_OK && !not_an_attempt) counts->interrupted++;
@@ -386,7 +383,7 @@ js_status sw_ledger_set_slurm_jobs(sqlite3 *db, char (*ids)[17], int n, long lon
     sqlite3_bind_text(u, 1, ids[k], -1, SQLITE_STATIC);
     sqlite3_bind_int64(u, 2, job);
     sqlite3_bind_int(u, 3, k);
-    if (sqlite3_step(u) != SQLITE_DONE) st = sw_db_fail(db, err);
+    st = sw_db_write(db, u, err);
     sqlite3_reset(u);
   }
   sqlite3_finalize(u);
@@ -400,22 +397,13 @@ js_status sw_ledger_set_artifact(sqlite3 *db, const char *id, const char *artifa
   if (st == JS_OK) {
     sqlite3_bind_text(u, 1, id, -1, SQLITE_STATIC);
     sqlite3_bind_text(u, 2, artifact, -1, SQLITE_TRANSIENT);
-    if (sqlite3_step(u) != SQLITE_DONE) st = sw_db_fail(db, err);
+    st = sw_db_write(db, u, err);
   }
   sqlite3_finalize(u);
   return sw_db_end(db, st, err);
 }
 
 /* Grows *rows (of size elem) to hold one more than n; false when out of memory. */
-static bool grow(void **rows, int n, int *cap, size_t elem) {
-  if (n < *cap) return true;
-  int more = *cap ? 2 * *cap : 64;
-  void *bigger = realloc(*rows, (size_t)more * elem);
-  if (!bigger) return false;
-  *rows = bigger, *cap = more;
-  return true;
-}
-
 js_status sw_ledger_slurm_running(sqlite3 *db, long long study_id, sw_slurm_run **runs, int *n,
                                   js_error *err) {
   sqlite3_stmt *q;
@@ -429,7 +417,7 @@ js_status sw_ledger_slurm_running(sqlite3 *db, long long study_id, sw_slurm_run 
                     &q, err);
   if (st == JS_OK) sqlite3_bind_int64(q, 1, study_id);
   while (st == JS_OK && (st = sw_db_step(db, q, &row, err)) == JS_OK && row) {
-    if (!grow((void **)runs, *n, &cap, sizeof **runs)) {
+    if (!sw_grow_rows((void **)runs, *n, &cap, sizeof **runs)) {
       st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
       break;
     }
@@ -462,7 +450,7 @@ js_status sw_ledger_slurm_jobs(sqlite3 *db, long long study_id, long long **jobs
                     &q, err);
   if (st == JS_OK) sqlite3_bind_int64(q, 1, study_id);
   while (st == JS_OK && (st = sw_db_step(db, q, &row, err)) == JS_OK && row) {
-    if (!grow((void **)jobs, *n, &cap, sizeof **jobs)) {
+    if (!sw_grow_rows((void **)jobs, *n, &cap, sizeof **jobs)) {
       st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
       break;
     }

@@ -55,7 +55,8 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
   if (st != JS_OK) return sqlite3_finalize(s), st;
   sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   /* first pass: sums per group (v), second: the sd; the groups are few, a linear search does */
-  int cap = 0, rc;
+  int cap = 0;
+  bool row = true;
   double *sum2 = NULL;
   typedef struct {
     int g;
@@ -63,7 +64,7 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
   } sample;
   sample *samples = NULL;
   int n_samples = 0, cap_samples = 0;
-  while (st == JS_OK && (rc = sqlite3_step(s)) == SQLITE_ROW) {
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
     char *key = without_seed((const char *)sqlite3_column_text(s, 0));
     if (!key) {
       st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
@@ -72,15 +73,10 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
     int g = 0;
     while (g < *n && strcmp((*groups)[g].point, key) != 0) g++;
     if (g == *n) {
-      if (*n == cap) {
-        cap = cap ? 2 * cap : 16;
-        sw_point_group *grown = realloc(*groups, (size_t)cap * sizeof **groups);
-        if (!grown) {
-          free(key);
-          st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
-          break;
-        }
-        *groups = grown;
+      if (!sw_grow_rows((void **)groups, *n, &cap, sizeof **groups)) {
+        free(key);
+        st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+        break;
       }
       (*groups)[(*n)++] =
           (sw_point_group){.point = key, .v_mean = 0, .v_sd = NAN, .v_ci95 = NAN, .omega_n = NAN};
@@ -96,20 +92,14 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
     if (sqlite3_column_type(s, 4) != SQLITE_NULL) pg->omega_n = sqlite3_column_double(s, 4);
     if (sqlite3_column_type(s, 3) != SQLITE_NULL && sqlite3_column_int(s, 3) == 0) pg->n_no_jet++;
     if (sqlite3_column_type(s, 2) == SQLITE_NULL) continue; /* no jet formed, or not a process run */
-    if (n_samples == cap_samples) {
-      cap_samples = cap_samples ? 2 * cap_samples : 64;
-      sample *grown = realloc(samples, (size_t)cap_samples * sizeof *samples);
-      if (!grown) {
-        st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
-        break;
-      }
-      samples = grown;
+    if (!sw_grow_rows((void **)&samples, n_samples, &cap_samples, sizeof *samples)) {
+      st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+      break;
     }
     samples[n_samples++] = (sample){g, sqlite3_column_double(s, 2)};
     pg->n_jet++;
     pg->v_mean += sqlite3_column_double(s, 2);
   }
-  if (st == JS_OK && rc != SQLITE_DONE) st = sw_db_fail(db, err);
   sqlite3_finalize(s);
   if (st == JS_OK && *n > 0 && !(sum2 = calloc((size_t)*n, sizeof *sum2)))
     st = js_error_set(err, JS_ERR_NOMEM, "out of memory");

@@ -244,11 +244,7 @@ static int parse_squeue(char *text, task_state **out) {
   for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
     task_state x;
     if (sscanf(line, "%lld %d %31s", &x.job, &x.task, x.state) != 3) continue; /* "N/A" tasks are not ours */
-    if (n == cap) {
-      task_state *bigger = realloc(t, (size_t)(cap = cap ? 2 * cap : 64) * sizeof *t);
-      if (!bigger) return free(t), *out = NULL, -1;
-      t = bigger;
-    }
+    if (!sw_grow_rows((void **)&t, n, &cap, sizeof *t)) return free(t), *out = NULL, -1;
     t[n++] = x;
   }
   *out = t;
