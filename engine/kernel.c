@@ -5,21 +5,34 @@
 
 #include "contact.h"
 
-/* The contact of pair k (grain i and j = partner[k]): returns true and its force on i and
+/* Grain i's fields, loaded once for all the pairs of its row: in a local struct the compiler
+ * keeps them in registers instead of reloading them after every store (measured with
+ * cachegrind: about 10 % of the kernel's instructions). */
+typedef struct {
+  double x[3], v[3], w[3]; /* position; velocity and angular velocity the forces see (vp, wp) */
+  double r, m;             /* radius, mass */
+} grain_i;
+
+static inline __attribute__((always_inline)) grain_i load_grain(const js_particles *p, int i) {
+  grain_i g = {.r = p->radius[i], .m = p->mass[i]};
+  for (int d = 0; d < 3; d++) g.x[d] = p->x[i][d], g.v[d] = p->vp[i][d], g.w[d] = p->wp[i][d];
+  return g;
+}
+
+/* The contact of pair k (grain i, its fields in gi, and j = partner[k]): returns true and its force on i and
  * torques on i and j when the pair acts this step. Updates the pair's history; pairs out of
  * contact lose it (after the separation correction, the one case in which a pair that is
  * apart acts). */
-static inline __attribute__((always_inline)) bool pair_eval(const int tang, const int roll, const int coh,
-                                                            const bool poly, js_neighbors *nb,
-                                                            const js_particles *p, const js_contact_ctx *ctx,
-                                                            int i, int k, double f[3], double ti[3],
-                                                            double tj[3], long *n_contacts, double *max_ov) {
+static inline __attribute__((always_inline)) bool
+pair_eval(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
+          const js_particles *p, const js_contact_ctx *ctx, const grain_i *gi, int k, double f[3],
+          double ti[3], double tj[3], long *n_contacts, double *max_ov) {
   const js_vec3 *x = p->x;
   const double *rad = p->radius;
   const int j = nb->partner[k];
-  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+  const double dx = gi->x[0] - x[j][0], dy = gi->x[1] - x[j][1], dz = gi->x[2] - x[j][2];
   const double r2 = dx * dx + dy * dy + dz * dz;
-  const double rsum = rad[i] + rad[j];
+  const double rsum = gi->r + rad[j];
   if (r2 >= rsum * rsum) {
     if (!nb->with_history) return false;
     js_pair_history *h = &nb->hist[k];
@@ -41,11 +54,11 @@ static inline __attribute__((always_inline)) bool pair_eval(const int tang, cons
   g.n[0] = dx * rinv, g.n[1] = dy * rinv, g.n[2] = dz * rinv;
   g.r = r;
   g.delta = rsum - r;
-  g.ri = rad[i], g.rj = rad[j];
-  for (int d = 0; d < 3; d++) g.vr[d] = p->vp[i][d] - p->vp[j][d];
-  g.wi = p->wp[i], g.wj = p->wp[j];
-  const double r_star = poly ? rad[i] * rad[j] / rsum : ctx->mono->r_star;
-  const double m_star = poly ? p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]) : ctx->mono->m_star;
+  g.ri = gi->r, g.rj = rad[j];
+  for (int d = 0; d < 3; d++) g.vr[d] = gi->v[d] - p->vp[j][d];
+  g.wi = gi->w, g.wj = p->wp[j];
+  const double r_star = poly ? gi->r * rad[j] / rsum : ctx->mono->r_star;
+  const double m_star = poly ? gi->m * p->mass[j] / (gi->m + p->mass[j]) : ctx->mono->m_star;
   js_contact_out out;
   js_contact_eval(tang, roll, coh, poly, ctx, r_star, m_star, &g, tang || ctx->correct ? &nb->hist[k] : NULL,
                   &out);
@@ -82,7 +95,7 @@ static int block_start(const js_neighbors *nb, int n, int t, int T) {
  * (they hold the lowest pair indices), then every block runs its own rows. */
 static inline __attribute__((always_inline)) void pair_loop(const int tang, const int roll, const int coh,
                                                             const bool poly, js_neighbors *nb,
-                                                            js_particles *p, const js_contact_ctx *ctx,
+                                                            js_particles *p, const js_contact_ctx *ctx_in,
                                                             double gravity, js_contact_stats *stats) {
   const int n = p->n;
   const bool torques = tang || roll;
@@ -91,14 +104,20 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
   const int teams = n > JS_OMP_MIN ? omp_get_max_threads() : 1;
 #pragma omp parallel num_threads(teams) reduction(+ : n_contacts) reduction(max : max_ov) if (teams > 1)
   {
+    /* a copy of the context in each thread: its flags and step stay in registers instead of
+     * being reloaded through the pointer after every store of a force (measured: 4 % of the
+     * kernel's instructions) */
+    const js_contact_ctx local = *ctx_in, *const ctx = &local;
     const int T = omp_get_num_threads(), t = omp_get_thread_num();
     const int lo = block_start(nb, n, t, T), hi = block_start(nb, n, t + 1, T);
     const int first_own_pair = nb->row_start[lo];
-    for (int i = lo; i < hi && T > 1; i++)
+    for (int i = lo; i < hi && T > 1; i++) {
+      const grain_i gi = load_grain(p, i);
       for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++)
         if (nb->partner[k] >= hi)
-          nb->touch[k] = pair_eval(tang, roll, coh, poly, nb, p, ctx, i, k, nb->force[k], nb->torque_i[k],
+          nb->touch[k] = pair_eval(tang, roll, coh, poly, nb, p, ctx, &gi, k, nb->force[k], nb->torque_i[k],
                                    nb->torque_j[k], &n_contacts, &max_ov);
+    }
 #pragma omp barrier
     for (int i = lo; i < hi; i++) {
       double f[3] = {0.0, 0.0, -p->mass[i] * gravity}, tq[3] = {0.0, 0.0, 0.0};
@@ -114,6 +133,7 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
       memcpy(p->t[i], tq, sizeof tq);
     }
     for (int i = lo; i < hi; i++) {
+      const grain_i gi = load_grain(p, i);
       double fi[3], ti[3];
       memcpy(fi, p->f[i], sizeof fi);
       memcpy(ti, p->t[i], sizeof ti);
@@ -127,7 +147,8 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
           continue;
         }
         double f[3], tqi[3], tqj[3];
-        if (!pair_eval(tang, roll, coh, poly, nb, p, ctx, i, k, f, tqi, tqj, &n_contacts, &max_ov)) continue;
+        if (!pair_eval(tang, roll, coh, poly, nb, p, ctx, &gi, k, f, tqi, tqj, &n_contacts, &max_ov))
+          continue;
         for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
         if (torques)
           for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
