@@ -35,7 +35,7 @@ help:
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS (packing, jet, dilute cloud),"
-	@echo "                effect costs, cost against grain count (~4 min; BENCH_ONLY=... picks sections)"
+	@echo "                effect costs, cost against grain count, sharing a busy machine (~7 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
 	@echo "make check-man  the man pages name every option of --help"
 	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
@@ -139,11 +139,11 @@ $(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # BENCH_STEPS and BENCH_ROUNDS set the length of each measurement and their number;
-# BENCH_ONLY picks sections (packing jet cloud effects scaling; default all).
+# BENCH_ONLY picks sections (packing jet cloud effects scaling shared; default all).
 BENCH_STEPS ?= 2000
 BENCH_ROUNDS ?= 3
 bench: deps
-	$(MAKE) $(BUILD)/bench
+	$(MAKE) all $(BUILD)/bench
 	$(BUILD)/bench studies/scenes $(BENCH_STEPS) $(BENCH_ROUNDS) $(BENCH_ONLY)
 
 accuracy: deps

@@ -18,6 +18,7 @@
 #include "run.h"
 #include "scene.h"
 #include "sim.h"
+#include "spawn.h"
 #include "version.h"
 
 enum { MAX_SETS = 256 };
@@ -197,6 +198,7 @@ static int cmd_run(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
+  if (argc >= 2 && !strcmp(argv[1], "run")) js_exec_waiting_passively(argv); /* see spawn.h */
   gsl_set_error_handler_off();
   js_h5_quiet();
   if (argc < 2) {

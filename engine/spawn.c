@@ -50,3 +50,14 @@ int js_run_program(char *const argv[]) {
   int code = js_wait(pid, NULL);
   return code >= 128 ? -1 : code;
 }
+
+/* OpenMP threads that wait at a barrier spin by default (libgomp polls about 300,000 times
+ * before it sleeps). When another process holds one of the cores, the spinning thread takes
+ * the time its partner needs to reach the barrier: on 2 cores with one busy, 2 threads ran
+ * several times slower than 1 (doc/benchmarks.md, "Sharing the machine"). Passive waiting
+ * sleeps at once. The exec keeps the pid, the arguments and the rest of the environment. */
+void js_exec_waiting_passively(char **argv) {
+  if (getenv("OMP_WAIT_POLICY")) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
+  execv("/proc/self/exe", argv);
+}

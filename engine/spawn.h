@@ -27,3 +27,9 @@ int js_wait(pid_t pid, struct rusage *ru);
 /* Runs argv[0] (searched in PATH) and waits; returns its exit status, or -1 when it could not
  * be started or was ended by a signal. */
 int js_run_program(char *const argv[]);
+
+/* Makes this program's OpenMP threads wait passively: when OMP_WAIT_POLICY is not set, sets it
+ * to passive and executes /proc/self/exe again with argv (libgomp reads the variable only when
+ * it is loaded). Returns without effect when the variable is set (by the user, or by this call
+ * before the exec) or when the exec fails. Why: see spawn.c. */
+void js_exec_waiting_passively(char **argv);

@@ -8,11 +8,15 @@
  * the same state, time step and skin; measured in alternating rounds (jetsim, LAMMPS,
  * LIGGGHTS, jetsim, LAMMPS, ...) so that drift of a shared machine cancels in the ratios.
  * Then the cost of each effect in jetsim, and the cost per particle-step against the grain
- * count. Usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling ...] */
+ * count, and sharing the machine: the jetsim executable and LAMMPS beside a process that keeps
+ * one core busy. Usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling|shared ...]
+ * (shared runs bin/jetsim, or the executable named by $JETSIM). */
 
+#include <fcntl.h>
 #include <malloc.h>
 #include <math.h>
 #include <omp.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +29,7 @@
 #include "process.h"
 #include "scene.h"
 #include "sim.h"
+#include "spawn.h"
 
 enum { MAX_ROUNDS = 16, MAX_SETS = 16 };
 
@@ -56,6 +61,7 @@ typedef struct {
   char scene[1024], csv[1100], data[1100], in_lmp[1100], in_lgg[1100];
   bool walls; /* tube cylinder and bottom, else none */
   int n;
+  double dt; /* jetsim's time step for this state */
 } bench_config;
 
 /* The overrides that load a configuration's grains (and keep its process and ball out). */
@@ -309,6 +315,7 @@ static void prepare(bench_config *c, const char *dir, long steps) {
   js_sim sim;
   if (js_sim_create(&sim, &scene.cfg, &err) != JS_OK) die("set-up", &err);
   c->n = sim.p.n;
+  c->dt = sim.dt;
   write_data(&sim, c);
   write_lammps_input(&sim, c, steps);
   write_liggghts_input(&sim, c, steps);
@@ -391,6 +398,104 @@ static void effects(const bench_config *packing, const bench_config *cloud, long
   }
 }
 
+/* A process that keeps one core busy, as another user's single-threaded job would. */
+static pid_t start_competitor(void) {
+  fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    volatile unsigned long spin = 0;
+    for (;;) spin++;
+  }
+  if (pid < 0) die("fork", NULL);
+  return pid;
+}
+
+static void stop_competitor(pid_t pid) {
+  kill(pid, SIGKILL);
+  waitpid(pid, NULL, 0);
+}
+
+/* Wall seconds of the jetsim executable running `steps` steps of the configuration as a whole
+ * process (reading the grains, building the lists, writing run.h5: what a user waits for),
+ * with `threads` threads and OMP_WAIT_POLICY = policy (NULL: jetsim's own choice). */
+static double run_jetsim_process(const char *jetsim, const bench_config *c, int threads, const char *policy,
+                                 long steps, const char *dir) {
+  char file_set[1200], time_set[64], threads_arg[16], out[1100];
+  const char *sets[MAX_SETS];
+  int n = file_sets(c, file_set, sizeof file_set, sets);
+  snprintf(time_set, sizeof time_set, "run.time=%.17g", (double)steps * c->dt);
+  snprintf(threads_arg, sizeof threads_arg, "%d", threads);
+  snprintf(out, sizeof out, "%s/shared-run", dir);
+  const char *argv[2 * MAX_SETS + 12];
+  int a = 0;
+  argv[a++] = jetsim, argv[a++] = "run", argv[a++] = c->scene;
+  for (int k = 0; k < n; k++) argv[a++] = "--set", argv[a++] = sets[k];
+  argv[a++] = "--set", argv[a++] = time_set, argv[a++] = "--threads", argv[a++] = threads_arg;
+  argv[a++] = "--quiet", argv[a++] = "--out", argv[a++] = out, argv[a] = NULL;
+  char policy_env[64];
+  snprintf(policy_env, sizeof policy_env, "OMP_WAIT_POLICY=%s", policy ? policy : "");
+  char *const env[] = {policy_env, NULL};
+  int null_fd = open("/dev/null", O_WRONLY);
+  fflush(stdout);
+  double t0 = now_s();
+  /* without a policy the child inherits this bench's (passive: see main), as jetsim sets it */
+  pid_t pid =
+      js_spawn(&(js_child){.argv = (char *const *)argv, .env = policy ? env : NULL, .out_fd = null_fd});
+  int code = pid < 0 ? -1 : js_wait(pid, NULL);
+  double t = now_s() - t0;
+  if (null_fd >= 0) close(null_fd);
+  if (code != 0) {
+    fprintf(stderr, "bench: %s did not run (exit %d)\n", jetsim, code);
+    return -1;
+  }
+  return t;
+}
+
+/* Sharing the machine: 1 and 2 threads of jetsim (waiting passively, its default, and
+ * spinning, libgomp's default) and 1 and 2 ranks of LAMMPS, on the packing, with the machine
+ * otherwise idle and with one core kept busy by another process. Whole-process wall times. */
+static void shared(const bench_config *c, const char *dir, long steps, int rounds) {
+  const char *jetsim = getenv("JETSIM") ? getenv("JETSIM") : "bin/jetsim";
+  if (access(jetsim, X_OK) != 0) {
+    fprintf(stderr, "bench: shared: no executable %s (make all, or set JETSIM)\n", jetsim);
+    return;
+  }
+  enum { J1, J2, J2_SPIN, L1, L2, N_ROWS };
+  static const char *names[N_ROWS] = {"jetsim, 1 thread", "jetsim, 2 threads (waiting passively: default)",
+                                      "jetsim, 2 threads, spinning (OMP_WAIT_POLICY=active)",
+                                      "LAMMPS, 1 rank", "LAMMPS, 2 ranks"};
+  double t[2][N_ROWS][MAX_ROUNDS];
+  for (int r = 0; r < rounds; r++)
+    for (int busy = 0; busy < 2; busy++) {
+      pid_t comp = busy ? start_competitor() : -1;
+      t[busy][J1][r] = run_jetsim_process(jetsim, c, 1, NULL, steps, dir);
+      t[busy][J2][r] = run_jetsim_process(jetsim, c, 2, NULL, steps, dir);
+      t[busy][J2_SPIN][r] = run_jetsim_process(jetsim, c, 2, "active", steps, dir);
+      t[busy][L1][r] = run_reference("lmp", c->in_lmp, 1, dir);
+      t[busy][L2][r] = run_reference("lmp", c->in_lmp, 2, dir);
+      if (busy) stop_competitor(comp);
+      printf("  round %d, %s: jetsim 1t %.2f s, 2t %.2f s, 2t spinning %.2f s; lmp 1 rank %.2f s (loop), 2 "
+             "ranks %.2f s\n",
+             r + 1, busy ? "one core busy" : "idle", t[busy][J1][r], t[busy][J2][r], t[busy][J2_SPIN][r],
+             t[busy][L1][r], t[busy][L2][r]);
+      fflush(stdout);
+    }
+  printf(
+      "\n| sharing the machine (%s, %ld steps) | idle: s | speed vs 1 thread/rank | one core busy: s | speed "
+      "vs 1 thread/rank |\n|---|---|---|---|---|\n",
+      c->name, steps);
+  double m[2][N_ROWS];
+  for (int busy = 0; busy < 2; busy++)
+    for (int k = 0; k < N_ROWS; k++) m[busy][k] = median(t[busy][k], rounds);
+  for (int k = 0; k < N_ROWS; k++) {
+    const int base = k < L1 ? J1 : L1;
+    printf("| %s | %.2f | %.2f | %.2f | %.2f |\n", names[k], m[0][k], m[0][base] / m[0][k], m[1][k],
+           m[1][base] / m[1][k]);
+  }
+  printf("(jetsim: whole process; LAMMPS: its loop time)\n");
+  fflush(stdout);
+}
+
 /* Bytes held by malloc now (glibc mallinfo2: small blocks and mmap'd ones), so that memory
  * freed by an earlier measurement and reused does not hide what a set-up takes. */
 static double heap_bytes(void) {
@@ -451,8 +556,10 @@ static bool wanted(int argc, char **argv, const char *section) {
 }
 
 int main(int argc, char **argv) {
+  js_exec_waiting_passively(argv); /* as jetsim does: the 2-thread rows measure what it does */
   if (argc < 2) {
-    fprintf(stderr, "usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling ...]\n");
+    fprintf(stderr,
+            "usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling|shared ...]\n");
     return 2;
   }
   long steps = argc > 2 ? atol(argv[2]) : 2000;
@@ -461,12 +568,13 @@ int main(int argc, char **argv) {
     fprintf(stderr, "bench: steps must be >= 1 and rounds 1..%d\n", MAX_ROUNDS);
     return 2;
   }
-  static const char *sections[] = {"packing", "jet", "cloud", "effects", "scaling"};
+  static const char *sections[] = {"packing", "jet", "cloud", "effects", "scaling", "shared"};
   for (int a = 4; a < argc; a++) {
     bool known = false;
-    for (int s = 0; s < 5; s++) known = known || !strcmp(argv[a], sections[s]);
+    for (int s = 0; s < 6; s++) known = known || !strcmp(argv[a], sections[s]);
     if (!known) {
-      fprintf(stderr, "bench: unknown section '%s' (packing, jet, cloud, effects, scaling)\n", argv[a]);
+      fprintf(stderr, "bench: unknown section '%s' (packing, jet, cloud, effects, scaling, shared)\n",
+              argv[a]);
       return 2;
     }
   }
@@ -481,7 +589,8 @@ int main(int argc, char **argv) {
   printf("%ld steps per measurement, %d rounds; files in %s\n", steps, rounds, dir);
   bool prepared[3] = {false, false, false};
   for (int k = 0; k < 3; k++)
-    if (wanted(argc, argv, configs[k].name) || (k != 1 && wanted(argc, argv, "effects"))) {
+    if (wanted(argc, argv, configs[k].name) || (k != 1 && wanted(argc, argv, "effects")) ||
+        (k == 0 && wanted(argc, argv, "shared"))) {
       prepare(&configs[k], dir, steps);
       prepared[k] = true;
       if (wanted(argc, argv, configs[k].name)) compare(&configs[k], dir, steps, rounds);
@@ -489,5 +598,6 @@ int main(int argc, char **argv) {
   if (wanted(argc, argv, "effects") && prepared[0] && prepared[2])
     effects(&configs[0], &configs[2], steps, rounds);
   if (wanted(argc, argv, "scaling")) scaling(configs[0].scene, rounds);
+  if (wanted(argc, argv, "shared") && prepared[0]) shared(&configs[0], dir, steps, rounds);
   return 0;
 }
