@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -240,6 +241,10 @@ js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *si
   if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", contents->n_snapshots, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "list_rebuilds", sim->nb.rebuilds, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "wall_seconds", contents->wall_s, err);
+  /* how the run shared the machine: what its wall time depends on (doc/benchmarks.md) */
+  if (st == JS_OK) st = js_h5_attr_long(f, "threads", omp_get_max_threads(), err);
+  const char *policy = getenv("OMP_WAIT_POLICY");
+  if (st == JS_OK) st = js_h5_attr_string(f, "omp_wait_policy", policy ? policy : "unset", err);
   if (st == JS_OK) st = js_h5_attr_string(f, "status", "complete", err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
   if (st == JS_OK)

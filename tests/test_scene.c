@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "h5io.h"
 #include "helpers.h"
 #include "keys.h"
 #include "preset.h"
@@ -246,4 +247,42 @@ Test(scene, series_interval_is_checked_against_run_time_only_in_plain_runs) {
   cr_expect_eq(run_info(path, NULL, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "output.series_interval") != NULL, "%s", msg);
   cr_expect_eq(run_info(path, "process.enabled=on", msg, sizeof msg), 0, "%s", msg);
+}
+
+/* A run's threads wait passively unless the environment chose a policy (doc/benchmarks.md,
+ * "Sharing the machine"): jetsim sets OMP_WAIT_POLICY and executes itself again, and run.h5
+ * records the policy and the thread count the run had. */
+static void run_with_policy(const char *policy, const char *expect) {
+  char scene[1024], dir[1100], h5[1200], msg[4096];
+  th_write_file(scene, sizeof scene, "p.scene", "[tube]\nenabled = on\n[init]\nn_grains = 8\n[run]\ntime = 1e-5\n");
+  snprintf(dir, sizeof dir, "%s.out-%s", scene, policy ? policy : "none");
+  char *const argv[] = {(char *)th_jetsim(), "run", scene, "--out", dir, "--threads", "2", "--quiet", NULL};
+  char *saved = getenv("OMP_WAIT_POLICY") ? strdup(getenv("OMP_WAIT_POLICY")) : NULL;
+  if (policy)
+    setenv("OMP_WAIT_POLICY", policy, 1);
+  else
+    unsetenv("OMP_WAIT_POLICY");
+  int code = th_spawn(argv, msg, sizeof msg);
+  if (saved)
+    setenv("OMP_WAIT_POLICY", saved, 1), free(saved);
+  else
+    unsetenv("OMP_WAIT_POLICY");
+  cr_assert_eq(code, 0, "%s", msg);
+  snprintf(h5, sizeof h5, "%s/run.h5", dir);
+  js_error err = {0};
+  hid_t f = js_h5_open(h5, &err);
+  cr_assert(f >= 0, "%s", err.msg);
+  char *got = NULL;
+  long threads = 0;
+  cr_assert_eq(js_h5_get_attr_string(f, "omp_wait_policy", &got, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(js_h5_get_attr_long(f, "threads", &threads, &err), JS_OK, "%s", err.msg);
+  H5Fclose(f);
+  cr_expect_str_eq(got, expect);
+  cr_expect_eq(threads, 2);
+  free(got);
+}
+
+Test(scene, threads_wait_passively_unless_the_user_chose_a_policy) {
+  run_with_policy(NULL, "passive");
+  run_with_policy("active", "active");
 }
