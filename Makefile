@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: all deps check-makefile check-keys check-man check-includes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -37,6 +37,7 @@ help:
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS (packing, jet, dilute cloud),"
 	@echo "                effect costs, cost against grain count, sharing a busy machine (~7 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
+	@echo "make debug      jetsim and jetsweep with the JS_ASSERT invariant checks, in build-debug/bin"
 	@echo "make check-man  the man pages name every option of --help"
 	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
 	@echo "make install    PREFIX=DIR (default /usr/local): bin/ and the man pages"
@@ -95,11 +96,16 @@ test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep $(BUILD)/unit_tests $(BU
 	  LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
 	  $(BUILD)/unit_tests --jobs 2
 
-# The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer.
+# The same tests built with AddressSanitizer and UndefinedBehaviorSanitizer, and with the
+# JS_ASSERT invariant checks (engine/error.h) compiled in.
 asan:
 	$(MAKE) BUILD=build-asan BIN=build-asan/bin \
-	  CFLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
+	  CFLAGS="-O1 -g -DJS_DEBUG -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 	  LDFLAGS="-fsanitize=address,undefined" JETSIM_SANITIZED=1 test-unit
+
+# jetsim and jetsweep with the JS_ASSERT checks, unoptimised enough to debug, in build-debug/bin.
+debug:
+	$(MAKE) BUILD=build-debug BIN=build-debug/bin CFLAGS="-O1 -g -DJS_DEBUG" all
 
 VALIDATE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/validate/test_*.c)) $(BUILD)/tests/helpers.o
 $(BUILD)/validate_tests: $(VALIDATE_OBJ) $(BUILD)/libjetsim.a
@@ -215,7 +221,7 @@ fuzz: fuzz-build fuzz-seeds
 	  -print_final_stats=1 build-fuzz/corpus build-fuzz/seeds
 
 clean:
-	rm -rf build build-asan build-fuzz bin
+	rm -rf build build-asan build-debug build-fuzz bin
 
 -include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(VALIDATE_OBJ:.o=.d) $(BUILD)/engine/main.d $(RUNNER_OBJ:.o=.d) \
   $(BUILD)/tests/slurm/test_slurm.d $(BUILD)/tests/stress/test_stress.d

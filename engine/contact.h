@@ -14,6 +14,7 @@
 
 #include "config.h"
 #include "derive.h"
+#include "error.h"
 
 /* The cohesion a kernel is built for: none, or the configured model (js_cohesion_model + 1). */
 enum { JS_COH_NONE = 0, JS_COH_SJKR2 = 1 + JS_COHESION_SJKR2, JS_COH_SJKR = 1 + JS_COHESION_SJKR };
@@ -183,6 +184,7 @@ static inline __attribute__((always_inline)) void js_contact_eval(const int tang
                                                                   const js_contact_ctx *ctx, double r_star,
                                                                   double m_star, const js_contact_geom *g,
                                                                   js_pair_history *h, js_contact_out *out) {
+  JS_ASSERT(g->delta > 0.0); /* callers evaluate contacts in touch only */
   const js_contact_law *law = ctx->law;
   const js_contact_pair *mono = ctx->mono;
   const double dt = ctx->dt;

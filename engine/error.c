@@ -36,6 +36,11 @@ void js_error_prefix(js_error *err, const char *fmt, ...) {
   err->msg[n + 2 + m] = '\0';
 }
 
+_Noreturn void js_assert_fail(const char *condition, const char *file, int line) {
+  fprintf(stderr, "jetsim: internal error: %s:%d: %s does not hold\n", file, line, condition);
+  abort();
+}
+
 void *js_alloc(size_t n_bytes) {
   size_t rounded = (n_bytes + 63) / 64 * 64;
   if (rounded == 0) rounded = 64;

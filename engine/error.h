@@ -25,5 +25,16 @@ js_status js_error_set(js_error *err, js_status status, const char *fmt, ...)
 /* Prepends "prefix: " to an already set message (e.g. a file name). */
 void js_error_prefix(js_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* JS_ASSERT(c): an invariant the code relies on, checked in the debug build (-DJS_DEBUG, as
+ * `make asan` builds the tests) and compiled away otherwise. A failure is a bug in jetsim,
+ * never bad input (input is refused with a status): it names the condition, file and line,
+ * and aborts. */
+#ifdef JS_DEBUG
+#define JS_ASSERT(c) ((c) ? (void)0 : js_assert_fail(#c, __FILE__, __LINE__))
+#else
+#define JS_ASSERT(c) ((void)0)
+#endif
+_Noreturn void js_assert_fail(const char *condition, const char *file, int line);
+
 /* 64-byte aligned, zero-filled allocation (hot arrays); NULL on failure. Free with free(). */
 void *js_alloc(size_t n_bytes);

@@ -110,6 +110,7 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
     const js_contact_ctx local = *ctx_in, *const ctx = &local;
     const int T = omp_get_num_threads(), t = omp_get_thread_num();
     const int lo = block_start(nb, n, t, T), hi = block_start(nb, n, t + 1, T);
+    JS_ASSERT(0 <= lo && lo <= hi && hi <= n && (t < T - 1 || hi == n));
     const int first_own_pair = nb->row_start[lo];
     for (int i = lo; i < hi && T > 1; i++) {
       const grain_i gi = load_grain(p, i);
@@ -124,6 +125,7 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
       for (int c = nb->col_start[i]; c < nb->col_start[i + 1]; c++) {
         const int k = nb->col_pair[c];
         if (k >= first_own_pair) break; /* the rest come from this block's rows */
+        JS_ASSERT(nb->partner[k] == i);
         if (!nb->touch[k]) continue;
         for (int d = 0; d < 3; d++) f[d] -= nb->force[k][d];
         if (torques)

@@ -188,7 +188,10 @@ static js_status build_list(js_neighbors *nb, const js_vec3 *pos, const double *
   int *fill = nb->order; /* reuse: the grid is not needed any more */
   memcpy(fill, nb->col_start, (size_t)n * sizeof(int));
   for (int i = 0; i < n; i++)
-    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) nb->col_pair[fill[nb->partner[k]]++] = k;
+    for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+      JS_ASSERT(nb->partner[k] > i && nb->partner[k] < n); /* each pair once, (lower, higher) */
+      nb->col_pair[fill[nb->partner[k]]++] = k;
+    }
   nb->rebuilds++;
   return JS_OK;
 }

@@ -4,5 +4,6 @@
  * 0.2.0: the overlap press, the stored compression and the early-V_jet rule (the process
  * state in checkpoints grew). 0.3.0: the fall ends at rest, the ball starts clear of every
  * grain, each stage's cost is recorded (the process state grew again). 0.4.0: run ids with
- * the study's name, database schema 5, RFC 4180 CSV (the engine's arithmetic unchanged). */
-#define JS_VERSION "0.4.0"
+ * the study's name, database schema 5, RFC 4180 CSV (the engine's arithmetic unchanged).
+ * 0.4.1: threads wait passively; run.h5 records threads and wait policy (arithmetic unchanged). */
+#define JS_VERSION "0.4.1"

@@ -3,6 +3,7 @@
  * reference positions (the restart path). */
 
 #include <criterion/criterion.h>
+#include <signal.h>
 
 #include "neighbor.h"
 #include "scene.h"
@@ -60,3 +61,19 @@ Test(neighbors, the_validator_finds_a_wrong_list) {
   js_sim_free(&sim);
   js_scene_free(&scene);
 }
+
+/* JS_ASSERT (engine/error.h) checks in the debug build, as make asan builds the tests, and is
+ * compiled away in the release build: a condition that does not hold aborts there, naming
+ * itself, and costs nothing here. */
+#ifdef JS_DEBUG
+Test(neighbors, an_invariant_that_fails_aborts_in_the_debug_build, .signal = SIGABRT) {
+  volatile int pairs = -1;
+  JS_ASSERT(pairs >= 0);
+}
+#else
+Test(neighbors, an_invariant_check_is_compiled_away_in_the_release_build) {
+  int evaluated = 0;
+  JS_ASSERT(++evaluated > 0);
+  cr_expect_eq(evaluated, 0, "the condition was evaluated");
+}
+#endif

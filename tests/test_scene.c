@@ -254,7 +254,8 @@ Test(scene, series_interval_is_checked_against_run_time_only_in_plain_runs) {
  * records the policy and the thread count the run had. */
 static void run_with_policy(const char *policy, const char *expect) {
   char scene[1024], dir[1100], h5[1200], msg[4096];
-  th_write_file(scene, sizeof scene, "p.scene", "[tube]\nenabled = on\n[init]\nn_grains = 8\n[run]\ntime = 1e-5\n");
+  th_write_file(scene, sizeof scene, "p.scene",
+                "[tube]\nenabled = on\n[init]\nn_grains = 8\n[run]\ntime = 1e-5\n");
   snprintf(dir, sizeof dir, "%s.out-%s", scene, policy ? policy : "none");
   char *const argv[] = {(char *)th_jetsim(), "run", scene, "--out", dir, "--threads", "2", "--quiet", NULL};
   char *saved = getenv("OMP_WAIT_POLICY") ? strdup(getenv("OMP_WAIT_POLICY")) : NULL;
