@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +16,24 @@ bool sw_has_checkpoint(const char *dir) {
   char path[2 * JS_PATH_MAX];
   js_error ignored;
   return js_checkpoint_newest(dir, path, sizeof path, &ignored) == JS_OK;
+}
+
+bool sw_run_complete(const char *dir, double *wall_s) {
+  *wall_s = NAN;
+  if (sw_has_checkpoint(dir)) return false;
+  char path[2 * JS_PATH_MAX];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  if (access(path, R_OK) != 0) return false;
+  js_error ignored;
+  hid_t f = js_h5_open(path, &ignored);
+  if (f < 0) return false;
+  char *status = NULL;
+  bool complete =
+      js_h5_get_attr_string(f, "status", &status, &ignored) == JS_OK && !strcmp(status, "complete");
+  if (complete && js_h5_get_attr_double(f, "wall_seconds", wall_s, &ignored) != JS_OK) *wall_s = NAN;
+  free(status);
+  H5Fclose(f);
+  return complete;
 }
 
 int sw_engine_args(const char *jetsim, const char *scene, const char *point, int threads, char **argv,

@@ -16,6 +16,13 @@ enum { SW_MAX_ARGS = 512 };
  * then starts afresh instead of failing on every retry). */
 bool sw_has_checkpoint(const char *dir);
 
+/* Whether the run in dir has already ended: no checkpoint to resume, and a run.h5 that its
+ * engine completed (status "complete"). It happens when a runner dies after its engine ended
+ * and before it recorded the run; the directory is the point's own (its id hashes the study,
+ * the overrides, the replicate and the scene), so the file is this run's result and need not
+ * be computed again. *wall_s: the run's wall time from the file (NaN when absent). */
+bool sw_run_complete(const char *dir, double *wall_s);
+
 /* Fills argv[0..] with the engine's arguments up to (not including) --out/--resume; returns
  * their count, or -1 when out of memory. The --set values point into *storage (malloc'd; the
  * caller frees it). */

@@ -3,6 +3,7 @@
  * that dies takes its engines down (PR_SET_PDEATHSIG); a per-run timeout and a stop request
  * send SIGTERM (the engine checkpoints) and SIGKILL 10 s later. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,6 +62,15 @@ static js_status local_start(void *self, const sw_sweep *s, int *started, js_err
     job *j = &p->jobs[p->running];
     snprintf(j->id, sizeof j->id, "%s", id[0]);
     snprintf(j->dir, sizeof j->dir, "%s/%s/%s", s->opt->out_root, s->study->name, id[0]);
+    double wall;
+    if (sw_run_complete(j->dir, &wall)) { /* ended before its runner could record it */
+      free(point[0]);
+      fprintf(stderr, "jetsweep: %s: %s/run.h5 is complete: recorded without running it again\n", j->id,
+              j->dir);
+      sw_outcome done = {.code = 0, .wall_s = wall, .cpu_s = NAN};
+      if (sw_ledger_finish(s->db, j->id, j->dir, &done, s->counts, err) != JS_OK) return JS_ERR_IO;
+      continue;
+    }
     js_status st = launch(s, point[0], j, err);
     free(point[0]);
     if (st != JS_OK) return st;

@@ -3,6 +3,7 @@
  * failing point recorded with its class while the others finish). */
 
 #include <criterion/criterion.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <math.h>
 #include <signal.h>
@@ -290,6 +291,22 @@ static long long results_differ(const char *a, const char *b) {
   return n;
 }
 
+/* The complete run.h5 files under out/test-sweep/ (at most max): paths and modification times. */
+static int complete_runs(const char *out, char path[][1600], struct timespec *mtime, int max) {
+  char study[1200];
+  snprintf(study, sizeof study, "%s/test-sweep", out);
+  DIR *d = opendir(study);
+  int n = 0;
+  for (struct dirent *e; d && n < max && (e = readdir(d));) {
+    if (e->d_name[0] == '.') continue;
+    snprintf(path[n], 1600, "%s/%s/run.h5", study, e->d_name);
+    struct stat st;
+    if (stat(path[n], &st) == 0) mtime[n++] = st.st_mtim;
+  }
+  if (d) closedir(d);
+  return n;
+}
+
 Test(runner, a_runner_killed_before_during_or_after_ingesting_loses_and_repeats_nothing, .timeout = 900) {
   char dir[] = "/tmp/jetsweep-ingest-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
   sweep_dirs(dir, db, out, jetsweep);
@@ -313,7 +330,19 @@ Test(runner, a_runner_killed_before_during_or_after_ingesting_loses_and_repeats_
     long long started =
         db_int(mdb, "SELECT coalesce(max(CAST(started * 1000 AS INTEGER)), -1) FROM runs WHERE "
                     "status = 'done'");
+    /* a run whose engine ended before the kill is recorded from its run.h5, not run again */
+    char h5[8][1600];
+    struct timespec written[8];
+    int n_h5 = complete_runs(mout, h5, written, 8);
+    cr_expect_geq(n_h5, 1, "%s: the first engine to end left no run.h5", moments[m]);
     cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s: restart: %s", moments[m], msg);
+    for (int k = 0; k < n_h5; k++) {
+      struct stat now;
+      cr_expect(stat(h5[k], &now) == 0 && now.st_mtim.tv_sec == written[k].tv_sec &&
+                    now.st_mtim.tv_nsec == written[k].tv_nsec,
+                "%s: %s was written again", moments[m], h5[k]);
+    }
+    if (m < 2) cr_expect(strstr(msg, "recorded without running it again") != NULL, "%s: %s", moments[m], msg);
     cr_expect_eq(db_int(mdb, "SELECT count(*) FROM runs WHERE status = 'done'"), 2, "%s: %s", moments[m],
                  msg);
     cr_expect_eq(db_int(mdb, "SELECT count(*) FROM results"), 2, "%s", moments[m]);
