@@ -5,9 +5,9 @@
 
 #include "contact.h"
 
-/* Grain i's fields, loaded once for all the pairs of its row: in a local struct the compiler
- * keeps them in registers instead of reloading them after every store (measured with
- * cachegrind: about 10 % of the kernel's instructions). */
+/* Grain i's fields, loaded once for all the pairs of its row into a local struct, which no
+ * store of a force can alias: the compiler need not reload them from the particle arrays
+ * (cachegrind, 3,000 grains: 1.1 % fewer instructions in the pair loop). */
 typedef struct {
   double x[3], v[3], w[3]; /* position; velocity and angular velocity the forces see (vp, wp) */
   double r, m;             /* radius, mass */
@@ -19,10 +19,10 @@ static inline __attribute__((always_inline)) grain_i load_grain(const js_particl
   return g;
 }
 
-/* The contact of pair k (grain i, its fields in gi, and j = partner[k]): returns true and its force on i and
- * torques on i and j when the pair acts this step. Updates the pair's history; pairs out of
- * contact lose it (after the separation correction, the one case in which a pair that is
- * apart acts). */
+/* The contact of pair k (grain i, its fields in gi, and j = partner[k]): returns true and its
+ * force on i and torques on i and j when the pair acts this step. Updates the pair's history;
+ * pairs out of contact lose it (after the separation correction, the one case in which a pair
+ * that is apart acts). */
 static inline __attribute__((always_inline)) bool
 pair_eval(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
           const js_particles *p, const js_contact_ctx *ctx, const grain_i *gi, int k, double f[3],
@@ -104,9 +104,9 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
   const int teams = n > JS_OMP_MIN ? omp_get_max_threads() : 1;
 #pragma omp parallel num_threads(teams) reduction(+ : n_contacts) reduction(max : max_ov) if (teams > 1)
   {
-    /* a copy of the context in each thread: its flags and step stay in registers instead of
-     * being reloaded through the pointer after every store of a force (measured: 4 % of the
-     * kernel's instructions) */
+    /* a copy of the context in each thread, which no store of a force can alias, so that its
+     * flags and step need not be reloaded through the pointer (cachegrind: 0.5 % fewer
+     * instructions in the pair loop) */
     const js_contact_ctx local = *ctx_in, *const ctx = &local;
     const int T = omp_get_num_threads(), t = omp_get_thread_num();
     const int lo = block_start(nb, n, t, T), hi = block_start(nb, n, t + 1, T);
