@@ -197,8 +197,17 @@ static int cmd_run(int argc, char **argv) {
   return 0;
 }
 
+/* Whether `jetsim run` was asked for more than one thread: only then does the wait policy
+ * matter, and a 1-thread run is not executed again (under valgrind, an exec would leave it). */
+static bool asks_for_threads(int argc, char **argv) {
+  for (int i = 2; i + 1 < argc; i++)
+    if (!strcmp(argv[i], "--threads")) return atoi(argv[i + 1]) > 1;
+  return false;
+}
+
 int main(int argc, char **argv) {
-  if (argc >= 2 && !strcmp(argv[1], "run")) js_exec_waiting_passively(argv); /* see spawn.h */
+  if (argc >= 2 && !strcmp(argv[1], "run") && asks_for_threads(argc, argv))
+    js_exec_waiting_passively(argv); /* see spawn.h */
   gsl_set_error_handler_off();
   js_h5_quiet();
   if (argc < 2) {
