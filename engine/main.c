@@ -151,14 +151,18 @@ static int cmd_info(int argc, char **argv) {
   return st == JS_OK ? 0 : fail(&err);
 }
 
+/* argv is the whole command line (jetsim run ...): the exec for the wait policy needs it. */
 static int cmd_run(int argc, char **argv) {
   cli_args a;
-  int rc = parse_args(argc, argv, &a, 1);
+  int rc = parse_args(argc - 2, argv + 2, &a, 1);
   if (rc) return rc;
   if (a.out && a.resume && strcmp(a.out, a.resume) != 0)
     return usage_error("--out and --resume name different directories", NULL);
   const char *dir = a.resume ? a.resume : a.out;
   if (!dir) return usage_error("run needs --out DIR (or --resume DIR)", NULL);
+  /* only with more threads than one does the wait policy matter; a 1-thread run is not
+   * executed again (under valgrind an exec would leave the tool). See spawn.h. */
+  if (a.threads > 1) js_exec_waiting_passively(argv);
   omp_set_num_threads(a.threads);
   js_scene scene;
   js_error err = {0};
@@ -197,17 +201,7 @@ static int cmd_run(int argc, char **argv) {
   return 0;
 }
 
-/* Whether `jetsim run` was asked for more than one thread: only then does the wait policy
- * matter, and a 1-thread run is not executed again (under valgrind, an exec would leave it). */
-static bool asks_for_threads(int argc, char **argv) {
-  for (int i = 2; i + 1 < argc; i++)
-    if (!strcmp(argv[i], "--threads")) return atoi(argv[i + 1]) > 1;
-  return false;
-}
-
 int main(int argc, char **argv) {
-  if (argc >= 2 && !strcmp(argv[1], "run") && asks_for_threads(argc, argv))
-    js_exec_waiting_passively(argv); /* see spawn.h */
   gsl_set_error_handler_off();
   js_h5_quiet();
   if (argc < 2) {
@@ -225,6 +219,6 @@ int main(int argc, char **argv) {
   }
   if (!strcmp(cmd, "keys")) return cmd_keys();
   if (!strcmp(cmd, "info")) return cmd_info(argc - 2, argv + 2);
-  if (!strcmp(cmd, "run")) return cmd_run(argc - 2, argv + 2);
+  if (!strcmp(cmd, "run")) return cmd_run(argc, argv);
   return usage_error("unknown command", cmd);
 }

@@ -258,17 +258,11 @@ static void run_with_policy(const char *policy, const char *expect) {
                 "[tube]\nenabled = on\n[init]\nn_grains = 8\n[run]\ntime = 1e-5\n");
   snprintf(dir, sizeof dir, "%s.out-%s", scene, policy ? policy : "none");
   char *const argv[] = {(char *)th_jetsim(), "run", scene, "--out", dir, "--threads", "2", "--quiet", NULL};
-  char *saved = getenv("OMP_WAIT_POLICY") ? strdup(getenv("OMP_WAIT_POLICY")) : NULL;
-  if (policy)
+  if (policy) /* this test's own process (Criterion forks one per test): the child inherits it */
     setenv("OMP_WAIT_POLICY", policy, 1);
   else
     unsetenv("OMP_WAIT_POLICY");
-  int code = th_spawn(argv, msg, sizeof msg);
-  if (saved)
-    setenv("OMP_WAIT_POLICY", saved, 1), free(saved);
-  else
-    unsetenv("OMP_WAIT_POLICY");
-  cr_assert_eq(code, 0, "%s", msg);
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
   snprintf(h5, sizeof h5, "%s/run.h5", dir);
   js_error err = {0};
   hid_t f = js_h5_open(h5, &err);
