@@ -17,6 +17,8 @@ typedef enum {
 } js_press_mode;
 typedef enum { JS_FALL_FULL = 0, JS_FALL_SHORT = 1, JS_FALL_SKIP = 2 } js_fall_mode;
 typedef enum { JS_FALL_END_REST = 0, JS_FALL_END_TIME = 1 } js_fall_end;
+/* fill: the whole process; release: the grains given are the pile at release (the jet only) */
+typedef enum { JS_START_FILL = 0, JS_START_RELEASE = 1 } js_process_start;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
 /* Material of one body; for walls a NaN field means "same as the grain" (resolved by
@@ -105,11 +107,13 @@ typedef struct {
   double checkpoint_interval; /* s of simulated time, 0 = off */
   double checkpoint_wall;     /* s of wall time, 0 = off */
   int keep_checkpoints;
+  bool release_state; /* write release.csv and release.data at the release */
 } js_output_config;
 
 /* The paper's process (fill, settle, press, hold, fall, release, jet); see process.c. */
 typedef struct {
   bool enabled;
+  js_process_start start;
   double height;          /* m, free-fall height H; V_0 = sqrt(2 g H) */
   double settle_ke;       /* a settle ends when kinetic energy per grain < this * m g D */
   double settle_min_time; /* s */

@@ -7,7 +7,7 @@
  * limitForce), tangential_model_history.h (shear history, projection, Coulomb truncation, no
  * damping while sliding), cohesion_model_sjkr2.h / sjkr.h (F = -k_CED A while overlapping;
  * LIGGGHTS' default tangentialReduce off: cohesion does not enter the Coulomb limit),
- * rolling_model_cdt.h (T_r = mu_r k_n delta R* w_rel/|w_rel|). */
+ * rolling_model_cdt.h (T_r = mu_r k_n delta R* w_rel/|w_rel|, its part along n removed). */
 
 #include <math.h>
 #include <stdbool.h>
@@ -139,10 +139,13 @@ js_contact_force(const int tang, const int roll, const int coh, const bool limit
     for (int d = 0; d < 3; d++) wrel[d] = g->wi[d] - (g->rj == 0.0 ? 0.0 : g->wj[d]);
     const double wmag2 = js_dot(wrel, wrel);
     if (wmag2 > 0.0) {
-      const double tr = c->mu_r * c->kn * g->delta * c->r_star / sqrt(wmag2);
+      /* the torque against w_rel, without its part along n: rolling resists rolling, not twisting
+       * (LIGGGHTS' default, torsion_torque off) */
+      const double tr = c->mu_r * c->kn * g->delta * c->r_star / sqrt(wmag2), wn = js_dot(wrel, n);
       for (int d = 0; d < 3; d++) {
-        out->ti[d] -= tr * wrel[d];
-        out->tj[d] += tr * wrel[d];
+        const double t = tr * (wrel[d] - wn * n[d]);
+        out->ti[d] -= t;
+        out->tj[d] += t;
       }
     }
   }
@@ -173,6 +176,9 @@ typedef struct {
   bool limit_force;            /* no attractive normal spring-dashpot force (LIGGGHTS limitForce) */
   bool correct;                /* the impact correction at the onset and the end of a contact */
   double dt;                   /* s, the time step */
+  /* s by which the tangential springs advance: dt, or 0 at a run's first evaluation, where the
+   * grains have not moved yet (LIGGGHTS' setup does not update the shear history either) */
+  double dt_history;
 } js_contact_ctx;
 
 /* One contact in touch, the same for a grain pair and a grain on a wall: the coefficients (for
@@ -196,7 +202,7 @@ static inline __attribute__((always_inline)) void js_contact_eval(const int tang
     c = (js_coeffs){mono->kn,  mono->kt,  mono->gamma_n, mono->gamma_t,
                     law->mu_s, law->mu_r, law->k_ced,    r_star};
   }
-  js_contact_force(tang, roll, coh, ctx->limit_force, g, &c, tang ? h->shear : NULL, dt, out);
+  js_contact_force(tang, roll, coh, ctx->limit_force, g, &c, tang ? h->shear : NULL, ctx->dt_history, out);
   if (ctx->correct) {
     if (h->delta_prev <= 0.0) {
       const double fc = js_onset_correction(g->delta, out->vn, out->fd, dt);

@@ -154,6 +154,10 @@ static const js_key KEYS[] = {
     /* the paper's process */
     {"process.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(process.enabled),
      "run fill -> settle -> press -> hold -> fall -> release -> jet (run.time is then unused)"},
+    {"process.start", NULL, JS_KEY_ENUM, "-", "fill", 0, 0, 0, 0, "fill|release", OFF(process.start),
+     "fill: the whole process; release: the grains init.file gives (a pile another run wrote with "
+     "output.release_state) are the pile at release, and the run is its jet alone (no ball, no contact "
+     "history, -V0 as process.height says)"},
     {"process.height", "H", JS_KEY_DOUBLE, "m", "20e-3", 0, INF, 0, 1, NULL, OFF(process.height),
      "free-fall height H; at release every grain gets -sqrt(2 g H) along z (0: pure unloading)"},
     {"process.cache_dir", NULL, JS_KEY_STRING, "-", "", 0, 0, 0, 0, NULL, OFF(process.cache_dir),
@@ -230,6 +234,9 @@ static const js_key KEYS[] = {
      OFF(output.checkpoint_interval), "simulated time between checkpoints; 0 = off"},
     {"output.checkpoint_wall", NULL, JS_KEY_DOUBLE, "s", "300", 0, INF, 0, 1, NULL,
      OFF(output.checkpoint_wall), "wall-clock time between checkpoints; 0 = off"},
+    {"output.release_state", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(output.release_state),
+     "write the pile at release (before -V0, the ball taken out) as release.csv (init.file format) and "
+     "release.data (LAMMPS/LIGGGHTS read_data) in the output directory"},
     {"output.keep_checkpoints", NULL, JS_KEY_INT, "1", "2", 1, 1000, 0, 0, NULL, OFF(output.keep_checkpoints),
      "how many of the newest checkpoints are kept"},
 };

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "export.h"
 #include "hash.h"
 #include "jet.h"
 #include "keys.h"
@@ -313,6 +314,56 @@ static void progress_note(const js_runner *r, double steps_per_s, char *buf, siz
              left / sim->dt / fmax(steps_per_s, 1e-9));
 }
 
+/* output.release_state: the pile as the release finds it, before -V0 (the ball is not a grain and
+ * is in neither file), for `process.start = release` and for other codes (doc/validation.md). */
+static js_status write_release_state(const js_runner *r, js_error *err) {
+  const js_sim *sim = &r->sim;
+  const js_config *cfg = &sim->cfg;
+  char path[JS_PATH_MAX + 32], what[160];
+  snprintf(what, sizeof what, "jetsim %s: the pile at release, t = %.9g s, %d grains", JS_VERSION,
+           js_sim_time(sim), sim->p.n);
+  snprintf(path, sizeof path, "%s/release.csv", r->opt->out_dir);
+  js_status st = js_export_csv(path, &sim->p, what, err);
+  double rt = 0.5 * cfg->tube.diameter + 1e-4, top = cfg->tube.bottom_z + cfg->tube.length;
+  for (int i = 0; i < sim->p.n; i++) top = fmax(top, sim->p.x[i][2] + cfg->grain.diameter);
+  const double lo[3] = {-rt, -rt, cfg->tube.bottom_z - 1e-4}, hi[3] = {rt, rt, top};
+  snprintf(path, sizeof path, "%s/release.data", r->opt->out_dir);
+  if (st == JS_OK) st = js_export_lammps_data(path, &sim->p, cfg->grain.density, lo, hi, what, err);
+  return st;
+}
+
+/* The release and the jet's first sample. L is measured from the tip as the same search finds it
+ * at release (so L(0) = 0): the highest grain near the axis alone sits on the meniscus' slope,
+ * below that tip. */
+static js_status start_jet(js_runner *r, js_error *err) {
+  js_sim *sim = &r->sim;
+  js_status st = sim->cfg.output.release_state ? write_release_state(r, err) : JS_OK;
+  if (st != JS_OK) return st;
+  js_process_release(sim);
+  st = js_sim_rebuild(sim, err);
+  if (st == JS_OK) js_sim_forces_now(sim); /* the first half kick of the jet sees the kicked grains */
+  js_jet_tip tip;
+  if (st == JS_OK) st = find_tip(sim, &tip, err);
+  if (st == JS_OK) sim->proc.z_meniscus = tip.tip_z;
+  if (st == JS_OK) st = jet_sample(r, err);
+  if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
+  return st;
+}
+
+/* process.start = release: the grains as given are the pile at release (written by a run with
+ * output.release_state; a file holds no contact history): the jet starts at once. The surface
+ * and the pile weight the press would have measured are measured here. */
+static js_status start_at_release(js_runner *r, js_error *err) {
+  js_sim *sim = &r->sim;
+  js_process_state *ps = &sim->proc;
+  ps->z_surface = surface_on_axis(sim);
+  ps->pile_weight = 0;
+  for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * sim->cfg.gravity;
+  js_status st = start_jet(r, err);
+  if (st == JS_OK) st = js_runner_checkpoint(r, err);
+  return st;
+}
+
 /* Moves to the next stage at the current step; checkpoints the end of the last one. */
 static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
@@ -351,17 +402,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   if (next == JS_STAGE_PRESS) st = start_press(r, err);
   if (next == JS_STAGE_HOLD) find_wall(sim, "ball")->velocity[2] = 0.0;
   if (next == JS_STAGE_FALL) set_gravity(sim, 0.0);
-  if (next == JS_STAGE_JET) {
-    js_process_release(sim);
-    st = js_sim_rebuild(sim, err);
-    /* L is measured from the tip as the same search finds it at release (so L(0) = 0): the
-     * highest grain near the axis alone sits on the meniscus' slope, below that tip */
-    js_jet_tip tip;
-    if (st == JS_OK) st = find_tip(sim, &tip, err);
-    if (st == JS_OK) ps->z_meniscus = tip.tip_z;
-    if (st == JS_OK) st = jet_sample(r, err);
-    if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
-  }
+  if (next == JS_STAGE_JET) st = start_jet(r, err);
   if (st == JS_OK && next != JS_STAGE_DONE) st = js_runner_checkpoint(r, err);
   return st;
 }
@@ -481,7 +522,11 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   char cache[2 * JS_PATH_MAX] = "";
   bool cached = false;
   js_status st = JS_OK;
-  if (cfg->process.cache_dir[0] && !opt->resume) {
+  if (cfg->process.start == JS_START_RELEASE && cfg->init.mode != JS_INIT_FILE)
+    return js_error_set(err, JS_ERR_INPUT,
+                        "%s: process.start = release needs init.mode = file (the pile at release)",
+                        scene->path);
+  if (cfg->process.cache_dir[0] && !opt->resume && cfg->process.start == JS_START_FILL) {
     st = cache_path(cfg, cache, sizeof cache, err);
     cached = st == JS_OK && access(cache, R_OK) == 0;
   }
@@ -500,6 +545,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
                                                 : (cfg->init.mode == JS_INIT_FILE ? "file" : "lattice"),
               ps->fill_wall);
   }
+  if (st == JS_OK && !opt->resume && cfg->process.start == JS_START_RELEASE) st = start_at_release(&r, err);
   if (st == JS_OK && cached) { /* this run spent no wall time on what the cache spared */
     ps->fill_wall = 0.0;
     for (int k = JS_STAGE_SETTLE; k <= JS_STAGE_HOLD; k++) ps->stage_wall[k] = 0.0;

@@ -60,13 +60,12 @@ static void energy_reference(js_sim *sim) {
   sim->energy_floor = 0.01 * mass * (sim->cfg.gravity + 1.0) * 2.0 * sim->d.r_mean;
 }
 
+static void forces(js_sim *sim, bool advance);
+
 js_status js_sim_start(js_sim *sim, js_error *err) {
-  /* the first evaluation sees the initial velocities */
-  memcpy(sim->p.vp, sim->p.v, (size_t)sim->p.n * sizeof(js_vec3));
-  memcpy(sim->p.wp, sim->p.w, (size_t)sim->p.n * sizeof(js_vec3));
   js_status st = js_sim_rebuild(sim, err);
   if (st != JS_OK) return st;
-  js_sim_forces(sim);
+  js_sim_forces_now(sim);
   energy_reference(sim);
   return JS_OK;
 }
@@ -96,14 +95,24 @@ js_status js_sim_rebuild(js_sim *sim, js_error *err) {
   return st;
 }
 
-void js_sim_forces(js_sim *sim) {
+/* advance: whether the tangential springs grow by this step's slip (not at the first evaluation) */
+static void forces(js_sim *sim, bool advance) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
   const bool limit_force = sim->cfg.contact.limit_force, correct = sim->cfg.numerics.impact_correction;
-  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct, sim->dt};
-  const js_contact_ctx walls = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt};
+  const double dt_history = advance ? sim->dt : 0.0;
+  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct, sim->dt, dt_history};
+  const js_contact_ctx walls = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history};
   sim->pair_kernel(&sim->nb, &sim->p, &pairs, sim->gravity, &stats);
   js_walls_force(&sim->walls, &sim->p, sim->wall_eff, &walls, &stats);
   sim->stats = stats;
+}
+
+void js_sim_forces(js_sim *sim) { forces(sim, true); }
+
+void js_sim_forces_now(js_sim *sim) {
+  memcpy(sim->p.vp, sim->p.v, (size_t)sim->p.n * sizeof(js_vec3));
+  memcpy(sim->p.wp, sim->p.w, (size_t)sim->p.n * sizeof(js_vec3));
+  forces(sim, false);
 }
 
 /* The first half kick and the drift: v += dt/2 F/m, w += dt/2 T/I, x += dt v, and the

@@ -103,6 +103,12 @@ js_status js_sim_rebuild(js_sim *sim, js_error *err);
 /* Evaluates forces and torques for the current positions and velocities. */
 void js_sim_forces(js_sim *sim);
 
+/* The forces of the state as it stands, seen as a first evaluation sees it (the velocities
+ * themselves, the tangential springs not advanced: no time passes). For a run's start and after
+ * the velocities were changed from outside the integrator (the release's -V0), so that the next
+ * half kick uses forces of the velocities the grains have; LIGGGHTS' setup does the same. */
+void js_sim_forces_now(js_sim *sim);
+
 js_energy js_sim_energy(const js_sim *sim);
 
 /* Guards run at every sample: finite state, and energy gain (e: js_sim_energy now). */

@@ -78,7 +78,7 @@ Test(determinism, one_two_and_three_threads_are_bit_identical) {
  * integration order), update GOLDEN in the same commit and say why in its message; when it is
  * not, this test has found it. */
 Test(determinism, a_short_run_ends_in_the_pinned_state) {
-  static const unsigned long long GOLDEN = 0x4c42356fe6d31d30ULL;
+  static const unsigned long long GOLDEN = 0x99460ca4221cde8bULL;
   js_scene scene;
   load(&scene, NULL, 0);
   double *a = run_steps(&scene.cfg, 500, 1);

@@ -139,7 +139,11 @@ Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
  * "The press"). Every process run reports its compression at press end and at release. */
 Test(process, overlap_press_stores_and_keeps_the_set_compression) {
   char dir[64], msg[8192];
-  run(fresh_dir(dir), "press.mode=overlap", "press.overlap=0.003", msg, sizeof msg);
+  /* seed 1: a pile whose press reaches the target. In this 1.6 mm tube the ball catches a grain
+   * against the wall in 2 of seeds 1-5 (2 and the scene's 4), whose press then ends at
+   * press.overlap_limit; that path has its own test below (doc/press-and-jet.md). */
+  run(fresh_dir(dir), "init.seed=1", "press.overlap=0.003", msg, sizeof msg);
+  cr_assert_eq(attr(dir, "press_end_reason"), 1, "this pile's press must reach its target");
   double at_press = attr(dir, "press_end_overlap_mean"), at_release = attr(dir, "release_overlap_mean");
   /* the press ends at the first check (every 10 steps) past the target */
   cr_expect(at_press >= 0.003 && at_press < 0.003 * 1.05, "press ended at a mean overlap of %.5g D",
@@ -234,6 +238,58 @@ Test(process, release_kick_appears_once_in_a_run) {
   cr_expect(fabs(ek[0] - 0.5 * mass * v0 * v0) <= 0.01 * 0.5 * mass * v0 * v0,
             "E_k at release %.4g J, M V0^2/2 = %.4g J", ek[0], 0.5 * mass * v0 * v0);
   free(ek), free(m_r);
+}
+
+/* output.release_state writes the pile at release in two forms, and process.start = release
+ * starts the jet from the CSV: the same pile (compression, surface, first jet sample) as the run
+ * that wrote it, up to the order of the sums. Without init.mode = file it is refused. */
+Test(process, the_pile_at_release_is_written_and_a_jet_starts_from_it) {
+  char dir[64], jet[64], msg[8192], path[1100], file[1200];
+  run(fresh_dir(dir), "output.release_state=on", NULL, msg, sizeof msg);
+  snprintf(path, sizeof path, "%s/release.csv", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert_not_null(f, "no %s", path);
+  char line[1024];
+  int grains = 0;
+  while (fgets(line, sizeof line, f)) grains += line[0] != '#';
+  fclose(f);
+  long n;
+  double *radius = column(dir, "final/radius", &n, 1);
+  free(radius);
+  cr_expect_eq(grains, (int)n, "release.csv: %d grains, the run has %ld", grains, n);
+  snprintf(path, sizeof path, "%s/release.data", dir);
+  f = fopen(path, "r");
+  cr_assert_not_null(f, "no %s", path);
+  int atoms = 0;
+  while (fgets(line, sizeof line, f) && sscanf(line, "%d atoms", &atoms) != 1) continue;
+  fclose(f);
+  cr_expect_eq(atoms, (int)n, "release.data: %d atoms", atoms);
+
+  snprintf(file, sizeof file, "init.file=%s/release.csv", dir);
+  char *argv[] = {
+      (char *)th_jetsim(),     "run",   (char *)SCENE,    "--out", fresh_dir(jet), "--quiet", "--set",
+      "process.start=release", "--set", "init.mode=file", "--set", file,           NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "jetsim failed: %s", msg);
+  /* not release_elastic_per_grain: at the release the whole run still counts the ball's contacts */
+  const char *same[] = {"release_overlap_mean", "release_overlap_max", "z_meniscus", "v0"};
+  for (size_t k = 0; k < sizeof same / sizeof same[0]; k++) {
+    double a = attr(dir, same[k]), b = attr(jet, same[k]);
+    cr_expect(fabs(a - b) <= 1e-12 * fabs(a), "%s: %.17g after the whole run, %.17g from release.csv",
+              same[k], a, b);
+  }
+  long na, nb;
+  double *ea = column(dir, "jet/e_kin", &na, 1), *eb = column(jet, "jet/e_kin", &nb, 1);
+  cr_expect(fabs(ea[0] - eb[0]) <= 1e-12 * ea[0], "E_k at release: %.17g and %.17g", ea[0], eb[0]);
+  cr_expect_eq(na, nb, "the same jet samples");
+  cr_expect_eq(attr(jet, "cost_settle_steps") + attr(jet, "cost_press_steps") + attr(jet, "cost_hold_steps"),
+               0.0, "no preparation");
+  free(ea), free(eb);
+
+  char *lattice[] = {(char *)th_jetsim(), "run",   (char *)SCENE,           "--out", fresh_dir(jet),
+                     "--quiet",           "--set", "process.start=release", NULL};
+  cr_expect_eq(th_spawn(lattice, msg, sizeof msg), 2, "process.start = release needs a pile: %s", msg);
+  cr_expect(strstr(msg, "process.start") && strstr(msg, "init.mode = file"), "the message names the keys: %s",
+            msg);
 }
 
 /* The stage recorded in the newest checkpoint of dir, or -1. */

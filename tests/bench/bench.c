@@ -25,6 +25,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "export.h"
 #include "h5io.h"
 #include "process.h"
 #include "scene.h"
@@ -91,8 +92,6 @@ static void write_sim_csv(const js_sim *sim, const char *path) {
 
 /* The state as a LAMMPS data file (atom_style sphere; LIGGGHTS' granular reads it too). */
 static void write_data(const js_sim *sim, const bench_config *c) {
-  FILE *d = fopen(c->data, "w");
-  if (!d) die("cannot write the data file", NULL);
   const js_particles *p = &sim->p;
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (int i = 0; i < p->n; i++)
@@ -102,17 +101,11 @@ static void write_data(const js_sim *sim, const bench_config *c) {
     double rt = 0.5 * sim->cfg.tube.diameter + 1e-4;
     lo[0] = lo[1] = -rt, hi[0] = hi[1] = rt, lo[2] = sim->cfg.tube.bottom_z - 1e-4;
   }
-  fprintf(d, "jetsim bench %s\n\n%d atoms\n1 atom types\n\n", c->name, p->n);
-  fprintf(d, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n", lo[0],
-          hi[0], lo[1], hi[1], lo[2], hi[2]);
-  for (int i = 0; i < p->n; i++)
-    fprintf(d, "%d 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * p->radius[i], sim->cfg.grain.density,
-            p->x[i][0], p->x[i][1], p->x[i][2]);
-  fprintf(d, "\nVelocities\n\n");
-  for (int i = 0; i < p->n; i++)
-    fprintf(d, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, p->v[i][0], p->v[i][1], p->v[i][2],
-            p->w[i][0], p->w[i][1], p->w[i][2]);
-  fclose(d);
+  char title[128];
+  snprintf(title, sizeof title, "jetsim bench %s", c->name);
+  js_error err = {0};
+  if (js_export_lammps_data(c->data, p, sim->cfg.grain.density, lo, hi, title, &err) != JS_OK)
+    die("cannot write the data file", &err);
 }
 
 /* Shrink-wrapped where grains may leave the data file's box: z (the jet rises), and every

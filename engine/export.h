@@ -1,0 +1,19 @@
+#pragma once
+/* The grains written for another run or another code to start from:
+ *   - as init.file CSV (x,y,z,vx,vy,vz,wx,wy,wz,radius per line, SI), which `init.mode = file`
+ *     reads back bit for bit (%.17g);
+ *   - as a LAMMPS data file (atom_style sphere; LIGGGHTS' atom_style granular reads the same
+ *     columns): "id type diameter density x y z" under Atoms, "id vx vy vz wx wy wz" under
+ *     Velocities, all grains of type 1.
+ * Both are written as path.tmp and renamed, so that a reader never sees a partial file. Grains
+ * appear in storage order; neither format carries contact history. */
+
+#include "error.h"
+#include "particles.h"
+
+/* comment: the first line, after "# " (no newline in it). */
+js_status js_export_csv(const char *path, const js_particles *p, const char *comment, js_error *err);
+
+/* The box [lo, hi] must hold every grain; title: the data file's first line. */
+js_status js_export_lammps_data(const char *path, const js_particles *p, double density, const double lo[3],
+                                const double hi[3], const char *title, js_error *err);
