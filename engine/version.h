@@ -5,5 +5,8 @@
  * state in checkpoints grew). 0.3.0: the fall ends at rest, the ball starts clear of every
  * grain, each stage's cost is recorded (the process state grew again). 0.4.0: run ids with
  * the study's name, database schema 5, RFC 4180 CSV (the engine's arithmetic unchanged).
- * 0.4.1: threads wait passively; run.h5 records threads and wait policy (arithmetic unchanged). */
-#define JS_VERSION "0.4.1"
+ * 0.4.1: threads wait passively; run.h5 records threads and wait policy (arithmetic unchanged).
+ * 0.5.0: CDT rolling torque without its part along the normal, the forces re-evaluated after the
+ * release's -V0, no spring advance at a run's first evaluation; output.release_state and
+ * process.start = release. */
+#define JS_VERSION "0.5.0"
