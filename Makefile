@@ -107,7 +107,8 @@ asan:
 debug:
 	$(MAKE) BUILD=build-debug BIN=build-debug/bin CFLAGS="-O1 -g -DJS_DEBUG" all
 
-VALIDATE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/validate/test_*.c)) $(BUILD)/tests/helpers.o
+VALIDATE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/validate/test_*.c)) $(BUILD)/tests/helpers.o \
+  $(BUILD)/tests/liggghts_deck.o
 $(BUILD)/validate_tests: $(VALIDATE_OBJ) $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion
 
@@ -141,11 +142,12 @@ test: deps
 	$(MAKE) stress
 	$(MAKE) test-slurm
 
-$(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/libjetsim.a
+$(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/tests/bench/whole_run.o $(BUILD)/tests/liggghts_deck.o \
+  $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # BENCH_STEPS and BENCH_ROUNDS set the length of each measurement and their number;
-# BENCH_ONLY picks sections (packing jet cloud effects scaling shared; default all).
+# BENCH_ONLY picks sections (packing jet cloud effects scaling shared whole; default all).
 BENCH_STEPS ?= 2000
 BENCH_ROUNDS ?= 3
 bench: deps

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "h5io.h"
 #include "keys.h"
 
 void th_fp_traps(void) { feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW); }
@@ -122,4 +123,16 @@ const char *th_write_file(char *buf, int len, const char *name, const char *text
   fputs(text, f);
   fclose(f);
   return buf;
+}
+
+double th_run_attr(const char *dir, const char *name) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  js_error err = {0};
+  hid_t f = js_h5_open(path, &err);
+  cr_assert(f >= 0, "%s", err.msg);
+  double v = NAN;
+  cr_assert_eq(js_h5_get_attr_double(f, name, &v, &err), JS_OK, "%s: %s", path, err.msg);
+  H5Fclose(f);
+  return v;
 }

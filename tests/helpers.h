@@ -31,6 +31,9 @@ th_impact th_run_impact(js_sim *sim, th_probe probe, long max_steps);
  * err_out (may be NULL) up to len bytes. */
 int th_spawn(char *const argv[], char *err_out, int len);
 
+/* A root attribute of DIR/run.h5 (fails the test when it is missing). */
+double th_run_attr(const char *dir, const char *name);
+
 /* Path of the jetsim binary under test (env JETSIM, default bin/jetsim). */
 const char *th_jetsim(void);
 

@@ -23,18 +23,6 @@
 
 static const char *SCENE = "studies/scenes/test-process.scene";
 
-static double attr(const char *dir, const char *name) {
-  char path[1024];
-  snprintf(path, sizeof path, "%s/run.h5", dir);
-  js_error err = {0};
-  hid_t f = js_h5_open(path, &err);
-  cr_assert(f >= 0, "%s", err.msg);
-  double v = NAN;
-  cr_assert_eq(js_h5_get_attr_double(f, name, &v, &err), JS_OK, "%s", err.msg);
-  H5Fclose(f);
-  return v;
-}
-
 /* A whole column of a run.h5 dataset (1-D or n x 3), malloc'd. */
 static double *column(const char *dir, const char *name, long *n, int cols) {
   char path[1024];
@@ -75,23 +63,25 @@ Test(process, stage_end_conditions) {
   const char *contact[] = {"press.mode=contact", "fall.end=time"};
   cr_assert_eq(js_scene_open(&scene, SCENE, contact, 2, &err), JS_OK, "%s", err.msg);
   const js_process_config *pc = &scene.cfg.process;
-  double D = scene.cfg.grain.diameter, dt = attr(dir, "dt");
+  double D = scene.cfg.grain.diameter, dt = th_run_attr(dir, "dt");
   /* settle and hold: at rest (kinetic energy per grain below the threshold), not before min_time */
-  cr_expect(attr(dir, "settle_end_ke") < pc->settle_ke && attr(dir, "settle_end_t") >= pc->settle_min_time);
-  cr_expect(attr(dir, "hold_end_ke") < pc->settle_ke);
-  cr_expect(attr(dir, "hold_end_t") - attr(dir, "press_end_t") >= pc->settle_min_time - dt);
+  cr_expect(th_run_attr(dir, "settle_end_ke") < pc->settle_ke &&
+            th_run_attr(dir, "settle_end_t") >= pc->settle_min_time);
+  cr_expect(th_run_attr(dir, "hold_end_ke") < pc->settle_ke);
+  cr_expect(th_run_attr(dir, "hold_end_t") - th_run_attr(dir, "press_end_t") >= pc->settle_min_time - dt);
   /* press (contact mode): ended press.beyond D below the first full contact, within one step of travel */
   double travel = pc->press_speed * dt;
-  double want = attr(dir, "press_full_contact_z") - pc->press_beyond * D;
-  cr_expect(fabs(attr(dir, "press_end_z") - want) <= travel * 1.001, "press ended at %.9g, expected %.9g",
-            attr(dir, "press_end_z"), want);
-  cr_expect(attr(dir, "press_end_load") > 0, "the ball must carry a load at the end of the press");
+  double want = th_run_attr(dir, "press_full_contact_z") - pc->press_beyond * D;
+  cr_expect(fabs(th_run_attr(dir, "press_end_z") - want) <= travel * 1.001,
+            "press ended at %.9g, expected %.9g", th_run_attr(dir, "press_end_z"), want);
+  cr_expect(th_run_attr(dir, "press_end_load") > 0, "the ball must carry a load at the end of the press");
   /* fall: fall.fraction of sqrt(2H/g), within a step */
   double fall = pc->fall_fraction * sqrt(2 * pc->height / scene.cfg.gravity);
-  cr_expect(fabs(attr(dir, "release_time") - attr(dir, "hold_end_t") - fall) <= dt,
-            "fall lasted %.6g s, expected %.6g s", attr(dir, "release_time") - attr(dir, "hold_end_t"), fall);
+  cr_expect(fabs(th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t") - fall) <= dt,
+            "fall lasted %.6g s, expected %.6g s",
+            th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t"), fall);
   /* jet: jet.time after release */
-  cr_expect(fabs(attr(dir, "t_end") - attr(dir, "release_time") - pc->jet_time) <= dt);
+  cr_expect(fabs(th_run_attr(dir, "t_end") - th_run_attr(dir, "release_time") - pc->jet_time) <= dt);
   js_scene_free(&scene);
 }
 
@@ -105,32 +95,35 @@ Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
   js_error err = {0};
   cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
   const js_process_config *pc = &scene.cfg.process;
-  double dt = attr(dir, "dt"), fall = attr(dir, "release_time") - attr(dir, "hold_end_t");
+  double dt = th_run_attr(dir, "dt"),
+         fall = th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t");
   double full = pc->fall_fraction * sqrt(2 * pc->height / scene.cfg.gravity);
   cr_expect(fall >= pc->settle_min_time - dt && fall < full - dt,
             "fall lasted %.6g s (at rest from %g s, full %g s)", fall, pc->settle_min_time, full);
-  cr_expect(attr(dir, "fall_end_ke") < pc->settle_ke, "the fall ends at rest: %g", attr(dir, "fall_end_ke"));
+  cr_expect(th_run_attr(dir, "fall_end_ke") < pc->settle_ke, "the fall ends at rest: %g",
+            th_run_attr(dir, "fall_end_ke"));
   /* each stage's simulated time and steps, as its end times say; together the whole run */
   const char *stage[] = {"settle", "press", "hold", "fall", "jet"};
-  double ends[] = {attr(dir, "settle_end_t"), attr(dir, "press_end_t"), attr(dir, "hold_end_t"),
-                   attr(dir, "release_time"), attr(dir, "t_end")};
-  double steps = 0, wall = attr(dir, "cost_fill_wall_s"), begin = 0;
+  double ends[] = {th_run_attr(dir, "settle_end_t"), th_run_attr(dir, "press_end_t"),
+                   th_run_attr(dir, "hold_end_t"), th_run_attr(dir, "release_time"),
+                   th_run_attr(dir, "t_end")};
+  double steps = 0, wall = th_run_attr(dir, "cost_fill_wall_s"), begin = 0;
   cr_expect(wall > 0, "the fill took %g s", wall);
   for (int k = 0; k < 5; k++) {
     char name[64];
     snprintf(name, sizeof name, "cost_%s_time", stage[k]);
-    cr_expect(fabs(attr(dir, name) - (ends[k] - begin)) <= 0.5 * dt, "%s: %g s, ends say %g s", name,
-              attr(dir, name), ends[k] - begin);
+    cr_expect(fabs(th_run_attr(dir, name) - (ends[k] - begin)) <= 0.5 * dt, "%s: %g s, ends say %g s", name,
+              th_run_attr(dir, name), ends[k] - begin);
     snprintf(name, sizeof name, "cost_%s_steps", stage[k]);
-    steps += attr(dir, name);
+    steps += th_run_attr(dir, name);
     snprintf(name, sizeof name, "cost_%s_wall_s", stage[k]);
-    cr_expect(attr(dir, name) >= 0, "%s = %g", name, attr(dir, name));
-    wall += attr(dir, name), begin = ends[k];
+    cr_expect(th_run_attr(dir, name) >= 0, "%s = %g", name, th_run_attr(dir, name));
+    wall += th_run_attr(dir, name), begin = ends[k];
   }
-  cr_expect_eq(steps, attr(dir, "steps"), "stage steps add up to %g, the run took %g", steps,
-               attr(dir, "steps"));
-  cr_expect(wall > 0 && wall <= attr(dir, "wall_seconds"), "stage wall %g s, run %g s", wall,
-            attr(dir, "wall_seconds"));
+  cr_expect_eq(steps, th_run_attr(dir, "steps"), "stage steps add up to %g, the run took %g", steps,
+               th_run_attr(dir, "steps"));
+  cr_expect(wall > 0 && wall <= th_run_attr(dir, "wall_seconds"), "stage wall %g s, run %g s", wall,
+            th_run_attr(dir, "wall_seconds"));
   js_scene_free(&scene);
 }
 
@@ -143,23 +136,25 @@ Test(process, overlap_press_stores_and_keeps_the_set_compression) {
    * against the wall in 2 of seeds 1-5 (2 and the scene's 4), whose press then ends at
    * press.overlap_limit; that path has its own test below (doc/press-and-jet.md). */
   run(fresh_dir(dir), "init.seed=1", "press.overlap=0.003", msg, sizeof msg);
-  cr_assert_eq(attr(dir, "press_end_reason"), 1, "this pile's press must reach its target");
-  double at_press = attr(dir, "press_end_overlap_mean"), at_release = attr(dir, "release_overlap_mean");
+  cr_assert_eq(th_run_attr(dir, "press_end_reason"), 1, "this pile's press must reach its target");
+  double at_press = th_run_attr(dir, "press_end_overlap_mean"),
+         at_release = th_run_attr(dir, "release_overlap_mean");
   /* the press ends at the first check (every 10 steps) past the target */
   cr_expect(at_press >= 0.003 && at_press < 0.003 * 1.05, "press ended at a mean overlap of %.5g D",
             at_press);
   cr_expect(fabs(at_release / 0.003 - 1) <= 0.05 + 1e-9,
             "release at a mean overlap of %.5g D (0.003 +- 5 %%)", at_release);
-  cr_expect(attr(dir, "release_overlap_max") >= at_release && attr(dir, "release_elastic_per_grain") > 0);
-  cr_expect(attr(dir, "release_ball_load") > 1, "the ball must hold more than the pile's weight: %g W",
-            attr(dir, "release_ball_load"));
-  cr_expect(attr(dir, "hold_end_ke") < 1e-3, "the hold ends at rest");
+  cr_expect(th_run_attr(dir, "release_overlap_max") >= at_release &&
+            th_run_attr(dir, "release_elastic_per_grain") > 0);
+  cr_expect(th_run_attr(dir, "release_ball_load") > 1, "the ball must hold more than the pile's weight: %g W",
+            th_run_attr(dir, "release_ball_load"));
+  cr_expect(th_run_attr(dir, "hold_end_ke") < 1e-3, "the hold ends at rest");
 }
 
 Test(process, force_mode_ends_at_the_set_load) {
   char dir[64], msg[8192];
   run(fresh_dir(dir), "press.mode=force", "press.force=50", msg, sizeof msg);
-  double load = attr(dir, "press_end_load"), w = attr(dir, "pile_weight");
+  double load = th_run_attr(dir, "press_end_load"), w = th_run_attr(dir, "pile_weight");
   cr_expect(load >= 50 * w, "load %.4g N, 50 W = %.4g N", load, 50 * w);
 }
 
@@ -234,7 +229,7 @@ Test(process, release_kick_appears_once_in_a_run) {
   double *ek = column(dir, "jet/e_kin", &n, 1), *m_r = column(dir, "final/radius", &n, 1);
   double mass = 0;
   for (long i = 0; i < n; i++) mass += 4.0 / 3.0 * M_PI * pow(m_r[i], 3) * 2500;
-  double v0 = attr(dir, "v0");
+  double v0 = th_run_attr(dir, "v0");
   cr_expect(fabs(ek[0] - 0.5 * mass * v0 * v0) <= 0.01 * 0.5 * mass * v0 * v0,
             "E_k at release %.4g J, M V0^2/2 = %.4g J", ek[0], 0.5 * mass * v0 * v0);
   free(ek), free(m_r);
@@ -273,7 +268,7 @@ Test(process, the_pile_at_release_is_written_and_a_jet_starts_from_it) {
   /* not release_elastic_per_grain: at the release the whole run still counts the ball's contacts */
   const char *same[] = {"release_overlap_mean", "release_overlap_max", "z_meniscus", "v0"};
   for (size_t k = 0; k < sizeof same / sizeof same[0]; k++) {
-    double a = attr(dir, same[k]), b = attr(jet, same[k]);
+    double a = th_run_attr(dir, same[k]), b = th_run_attr(jet, same[k]);
     cr_expect(fabs(a - b) <= 1e-12 * fabs(a), "%s: %.17g after the whole run, %.17g from release.csv",
               same[k], a, b);
   }
@@ -281,7 +276,8 @@ Test(process, the_pile_at_release_is_written_and_a_jet_starts_from_it) {
   double *ea = column(dir, "jet/e_kin", &na, 1), *eb = column(jet, "jet/e_kin", &nb, 1);
   cr_expect(fabs(ea[0] - eb[0]) <= 1e-12 * ea[0], "E_k at release: %.17g and %.17g", ea[0], eb[0]);
   cr_expect_eq(na, nb, "the same jet samples");
-  cr_expect_eq(attr(jet, "cost_settle_steps") + attr(jet, "cost_press_steps") + attr(jet, "cost_hold_steps"),
+  cr_expect_eq(th_run_attr(jet, "cost_settle_steps") + th_run_attr(jet, "cost_press_steps") +
+                   th_run_attr(jet, "cost_hold_steps"),
                0.0, "no preparation");
   free(ea), free(eb);
 
@@ -418,12 +414,12 @@ Test(process, quick_scene_forms_a_jet) {
     cr_expect(access(png, R_OK) == 0, "jetplot did not write %s", png);
   }
   long n;
-  double v = attr(dir, "v_jet_early"), *grains = column(dir, "jet/jet_grains", &n, 1);
+  double v = th_run_attr(dir, "v_jet_early"), *grains = column(dir, "jet/jet_grains", &n, 1);
   double most = 0;
   for (long i = 0; i < n; i++) most = fmax(most, grains[i]);
   cr_log_info("quick scene: early V_jet %.4g m/s at %.4g ms; up to %.0f grains in the jet", v,
-              1e3 * attr(dir, "t_v_jet_early"), most);
-  cr_expect(attr(dir, "jet_formed") == 1 && v > 0.0, "no jet: V_jet = %g", v);
+              1e3 * th_run_attr(dir, "t_v_jet_early"), most);
+  cr_expect(th_run_attr(dir, "jet_formed") == 1 && v > 0.0, "no jet: V_jet = %g", v);
   cr_expect(most >= 10, "no cluster above the initial surface (%.0f grains)", most);
   free(grains);
 }
@@ -435,12 +431,13 @@ Test(process, quick_scene_forms_a_jet) {
 Test(process, a_press_stopped_by_the_overlap_limit_keeps_its_compression, .timeout = 600) {
   char dir[64];
   run_quick(dir, "mu_s=0.9", "1"); /* seed 1, the scene's */
-  cr_assert_eq(attr(dir, "press_end_reason"), 2, "this case must stop at the limit");
-  double at_press = attr(dir, "press_end_overlap_mean"), at_release = attr(dir, "release_overlap_mean");
+  cr_assert_eq(th_run_attr(dir, "press_end_reason"), 2, "this case must stop at the limit");
+  double at_press = th_run_attr(dir, "press_end_overlap_mean"),
+         at_release = th_run_attr(dir, "release_overlap_mean");
   cr_expect(at_release >= 0.9 * at_press, "kept %.3g of %.3g D", at_release, at_press);
-  cr_expect(attr(dir, "release_ball_load") >= 0.9 * attr(dir, "press_end_ball_load"),
-            "ball load %.3g -> %.3g pile weights", attr(dir, "press_end_ball_load"),
-            attr(dir, "release_ball_load"));
+  cr_expect(th_run_attr(dir, "release_ball_load") >= 0.9 * th_run_attr(dir, "press_end_ball_load"),
+            "ball load %.3g -> %.3g pile weights", th_run_attr(dir, "press_end_ball_load"),
+            th_run_attr(dir, "release_ball_load"));
 }
 
 /* A write that fails (a full disk, here a file size limit) ends the engine with exit 4 and one

@@ -9,8 +9,9 @@
  * LIGGGHTS, jetsim, LAMMPS, ...) so that drift of a shared machine cancels in the ratios.
  * Then the cost of each effect in jetsim, and the cost per particle-step against the grain
  * count, and sharing the machine: the jetsim executable and LAMMPS beside a process that keeps
- * one core busy. Usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling|shared ...]
- * (shared runs bin/jetsim, or the executable named by $JETSIM). */
+ * one core busy; and the whole run of the quick scene against LIGGGHTS on the same protocol
+ * (whole_run.c). Usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling|shared|whole ...]
+ * (shared and whole run bin/jetsim, or the executable named by $JETSIM). */
 
 #include <fcntl.h>
 #include <malloc.h>
@@ -31,6 +32,7 @@
 #include "scene.h"
 #include "sim.h"
 #include "spawn.h"
+#include "whole_run.h"
 
 enum { MAX_ROUNDS = 16, MAX_SETS = 16 };
 
@@ -552,7 +554,7 @@ int main(int argc, char **argv) {
   js_exec_waiting_passively(argv); /* as jetsim does: the 2-thread rows measure what it does */
   if (argc < 2) {
     fprintf(stderr,
-            "usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling|shared ...]\n");
+            "usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling|shared|whole ...]\n");
     return 2;
   }
   long steps = argc > 2 ? atol(argv[2]) : 2000;
@@ -561,12 +563,12 @@ int main(int argc, char **argv) {
     fprintf(stderr, "bench: steps must be >= 1 and rounds 1..%d\n", MAX_ROUNDS);
     return 2;
   }
-  static const char *sections[] = {"packing", "jet", "cloud", "effects", "scaling", "shared"};
+  static const char *sections[] = {"packing", "jet", "cloud", "effects", "scaling", "shared", "whole"};
   for (int a = 4; a < argc; a++) {
     bool known = false;
-    for (int s = 0; s < 6; s++) known = known || !strcmp(argv[a], sections[s]);
+    for (int s = 0; s < 7; s++) known = known || !strcmp(argv[a], sections[s]);
     if (!known) {
-      fprintf(stderr, "bench: unknown section '%s' (packing, jet, cloud, effects, scaling, shared)\n",
+      fprintf(stderr, "bench: unknown section '%s' (packing, jet, cloud, effects, scaling, shared, whole)\n",
               argv[a]);
       return 2;
     }
@@ -592,5 +594,10 @@ int main(int argc, char **argv) {
     effects(&configs[0], &configs[2], steps, rounds);
   if (wanted(argc, argv, "scaling")) scaling(configs[0].scene, rounds);
   if (wanted(argc, argv, "shared") && prepared[0]) shared(&configs[0], dir, steps, rounds);
+  if (wanted(argc, argv, "whole")) {
+    char quick[1100];
+    snprintf(quick, sizeof quick, "%s/quick.scene", argv[1]);
+    bench_whole_run(quick, dir, rounds);
+  }
   return 0;
 }

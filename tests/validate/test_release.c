@@ -8,6 +8,9 @@
  *    same time step; once with -V0 (H = 20 mm) and once with H = 0.
  * 3. The same measures on both: the tip by jetsim's DBSCAN search (engine/jet.c) on LIGGGHTS'
  *    positions, L(t), the early V_jet by the jet rule, and E_k(t) = sum m v^2 / 2.
+ * Printed beside them, not compared: the whole run's V_jet (contact history kept, jetsim's
+ * scheme) and the jet from the pile in jetsim's scheme, which price what the release from a file
+ * leaves out. RELEASE_SEEDS=1,2,3 (default 1) repeats it for other piles.
  * Bounds:
  * - the first sample (20 us, about 100 steps): E_k within 1e-4. The same laws and integrator agree
  *   there to round-off grown over 100 steps; a law that differs does not (restitution 0.75 in
@@ -19,6 +22,7 @@
 
 #include <criterion/criterion.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,12 +31,10 @@
 #include "h5io.h"
 #include "helpers.h"
 #include "jet.h"
+#include "liggghts_deck.h"
 #include "scene.h"
 
 static const char *SCENE = "studies/scenes/quick.scene";
-
-/* LIGGGHTS' ktToKnUser factor (normal_model_hooke.h), so that both codes use the same k_t. */
-#define KT_TO_KN "0.285714286"
 
 typedef struct {
   long n;
@@ -69,49 +71,27 @@ static jet_curve jetsim_curve(const char *dir) {
   return c;
 }
 
-static double h5_attr(const char *dir, const char *name) {
-  char path[1024];
-  snprintf(path, sizeof path, "%s/run.h5", dir);
-  js_error err = {0};
-  hid_t f = js_h5_open(path, &err);
-  cr_assert(f >= 0, "%s", err.msg);
-  double v = NAN;
-  cr_assert_eq(js_h5_get_attr_double(f, name, &v, &err), JS_OK, "%s", err.msg);
-  H5Fclose(f);
-  return v;
-}
-
 static void run_jetsim(char *const *argv) {
   char msg[8192];
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "jetsim failed: %s", msg);
 }
 
-/* The jet alone, from a pile in init.file form, in LIGGGHTS' scheme. */
-static void jetsim_jet(const char *csv, const char *out, double height) {
+/* The jet alone, from a pile in init.file form: in LIGGGHTS' scheme (liggghts_scheme), or in
+ * jetsim's defaults. */
+static void jetsim_jet(const char *csv, const char *out, double height, bool liggghts_scheme) {
   char file[1100], h[64];
   snprintf(file, sizeof file, "init.file=%s", csv);
   snprintf(h, sizeof h, "process.height=%.17g", height);
-  char *argv[] = {(char *)th_jetsim(),
-                  "run",
-                  (char *)SCENE,
-                  "--out",
-                  (char *)out,
-                  "--quiet",
-                  "--set",
-                  "process.start=release",
-                  "--set",
-                  "init.mode=file",
-                  "--set",
-                  file,
-                  "--set",
-                  h,
-                  "--set",
-                  "numerics.damping_velocity=half",
-                  "--set",
-                  "numerics.impact_correction=off",
-                  "--set",
-                  "contact.kt_to_kn=" KT_TO_KN,
-                  NULL};
+  char *argv[24] = {
+      (char *)th_jetsim(),     "run",   (char *)SCENE,    "--out", (char *)out, "--quiet", "--set",
+      "process.start=release", "--set", "init.mode=file", "--set", file,        "--set",   h};
+  int n = 14;
+  if (liggghts_scheme) {
+    char *scheme[] = {"numerics.damping_velocity=half", "numerics.impact_correction=off",
+                      "contact.kt_to_kn=" TH_LIGGGHTS_KT_TO_KN};
+    for (int k = 0; k < 3; k++) argv[n++] = "--set", argv[n++] = scheme[k];
+  }
+  argv[n] = NULL;
   run_jetsim(argv);
 }
 
@@ -141,28 +121,7 @@ static void write_deck(const char *path, const char *data, const char *dump, con
                        double skin, double v0, long every, long steps) {
   FILE *f = fopen(path, "w");
   cr_assert_not_null(f);
-  const js_material *m = &cfg->grain.mat;
-  /* the model keywords follow the wall's arguments in fix wall/gran, the models in pair_style */
-  const char *model = "model hooke tangential history rolling_friction cdt",
-             *keywords = "tangential_damping on ktToKnUser on";
-  fprintf(f,
-          "atom_style granular\natom_modify map array\nboundary f f m\nnewton off\n"
-          "communicate single vel yes\nunits si\nread_data %s\n"
-          "neighbor %.17g bin\nneigh_modify delay 0\n"
-          "fix m1 all property/global youngsModulus peratomtype %.17g\n"
-          "fix m2 all property/global poissonsRatio peratomtype %.17g\n"
-          "fix m3 all property/global coefficientRestitution peratomtypepair 1 %.17g\n"
-          "fix m4 all property/global coefficientFriction peratomtypepair 1 %.17g\n"
-          "fix m5 all property/global coefficientRollingFriction peratomtypepair 1 %.17g\n"
-          "fix m6 all property/global characteristicVelocity scalar %.17g\n"
-          "pair_style gran %s %s\npair_coeff * *\ntimestep %.17g\n",
-          data, skin, m->youngs_modulus, m->poisson_ratio, m->restitution, m->friction, m->rolling_friction,
-          cfg->grain.char_velocity, model, keywords, dt);
-  fprintf(f, "fix tube all wall/gran %s primitive type 1 zcylinder %.17g 0 0 %s\n", model,
-          0.5 * cfg->tube.diameter, keywords);
-  fprintf(f, "fix bottom all wall/gran %s primitive type 1 zplane %.17g %s\n", model, cfg->tube.bottom_z,
-          keywords);
-  fprintf(f, "fix g all gravity %.17g vector 0 0 -1\nfix integr all nve/sphere\n", cfg->gravity);
+  th_liggghts_preamble(f, data, cfg, dt, skin);
   if (v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -v0);
   fprintf(f,
           "dump d all custom %ld %s id x y z vx vy vz radius\n"
@@ -270,7 +229,7 @@ TestSuite(release, .timeout = 900);
 
 /* One height of release: jetsim (twice, the grains in two orders) against LIGGGHTS. */
 static void compare_at(const char *dir, const char *csv, const char *data, const js_config *cfg,
-                       double height) {
+                       double height, double v_whole) {
   char js_a[1100], js_b[1100], rev[1100], deck[1100], dump[1100], lg_log[1100];
   snprintf(js_a, sizeof js_a, "%s/jetsim-h%g", dir, 1e3 * height);
   snprintf(js_b, sizeof js_b, "%s/jetsim-nudged-h%g", dir, 1e3 * height);
@@ -278,13 +237,16 @@ static void compare_at(const char *dir, const char *csv, const char *data, const
   snprintf(deck, sizeof deck, "%s/in.release-h%g", dir, 1e3 * height);
   snprintf(dump, sizeof dump, "%s/liggghts-h%g.dump", dir, 1e3 * height);
   snprintf(lg_log, sizeof lg_log, "%s/liggghts-h%g.log", dir, 1e3 * height);
-  jetsim_jet(csv, js_a, height);
+  jetsim_jet(csv, js_a, height, true);
   nudge_csv(csv, rev);
-  jetsim_jet(rev, js_b, height);
-  double dt = h5_attr(js_a, "dt"), v0 = sqrt(2.0 * cfg->gravity * height), D = cfg->grain.diameter;
+  jetsim_jet(rev, js_b, height, true);
+  char js_d[1100];
+  snprintf(js_d, sizeof js_d, "%s/jetsim-defaults-h%g", dir, 1e3 * height);
+  jetsim_jet(csv, js_d, height, false);
+  double dt = th_run_attr(js_a, "dt"), v0 = sqrt(2.0 * cfg->gravity * height), D = cfg->grain.diameter;
   long every = lround(fmax(1.0, round(cfg->process.jet_interval / dt))),
        steps = lround(cfg->process.jet_time / dt);
-  write_deck(deck, data, dump, cfg, dt, h5_attr(js_a, "skin"), v0, every, steps);
+  write_deck(deck, data, dump, cfg, dt, th_run_attr(js_a, "skin"), v0, every, steps);
   char msg[8192];
   char *argv[] = {"/usr/bin/liggghts", "-in", deck, "-log", lg_log, "-screen", "none", NULL};
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "liggghts failed (%s): %s", lg_log, msg);
@@ -296,6 +258,10 @@ static void compare_at(const char *dir, const char *csv, const char *data, const
          100 * chaos.dek, chaos.dL);
   printf("  jetsim against LIGGGHTS:        V_jet %.2f %%, E_k %.2f %%, L %.2f D\n", 100 * codes.dv,
          100 * codes.dek, codes.dL);
+  /* what the release from a file leaves out: the contact history, and jetsim's own scheme */
+  printf("  V_jet of the whole run (its contact history kept, jetsim's scheme): ");
+  printf(isnan(v_whole) ? "-" : "%.4f m/s", v_whole);
+  printf("; from the pile in jetsim's scheme: %.4f m/s\n", th_run_attr(js_d, "v_jet_early"));
   printf("  E_k relative differences at 20/40/100/200/400 us: nudged");
   for (long k = 1; k <= 20; k *= 2) printf(" %.1e", fabs(a.ek[k] - b.ek[k]) / a.ek[k]);
   printf("; LIGGGHTS");
@@ -312,20 +278,30 @@ static void compare_at(const char *dir, const char *csv, const char *data, const
   curve_free(&a), curve_free(&b), curve_free(&l);
 }
 
+/* RELEASE_SEEDS (a comma-separated list, default 1) picks the piles: init.seed of the quick scene. */
 Test(release, the_jet_from_one_pile_in_jetsim_and_liggghts) {
-  char dir[] = "/tmp/jetsim-release-XXXXXX";
-  cr_assert_not_null(mkdtemp(dir));
-  char prep[256], csv[300], data[300];
-  snprintf(prep, sizeof prep, "%s/prepare", dir);
-  char *argv[] = {(char *)th_jetsim(),       "run", (char *)SCENE, "--out", prep, "--quiet", "--set",
-                  "output.release_state=on", NULL};
-  run_jetsim(argv);
-  snprintf(csv, sizeof csv, "%s/release.csv", prep);
-  snprintf(data, sizeof data, "%s/release.data", prep);
+  const char *seeds = getenv("RELEASE_SEEDS") ? getenv("RELEASE_SEEDS") : "1";
   js_scene scene;
   js_error err = {0};
   cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
-  compare_at(dir, csv, data, &scene.cfg, scene.cfg.process.height);
-  compare_at(dir, csv, data, &scene.cfg, 0.0);
+  for (const char *s = seeds; *s;) {
+    char *end;
+    long seed = strtol(s, &end, 10);
+    cr_assert(end != s && seed > 0, "RELEASE_SEEDS: '%s' is not a list of seeds", seeds);
+    char dir[] = "/tmp/jetsim-release-XXXXXX";
+    cr_assert_not_null(mkdtemp(dir));
+    char prep[256], csv[300], data[300], seed_set[64];
+    snprintf(prep, sizeof prep, "%s/prepare", dir);
+    snprintf(seed_set, sizeof seed_set, "init.seed=%ld", seed);
+    char *argv[] = {(char *)th_jetsim(),       "run",   (char *)SCENE, "--out", prep, "--quiet", "--set",
+                    "output.release_state=on", "--set", seed_set,      NULL};
+    run_jetsim(argv);
+    snprintf(csv, sizeof csv, "%s/release.csv", prep);
+    snprintf(data, sizeof data, "%s/release.data", prep);
+    printf("seed %ld\n", seed);
+    compare_at(dir, csv, data, &scene.cfg, scene.cfg.process.height, th_run_attr(prep, "v_jet_early"));
+    compare_at(dir, csv, data, &scene.cfg, 0.0, NAN);
+    s = *end == ',' ? end + 1 : end;
+  }
   js_scene_free(&scene);
 }

@@ -1,0 +1,270 @@
+/* The whole-run row: jetsim's whole process against LIGGGHTS 3.8 on the same protocol.
+ * 1. jetsim runs the scene (fill, settle, press, hold, fall, release, jet, run.h5 written) as a
+ *    process on one thread; its run.h5 gives each stage's steps and wall time and the press.
+ * 2. LIGGGHTS gets the same grains at t = 0 (the scene's fill, written through engine/export.c),
+ *    the same laws (Hooke, tangential history, k_t = 0.285714286 k_n, CDT rolling), the tube and
+ *    its bottom as primitive walls, the ball as an STL icosphere (5,120 facets) that
+ *    fix move/mesh drives down at press.speed from the height jetsim's press started at, and the
+ *    same number of steps in every stage: settle, press, hold (the ball still), fall (no
+ *    gravity), release (the ball removed, -V0), jet.
+ * LIGGGHTS is told how long each stage lasts; jetsim finds out (its end checks are in its time),
+ * and its overlap hold moves the ball a little where LIGGGHTS' stays still. What is compared is the
+ * cost of the same process, not its result. Rounds alternate the two; medians. */
+
+#include "whole_run.h"
+
+#include <fcntl.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "export.h"
+#include "h5io.h"
+#include "liggghts_deck.h"
+#include "process.h"
+#include "scene.h"
+#include "sim.h"
+#include "spawn.h"
+
+enum { MAX_ROUNDS = 16, STAGES = 5 };
+static const char *const STAGE[STAGES] = {"settle", "press", "hold", "fall", "jet"};
+
+static double clock_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int by_value(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double median_of(const double *v, int n) {
+  double s[MAX_ROUNDS];
+  memcpy(s, v, (size_t)n * sizeof(double));
+  qsort(s, (size_t)n, sizeof(double), by_value);
+  return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+}
+
+/* Runs argv (argv[0] looked up in PATH when search) with its output to /dev/null; wall seconds, or
+ * -1 when it failed. */
+static double timed(char *const *argv, bool search) {
+  int null_fd = open("/dev/null", O_WRONLY);
+  fflush(stdout);
+  double t0 = clock_s();
+  pid_t pid = js_spawn(&(js_child){.argv = argv, .out_fd = null_fd, .search_path = search});
+  int code = pid < 0 ? -1 : js_wait(pid, NULL);
+  double t = clock_s() - t0;
+  if (null_fd >= 0) close(null_fd);
+  return code == 0 ? t : -1.0;
+}
+
+/* What jetsim's run did, from its run.h5. */
+typedef struct {
+  double steps[STAGES], wall[STAGES];
+  double press_time, press_end_z, dt, v0;
+  double fill_wall;
+} run_record;
+
+static bool read_record(const char *dir, run_record *r) {
+  char path[1200];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  js_error err = {0};
+  hid_t f = js_h5_open(path, &err);
+  if (f < 0) return false;
+  bool ok = true;
+  for (int k = 0; k < STAGES; k++) {
+    char name[64];
+    snprintf(name, sizeof name, "cost_%s_steps", STAGE[k]);
+    ok = ok && js_h5_get_attr_double(f, name, &r->steps[k], &err) == JS_OK;
+    snprintf(name, sizeof name, "cost_%s_wall_s", STAGE[k]);
+    ok = ok && js_h5_get_attr_double(f, name, &r->wall[k], &err) == JS_OK;
+  }
+  ok = ok && js_h5_get_attr_double(f, "cost_press_time", &r->press_time, &err) == JS_OK;
+  ok = ok && js_h5_get_attr_double(f, "press_end_z", &r->press_end_z, &err) == JS_OK;
+  ok = ok && js_h5_get_attr_double(f, "dt", &r->dt, &err) == JS_OK;
+  ok = ok && js_h5_get_attr_double(f, "v0", &r->v0, &err) == JS_OK;
+  ok = ok && js_h5_get_attr_double(f, "cost_fill_wall_s", &r->fill_wall, &err) == JS_OK;
+  H5Fclose(f);
+  return ok;
+}
+
+/* One facet of the ball, its corners on the unit sphere, scaled and moved to (0, 0, z0). */
+static void facet(FILE *f, const double a[3], const double b[3], const double c[3], double radius,
+                  double z0) {
+  double u[3], v[3], n[3];
+  for (int d = 0; d < 3; d++) u[d] = b[d] - a[d], v[d] = c[d] - a[d];
+  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
+  double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  fprintf(f, " facet normal %.9g %.9g %.9g\n  outer loop\n", n[0] / len, n[1] / len, n[2] / len);
+  const double *p[3] = {a, b, c};
+  for (int k = 0; k < 3; k++)
+    fprintf(f, "   vertex %.17g %.17g %.17g\n", radius * p[k][0], radius * p[k][1], z0 + radius * p[k][2]);
+  fprintf(f, "  endloop\n endfacet\n");
+}
+
+static void midpoint(const double a[3], const double b[3], double m[3]) {
+  for (int d = 0; d < 3; d++) m[d] = 0.5 * (a[d] + b[d]);
+  double len = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+  for (int d = 0; d < 3; d++) m[d] /= len;
+}
+
+/* Each level splits a triangle into four, the new corners pushed out onto the sphere. */
+static void subdivide(FILE *f, const double a[3], const double b[3], const double c[3], int level,
+                      double radius, double z0) {
+  if (level == 0) return facet(f, a, b, c, radius, z0);
+  double ab[3], bc[3], ca[3];
+  midpoint(a, b, ab), midpoint(b, c, bc), midpoint(c, a, ca);
+  subdivide(f, a, ab, ca, level - 1, radius, z0);
+  subdivide(f, ab, b, bc, level - 1, radius, z0);
+  subdivide(f, ca, bc, c, level - 1, radius, z0);
+  subdivide(f, ab, bc, ca, level - 1, radius, z0);
+}
+
+/* An icosphere: the icosahedron's 20 faces subdivided 4 times (5,120 facets, edges of about
+ * R/15, flat to 6e-4 R). Facets wind outwards. */
+static bool write_ball_stl(const char *path, double radius, double z0) {
+  FILE *f = fopen(path, "w");
+  if (!f) return false;
+  const double g = 0.5 * (1.0 + sqrt(5.0)), s = 1.0 / sqrt(1.0 + g * g);
+  const double v[12][3] = {{-s, g * s, 0}, {s, g * s, 0}, {-s, -g * s, 0}, {s, -g * s, 0},
+                           {0, -s, g * s}, {0, s, g * s}, {0, -s, -g * s}, {0, s, -g * s},
+                           {g * s, 0, -s}, {g * s, 0, s}, {-g * s, 0, -s}, {-g * s, 0, s}};
+  static const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                   {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                   {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                   {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  fprintf(f, "solid ball\n");
+  for (int k = 0; k < 20; k++) subdivide(f, v[faces[k][0]], v[faces[k][1]], v[faces[k][2]], 4, radius, z0);
+  fprintf(f, "endsolid ball\n");
+  return fclose(f) == 0;
+}
+
+/* The scene's grains at t = 0, as jetsim fills them. */
+static bool write_fill(const js_config *cfg, const char *path) {
+  js_sim sim;
+  js_error err = {0};
+  if (js_sim_create(&sim, cfg, &err) != JS_OK) return fprintf(stderr, "bench: whole: %s\n", err.msg), false;
+  double rt = 0.5 * cfg->tube.diameter + 1e-4, top = cfg->tube.bottom_z + cfg->tube.length;
+  for (int i = 0; i < sim.p.n; i++) top = fmax(top, sim.p.x[i][2] + cfg->grain.diameter);
+  const double lo[3] = {-rt, -rt, cfg->tube.bottom_z - 1e-4}, hi[3] = {rt, rt, top};
+  js_status st =
+      js_export_lammps_data(path, &sim.p, cfg->grain.density, lo, hi, "jetsim bench: the fill", &err);
+  if (st != JS_OK) fprintf(stderr, "bench: whole: %s\n", err.msg);
+  js_sim_free(&sim);
+  return st == JS_OK;
+}
+
+/* The LIGGGHTS deck of the whole protocol, each stage as many steps as jetsim's took. */
+static bool write_deck(const char *path, const char *data, const char *stl, const js_config *cfg,
+                       const run_record *r, double skin) {
+  FILE *f = fopen(path, "w");
+  if (!f) return false;
+  th_liggghts_preamble(f, data, cfg, r->dt, skin);
+  fprintf(f, "thermo 100000\n");
+  fprintf(f, "run %.0f\n", r->steps[0]);
+  fprintf(f,
+          "fix cad all mesh/surface file %s type 1\n"
+          "fix ball all wall/gran " TH_LIGGGHTS_MODEL " mesh n_meshes 1 meshes cad " TH_LIGGGHTS_KEYWORDS "\n"
+          "fix press all move/mesh mesh cad linear 0 0 %.17g\nrun %.0f\nunfix press\nrun %.0f\n",
+          stl, -cfg->process.press_speed, r->steps[1], r->steps[2]);
+  if (r->steps[3] > 0)
+    fprintf(f, "unfix g\nrun %.0f\nfix g all gravity %.17g vector 0 0 -1\n", r->steps[3], cfg->gravity);
+  fprintf(f, "unfix ball\nunfix cad\n");
+  if (r->v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -r->v0);
+  fprintf(f, "run %.0f\n", r->steps[4]);
+  return fclose(f) == 0;
+}
+
+/* The loop times of the deck's runs, in order, from LIGGGHTS' log; returns how many. */
+static int loop_times(const char *log, double *t, int max) {
+  FILE *f = fopen(log, "r");
+  if (!f) return 0;
+  char line[512];
+  int n = 0;
+  while (n < max && fgets(line, sizeof line, f))
+    if (sscanf(line, "Loop time of %lf", &t[n]) == 1) n++;
+  fclose(f);
+  return n;
+}
+
+void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
+  const char *jetsim = getenv("JETSIM") ? getenv("JETSIM") : "bin/jetsim";
+  js_scene scene;
+  js_error err = {0};
+  if (js_scene_open(&scene, scene_path, NULL, 0, &err) != JS_OK) {
+    fprintf(stderr, "bench: whole: %s\n", err.msg);
+    return;
+  }
+  char out[1100], data[1100], stl[1100], deck[1100], log[1100];
+  snprintf(data, sizeof data, "%s/whole-fill.data", dir);
+  snprintf(stl, sizeof stl, "%s/whole-ball.stl", dir);
+  snprintf(deck, sizeof deck, "%s/whole.liggghts", dir);
+  snprintf(log, sizeof log, "%s/whole-liggghts.log", dir);
+  double tj[MAX_ROUNDS], tl[MAX_ROUNDS], stage_l[MAX_ROUNDS][STAGES + 1] = {{0}};
+  run_record rec[MAX_ROUNDS];
+  bool deck_written = false;
+  int done = 0;
+  printf("\n## Whole run: %s, jetsim (1 thread) against LIGGGHTS 3.8 (1 rank) on the same protocol\n",
+         scene_path);
+  for (int r = 0; r < rounds; r++) {
+    snprintf(out, sizeof out, "%s/whole-jetsim-%d", dir, r);
+    char *jargv[] = {
+        (char *)jetsim, "run", (char *)scene_path, "--out", out, "--quiet", "--threads", "1", NULL};
+    tj[r] = timed(jargv, false);
+    if (tj[r] < 0 || !read_record(out, &rec[r])) {
+      fprintf(stderr, "bench: whole: %s did not run the scene\n", jetsim);
+      break;
+    }
+    if (!deck_written) { /* the protocol of the first round's run, for every LIGGGHTS round */
+      double start_z = rec[r].press_end_z + scene.cfg.process.press_speed * rec[r].press_time;
+      js_sim probe;
+      double skin = 0;
+      if (js_sim_create(&probe, &scene.cfg, &err) == JS_OK) skin = probe.skin, js_sim_free(&probe);
+      deck_written = skin > 0 && write_fill(&scene.cfg, data) &&
+                     write_ball_stl(stl, scene.cfg.ball.radius, start_z) &&
+                     write_deck(deck, data, stl, &scene.cfg, &rec[r], skin);
+      if (!deck_written) {
+        fprintf(stderr, "bench: whole: cannot write the LIGGGHTS files in %s\n", dir);
+        break;
+      }
+    }
+    /* not -screen none: LIGGGHTS' STL reader writes to the screen unchecked and crashes without one */
+    char *largv[] = {"liggghts", "-in", deck, "-log", log, NULL};
+    tl[r] = timed(largv, true);
+    if (tl[r] < 0) {
+      fprintf(stderr, "bench: whole: liggghts failed (see %s)\n", log);
+      break;
+    }
+    double lt[STAGES + 1];
+    int n = loop_times(log, lt, STAGES + 1);
+    int has_fall = rec[0].steps[3] > 0;
+    /* the deck's runs: settle, press, hold, [fall], jet */
+    for (int k = 0, run = 0; k < STAGES && run < n; k++)
+      if (k != 3 || has_fall) stage_l[r][k] = lt[run++];
+    printf("  round %d: jetsim %.1f s, LIGGGHTS %.1f s\n", r + 1, tj[r], tl[r]);
+    done++;
+  }
+  if (done > 0) {
+    double mj = median_of(tj, done), ml = median_of(tl, done);
+    printf("\n| whole run (wall s, median of %d) | jetsim 1 thread | LIGGGHTS 1 rank | LIGGGHTS / jetsim |\n"
+           "|---|---|---|---|\n| %s | %.1f | %.1f | %.2f x |\n",
+           done, scene_path, mj, ml, ml / mj);
+    printf("\n| stage | steps | jetsim wall (s) | LIGGGHTS loop (s) | LIGGGHTS / jetsim "
+           "|\n|---|---|---|---|---|\n");
+    for (int k = 0; k < STAGES; k++) {
+      double wj[MAX_ROUNDS], wl[MAX_ROUNDS];
+      for (int r = 0; r < done; r++) wj[r] = rec[r].wall[k], wl[r] = stage_l[r][k];
+      double a = median_of(wj, done), b = median_of(wl, done);
+      char ratio[32] = "-";
+      if (a > 0 && b > 0) snprintf(ratio, sizeof ratio, "%.2f x", b / a);
+      printf("| %s | %.0f | %.1f | %.1f | %s |\n", STAGE[k], rec[0].steps[k], a, b, ratio);
+    }
+  }
+  js_scene_free(&scene);
+}
