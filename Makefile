@@ -35,7 +35,8 @@ help:
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS (packing, jet, dilute cloud),"
-	@echo "                effect costs, cost against grain count, sharing a busy machine (~7 min; BENCH_ONLY=... picks sections)"
+	@echo "                effect costs, cost against grain count, sharing a busy machine, the whole quick-scene run against"
+	@echo "                LIGGGHTS on the same protocol (~14 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
 	@echo "make debug      jetsim and jetsweep with the JS_ASSERT invariant checks, in build-debug/bin"
 	@echo "make check-man  the man pages name every option of --help"
@@ -147,7 +148,8 @@ $(BUILD)/bench: $(BUILD)/tests/bench/bench.o $(BUILD)/tests/bench/whole_run.o $(
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # BENCH_STEPS and BENCH_ROUNDS set the length of each measurement and their number;
-# BENCH_ONLY picks sections (packing jet cloud effects scaling shared whole; default all).
+# BENCH_ONLY picks sections (packing jet cloud effects scaling shared whole; default all);
+# BENCH_WHOLE_SCENE the scene of the whole-run row (default studies/scenes/quick.scene).
 BENCH_STEPS ?= 2000
 BENCH_ROUNDS ?= 3
 bench: deps

@@ -595,9 +595,9 @@ int main(int argc, char **argv) {
   if (wanted(argc, argv, "scaling")) scaling(configs[0].scene, rounds);
   if (wanted(argc, argv, "shared") && prepared[0]) shared(&configs[0], dir, steps, rounds);
   if (wanted(argc, argv, "whole")) {
-    char quick[1100];
+    char quick[1100]; /* BENCH_WHOLE_SCENE picks another process scene (half.scene: ~30 min a round) */
     snprintf(quick, sizeof quick, "%s/quick.scene", argv[1]);
-    bench_whole_run(quick, dir, rounds);
+    bench_whole_run(getenv("BENCH_WHOLE_SCENE") ? getenv("BENCH_WHOLE_SCENE") : quick, dir, rounds);
   }
   return 0;
 }
