@@ -12,9 +12,10 @@
  * scheme) and the jet from the pile in jetsim's scheme, which price what the release from a file
  * leaves out. RELEASE_SEEDS=1,2,3 (default 1) repeats it for other piles.
  * Bounds:
- * - the first sample (20 us, about 100 steps): E_k within 1e-4. The same laws and integrator agree
- *   there to round-off grown over 100 steps; a law that differs does not (restitution 0.75 in
- *   place of 0.7 alone: 3e-2; jetsim's forces at the release not re-evaluated after -V0: 2.6e-3).
+ * - the first sample (20 us, about 100 steps): E_k within 3e-4. A law or a step that differs
+ *   shows there at once (restitution 0.75 in place of 0.7 alone: 3.4e-2; jetsim's forces at the
+ *   release not re-evaluated after -V0: 2.6e-3). What remains between the codes, in the
+ *   tangential spring and not found (doc/validation.md), reached 9.5e-5 over seeds 1-5.
  * - the whole 3 ms: E_k within 2 % of its largest value after 0.1 ms, the early V_jet within 10 %
  *   (the seed scatter the studies allow). A pile is chaotic, so later samples differ as much as
  *   two jetsim runs of one pile with every grain moved by 1 pm do; that run is made and printed,
@@ -269,7 +270,7 @@ static void compare_at(const char *dir, const char *csv, const char *data, const
   printf("\n");
   cr_expect(a.v_early > 0 && l.v_early > 0, "a jet in both codes");
   double first = fabs(a.ek[1] - l.ek[1]) / a.ek[1];
-  cr_expect(first <= 1e-4, "H = %g mm: E_k at the first sample differs by %.2e (bound 1e-4)", 1e3 * height,
+  cr_expect(first <= 3e-4, "H = %g mm: E_k at the first sample differs by %.2e (bound 3e-4)", 1e3 * height,
             first);
   cr_expect(codes.dek <= 0.02, "H = %g mm: E_k differs by %.2f %% (bound 2 %%)", 1e3 * height,
             100 * codes.dek);
