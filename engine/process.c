@@ -322,6 +322,8 @@ static js_status write_release_state(const js_runner *r, js_error *err) {
   char path[JS_PATH_MAX + 32], what[160];
   snprintf(what, sizeof what, "jetsim %s: the pile at release, t = %.9g s, %d grains", JS_VERSION,
            js_sim_time(sim), sim->p.n);
+  if ((size_t)snprintf(path, sizeof path, "%s/release.data", r->opt->out_dir) >= sizeof path)
+    return js_error_set(err, JS_ERR_INPUT, "%s: output directory path too long", r->opt->out_dir);
   snprintf(path, sizeof path, "%s/release.csv", r->opt->out_dir);
   js_status st = js_export_csv(path, &sim->p, what, err);
   double rt = 0.5 * cfg->tube.diameter + 1e-4, top = cfg->tube.bottom_z + cfg->tube.length;

@@ -145,8 +145,8 @@ static bool write_ball_stl(const char *path, double radius, double z0) {
   return fclose(f) == 0;
 }
 
-/* The scene's grains at t = 0, as jetsim fills them. */
-static bool write_fill(const js_config *cfg, const char *path) {
+/* The scene's grains at t = 0, as jetsim fills them; *skin: jetsim's neighbour skin. */
+static bool write_fill(const js_config *cfg, const char *path, double *skin) {
   js_sim sim;
   js_error err = {0};
   if (js_sim_create(&sim, cfg, &err) != JS_OK) return fprintf(stderr, "bench: whole: %s\n", err.msg), false;
@@ -156,6 +156,7 @@ static bool write_fill(const js_config *cfg, const char *path) {
   js_status st =
       js_export_lammps_data(path, &sim.p, cfg->grain.density, lo, hi, "jetsim bench: the fill", &err);
   if (st != JS_OK) fprintf(stderr, "bench: whole: %s\n", err.msg);
+  *skin = sim.skin;
   js_sim_free(&sim);
   return st == JS_OK;
 }
@@ -223,10 +224,8 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
     }
     if (!deck_written) { /* the protocol of the first round's run, for every LIGGGHTS round */
       double start_z = rec[r].press_end_z + scene.cfg.process.press_speed * rec[r].press_time;
-      js_sim probe;
       double skin = 0;
-      if (js_sim_create(&probe, &scene.cfg, &err) == JS_OK) skin = probe.skin, js_sim_free(&probe);
-      deck_written = skin > 0 && write_fill(&scene.cfg, data) &&
+      deck_written = write_fill(&scene.cfg, data, &skin) &&
                      write_ball_stl(stl, scene.cfg.ball.radius, start_z) &&
                      write_deck(deck, data, stl, &scene.cfg, &rec[r], skin);
       if (!deck_written) {
