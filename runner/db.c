@@ -138,6 +138,21 @@ static js_status migrate(sqlite3 *db, const char *path, js_error *err) {
   return st;
 }
 
+/* Runs that a runner is working on now: status running, heartbeat within SW_LEASE_TIMEOUT_S.
+ * 0 for a schema without heartbeats (version 1: no runner of it can be told alive). */
+static int runs_in_progress(sqlite3 *db) {
+  sqlite3_stmt *s = NULL;
+  if (sqlite3_prepare_v2(db, "SELECT count(*) FROM runs WHERE status = 'running' AND heartbeat > ?1", -1, &s,
+                         NULL) != SQLITE_OK) {
+    sqlite3_finalize(s);
+    return 0;
+  }
+  sqlite3_bind_double(s, 1, (double)time(NULL) - SW_LEASE_TIMEOUT_S);
+  int n = sqlite3_step(s) == SQLITE_ROW ? sqlite3_column_int(s, 0) : 0;
+  sqlite3_finalize(s);
+  return n;
+}
+
 js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
   if (sqlite3_open(path, db) != SQLITE_OK) {
     js_error_set(err, JS_ERR_IO, "%s: cannot open database: %s", path, sqlite3_errmsg(*db));
@@ -156,8 +171,15 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
   js_status st = rc == SQLITE_OK ? sw_db_exec(*db, "PRAGMA foreign_keys=ON;", err)
                                  : js_error_set(err, JS_ERR_IO, "%s: cannot switch to WAL: %s", path,
                                                 sqlite3_errmsg(*db));
-  int v = st == JS_OK ? user_version(*db) : -1;
-  if (st == JS_OK && v >= 0 && v < SCHEMA_VERSION)
+  int v = st == JS_OK ? user_version(*db) : -1, busy = 0;
+  if (st == JS_OK && v > 0 && v < SCHEMA_VERSION && (busy = runs_in_progress(*db)) > 0)
+    st =
+        js_error_set(err, JS_ERR_IO,
+                     "%s: schema version %d, older than this jetsweep's %d, with %d runs in progress (a "
+                     "runner beat within the last %d s): upgrading it now would stop that runner at its next "
+                     "write; let it finish or stop it, then run this command again",
+                     path, v, SCHEMA_VERSION, busy, (int)SW_LEASE_TIMEOUT_S);
+  else if (st == JS_OK && v >= 0 && v < SCHEMA_VERSION)
     st = migrate(*db, path, err);
   else if (st == JS_OK && v > SCHEMA_VERSION) {
     st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v,

@@ -8,7 +8,13 @@
 #include "jetsim.h"
 #include "study.h"
 
-/* Opens (creating and migrating) the database at path. */
+/* A lease whose runner is on another host counts as dead when its heartbeat is this old
+ * (ledger.c); a run whose heartbeat is younger is in progress. */
+enum { SW_LEASE_TIMEOUT_S = 300 };
+
+/* Opens (creating and migrating) the database at path. An older schema is not migrated while
+ * runs in it are in progress (their runner's heartbeat younger than SW_LEASE_TIMEOUT_S): that
+ * runner, an older jetsweep, could not record them in the new schema. Then it fails, saying so. */
 js_status sw_db_open(sqlite3 **db, const char *path, js_error *err);
 void sw_db_close(sqlite3 *db);
 

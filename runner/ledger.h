@@ -9,10 +9,8 @@
 #include <sqlite3.h>
 #include <stdbool.h>
 
+#include "db.h" /* SW_LEASE_TIMEOUT_S */
 #include "jetsim.h"
-
-/* A lease whose runner is on another host counts as dead when its heartbeat is this old. */
-enum { SW_LEASE_TIMEOUT_S = 300 };
 
 typedef struct {
   const char *backend; /* "local" or "slurm" */

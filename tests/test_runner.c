@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "db.h"
@@ -518,6 +519,43 @@ Test(runner, a_version_1_database_is_migrated) {
   cr_expect_eq(sqlite3_exec(check, "SELECT beta_ci95, no_jet FROM fit_view", NULL, NULL, NULL), SQLITE_OK,
                "version 4: fit_view has beta's interval and the runs without a jet");
   sqlite3_close(check);
+}
+
+/* A database of an older schema is not upgraded under a runner that is still working in it (an
+ * older jetsweep, which could not record its runs after the upgrade): the open fails and says so,
+ * for every command, and the file keeps its version. Once the runner's heartbeat is older than
+ * the lease timeout, the upgrade goes ahead. */
+Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
+  char dir[] = "/tmp/jetsweep-migrate-XXXXXX", path[1100], sql[512];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  snprintf(sql, sizeof sql,
+           "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
+           "INSERT INTO runs(id, study_id, point, replicate, status, heartbeat) VALUES ('r', 1, '', 0, "
+           "'running', %.0f); PRAGMA user_version = 4;",
+           (double)time(NULL));
+  cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_expect_neq(sw_db_open(&db, path, &err), JS_OK, "a live runner's database must not be upgraded");
+  cr_expect(strstr(err.msg, "schema version 4") && strstr(err.msg, "1 runs in progress"), "%s", err.msg);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 4, "the file keeps its version");
+  char msg[4096], jetsweep[1024];
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "status", "--db", path, NULL};
+  cr_expect_neq(th_spawn(argv, msg, sizeof msg), 0, "jetsweep status refuses too: %s", msg);
+  cr_expect(strstr(msg, "in progress"), "%s", msg);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 4);
+
+  snprintf(sql, sizeof sql, "UPDATE runs SET heartbeat = %.0f",
+           (double)time(NULL) - 2.0 * SW_LEASE_TIMEOUT_S);
+  sqlite3 *raw;
+  cr_assert_eq(sqlite3_open(path, &raw), SQLITE_OK);
+  cr_assert_eq(sqlite3_exec(raw, sql, NULL, NULL, NULL), SQLITE_OK);
+  sqlite3_close(raw);
+  memset(&err, 0, sizeof err);
+  cr_expect_eq(sw_db_open(&db, path, &err), JS_OK, "a runner silent for longer than the lease timeout: %s",
+               err.msg);
+  sw_db_close(db);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 5);
 }
 
 /* The mean V_jet of the study's done runs whose point has all the given "key=value" lines. */
