@@ -208,6 +208,33 @@ static js_status submit(slurm_backend *b, const sw_sweep *s, char (*ids)[17], ch
   return st;
 }
 
+/* Claimed runs whose run.h5 is already complete and without a checkpoint (the engine ended, the
+ * runner that started it did not record it) are recorded from the file, as the local backend
+ * does, not submitted again. The others move to the front of ids and points; *n becomes their
+ * count. A recorded run's point is freed here, the others' stay the caller's. */
+static js_status record_complete(const slurm_backend *b, const sw_sweep *s, char (*ids)[17], char **points,
+                                 int *n, js_error *err) {
+  js_status st = JS_OK;
+  int kept = 0;
+  for (int k = 0; k < *n; k++) {
+    char dir[PATH_MAX];
+    double wall;
+    snprintf(dir, sizeof dir, "%s/%s/%s", b->out, s->study->name, ids[k]);
+    if (st == JS_OK && sw_run_complete(dir, &wall)) {
+      fprintf(stderr, "jetsweep: %s: %s/run.h5 is complete: recorded without running it again\n", ids[k],
+              dir);
+      sw_outcome done = {.code = 0, .wall_s = wall, .cpu_s = NAN};
+      st = sw_ledger_finish(s->db, ids[k], dir, &done, s->counts, err);
+      free(points[k]);
+      continue;
+    }
+    if (kept != k) memcpy(ids[kept], ids[k], sizeof ids[k]), points[kept] = points[k];
+    kept++;
+  }
+  *n = kept;
+  return st;
+}
+
 static js_status slurm_start(void *self, const sw_sweep *s, int *started, js_error *err) {
   slurm_backend *b = self;
   *started = 0;
@@ -221,7 +248,9 @@ static js_status slurm_start(void *self, const sw_sweep *s, int *started, js_err
     int n;
     st = sw_ledger_claim(s->db, s->study_id, s->opt->retries, &b->lease, chunk, ids, points, &n, err);
     if (st != JS_OK || n == 0) break;
-    st = submit(b, s, ids, points, n, &later, err);
+    st = record_complete(b, s, ids, points, &n, err);
+    if (st == JS_OK && n == 0) continue; /* every claimed run was complete: claim the next ones */
+    if (st == JS_OK) st = submit(b, s, ids, points, n, &later, err);
     for (int k = 0; k < n; k++) free(points[k]);
     if (st == JS_OK && !later) *started += n;
   }

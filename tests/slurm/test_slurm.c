@@ -9,7 +9,8 @@
  *   uninterrupted run;
  * - slurmctld stopped for a while: the runner waits and retries instead of failing;
  * - `jetsweep cancel` stops a study's jobs (they checkpoint); a later sync resubmits them and
- *   they resume.
+ *   they resume;
+ * - a run that finished but was never recorded is recorded from its run.h5, not submitted again.
  * The tests skip themselves when not run as root or when Slurm is not installed. */
 
 #include <criterion/criterion.h>
@@ -331,5 +332,38 @@ Test(slurm, cancel_stops_the_jobs_and_a_later_sync_resumes_them) {
   cr_expect_eq(query_int(db, "SELECT attempts FROM runs"), 2);
   cr_expect_neq(query_int(db, "SELECT slurm_job FROM runs"), job, "it must have been resubmitted");
   cr_expect(file_contains(engine_log, "resuming from"), "the resubmitted task did not resume");
+  sqlite3_close(db);
+}
+
+/* A run whose engine finished but whose runner never recorded it (its row interrupted, no result,
+ * run.h5 complete and no checkpoint) is recorded from run.h5 by the next runner, not submitted
+ * to Slurm again: no new array job, run.h5 untouched, one result. */
+Test(slurm, a_finished_run_the_runner_did_not_record_is_not_submitted_again) {
+  char path[512], out[16384], dir[1024], h5[1100];
+  write_study("finished", "", path, sizeof path);
+  char *slurm_args[] = {"--backend", "slurm", "--poll", "1", NULL};
+  cr_assert_eq(sweep(out, sizeof out, "run", path, "finished", slurm_args), 0, "%s", out);
+  sqlite3 *db = open_db("finished");
+  long long job = query_int(db, "SELECT slurm_job FROM runs");
+  only_run_dir(db, dir, sizeof dir);
+  snprintf(h5, sizeof h5, "%s/run.h5", dir);
+  struct stat before, after;
+  cr_assert_eq(stat(h5, &before), 0);
+  /* the moment after the engine ended and before its runner recorded it */
+  cr_assert_eq(sqlite3_exec(db,
+                            "DELETE FROM results; UPDATE runs SET status = 'interrupted', slurm_job = NULL, "
+                            "slurm_task = NULL",
+                            NULL, NULL, NULL),
+               SQLITE_OK);
+  cr_assert_eq(sweep(out, sizeof out, "run", path, "finished", slurm_args), 0, "%s", out);
+  cr_expect(strstr(out, "recorded without running it again") != NULL, "%s", out);
+  cr_expect(strstr(out, "submitted") == NULL, "nothing may go to Slurm again: %s", out);
+  cr_expect_eq(query_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 1);
+  cr_expect_eq(query_int(db, "SELECT count(*) FROM results"), 1);
+  cr_expect_eq(query_int(db, "SELECT count(*) FROM runs WHERE slurm_job IS NOT NULL"), 0,
+               "no new array job (the first was job %lld)", job);
+  cr_assert_eq(stat(h5, &after), 0);
+  cr_expect(before.st_mtim.tv_sec == after.st_mtim.tv_sec && before.st_mtim.tv_nsec == after.st_mtim.tv_nsec,
+            "run.h5 was written again");
   sqlite3_close(db);
 }
