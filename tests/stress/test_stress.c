@@ -160,7 +160,7 @@ static void check_run(const stress_case *c, const char *path) {
   bool nothing_stored = unloading && attr(f, "press_end_reason") == 2 &&
                         attr(f, "release_overlap_mean") < 0.1 * attr(f, "press_end_overlap_mean");
   if (nothing_stored)
-    cr_log_warn(
+    cr_log_info(
         "%s: the press caught a grain and the pile kept %.3g D of the %.3g D it reached: nothing to unload",
         c->name, attr(f, "release_overlap_mean"), attr(f, "press_end_overlap_mean"));
   if ((c->may_form_no_jet || nothing_stored) && attr(f, "jet_formed") == 0)
