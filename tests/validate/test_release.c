@@ -5,8 +5,8 @@
  * 2. Both codes release that pile: the same positions and velocities, no contact history in
  *    either, the tube and its bottom as primitive walls, the paper's laws (Hooke with tangential
  *    history, k_t = 0.285714286 k_n as LIGGGHTS writes 2/7, CDT rolling friction), jetsim in
- *    LIGGGHTS' integration scheme, the
- *    same time step; once with -V0 (H = 20 mm) and once with H = 0.
+ *    LIGGGHTS' integration scheme, the same time step; once with -V0 (H = 20 mm) and once with
+ *    H = 0.
  * 3. The same measures on both: the tip by jetsim's DBSCAN search (engine/jet.c) on LIGGGHTS'
  *    positions, L(t), the early V_jet by the jet rule, and E_k(t) = sum m v^2 / 2.
  * Printed beside them, not compared: the whole run's V_jet (contact history kept, jetsim's
