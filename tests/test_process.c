@@ -239,6 +239,10 @@ Test(process, release_kick_appears_once_in_a_run) {
  * starts the jet from the CSV: the same pile (compression, surface, first jet sample) as the run
  * that wrote it, up to the order of the sums. Without init.mode = file it is refused. */
 Test(process, the_pile_at_release_is_written_and_a_jet_starts_from_it) {
+  /* two whole runs: 48 s under the sanitizers, where the other process tests cover the same
+   * stages; the files are written with plain stdio (engine/export.c) */
+  const char *sanitized = getenv("JETSIM_SANITIZED");
+  if (sanitized && *sanitized) cr_skip_test("two whole runs; the normal build runs it");
   char dir[64], jet[64], msg[8192], path[1100], file[1200];
   run(fresh_dir(dir), "output.release_state=on", NULL, msg, sizeof msg);
   snprintf(path, sizeof path, "%s/release.csv", dir);
