@@ -1,6 +1,7 @@
 #include "export.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
@@ -57,4 +58,11 @@ js_status js_export_lammps_data(const char *path, const js_particles *p, double 
     fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, p->v[i][0], p->v[i][1], p->v[i][2],
             p->w[i][0], p->w[i][1], p->w[i][2]);
   return close_and_rename(f, tmp, path, err);
+}
+
+void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3], double hi[3]) {
+  double rt = 0.5 * cfg->tube.diameter + 1e-4, top = cfg->tube.bottom_z + cfg->tube.length;
+  for (int i = 0; i < p->n; i++) top = fmax(top, p->x[i][2] + cfg->grain.diameter);
+  lo[0] = lo[1] = -rt, lo[2] = cfg->tube.bottom_z - 1e-4;
+  hi[0] = hi[1] = rt, hi[2] = top;
 }

@@ -8,6 +8,7 @@
  * Both are written as path.tmp and renamed, so that a reader never sees a partial file. Grains
  * appear in storage order; neither format carries contact history. */
 
+#include "config.h"
 #include "error.h"
 #include "particles.h"
 
@@ -17,3 +18,7 @@ js_status js_export_csv(const char *path, const js_particles *p, const char *com
 /* The box [lo, hi] must hold every grain; title: the data file's first line. */
 js_status js_export_lammps_data(const char *path, const js_particles *p, double density, const double lo[3],
                                 const double hi[3], const char *title, js_error *err);
+
+/* A data file's box for grains in the scene's tube: the tube's cross-section and bottom with a
+ * 0.1 mm margin, up to the tube's top or a diameter above the highest grain. */
+void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3], double hi[3]);

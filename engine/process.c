@@ -326,9 +326,8 @@ static js_status write_release_state(const js_runner *r, js_error *err) {
     return js_error_set(err, JS_ERR_INPUT, "%s: output directory path too long", r->opt->out_dir);
   snprintf(path, sizeof path, "%s/release.csv", r->opt->out_dir);
   js_status st = js_export_csv(path, &sim->p, what, err);
-  double rt = 0.5 * cfg->tube.diameter + 1e-4, top = cfg->tube.bottom_z + cfg->tube.length;
-  for (int i = 0; i < sim->p.n; i++) top = fmax(top, sim->p.x[i][2] + cfg->grain.diameter);
-  const double lo[3] = {-rt, -rt, cfg->tube.bottom_z - 1e-4}, hi[3] = {rt, rt, top};
+  double lo[3], hi[3];
+  js_export_tube_box(&sim->p, cfg, lo, hi);
   snprintf(path, sizeof path, "%s/release.data", r->opt->out_dir);
   if (st == JS_OK) st = js_export_lammps_data(path, &sim->p, cfg->grain.density, lo, hi, what, err);
   return st;

@@ -150,9 +150,8 @@ static bool write_fill(const js_config *cfg, const char *path, double *skin) {
   js_sim sim;
   js_error err = {0};
   if (js_sim_create(&sim, cfg, &err) != JS_OK) return fprintf(stderr, "bench: whole: %s\n", err.msg), false;
-  double rt = 0.5 * cfg->tube.diameter + 1e-4, top = cfg->tube.bottom_z + cfg->tube.length;
-  for (int i = 0; i < sim.p.n; i++) top = fmax(top, sim.p.x[i][2] + cfg->grain.diameter);
-  const double lo[3] = {-rt, -rt, cfg->tube.bottom_z - 1e-4}, hi[3] = {rt, rt, top};
+  double lo[3], hi[3];
+  js_export_tube_box(&sim.p, cfg, lo, hi);
   js_status st =
       js_export_lammps_data(path, &sim.p, cfg->grain.density, lo, hi, "jetsim bench: the fill", &err);
   if (st != JS_OK) fprintf(stderr, "bench: whole: %s\n", err.msg);
