@@ -32,29 +32,14 @@
 #include "scene.h"
 #include "sim.h"
 #include "spawn.h"
+#include "timing.h"
 #include "whole_run.h"
 
 enum { MAX_ROUNDS = 16, MAX_SETS = 16 };
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void die(const char *what, const js_error *err) {
   fprintf(stderr, "bench: %s: %s\n", what, err ? err->msg : "");
   exit(1);
-}
-
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp_double);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 /* A configuration: the scene the timing runs load, with its grains from `csv`, and the
@@ -216,10 +201,10 @@ static double run_jetsim(const bench_config *c, int threads, long steps, const c
   js_sim sim;
   if (js_sim_create(&sim, &scene.cfg, &err) != JS_OK) die("set-up", &err);
   long rebuilds0 = sim.nb.rebuilds;
-  double t0 = now_s();
+  double t0 = bench_now_s();
   for (long s = 0; s < steps; s++)
     if (js_sim_step(&sim, &err) != JS_OK) die("step", &err);
-  double t = now_s() - t0;
+  double t = bench_now_s() - t0;
   if (contacts) *contacts = sim.stats.n_contacts;
   if (rebuilds) *rebuilds = sim.nb.rebuilds - rebuilds0;
   js_sim_free(&sim);
@@ -293,14 +278,14 @@ static void prepare(bench_config *c, const char *dir, long steps) {
   snprintf(c->data, sizeof c->data, "%s/%s.data", dir, c->name);
   snprintf(c->in_lmp, sizeof c->in_lmp, "%s/%s.lammps", dir, c->name);
   snprintf(c->in_lgg, sizeof c->in_lgg, "%s/%s.liggghts", dir, c->name);
-  double t0 = now_s();
+  double t0 = bench_now_s();
   if (!strcmp(c->name, "packing"))
     prepare_packing(c);
   else if (!strcmp(c->name, "jet"))
     prepare_jet(c, dir);
   else
     prepare_cloud(c);
-  double t_prep = now_s() - t0;
+  double t_prep = bench_now_s() - t0;
   const char *sets[MAX_SETS];
   char file_set[1200];
   int n = file_sets(c, file_set, sizeof file_set, sets);
@@ -338,8 +323,8 @@ static void compare(const bench_config *c, const char *dir, long steps, int roun
     fflush(stdout);
   }
   double ps = (double)c->n * (double)steps;
-  double mj1 = median(j1, rounds), mj2 = median(j2, rounds), ml1 = median(l1, rounds),
-         ml2 = median(l2, rounds), mg1 = median(g1, rounds);
+  double mj1 = bench_median(j1, rounds), mj2 = bench_median(j2, rounds), ml1 = bench_median(l1, rounds),
+         ml2 = bench_median(l2, rounds), mg1 = bench_median(g1, rounds);
   printf("  jetsim at the end: %ld contacts, %ld list rebuilds in %ld steps\n", contacts, rebuilds, steps);
   printf("\n| %s | particle-steps/s | ratio |\n|---|---|---|\n", c->name);
   printf("| jetsim, 1 thread | %.3g | %.2f x LAMMPS 1 rank, %.2f x LIGGGHTS 1 rank |\n", ps / mj1, ml1 / mj1,
@@ -386,7 +371,7 @@ static void effects(const bench_config *packing, const bench_config *cloud, long
          "|---|---|---|\n");
   double base = 0;
   for (size_t k = 0; k < N_ROWS; k++) {
-    double m = median(t[k], rounds);
+    double m = bench_median(t[k], rounds);
     if (k == 0 || rows[k].c != rows[k - 1].c) base = m;
     printf("| %s | %.3g | %.2f |\n", rows[k].name, (double)rows[k].c->n * (double)steps / m, m / base);
     fflush(stdout);
@@ -432,12 +417,12 @@ static double run_jetsim_process(const char *jetsim, const bench_config *c, int 
   char *const env[] = {policy_env, NULL};
   int null_fd = open("/dev/null", O_WRONLY);
   fflush(stdout);
-  double t0 = now_s();
+  double t0 = bench_now_s();
   /* without a policy the child inherits this bench's (passive: see main), as jetsim sets it */
   pid_t pid =
       js_spawn(&(js_child){.argv = (char *const *)argv, .env = policy ? env : NULL, .out_fd = null_fd});
   int code = pid < 0 ? -1 : js_wait(pid, NULL);
-  double t = now_s() - t0;
+  double t = bench_now_s() - t0;
   if (null_fd >= 0) close(null_fd);
   if (code != 0) {
     fprintf(stderr, "bench: %s did not run (exit %d)\n", jetsim, code);
@@ -481,7 +466,7 @@ static void shared(const bench_config *c, const char *dir, long steps, int round
       c->name, steps);
   double m[2][N_ROWS];
   for (int busy = 0; busy < 2; busy++)
-    for (int k = 0; k < N_ROWS; k++) m[busy][k] = median(t[busy][k], rounds);
+    for (int k = 0; k < N_ROWS; k++) m[busy][k] = bench_median(t[busy][k], rounds);
   for (int k = 0; k < N_ROWS; k++) {
     const int base = k < L1 ? J1 : L1;
     printf("| %s | %.2f | %.2f | %.2f | %.2f |\n", names[k], m[0][k], m[0][base] / m[0][k], m[1][k],
@@ -528,15 +513,15 @@ static void scaling(const char *scene_path, int rounds) {
         for (long s = 0; s < steps / 10; s++) /* the first rebuilds settle the lists' sizes */
           if (js_sim_step(&sim, &err) != JS_OK) die("step", &err);
         double settled = heap_bytes();
-        double t0 = now_s();
+        double t0 = bench_now_s();
         for (long s = 0; s < steps; s++)
           if (js_sim_step(&sim, &err) != JS_OK) die("step", &err);
-        t[threads - 1][r] = now_s() - t0;
+        t[threads - 1][r] = bench_now_s() - t0;
         if (r == 0 && threads == 1) bytes = (settled - before) / n, growth = heap_bytes() - settled;
         js_sim_free(&sim);
         js_scene_free(&scene);
       }
-    double m1 = median(t[0], rounds), m2 = median(t[1], rounds), ps = (double)n * (double)steps;
+    double m1 = bench_median(t[0], rounds), m2 = bench_median(t[1], rounds), ps = (double)n * (double)steps;
     printf("| %d | %.1f | %.1f | %.2f | %.0f | %.0f B |\n", n, 1e9 * m1 / ps, 1e9 * m2 / ps, m1 / m2, bytes,
            growth);
     fflush(stdout);

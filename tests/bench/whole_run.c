@@ -29,37 +29,20 @@
 #include "scene.h"
 #include "sim.h"
 #include "spawn.h"
+#include "timing.h"
 
 enum { MAX_ROUNDS = 16, STAGES = 5 };
 static const char *const STAGE[STAGES] = {"settle", "press", "hold", "fall", "jet"};
-
-static double clock_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int by_value(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median_of(const double *v, int n) {
-  double s[MAX_ROUNDS];
-  memcpy(s, v, (size_t)n * sizeof(double));
-  qsort(s, (size_t)n, sizeof(double), by_value);
-  return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-}
 
 /* Runs argv (argv[0] looked up in PATH when search) with its output to /dev/null; wall seconds, or
  * -1 when it failed. */
 static double timed(char *const *argv, bool search) {
   int null_fd = open("/dev/null", O_WRONLY);
   fflush(stdout);
-  double t0 = clock_s();
+  double t0 = bench_now_s();
   pid_t pid = js_spawn(&(js_child){.argv = argv, .out_fd = null_fd, .search_path = search});
   int code = pid < 0 ? -1 : js_wait(pid, NULL);
-  double t = clock_s() - t0;
+  double t = bench_now_s() - t0;
   if (null_fd >= 0) close(null_fd);
   return code == 0 ? t : -1.0;
 }
@@ -249,7 +232,7 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
     done++;
   }
   if (done > 0) {
-    double mj = median_of(tj, done), ml = median_of(tl, done);
+    double mj = bench_median(tj, done), ml = bench_median(tl, done);
     printf("\n| whole run (wall s, median of %d) | jetsim 1 thread | LIGGGHTS 1 rank | LIGGGHTS / jetsim |\n"
            "|---|---|---|---|\n| %s | %.1f | %.1f | %.2f x |\n",
            done, scene_path, mj, ml, ml / mj);
@@ -258,7 +241,7 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
     for (int k = 0; k < STAGES; k++) {
       double wj[MAX_ROUNDS], wl[MAX_ROUNDS];
       for (int r = 0; r < done; r++) wj[r] = rec[r].wall[k], wl[r] = stage_l[r][k];
-      double a = median_of(wj, done), b = median_of(wl, done);
+      double a = bench_median(wj, done), b = bench_median(wl, done);
       char ratio[32] = "-";
       if (a > 0 && b > 0) snprintf(ratio, sizeof ratio, "%.2f x", b / a);
       printf("| %s | %.0f | %.1f | %.1f | %s |\n", STAGE[k], rec[0].steps[k], a, b, ratio);
