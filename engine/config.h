@@ -76,6 +76,9 @@ typedef struct {
   double center_z;   /* m, at t = 0; the centre is on the axis x = y = 0 */
   double velocity_z; /* m/s */
   double t_off;      /* s */
+  /* the ball's surface against a grain; NaN ('grain') takes the grain's. The rest of the ball's
+   * material is the walls' (js_config_wall_material). */
+  double friction, rolling_friction;
 } js_ball_config;
 
 typedef struct {
@@ -128,6 +131,7 @@ typedef struct {
   double press_tolerance;     /* overlap mode: the hold keeps the mean overlap within this fraction of it */
   double press_overlap_limit; /* overlap mode: the press ends early when any overlap reaches this, in D */
   double press_max_time;      /* s, reaching it is an error */
+  double hold_max_time; /* overlap mode: s after which a hold that keeps the overlap ends, at rest or not */
   js_fall_mode fall_mode;
   js_fall_end fall_end;
   double fall_fraction; /* short: this fraction of sqrt(2H/g) */
@@ -162,3 +166,5 @@ typedef struct {
 
 /* Copies of the wall material with every "same as grain" (NaN) field filled in. */
 js_material js_config_wall_material(const js_config *cfg);
+/* The ball's material: the walls', with the ball's own sliding and rolling friction. */
+js_material js_config_ball_material(const js_config *cfg);

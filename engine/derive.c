@@ -96,6 +96,10 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
                              .mu_s = wm.friction,
                              .mu_r = wm.rolling_friction,
                              .k_ced = wm.cohesion};
+  js_material bm = js_config_ball_material(cfg);
+  out->pb = out->pw;
+  out->pb.mu_s = bm.friction;
+  out->pb.mu_r = bm.rolling_friction;
   js_cohesion_model cm = cfg->contact.cohesion_model;
   double m_mean = sphere_mass(out->r_mean, rho), m_min = sphere_mass(out->r_min, rho);
   out->pp_mean = law_with_cohesion(&out->pp, out->r_mean / 2, m_mean / 2, cm, false);

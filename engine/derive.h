@@ -32,6 +32,9 @@ typedef struct {
 
 typedef struct {
   js_contact_law pp, pw;
+  /* the grain-ball law: pw with the ball's friction (the same stiffness and damping, so
+   * pw_mean and pw_min serve it too) */
+  js_contact_law pb;
   js_contact_pair pp_mean, pw_mean; /* for grains of the mean diameter */
   js_contact_pair pp_min, pw_min;   /* for the smallest grains (shortest contacts) */
   bool has_walls;

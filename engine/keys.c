@@ -109,6 +109,11 @@ static const js_key KEYS[] = {
      "ball velocity along z"},
     {"ball.t_off", NULL, JS_KEY_DOUBLE, "s", "inf", 0, INF, 0, 0, NULL, OFF(ball.t_off),
      "the ball is removed at this time"},
+    {"ball.friction", NULL, JS_KEY_MATERIAL, "1", "0", 0, INF, 0, 1, NULL, OFF(ball.friction),
+     "grain-ball sliding friction; 0: a smooth ball, out of whose wedge with the tube a caught grain "
+     "rolls; 'grain' = the grain's"},
+    {"ball.rolling_friction", NULL, JS_KEY_MATERIAL, "1", "0", 0, INF, 0, 1, NULL, OFF(ball.rolling_friction),
+     "grain-ball rolling friction; 'grain' = the grain's"},
     /* initial state */
     {"init.mode", NULL, JS_KEY_ENUM, "-", "lattice", 0, 0, 0, 0, "lattice|file|deposit", OFF(init.mode),
      "lattice: n_grains on a jittered cubic lattice; file: CSV of grains; deposit: n_grains dropped one by "
@@ -197,6 +202,9 @@ static const js_key KEYS[] = {
      "overlap reached, never pushing while a contact is at the limit (press_end_reason = 2 in run.h5)"},
     {"press.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.press_max_time),
      "a press not ended after this is an error (exit 3)"},
+    {"press.hold_max_time", NULL, JS_KEY_DOUBLE, "s", "0.05", 0, INF, 1, 0, NULL, OFF(process.hold_max_time),
+     "overlap mode: a hold that has kept the overlap this long ends even if the pile still creeps under the "
+     "ball (hold_end_reason = 2 in run.h5, with a warning); inf: only at rest"},
     {"fall.mode", NULL, JS_KEY_ENUM, "-", "full", 0, 0, 0, 0, "full|short|skip", OFF(process.fall_mode),
      "free fall in the falling frame (no gravity) for sqrt(2H/g), a fraction of it, or not at all"},
     {"fall.fraction", NULL, JS_KEY_DOUBLE, "1", "0.1", 0, 1, 1, 0, NULL, OFF(process.fall_fraction),
@@ -439,5 +447,12 @@ js_material js_config_wall_material(const js_config *cfg) {
       .rolling_friction = inherit(w->rolling_friction, g->rolling_friction),
       .cohesion = inherit(w->cohesion, g->cohesion),
   };
+  return m;
+}
+
+js_material js_config_ball_material(const js_config *cfg) {
+  js_material m = js_config_wall_material(cfg);
+  m.friction = inherit(cfg->ball.friction, cfg->grain.mat.friction);
+  m.rolling_friction = inherit(cfg->ball.rolling_friction, cfg->grain.mat.rolling_friction);
   return m;
 }

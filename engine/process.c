@@ -235,11 +235,13 @@ static bool press_done(js_sim *sim) {
 }
 
 /* Overlap mode, the hold: the ball moves to keep the stored overlap at its target (the pile
- * creeps and would otherwise relax away from a fixed ball). Within the tolerance the ball
- * stands still, so that the pile can come to rest; outside it the ball moves at a speed
- * proportional to the error, a quarter of press.speed at the band's edge, at most press.speed
- * (a stiffer servo hunts: the pile's answer lags the ball). Returns whether the overlap is
- * within the tolerance. Called every CHECK_EVERY steps.
+ * creeps and would otherwise relax away from a fixed ball). The ball moves at a speed
+ * proportional to the error, a quarter of press.speed at the edge of the tolerance band, at
+ * most press.speed (a stiffer servo hunts: the pile's answer lags the ball), and so comes to
+ * rest with the pile. No dead band: a ball that stood still inside the band and started at a
+ * quarter of press.speed at its edge kicked the pile at every crossing, and a creeping pile
+ * (e = 0.1) never came to rest (doc/press-and-jet.md). Returns whether the overlap is within
+ * the tolerance. Called every CHECK_EVERY steps.
  * follow_only (a press ended by press.overlap_limit, a grain caught at the ball): the ball only
  * follows the pile down, to the overlap the press reached, and never backs off, so it cannot
  * hunt around a caught grain; a pile above its target counts as kept. A fixed ball instead let
@@ -250,7 +252,7 @@ static bool hold_overlap(js_sim *sim, bool follow_only) {
   double u = error / pc->press_tolerance;
   bool inside = fabs(u) <= 1.0 || (follow_only && u < 0);
   bool blocked = 0.5 * sim->stats.max_overlap >= pc->press_overlap_limit && u > 0;
-  if (inside || blocked) u = 0.0; /* never squeeze a caught grain further: keep what there is */
+  if (blocked || (follow_only && u < 0)) u = 0.0; /* never squeeze a caught grain further */
   find_wall(sim, "ball")->velocity[2] = -pc->press_speed * fmax(-1.0, fmin(1.0, 0.25 * u));
   return inside || blocked;
 }
@@ -306,8 +308,10 @@ static void progress_note(const js_runner *r, double steps_per_s, char *buf, siz
     int k = snprintf(buf, len, "kinetic energy %.3g of %.3g m g D", kinetic_per_grain(sim) / mgd(&sim->cfg),
                      pc->settle_ke);
     if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && k > 0 && (size_t)k < len)
-      snprintf(buf + k, len - (size_t)k, ", mean overlap %.3g D (%.3g +- %.0f %%)", mean_overlap(sim),
-               ps->hold_overlap, 100 * pc->press_tolerance);
+      snprintf(buf + k, len - (size_t)k,
+               ", mean overlap %.3g D (%.3g +- %.0f %%), ball %.3g D below the press end", mean_overlap(sim),
+               ps->hold_overlap, 100 * pc->press_tolerance,
+               (ps->press_end_z - find_wall((js_sim *)sim, "ball")->origin[2]) / sim->cfg.grain.diameter);
   }
   if (left >= 0)
     snprintf(buf, len, "%.3g of %.3g ms, ETA %.0f s", 1e3 * t_stage, 1e3 * (t_stage + left),
@@ -470,6 +474,7 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"press_end_load", ps->press_end_load},
            {"hold_end_t", ps->hold_end_t},
            {"hold_end_ke", ps->hold_end_ke},
+           {"hold_end_reason", ps->hold_end_reason},
            {"fall_end_ke", ps->fall_end_ke}};
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
@@ -574,8 +579,21 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
       if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && ps->press_end_reason >= 1 &&
           sim->step % CHECK_EVERY == 0)
         kept = hold_overlap(sim, ps->press_end_reason == 2);
-      if (sim->step % CHECK_EVERY == 0 && kept && t_stage >= pc->settle_min_time &&
-          kinetic_per_grain(sim) < pc->settle_ke * m_g_d) {
+      /* a pile that creeps under the servoed ball for good (strong damping, e = 0.1, on a smooth
+       * ball) keeps its overlap but never comes to rest: after press.hold_max_time it is released
+       * as it is, and marked (doc/press-and-jet.md) */
+      bool check = sim->step % CHECK_EVERY == 0 && kept && t_stage >= pc->settle_min_time;
+      bool at_rest = check && kinetic_per_grain(sim) < pc->settle_ke * m_g_d;
+      bool held_long = check && stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP &&
+                       t_stage >= pc->hold_max_time;
+      if (at_rest || held_long) {
+        if (stage == JS_STAGE_HOLD) ps->hold_end_reason = at_rest ? 1 : 2;
+        if (!at_rest && !r.opt->quiet)
+          fprintf(
+              stderr,
+              "jetsim: warning: the hold ended at press.hold_max_time = %g s with the overlap kept and the "
+              "pile still creeping (kinetic energy per grain %.3g x m g D, at rest below %g)\n",
+              pc->hold_max_time, kinetic_per_grain(sim) / m_g_d, pc->settle_ke);
         st = next_stage(&r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
         if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0]) st = js_make_dirs(pc->cache_dir, err);
         if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0])

@@ -13,7 +13,8 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   js_status st = js_derive(cfg, &sim->d, err);
   if (st != JS_OK) return st;
   sim->eff = js_effects_of(&sim->d.pp, cfg);
-  sim->wall_eff = js_effects_of(&sim->d.pw, cfg);
+  sim->wall_eff[JS_LAW_WALL] = js_effects_of(&sim->d.pw, cfg);
+  sim->wall_eff[JS_LAW_BALL] = js_effects_of(&sim->d.pb, cfg);
   sim->pair_kernel = js_pair_kernel_select(sim->eff);
   sim->dt = sim->d.dt;
   sim->gravity = cfg->gravity;
@@ -101,9 +102,11 @@ static void forces(js_sim *sim, bool advance) {
   const bool limit_force = sim->cfg.contact.limit_force, correct = sim->cfg.numerics.impact_correction;
   const double dt_history = advance ? sim->dt : 0.0;
   const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct, sim->dt, dt_history};
-  const js_contact_ctx walls = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history};
+  const js_contact_ctx walls[JS_N_WALL_LAWS] = {
+      [JS_LAW_WALL] = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history},
+      [JS_LAW_BALL] = {&sim->d.pb, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history}};
   sim->pair_kernel(&sim->nb, &sim->p, &pairs, sim->gravity, &stats);
-  js_walls_force(&sim->walls, &sim->p, sim->wall_eff, &walls, &stats);
+  js_walls_force(&sim->walls, &sim->p, sim->wall_eff, walls, &stats);
   sim->stats = stats;
 }
 

@@ -55,6 +55,9 @@ typedef struct {
   double settle_packing; /* packing fraction of the settled pile away from floor and surface (process.c) */
   double fall_end_ke;    /* kinetic energy per grain / (m g D) at the end of the fall */
   double fill_wall;      /* wall seconds of the fill: making the grains, their lists, first forces */
+  /* what ended the hold: 1 the pile at rest, 2 press.hold_max_time with the overlap kept, the
+   * pile still creeping (overlap mode) */
+  double hold_end_reason;
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };
@@ -62,8 +65,8 @@ enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };
 typedef struct {
   js_config cfg;
   js_derived d;
-  js_effects eff;      /* the grain-grain law's effects, chosen at set-up */
-  js_effects wall_eff; /* the grain-wall law's */
+  js_effects eff;                      /* the grain-grain law's effects, chosen at set-up */
+  js_effects wall_eff[JS_N_WALL_LAWS]; /* each grain-wall law's (js_wall_law) */
   js_pair_kernel pair_kernel;
   js_particles p;
   js_neighbors nb;

@@ -9,4 +9,4 @@
  * 0.5.0: CDT rolling torque without its part along the normal, the forces re-evaluated after the
  * release's -V0, no spring advance at a run's first evaluation; output.release_state and
  * process.start = release. */
-#define JS_VERSION "0.5.0"
+#define JS_VERSION "0.6.0"

@@ -57,6 +57,7 @@ void js_walls_from_config(js_walls *walls, const js_config *cfg) {
   }
   if (cfg->ball.enabled) {
     js_wall *w = add_wall(walls, JS_WALL_SPHERE, "ball");
+    w->law = JS_LAW_BALL;
     w->origin[2] = cfg->ball.center_z;
     w->radius = cfg->ball.radius;
     w->velocity[2] = cfg->ball.velocity_z;
@@ -66,7 +67,7 @@ void js_walls_from_config(js_walls *walls, const js_config *cfg) {
 }
 
 bool js_walls_need_history(const js_derived *d, const js_config *cfg) {
-  return d->pw.mu_s > 0.0 || cfg->numerics.impact_correction;
+  return d->pw.mu_s > 0.0 || (cfg->ball.enabled && d->pb.mu_s > 0.0) || cfg->numerics.impact_correction;
 }
 
 js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_error *err) {
@@ -259,12 +260,14 @@ static const wall_fn WALL_KERNELS[2][2][2][3] = {
      {{wall_1001, wall_1011, wall_1021}, {wall_1101, wall_1111, wall_1121}}},
 };
 
-void js_walls_force(js_walls *walls, js_particles *p, js_effects e, const js_contact_ctx *ctx,
-                    js_contact_stats *stats) {
-  wall_fn fn = WALL_KERNELS[e.poly][e.tangential][e.rolling][e.cohesion];
+void js_walls_force(js_walls *walls, js_particles *p, const js_effects e[JS_N_WALL_LAWS],
+                    const js_contact_ctx ctx[JS_N_WALL_LAWS], js_contact_stats *stats) {
+  wall_fn fn[JS_N_WALL_LAWS];
+  for (int l = 0; l < JS_N_WALL_LAWS; l++)
+    fn[l] = WALL_KERNELS[e[l].poly][e[l].tangential][e[l].rolling][e[l].cohesion];
   for (int k = 0; k < walls->n; k++) {
     js_wall *w = &walls->w[k];
     if (!w->active) continue;
-    fn(w, p, ctx, stats);
+    fn[w->law](w, p, &ctx[w->law], stats);
   }
 }

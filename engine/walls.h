@@ -15,8 +15,13 @@ enum { JS_MAX_WALLS = 16 };
 
 typedef enum { JS_WALL_PLANE, JS_WALL_CYLINDER, JS_WALL_SPHERE } js_wall_kind;
 
+/* Which grain-wall law a wall's contacts follow: the walls' material, or the ball's (its own
+ * friction: js_derived.pb). */
+typedef enum { JS_LAW_WALL, JS_LAW_BALL, JS_N_WALL_LAWS } js_wall_law;
+
 typedef struct {
   js_wall_kind kind;
+  js_wall_law law;
   char name[24];
   double origin[3];   /* plane: a point; cylinder: axis point at its lower end; sphere: centre */
   double normal[3];   /* plane only, towards the grains */
@@ -71,10 +76,11 @@ typedef struct {
 } js_contact_stats;
 
 /* Adds every active wall's contact forces and torques to p->f and p->t (walls in order),
- * fills wall->force, adds to wall->work, and updates stats. e: the wall law's effects, chosen
- * once at set-up (js_effects_of(&d->pw, cfg)); ctx: the grain-wall law and the step. */
-void js_walls_force(js_walls *walls, js_particles *p, js_effects e, const js_contact_ctx *ctx,
-                    js_contact_stats *stats);
+ * fills wall->force, adds to wall->work, and updates stats. e and ctx, indexed by js_wall_law:
+ * each law's effects, chosen once at set-up (js_effects_of(&d->pw, cfg), of &d->pb), and its
+ * law and the step. */
+void js_walls_force(js_walls *walls, js_particles *p, const js_effects e[JS_N_WALL_LAWS],
+                    const js_contact_ctx ctx[JS_N_WALL_LAWS], js_contact_stats *stats);
 
 /* Whether contacts need a js_pair_history (tangential spring or impact correction). */
 bool js_walls_need_history(const js_derived *d, const js_config *cfg);

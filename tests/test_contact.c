@@ -127,7 +127,7 @@ static void check_variant(int tang, int roll, int coh, int poly) {
   cr_assert_eq(js_scene_open(&scene, SCENE, argv, 10, &err), JS_OK, "%s", err.msg);
   js_sim sim;
   cr_assert_eq(js_sim_create(&sim, &scene.cfg, &err), JS_OK, "%s", err.msg);
-  js_effects e = sim.eff, we = sim.wall_eff;
+  js_effects e = sim.eff, we = sim.wall_eff[JS_LAW_WALL]; /* the ball is off */
   cr_assert(e.tangential == tang && e.rolling == roll && e.cohesion == coh && e.poly == poly,
             "the set-up chose the effects (%d %d %d %d)", e.tangential, e.rolling, e.cohesion, e.poly);
   cr_assert(we.tangential == tang && we.rolling == roll && we.cohesion == coh && we.poly == poly);

@@ -385,27 +385,23 @@ Test(process, prepared_state_from_the_cache_gives_the_same_jet) {
 
 /* The quick scene run with one override (skipped under the sanitizers, where it takes
  * minutes); the run must succeed. */
-static void run_quick(char dir[64], const char *set, const char *threads) {
+/* The quick scene with the overrides of sets (NULL-terminated, at most 4). */
+static void run_quick(char dir[64], const char *const *sets, const char *threads) {
   const char *sanitized = getenv("JETSIM_SANITIZED");
   if (sanitized && *sanitized) cr_skip_test("the quick scene takes minutes under the sanitizers");
   char msg[8192];
-  char *argv[] = {(char *)th_jetsim(),
-                  "run",
-                  "studies/scenes/quick.scene",
-                  "--out",
-                  fresh_dir(dir),
-                  "--quiet",
-                  "--set",
-                  (char *)set,
-                  "--threads",
-                  (char *)threads,
-                  NULL};
+  char *argv[20] = {
+      (char *)th_jetsim(), "run",          "studies/scenes/quick.scene", "--out", fresh_dir(dir), "--quiet",
+      "--threads",         (char *)threads};
+  int n = 8;
+  for (int k = 0; sets[k] && k < 4; k++) argv[n++] = "--set", argv[n++] = (char *)sets[k];
+  argv[n] = NULL;
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
 
 Test(process, quick_scene_forms_a_jet) {
   char dir[64], msg[8192];
-  run_quick(dir, "jet.snapshot_interval=1e-3", "2");
+  run_quick(dir, (const char *[]){"jet.snapshot_interval=1e-3", NULL}, "2");
   /* and its pictures: jetplot (next to jetsim) draws them with gnuplot */
   char jetplot[1024], png[1100];
   snprintf(jetplot, sizeof jetplot, "%s", th_jetsim());
@@ -429,12 +425,14 @@ Test(process, quick_scene_forms_a_jet) {
 }
 
 /* A press ended by press.overlap_limit (a grain caught between ball and tube) keeps the
- * compression it reached through the hold: the quick scene with mu_s = 0.9, seed 1, stops at
+ * compression it reached through the hold: the quick scene with mu_s = 0.9, seed 1 and a ball
+ * with the grain's friction (the default ball is smooth, and a caught grain rolls out) stops at
  * the limit at 0.0029 D. With the ball fixed after the limit, the pile crept away from it and
  * kept 1.1e-5 D and 0.08 pile weights at release; the hold now follows the pile down. */
 Test(process, a_press_stopped_by_the_overlap_limit_keeps_its_compression, .timeout = 600) {
   char dir[64];
-  run_quick(dir, "mu_s=0.9", "1"); /* seed 1, the scene's */
+  run_quick(dir, (const char *[]){"mu_s=0.9", "ball.friction=grain", "ball.rolling_friction=grain", NULL},
+            "1"); /* seed 1, the scene's */
   cr_assert_eq(th_run_attr(dir, "press_end_reason"), 2, "this case must stop at the limit");
   double at_press = th_run_attr(dir, "press_end_overlap_mean"),
          at_release = th_run_attr(dir, "release_overlap_mean");

@@ -6,7 +6,8 @@
  *    its bottom as primitive walls, the ball as an STL icosphere (5,120 facets) that
  *    fix move/mesh drives down at press.speed from the height jetsim's press started at, and the
  *    same number of steps in every stage: settle, press, hold (the ball still), fall (no
- *    gravity), release (the ball removed, -V0), jet.
+ *    gravity), release (the ball removed, -V0), jet. The mesh has the grain's material (the
+ *    data file's one atom type), so jetsim's ball is given the grain's friction for this row.
  * LIGGGHTS is told how long each stage lasts; jetsim finds out (its end checks are in its time),
  * and its overlap hold moves the ball a little where LIGGGHTS' stays still. What is compared is the
  * cost of the same process, not its result. Rounds alternate the two; medians. */
@@ -197,8 +198,20 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
          scene_path);
   for (int r = 0; r < rounds; r++) {
     snprintf(out, sizeof out, "%s/whole-jetsim-%d", dir, r);
-    char *jargv[] = {
-        (char *)jetsim, "run", (char *)scene_path, "--out", out, "--quiet", "--threads", "1", NULL};
+    /* the deck's ball mesh has the one atom type's material, the grain's: jetsim's ball too */
+    char *jargv[] = {(char *)jetsim,
+                     "run",
+                     (char *)scene_path,
+                     "--set",
+                     "ball.friction=grain",
+                     "--set",
+                     "ball.rolling_friction=grain",
+                     "--out",
+                     out,
+                     "--quiet",
+                     "--threads",
+                     "1",
+                     NULL};
     tj[r] = timed(jargv, false);
     if (tj[r] < 0 || !read_record(out, &rec[r])) {
       fprintf(stderr, "bench: whole: %s did not run the scene\n", jetsim);

@@ -64,9 +64,6 @@ static stress_case cases[] = {
     {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10, false},
     {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10, false},
     {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10, false},
-    /* seed 1: a pile whose press reaches its target (the scene's seed 4 catches a grain between
-     * ball and tube, and then stores nothing: see check_run) */
-    {"abrupt release H=0 seed 1", {"process.height=0", "init.seed=1"}, MUST_RUN, 0.10, false},
     {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10, false},
 };
 
@@ -150,31 +147,23 @@ static void check_run(const stress_case *c, const char *path) {
   free(t), free(ek), free(er), free(eel), free(etot), free(w);
 
   /* with the default overlap press the pile stores a compression, and H = 0 is the paper's
-   * unloading jet: every case must form one. Except where nothing is stored: a press stopped by
-   * press.overlap_limit (a grain caught between ball and tube) whose pile kept less than a tenth
-   * of the overlap the press reached, to the release, has nothing to unload at H = 0, and must
-   * then say so. That
-   * failure of the protocol is counted in doc/press-and-jet.md, not hidden here. */
+   * unloading jet: every case must form one. (Before the ball was smooth, a grain caught between
+   * ball and tube could leave a pile with nothing stored: doc/press-and-jet.md.) */
   double v_jet = attr(f, "v_jet_early"), t_v = attr(f, "t_v_jet_early");
-  bool unloading = attr(f, "v0") == 0.0;
-  bool nothing_stored = unloading && attr(f, "press_end_reason") == 2 &&
-                        attr(f, "release_overlap_mean") < 0.1 * attr(f, "press_end_overlap_mean");
-  if (nothing_stored)
-    cr_log_info(
-        "%s: the press caught a grain and the pile kept %.3g D of the %.3g D it reached: nothing to unload",
-        c->name, attr(f, "release_overlap_mean"), attr(f, "press_end_overlap_mean"));
-  if ((c->may_form_no_jet || nothing_stored) && attr(f, "jet_formed") == 0)
+  if (c->may_form_no_jet && attr(f, "jet_formed") == 0)
     cr_expect(isnan(v_jet) && isnan(t_v), "%s: no jet formed must leave V_jet NaN, not %g", c->name, v_jet);
   else
     cr_expect(attr(f, "jet_formed") == 1 && isfinite(v_jet) && v_jet > 0 && isfinite(t_v),
               "%s: no jet formed (V_jet %g, press ended by %s, mean overlap at release %.3g D)", c->name,
               v_jet, attr(f, "press_end_reason") == 2 ? "press.overlap_limit" : "press.overlap",
               attr(f, "release_overlap_mean"));
+  double press_end = attr(f, "press_end_reason"), kept = attr(f, "release_overlap_mean");
   H5Fclose(f);
   cr_log_info(
       "%-24s V_jet %.4f m/s at %.3f ms, max overlap %.4f R (jet stage %.4f R), energy gain %.2g of the "
-      "allowed",
-      c->name, v_jet, 1e3 * t_v, ov, ov_jet, worst / slack);
+      "allowed; press ended by %s, %.3g D at release",
+      c->name, v_jet, 1e3 * t_v, ov, ov_jet, worst / slack, press_end == 2 ? "the limit" : "its target",
+      kept);
 }
 
 ParameterizedTest(stress_case *c, stress, hard_case, .timeout = 900) {
