@@ -150,6 +150,17 @@ js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int m
   return st;
 }
 
+js_status js_jet_reference(const js_particles *p, double diameter, double eps, int min_pts,
+                           double axis_radius, double *z_ref, js_error *err) {
+  double top = -HUGE_VAL, r2 = 2.25 * diameter * diameter;
+  for (int i = 0; i < p->n; i++)
+    if (p->x[i][0] * p->x[i][0] + p->x[i][1] * p->x[i][1] <= r2) top = fmax(top, p->x[i][2]);
+  js_jet_tip tip;
+  js_status st = js_jet_find_tip(p, top, eps, min_pts, axis_radius, &tip, err);
+  if (st == JS_OK) *z_ref = tip.tip_z;
+  return st;
+}
+
 void js_jet_early_init(js_jet_early *e) { e->v_max = e->t_max = e->t_clear = NAN; }
 
 void js_jet_early_add(js_jet_early *e, const js_jet_rule *rule, double t, double L, int grains) {

@@ -27,6 +27,12 @@ typedef struct {
 js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int min_pts, double axis_radius,
                           js_jet_tip *tip, js_error *err);
 
+/* L's reference at release, the initial free surface on the axis: the tip js_jet_find_tip finds
+ * above the highest grain centre within 1.5 diameters of the axis. That grain alone sits on the
+ * meniscus' slope, below the tip; from this reference L(0) = 0. */
+js_status js_jet_reference(const js_particles *p, double diameter, double eps, int min_pts,
+                           double axis_radius, double *z_ref, js_error *err);
+
 /* The early jet velocity (the paper's max of V_jet = L/t for t <= 10 ms), made robust: a sample
  * counts only when the jet stands clear, L >= clear_height with at least min_grains grains in
  * the jet cluster above the surface. Before that, L/t of a tip that has hardly moved (or of one

@@ -96,7 +96,6 @@ void js_process_release(js_sim *sim) {
   const js_config *cfg = &sim->cfg;
   ps->ball_load_release = ball ? ball->force[2] : 0.0;
   ps->release = compression_now(sim, ball);
-  ps->z_meniscus = top_near_axis(sim, 1.5 * cfg->grain.diameter);
   if (ball) {
     ball->active = false;
     ball->n_cand = 0;
@@ -337,9 +336,7 @@ static js_status write_release_state(const js_runner *r, js_error *err) {
   return st;
 }
 
-/* The release and the jet's first sample. L is measured from the tip as the same search finds it
- * at release (so L(0) = 0): the highest grain near the axis alone sits on the meniscus' slope,
- * below that tip. */
+/* The release and the jet's first sample, L measured from js_jet_reference (L(0) = 0). */
 static js_status start_jet(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = sim->cfg.output.release_state ? write_release_state(r, err) : JS_OK;
@@ -347,9 +344,11 @@ static js_status start_jet(js_runner *r, js_error *err) {
   js_process_release(sim);
   st = js_sim_rebuild(sim, err);
   if (st == JS_OK) js_sim_forces_now(sim); /* the first half kick of the jet sees the kicked grains */
-  js_jet_tip tip;
-  if (st == JS_OK) st = find_tip(sim, &tip, err);
-  if (st == JS_OK) sim->proc.z_meniscus = tip.tip_z;
+  const js_config *cfg = &sim->cfg;
+  if (st == JS_OK)
+    st = js_jet_reference(&sim->p, cfg->grain.diameter, cfg->process.dbscan_eps * cfg->grain.diameter,
+                          cfg->process.dbscan_min_pts, cfg->process.axis_radius * 0.5 * cfg->tube.diameter,
+                          &sim->proc.z_meniscus, err);
   if (st == JS_OK) st = jet_sample(r, err);
   if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
   return st;

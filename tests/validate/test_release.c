@@ -170,13 +170,8 @@ static jet_curve liggghts_curve(const char *dump, const js_config *cfg, double d
     }
     p.n = n;
     js_jet_tip tip;
-    if (c.n == 0) { /* the release: the highest grain within 1.5 D of the axis, then the tip above it */
-      double top = -HUGE_VAL;
-      for (int i = 0; i < n; i++)
-        if (p.x[i][0] * p.x[i][0] + p.x[i][1] * p.x[i][1] <= 2.25 * D * D) top = fmax(top, p.x[i][2]);
-      cr_assert_eq(js_jet_find_tip(&p, top, eps, pc->dbscan_min_pts, axis, &tip, &err), JS_OK);
-      z_meniscus = tip.tip_z;
-    }
+    if (c.n == 0) /* the release */
+      cr_assert_eq(js_jet_reference(&p, D, eps, pc->dbscan_min_pts, axis, &z_meniscus, &err), JS_OK);
     cr_assert_eq(js_jet_find_tip(&p, z_meniscus, eps, pc->dbscan_min_pts, axis, &tip, &err), JS_OK);
     if (c.n == cap) {
       cap = cap ? 2 * cap : 256;
