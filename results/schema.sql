@@ -1,4 +1,4 @@
--- jetsweep's results database (results/results.db), schema version 5 (PRAGMA user_version;
+-- jetsweep's results database (results/results.db), schema version 6 (PRAGMA user_version;
 -- runner/db.c migrates older files).
 -- Written only by jetsweep (one writer, WAL); engines never open it.
 
@@ -51,8 +51,13 @@ CREATE TABLE results (
   -- normal overlap of the grain contacts (in grain diameters), elastic energy per grain (J), the
   -- ball's load (in pile weights)
   press_overlap_mean REAL, press_overlap_max REAL, press_elastic_per_grain REAL, press_ball_load REAL,
-  release_overlap_mean REAL, release_overlap_max REAL, release_elastic_per_grain REAL, release_ball_load REAL
+  release_overlap_mean REAL, release_overlap_max REAL, release_elastic_per_grain REAL, release_ball_load REAL,
+  press_end_reason INTEGER, hold_end_reason INTEGER
 );
+-- press_end_reason: what ended the press, 1 its target, 2 press.overlap_limit (a grain caught at
+-- the ball); hold_end_reason: what ended the hold, 1 the pile at rest, 2 press.hold_max_time with
+-- the overlap kept and the pile creeping. (Not inside the CREATE: SQLite's DROP COLUMN, which the
+-- tests use to make older files, leaves a comment between two columns broken.)
 
 CREATE TABLE fits (             -- V_jet = beta sqrt(k_n/m*) (+ intercept for 'linear')
   study_id INTEGER NOT NULL REFERENCES studies(id),

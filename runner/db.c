@@ -9,7 +9,7 @@
 
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
-enum { SCHEMA_VERSION = 5 };
+enum { SCHEMA_VERSION = 6 };
 
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
@@ -75,6 +75,8 @@ static const char *const MIGRATIONS[SCHEMA_VERSION] = {
           "         f.beta_ci95, f.no_jet"
           "  FROM fits f JOIN studies s ON s.id = f.study_id;",
     [4] = NULL, /* rekey_runs: run ids gain the study's name */
+    [5] = "ALTER TABLE results ADD COLUMN press_end_reason INTEGER;"
+          "ALTER TABLE results ADD COLUMN hold_end_reason INTEGER;",
 };
 
 /* Schema 4 -> 5: a run's id was its point's hash alone, so that a second study sharing a point
@@ -360,9 +362,10 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
   sqlite3_stmt *s;
   bool row = true;
   js_status st = sw_db_prepare(db,
-                               "SELECT run, status, point, failure, v_jet_early, t_v_jet_early, omega_n, "
-                               "release_ball_load, jet_formed FROM run_view WHERE study = ?1 "
-                               "ORDER BY point, replicate",
+                               "SELECT v.run, v.status, v.point, v.failure, v.v_jet_early, v.t_v_jet_early, "
+                               "v.omega_n, v.release_ball_load, v.jet_formed, x.press_end_reason, "
+                               "x.hold_end_reason FROM run_view v LEFT JOIN results x ON x.run_id = v.run "
+                               "WHERE v.study = ?1 ORDER BY v.point, v.replicate",
                                &s, err);
   if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
@@ -375,8 +378,9 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
                        .t_v_jet_early = column_or_nan(s, 5),
                        .omega_n = column_or_nan(s, 6),
                        .release_ball_load = column_or_nan(s, 7),
-                       .jet_formed =
-                           sqlite3_column_type(s, 8) == SQLITE_NULL ? -1 : sqlite3_column_int(s, 8)};
+                       .jet_formed = sqlite3_column_type(s, 8) == SQLITE_NULL ? -1 : sqlite3_column_int(s, 8),
+                       .press_end_reason = sqlite3_column_int(s, 9), /* NULL reads as 0 */
+                       .hold_end_reason = sqlite3_column_int(s, 10)};
     each(user, &r);
   }
   sqlite3_finalize(s);

@@ -178,7 +178,7 @@ static void log_tail(const char *dir, char *out, size_t len) {
 static const char *const PROCESS_ATTRS[] = {
     "jet_formed",          "press_end_overlap_mean", "press_end_overlap_max", "press_end_elastic_per_grain",
     "press_end_ball_load", "release_overlap_mean",   "release_overlap_max",   "release_elastic_per_grain",
-    "release_ball_load"};
+    "release_ball_load",   "press_end_reason",       "hold_end_reason"};
 enum { N_PROCESS_ATTRS = sizeof PROCESS_ATTRS / sizeof PROCESS_ATTRS[0] };
 
 typedef struct {
@@ -262,9 +262,10 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
                        "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, "
                        "omega_n, n_grains, steps, e_kin_peak, t_e_kin_peak, jet_formed, press_overlap_mean, "
                        "press_overlap_max, press_elastic_per_grain, press_ball_load, release_overlap_mean, "
-                       "release_overlap_max, release_elastic_per_grain, release_ball_load) "
+                       "release_overlap_max, release_elastic_per_grain, release_ball_load, press_end_reason, "
+                       "hold_end_reason) "
                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
-                       "?18, ?19)",
+                       "?18, ?19, ?20, ?21)",
                        &s, err)) != JS_OK)
     sqlite3_finalize(s);
   else if (!failure) {

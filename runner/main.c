@@ -59,8 +59,9 @@ static const char USAGE[] =
     "           a PNG in DIR (default results/plots)\n"
     "  status   runs per status, per study\n"
     "  results  one row per run: id, status, V_jet (or \"no jet\"), sqrt(k_n/m*), ball load at\n"
-    "           release, overrides; then one row per point (its seeds together): runs, done, no\n"
-    "           jet, mean V_jet with its 95 % CI; --csv: the runs only, for scripts\n"
+    "           release, overrides, and a mark where the press stopped at press.overlap_limit or\n"
+    "           the hold at press.hold_max_time; then one row per point (its seeds together): runs,\n"
+    "           done, no jet, mean V_jet with its 95 % CI; --csv: the runs only, for scripts\n"
     "  fit      recompute and print the beta fits (every run with a jet; runs that formed no jet\n"
     "           are left out, with a warning), beta with its 95 % CI\n"
     "  export   write the results table as CSV to FILE\n"
@@ -405,6 +406,12 @@ static void print_result(void *user, const sw_result_row *r) {
   (void)user;
   char line[2048], load[32] = "-";
   sw_report_one_line(r->point, line, sizeof line);
+  /* a pile whose compression is not the setting, or that was released creeping */
+  size_t used = strlen(line);
+  if (r->press_end_reason == 2 && used < sizeof line)
+    used += (size_t)snprintf(line + used, sizeof line - used, " [press stopped at press.overlap_limit]");
+  if (r->hold_end_reason == 2 && used < sizeof line)
+    snprintf(line + used, sizeof line - used, " [hold ended at press.hold_max_time]");
   if (!isnan(r->release_ball_load)) snprintf(load, sizeof load, "%.3g", r->release_ball_load);
   if (!isnan(r->v_jet_early))
     printf("%-16s %-11s %12.5g %12.4g %14.6g %10s  %s\n", r->run, r->status, r->v_jet_early,

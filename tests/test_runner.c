@@ -486,6 +486,8 @@ Test(runner, a_version_1_database_is_migrated) {
           "ALTER TABLE results DROP COLUMN release_overlap_max; "
           "ALTER TABLE results DROP COLUMN release_elastic_per_grain; "
           "ALTER TABLE results DROP COLUMN release_ball_load; "
+          "ALTER TABLE results DROP COLUMN press_end_reason; ALTER TABLE results DROP COLUMN "
+          "hold_end_reason; "
           "DROP VIEW fit_view; ALTER TABLE fits DROP COLUMN beta_ci95; ALTER TABLE fits DROP COLUMN no_jet; "
           "CREATE VIEW fit_view AS SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, "
           "f.intercept_se, f.r2, f.n, f.fitted FROM fits f JOIN studies s ON s.id = f.study_id; "
@@ -501,7 +503,7 @@ Test(runner, a_version_1_database_is_migrated) {
   sw_db_close(db);
   cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 5);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 6);
   /* version 5: the run's id has its study's name in it */
   char id[17], sql[256];
   sw_run_id("r", "s", id);
@@ -518,6 +520,8 @@ Test(runner, a_version_1_database_is_migrated) {
   cr_assert_eq(sqlite3_open(path, &check), SQLITE_OK);
   cr_expect_eq(sqlite3_exec(check, "SELECT beta_ci95, no_jet FROM fit_view", NULL, NULL, NULL), SQLITE_OK,
                "version 4: fit_view has beta's interval and the runs without a jet");
+  cr_expect_eq(sqlite3_exec(check, "SELECT press_end_reason, hold_end_reason FROM results", NULL, NULL, NULL),
+               SQLITE_OK, "version 6: the results say what ended the press and the hold");
   sqlite3_close(check);
 }
 
@@ -529,11 +533,13 @@ Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
   char dir[] = "/tmp/jetsweep-migrate-XXXXXX", path[1100], sql[512];
   sqlite3 *db = fresh_db(dir, path);
   js_error err = {0};
-  snprintf(sql, sizeof sql,
-           "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
-           "INSERT INTO runs(id, study_id, point, replicate, status, heartbeat) VALUES ('r', 1, '', 0, "
-           "'running', %.0f); PRAGMA user_version = 4;",
-           (double)time(NULL));
+  snprintf(
+      sql, sizeof sql,
+      "ALTER TABLE results DROP COLUMN press_end_reason; ALTER TABLE results DROP COLUMN hold_end_reason; "
+      "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
+      "INSERT INTO runs(id, study_id, point, replicate, status, heartbeat) VALUES ('r', 1, '', 0, "
+      "'running', %.0f); PRAGMA user_version = 4;",
+      (double)time(NULL));
   cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
   cr_expect_neq(sw_db_open(&db, path, &err), JS_OK, "a live runner's database must not be upgraded");
@@ -555,7 +561,7 @@ Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
   cr_expect_eq(sw_db_open(&db, path, &err), JS_OK, "a runner silent for longer than the lease timeout: %s",
                err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 5);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 6);
 }
 
 /* The mean V_jet of the study's done runs whose point has all the given "key=value" lines. */
@@ -764,6 +770,26 @@ static void database_with_one_run(char *dir, char path[1100], const char *point,
   sqlite3_free(quoted);
   cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
+}
+
+/* jetsweep results marks a run whose press stopped at press.overlap_limit (its compression short
+ * of the setting) and one whose hold ended at press.hold_max_time (released creeping); a run
+ * with neither has no mark. */
+Test(runner, results_mark_a_press_stopped_at_the_limit_and_a_hold_at_its_time) {
+  char dir[] = "/tmp/jetsweep-marks-XXXXXX", path[1100], msg[8192], jetsweep[1024];
+  database_with_one_run(dir, path, "grain.density=2000\n", 1.0);
+  char *res[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "results", "t", "--db", path, NULL};
+  cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(!strstr(msg, "press.overlap_limit") && !strstr(msg, "press.hold_max_time"), "%s", msg);
+  sqlite3 *raw;
+  cr_assert_eq(sqlite3_open(path, &raw), SQLITE_OK);
+  cr_assert_eq(
+      sqlite3_exec(raw, "UPDATE results SET press_end_reason = 2, hold_end_reason = 2", NULL, NULL, NULL),
+      SQLITE_OK);
+  sqlite3_close(raw);
+  cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "[press stopped at press.overlap_limit]"), "%s", msg);
+  cr_expect(strstr(msg, "[hold ended at press.hold_max_time]"), "%s", msg);
 }
 
 /* The CSV of results and export: RFC 4180 quoting (a quote inside a value is doubled, a comma
