@@ -104,3 +104,21 @@ Test(derive, table_defaults_are_valid) {
     cr_expect_eq(js_key_set(&cfg, &keys[i], keys[i].def, &err), JS_OK, "%s: %s", keys[i].name, err.msg);
   }
 }
+
+/* The ball's law is the walls' but for its friction: smooth by default, the grain's with
+ * 'grain' (NaN), any value set; the stiffness and damping stay the walls'. */
+Test(derive, the_ball_has_its_own_friction_and_the_walls_stiffness) {
+  js_config cfg;
+  js_config_defaults(&cfg);
+  cfg.tube.enabled = cfg.ball.enabled = true;
+  js_derived d;
+  js_error err = {0};
+  cr_assert_eq(js_derive(&cfg, &d, &err), JS_OK, "%s", err.msg);
+  cr_expect(d.pb.mu_s == 0 && d.pb.mu_r == 0, "default ball: mu_s %g, mu_r %g", d.pb.mu_s, d.pb.mu_r);
+  cr_expect(d.pw.mu_s == cfg.grain.mat.friction && d.pw.mu_r == cfg.grain.mat.rolling_friction);
+  cr_expect(d.pb.kn_coef == d.pw.kn_coef && d.pb.zeta == d.pw.zeta && d.pb.k_ced == d.pw.k_ced);
+  cfg.ball.friction = NAN, cfg.ball.rolling_friction = 0.2;
+  cr_assert_eq(js_derive(&cfg, &d, &err), JS_OK, "%s", err.msg);
+  cr_expect(d.pb.mu_s == cfg.grain.mat.friction && d.pb.mu_r == 0.2, "mu_s %g, mu_r %g", d.pb.mu_s,
+            d.pb.mu_r);
+}

@@ -132,9 +132,9 @@ Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
  * "The press"). Every process run reports its compression at press end and at release. */
 Test(process, overlap_press_stores_and_keeps_the_set_compression) {
   char dir[64], msg[8192];
-  /* seed 1: a pile whose press reaches the target. In this 1.6 mm tube the ball catches a grain
-   * against the wall in 2 of seeds 1-5 (2 and the scene's 4), whose press then ends at
-   * press.overlap_limit; that path has its own test below (doc/press-and-jet.md). */
+  /* seed 1. With the smooth ball every one of seeds 1-10 reaches the target; with the grain's
+   * friction on the ball 7 of them catch a grain against the wall and end at press.overlap_limit,
+   * a path with its own test below (doc/press-and-jet.md). */
   run(fresh_dir(dir), "init.seed=1", "press.overlap=0.003", msg, sizeof msg);
   cr_assert_eq(th_run_attr(dir, "press_end_reason"), 1, "this pile's press must reach its target");
   double at_press = th_run_attr(dir, "press_end_overlap_mean"),
@@ -149,6 +149,24 @@ Test(process, overlap_press_stores_and_keeps_the_set_compression) {
   cr_expect(th_run_attr(dir, "release_ball_load") > 1, "the ball must hold more than the pile's weight: %g W",
             th_run_attr(dir, "release_ball_load"));
   cr_expect(th_run_attr(dir, "hold_end_ke") < 1e-3, "the hold ends at rest");
+  cr_expect_eq(th_run_attr(dir, "hold_end_reason"), 1, "and says so");
+}
+
+/* A hold whose pile has not come to rest by press.hold_max_time ends there, the overlap kept, and
+ * says so (hold_end_reason = 2): at e = 0.1 a pile under the smooth ball creeps for good. Here a
+ * hold_max_time of 1 ms, the scene's settle.min_time, ends a hold that takes 7-14 ms to rest. */
+Test(process, a_hold_still_creeping_ends_at_its_time_with_the_overlap_kept) {
+  const char *sanitized = getenv("JETSIM_SANITIZED");
+  if (sanitized && *sanitized) cr_skip_test("a whole run: the hold's logic is not what the sanitizers check");
+  char dir[64], msg[8192];
+  run(fresh_dir(dir), "init.seed=1", "press.hold_max_time=1e-3", msg, sizeof msg);
+  double dt = th_run_attr(dir, "dt"), hold = th_run_attr(dir, "cost_hold_time");
+  cr_expect_eq(th_run_attr(dir, "hold_end_reason"), 2);
+  cr_expect(hold >= 1e-3 && hold <= 1e-3 + 11 * dt, "the hold lasted %.6g s", hold);
+  cr_expect(th_run_attr(dir, "hold_end_ke") >= 1e-3, "the pile was still moving: %g m g D",
+            th_run_attr(dir, "hold_end_ke"));
+  cr_expect(fabs(th_run_attr(dir, "release_overlap_mean") / 0.003 - 1) <= 0.05 + 1e-9, "kept %.5g D",
+            th_run_attr(dir, "release_overlap_mean"));
 }
 
 Test(process, force_mode_ends_at_the_set_load) {
