@@ -194,7 +194,7 @@ static const js_key KEYS[] = {
      "diameters"},
     {"press.tolerance", NULL, JS_KEY_DOUBLE, "1", "0.05", 0, 1, 1, 1, NULL, OFF(process.press_tolerance),
      "overlap mode: the hold moves the ball (at most press.speed) to keep the mean overlap within this "
-     "fraction of press.overlap, and ends only there"},
+     "fraction of press.overlap, and ends only there; the fall keeps it as well"},
     {"press.overlap_limit", NULL, JS_KEY_DOUBLE, "D", "0.045", 0, 0.5, 1, 0, NULL,
      OFF(process.press_overlap_limit),
      "overlap mode: the press also ends when any contact (walls too) overlaps by this many of its grain's "

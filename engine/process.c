@@ -615,6 +615,11 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
                           "press not done within press.max_time = %g s (ball load %.3g pile weights)",
                           pc->press_max_time, find_wall(sim, "ball")->force[2] / ps->pile_weight);
     } else if (stage == JS_STAGE_FALL) {
+      /* the overlap hold goes on through the fall: without gravity the pile, a strongly damped one
+       * above all, creeps away from a fixed ball (e = 0.1 on the half scene kept a quarter of the
+       * overlap the hold had kept; doc/press-and-jet.md) */
+      if (pc->press_mode == JS_PRESS_OVERLAP && ps->press_end_reason >= 1 && sim->step % CHECK_EVERY == 0)
+        hold_overlap(sim, ps->press_end_reason == 2);
       if (t_stage >= fall_duration(cfg) - 0.5 * sim->dt ||
           (pc->fall_end == JS_FALL_END_REST && fall_at_rest(sim))) {
         st = next_stage(&r, JS_STAGE_JET, err);
