@@ -154,7 +154,7 @@ Test(process, overlap_press_stores_and_keeps_the_set_compression) {
 
 /* A hold whose pile has not come to rest by press.hold_max_time ends there, the overlap kept, and
  * says so (hold_end_reason = 2): at e = 0.1 a pile under the smooth ball creeps for good. Here a
- * hold_max_time of 1 ms, the scene's settle.min_time, ends a hold that takes 7-14 ms to rest. */
+ * hold_max_time of 1 ms, the scene's settle.min_time, ends a hold that takes 4-14 ms to rest (seeds 1-10). */
 Test(process, a_hold_still_creeping_ends_at_its_time_with_the_overlap_kept) {
   const char *sanitized = getenv("JETSIM_SANITIZED");
   if (sanitized && *sanitized) cr_skip_test("a whole run: the hold's logic is not what the sanitizers check");
@@ -412,7 +412,7 @@ static void run_quick(char dir[64], const char *const *sets, const char *threads
       (char *)th_jetsim(), "run",          "studies/scenes/quick.scene", "--out", fresh_dir(dir), "--quiet",
       "--threads",         (char *)threads};
   int n = 8;
-  for (int k = 0; sets[k] && k < 4; k++) argv[n++] = "--set", argv[n++] = (char *)sets[k];
+  for (int k = 0; k < 4 && sets[k]; k++) argv[n++] = "--set", argv[n++] = (char *)sets[k];
   argv[n] = NULL;
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
