@@ -1,7 +1,8 @@
 #pragma once
 /* Analytic walls: plane, inner cylinder (the tube), outer sphere (the meniscus ball). Each
  * moves with a prescribed velocity and exists until its t_off. Grain-wall contact uses
- * R* = R_i, m* = m_i and the grain-wall law (LIGGGHTS fix wall/gran; doc/physics.md). */
+ * R* = R_i, m* = m_i and the grain-wall law, the ball its own friction (js_wall_law; LIGGGHTS
+ * fix wall/gran; doc/physics.md). */
 
 #include <stdbool.h>
 
