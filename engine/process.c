@@ -112,12 +112,22 @@ void js_process_release(js_sim *sim) {
   js_jet_early_init(&ps->early);
 }
 
-/* The jet's tip now (jet.c), with the process' DBSCAN and axis keys, above z_meniscus. */
+/* The process' DBSCAN and axis keys as the tip search takes them (m, grains, m). */
+typedef struct {
+  double eps;
+  int min_pts;
+  double axis_radius;
+} tip_search;
+
+static tip_search tip_search_of(const js_config *cfg) {
+  return (tip_search){cfg->process.dbscan_eps * cfg->grain.diameter, cfg->process.dbscan_min_pts,
+                      cfg->process.axis_radius * 0.5 * cfg->tube.diameter};
+}
+
+/* The jet's tip now (jet.c) above z_meniscus. */
 static js_status find_tip(const js_sim *sim, js_jet_tip *tip, js_error *err) {
-  const js_config *cfg = &sim->cfg;
-  return js_jet_find_tip(&sim->p, sim->proc.z_meniscus, cfg->process.dbscan_eps * cfg->grain.diameter,
-                         cfg->process.dbscan_min_pts, cfg->process.axis_radius * 0.5 * cfg->tube.diameter,
-                         tip, err);
+  const tip_search ts = tip_search_of(&sim->cfg);
+  return js_jet_find_tip(&sim->p, sim->proc.z_meniscus, ts.eps, ts.min_pts, ts.axis_radius, tip, err);
 }
 
 static js_status jet_sample(js_runner *r, js_error *err) {
@@ -256,6 +266,15 @@ static bool hold_overlap(js_sim *sim, bool follow_only) {
   return inside || blocked;
 }
 
+/* The servo of the hold and the fall (overlap mode, every CHECK_EVERY steps, once the press has
+ * ended). Returns whether the overlap is kept; true where no servo acts this step. */
+static bool servo_step(js_sim *sim) {
+  const js_process_state *ps = &sim->proc;
+  if (sim->cfg.process.press_mode != JS_PRESS_OVERLAP || ps->press_end_reason < 1 || sim->step % CHECK_EVERY)
+    return true;
+  return hold_overlap(sim, ps->press_end_reason == 2);
+}
+
 static double fall_duration(const js_config *cfg) {
   if (cfg->process.fall_mode == JS_FALL_SKIP || cfg->process.height <= 0) return 0.0;
   double full = sqrt(2.0 * cfg->process.height / cfg->gravity);
@@ -344,10 +363,9 @@ static js_status start_jet(js_runner *r, js_error *err) {
   js_process_release(sim);
   st = js_sim_rebuild(sim, err);
   if (st == JS_OK) js_sim_forces_now(sim); /* the first half kick of the jet sees the kicked grains */
-  const js_config *cfg = &sim->cfg;
+  const tip_search ts = tip_search_of(&sim->cfg);
   if (st == JS_OK)
-    st = js_jet_reference(&sim->p, cfg->grain.diameter, cfg->process.dbscan_eps * cfg->grain.diameter,
-                          cfg->process.dbscan_min_pts, cfg->process.axis_radius * 0.5 * cfg->tube.diameter,
+    st = js_jet_reference(&sim->p, sim->cfg.grain.diameter, ts.eps, ts.min_pts, ts.axis_radius,
                           &sim->proc.z_meniscus, err);
   if (st == JS_OK) st = jet_sample(r, err);
   if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
@@ -572,12 +590,9 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     wall_mark = now;
     double t_stage = js_sim_time(sim) - ps->stage_start;
     if (stage == JS_STAGE_SETTLE || stage == JS_STAGE_HOLD) {
-      bool kept = true; /* the stored overlap, in overlap mode */
-      /* after a press ended by the overlap limit (a grain caught at the ball) the ball only
-       * follows the pile down (hold_overlap) */
-      if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && ps->press_end_reason >= 1 &&
-          sim->step % CHECK_EVERY == 0)
-        kept = hold_overlap(sim, ps->press_end_reason == 2);
+      /* the stored overlap, in overlap mode; after a press ended by the overlap limit (a grain
+       * caught at the ball) the ball only follows the pile down (hold_overlap) */
+      bool kept = stage != JS_STAGE_HOLD || servo_step(sim);
       /* a pile that creeps under the servoed ball for good (strong damping, e = 0.1, on a smooth
        * ball) keeps its overlap but never comes to rest: after press.hold_max_time it is released
        * as it is, and marked (doc/press-and-jet.md) */
@@ -618,8 +633,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
       /* the overlap hold goes on through the fall: without gravity the pile, a strongly damped one
        * above all, creeps away from a fixed ball (e = 0.1 on the half scene kept a quarter of the
        * overlap the hold had kept; doc/press-and-jet.md) */
-      if (pc->press_mode == JS_PRESS_OVERLAP && ps->press_end_reason >= 1 && sim->step % CHECK_EVERY == 0)
-        hold_overlap(sim, ps->press_end_reason == 2);
+      servo_step(sim);
       if (t_stage >= fall_duration(cfg) - 0.5 * sim->dt ||
           (pc->fall_end == JS_FALL_END_REST && fall_at_rest(sim))) {
         st = next_stage(&r, JS_STAGE_JET, err);
