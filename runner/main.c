@@ -13,6 +13,7 @@
 
 #include "accuracy.h"
 #include "db.h"
+#include "figure.h"
 #include "fit.h"
 #include "jetsim.h"
 #include "replicates.h"
@@ -37,6 +38,7 @@ static const char USAGE[] =
     "  jetsweep fit STUDY [--db FILE]\n"
     "  jetsweep export STUDY --csv FILE [--db FILE]\n"
     "  jetsweep plot STUDY [--plots DIR] [--db FILE]\n"
+    "  jetsweep figure PNG STUDY... [--db FILE]\n"
     "\n"
     "  plan     print the study's expanded points (id, replicate, overrides); with a database,\n"
     "           say which are new, unchanged, or in the database but no longer in the file (kept)\n"
@@ -68,6 +70,11 @@ static const char USAGE[] =
     "  plot     PNG plots (gnuplot) in DIR (default results/plots): V_jet against each swept key,\n"
     "           and V_jet against sqrt(k_n/m*) with the beta line (the paper's Fig. 3); one point\n"
     "           per point of the study, its seeds' mean with the 95 % CI as error bar\n"
+    "  figure   one PNG of several studies of the database (1 to 12), laid out like the paper's\n"
+    "           Fig. 3: a panel per study, V_jet against the one key it sweeps besides init.seed\n"
+    "           (log axis when its values span 20x), then V_jet of every study against\n"
+    "           sqrt(k_n/m*) with the beta line of each study whose points differ in it; means\n"
+    "           with their 95 % CI; writes PNG's gnuplot script and data files beside it\n"
     "\n"
     "defaults: --db results/results.db, --out results, --jetsim = jetsim beside jetsweep,\n"
     "          --timeout 0 (none), --retries 2 (crash, timeout, io, artifact failures),\n"
@@ -475,6 +482,33 @@ static int cmd_fit(args *a) {
   return rc;
 }
 
+/* jetsweep figure PNG STUDY... [--db FILE] */
+static int cmd_figure(int argc, char **argv) {
+  args a = {.db = "results/results.db"};
+  const char *png = NULL, *studies[13];
+  int n = 0;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--db") && i + 1 < argc)
+      a.db = argv[++i];
+    else if (argv[i][0] == '-')
+      return usage_error("unknown option (or missing value)", argv[i]);
+    else if (!png)
+      png = argv[i];
+    else if (n < (int)(sizeof studies / sizeof *studies))
+      studies[n++] = argv[i];
+    else
+      return usage_error("a figure draws at most 12 studies", argv[i]);
+  }
+  if (!png || n == 0) return usage_error("usage: jetsweep figure PNG STUDY... [--db FILE]", NULL);
+  sqlite3 *db;
+  js_error err = {0};
+  if (!open_existing(&a, &db, &err)) return fail(&err);
+  int rc = sw_figure_write(db, studies, n, png, &err) == JS_OK ? 0 : fail(&err);
+  if (rc == 0) printf("jetsweep: figure of %d stud%s in %s\n", n, n == 1 ? "y" : "ies", png);
+  sw_db_close(db);
+  return rc;
+}
+
 /* The study file and the existing database (report, cancel); *sid is -1 when the study is
  * not in it. Returns 0, or the exit status of a failure (nothing left to free). */
 static int open_study(args *a, sw_study *study, sqlite3 **db, long long *sid) {
@@ -549,5 +583,6 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "fit")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_fit(&a);
   if (!strcmp(cmd, "export")) return (rc = parse_args(argc - 2, argv + 2, &a, 1, 1)) ? rc : cmd_export(&a);
   if (!strcmp(cmd, "plot")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plot(&a);
+  if (!strcmp(cmd, "figure")) return cmd_figure(argc - 2, argv + 2);
   return usage_error("unknown command", cmd);
 }

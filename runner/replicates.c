@@ -20,6 +20,37 @@ const char *sw_point_value(const char *point, const char *key, size_t *len) {
   return NULL;
 }
 
+void sw_swept_keys_free(char **keys, int n) {
+  for (int i = 0; i < n; i++) free(keys[i]);
+  free(keys);
+}
+
+js_status sw_swept_keys(sqlite3 *db, const char *study, char ***keys, int *n, js_error *err) {
+  *keys = NULL, *n = 0;
+  sqlite3_stmt *s;
+  js_status st = sw_db_prepare(
+      db,
+      "SELECT p.key FROM params p JOIN runs r ON r.id = p.run_id JOIN studies s ON s.id = "
+      "r.study_id WHERE s.name = ?1 AND r.status = 'done' AND p.value_real IS NOT NULL AND p.key <> "
+      "'init.seed' GROUP BY p.key HAVING count(DISTINCT p.value_real) > 1 ORDER BY p.key",
+      &s, err);
+  if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
+  int cap = 0;
+  bool row = true;
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
+    char *key = strdup((const char *)sqlite3_column_text(s, 0));
+    if (!key || !sw_grow_rows((void **)keys, *n, &cap, sizeof **keys)) {
+      free(key);
+      st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
+      break;
+    }
+    (*keys)[(*n)++] = key;
+  }
+  sqlite3_finalize(s);
+  if (st != JS_OK) sw_swept_keys_free(*keys, *n), *keys = NULL, *n = 0;
+  return st;
+}
+
 /* The point without its init.seed line (malloc'd). */
 static char *without_seed(const char *point) {
   char *out = malloc(strlen(point) + 1);

@@ -27,6 +27,12 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
 
 void sw_replicates_free(sw_point_group *groups, int n);
 
+/* The keys the study sweeps: those with more than one numeric value among its done runs,
+ * init.seed left out, sorted. *keys (each key and the array) is the caller's to free with
+ * sw_swept_keys_free. */
+js_status sw_swept_keys(sqlite3 *db, const char *study, char ***keys, int *n, js_error *err);
+void sw_swept_keys_free(char **keys, int n);
+
 /* The value of key in a point's "key=value" lines, or NULL (points into point). */
 const char *sw_point_value(const char *point, const char *key, size_t *len);
 

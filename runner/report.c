@@ -70,31 +70,20 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   FILE *gp = fopen(script, "w");
   if (!gp) return js_error_set(err, JS_ERR_IO, "%s: cannot write", script);
   fprintf(gp, "set terminal pngcairo size 900,600\nset grid\nset ylabel 'early V_{jet} (m/s)'\n");
-  /* the swept keys: those with more than one value among the study's done runs */
-  sqlite3_stmt *keys;
-  js_status st = sw_db_prepare(
-      db,
-      "SELECT p.key FROM params p JOIN runs r ON r.id = p.run_id JOIN studies s ON s.id = "
-      "r.study_id WHERE s.name = ?1 AND r.status = 'done' AND p.value_real IS NOT NULL GROUP BY "
-      "p.key HAVING count(DISTINCT p.value_real) > 1 ORDER BY p.key",
-      &keys, err);
-  if (st != JS_OK) {
-    sqlite3_finalize(keys), fclose(gp);
-    return st;
-  }
-  sqlite3_bind_text(keys, 1, study, -1, SQLITE_STATIC);
+  char **keys;
+  int n_keys;
+  js_status st = sw_swept_keys(db, study, &keys, &n_keys, err);
+  if (st != JS_OK) return fclose(gp), st;
   sw_point_group *g;
   int n_groups, plots = 0;
   st = sw_replicates_collect(db, study, &g, &n_groups, err);
   if (st != JS_OK) {
-    sqlite3_finalize(keys), fclose(gp);
+    sw_swept_keys_free(keys, n_keys), fclose(gp);
     return st;
   }
   /* one point per group (the seeds of a point): the mean with its 95 % CI as the error bar */
-  bool row = true;
-  while ((st = sw_db_step(db, keys, &row, err)) == JS_OK && row) {
-    const char *key = (const char *)sqlite3_column_text(keys, 0);
-    if (!strcmp(key, "init.seed")) continue;
+  for (int q = 0; q < n_keys; q++) {
+    const char *key = keys[q];
     snprintf(data, sizeof data, "%s/%s-vjet-%s.dat", dir, study, key);
     FILE *d = fopen(data, "w");
     if (!d) continue;
@@ -111,7 +100,7 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
             dir, study, key, key, data, study);
     plots++;
   }
-  sqlite3_finalize(keys);
+  sw_swept_keys_free(keys, n_keys);
   /* Fig. 3(d): V_jet against sqrt(k_n/m*), each point's mean and CI, and the fitted beta line */
   snprintf(data, sizeof data, "%s/%s-beta.dat", dir, study);
   FILE *d = fopen(data, "w");
@@ -122,6 +111,7 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   if (d) fclose(d);
   sw_replicates_free(g, n_groups);
   double beta = NAN;
+  bool row = true;
   sqlite3_stmt *s = NULL;
   if (st == JS_OK)
     st = sw_db_prepare(db, "SELECT beta FROM fit_view WHERE study = ?1 AND kind = 'origin'", &s, err);
