@@ -362,10 +362,10 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
   sqlite3_stmt *s;
   bool row = true;
   js_status st = sw_db_prepare(db,
-                               "SELECT v.run, v.status, v.point, v.failure, v.v_jet_early, v.t_v_jet_early, "
-                               "v.omega_n, v.release_ball_load, v.jet_formed, x.press_end_reason, "
-                               "x.hold_end_reason FROM run_view v LEFT JOIN results x ON x.run_id = v.run "
-                               "WHERE v.study = ?1 ORDER BY v.point, v.replicate",
+                               "SELECT r.id, r.status, r.point, r.failure, x.v_jet_early, x.t_v_jet_early, "
+                               "x.omega_n, x.release_ball_load, x.jet_formed, x.press_end_reason, "
+                               "x.hold_end_reason FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN "
+                               "results x ON x.run_id = r.id WHERE s.name = ?1 ORDER BY r.point, r.replicate",
                                &s, err);
   if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
