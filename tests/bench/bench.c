@@ -13,7 +13,6 @@
  * (whole_run.c). Usage: bench SCENE_DIR [steps] [rounds] [packing|jet|cloud|effects|scaling|shared|whole ...]
  * (shared and whole run bin/jetsim, or the executable named by $JETSIM). */
 
-#include <fcntl.h>
 #include <malloc.h>
 #include <math.h>
 #include <omp.h>
@@ -159,23 +158,22 @@ static void write_liggghts_input(const js_sim *sim, const bench_config *c, long 
 static double run_reference(const char *program, const char *in, int ranks, const char *dir) {
   char log[1024];
   snprintf(log, sizeof log, "%s/%s-%d.out", dir, program, ranks);
-  fflush(stdout); /* or the child would write our buffered lines again */
-  pid_t pid = fork();
-  if (pid == 0) {
-    FILE *o = freopen(log, "w", stdout);
-    (void)o;
-    bool lmp = !strcmp(program, "lmp");
-    if (ranks == 1 && lmp)
-      execlp("lmp", "lmp", "-in", in, "-log", "none", "-nocite", (char *)NULL);
-    else if (ranks == 1)
-      execlp(program, program, "-in", in, "-log", "none", (char *)NULL);
-    else
-      execlp("mpirun", "mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", program, "-in", in,
-             "-log", "none", (char *)NULL);
-    _exit(127);
-  }
-  int status;
-  waitpid(pid, &status, 0);
+  const bool lmp = !strcmp(program, "lmp");
+  char *const lmp_argv[] = {"lmp", "-in", (char *)in, "-log", "none", "-nocite", NULL};
+  char *const one_argv[] = {(char *)program, "-in", (char *)in, "-log", "none", NULL};
+  char *const mpi_argv[] = {"mpirun",
+                            "--allow-run-as-root",
+                            "--oversubscribe",
+                            "-np",
+                            "2",
+                            (char *)program,
+                            "-in",
+                            (char *)in,
+                            "-log",
+                            "none",
+                            NULL};
+  char *const *argv = ranks == 1 ? (lmp ? lmp_argv : one_argv) : mpi_argv;
+  bench_timed_child((js_child){.argv = argv, .search_path = true}, log); /* the loop time is its log's */
   FILE *f = fopen(log, "r");
   char line[512];
   double t = -1;
@@ -415,19 +413,11 @@ static double run_jetsim_process(const char *jetsim, const bench_config *c, int 
   char policy_env[64];
   snprintf(policy_env, sizeof policy_env, "OMP_WAIT_POLICY=%s", policy ? policy : "");
   char *const env[] = {policy_env, NULL};
-  int null_fd = open("/dev/null", O_WRONLY);
-  fflush(stdout);
-  double t0 = bench_now_s();
   /* without a policy the child inherits this bench's (passive: see main), as jetsim sets it */
-  pid_t pid =
-      js_spawn(&(js_child){.argv = (char *const *)argv, .env = policy ? env : NULL, .out_fd = null_fd});
-  int code = pid < 0 ? -1 : js_wait(pid, NULL);
-  double t = bench_now_s() - t0;
-  if (null_fd >= 0) close(null_fd);
-  if (code != 0) {
-    fprintf(stderr, "bench: %s did not run (exit %d)\n", jetsim, code);
-    return -1;
-  }
+  char log[1200];
+  snprintf(log, sizeof log, "%s/shared-run.out", dir);
+  double t = bench_timed_child((js_child){.argv = (char *const *)argv, .env = policy ? env : NULL}, log);
+  if (t < 0) fprintf(stderr, "bench: %s did not run: see %s\n", jetsim, log);
   return t;
 }
 

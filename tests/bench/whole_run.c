@@ -14,7 +14,6 @@
 
 #include "whole_run.h"
 
-#include <fcntl.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -34,19 +33,6 @@
 
 enum { MAX_ROUNDS = 16, STAGES = 5 };
 static const char *const STAGE[STAGES] = {"settle", "press", "hold", "fall", "jet"};
-
-/* Runs argv (argv[0] looked up in PATH when search) with its output to /dev/null; wall seconds, or
- * -1 when it failed. */
-static double timed(char *const *argv, bool search) {
-  int null_fd = open("/dev/null", O_WRONLY);
-  fflush(stdout);
-  double t0 = bench_now_s();
-  pid_t pid = js_spawn(&(js_child){.argv = argv, .out_fd = null_fd, .search_path = search});
-  int code = pid < 0 ? -1 : js_wait(pid, NULL);
-  double t = bench_now_s() - t0;
-  if (null_fd >= 0) close(null_fd);
-  return code == 0 ? t : -1.0;
-}
 
 /* What jetsim's run did, from its run.h5. */
 typedef struct {
@@ -212,7 +198,7 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
                      "--threads",
                      "1",
                      NULL};
-    tj[r] = timed(jargv, false);
+    tj[r] = bench_timed_child((js_child){.argv = jargv}, NULL);
     if (tj[r] < 0 || !read_record(out, &rec[r])) {
       fprintf(stderr, "bench: whole: %s did not run the scene\n", jetsim);
       break;
@@ -230,7 +216,7 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
     }
     /* not -screen none: LIGGGHTS' STL reader writes to the screen unchecked and crashes without one */
     char *largv[] = {"liggghts", "-in", deck, "-log", log, NULL};
-    tl[r] = timed(largv, true);
+    tl[r] = bench_timed_child((js_child){.argv = largv, .search_path = true}, NULL);
     if (tl[r] < 0) {
       fprintf(stderr, "bench: whole: liggghts failed (see %s)\n", log);
       break;
