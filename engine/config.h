@@ -134,6 +134,7 @@ typedef struct {
   double hold_max_time; /* overlap mode: s after which a hold that keeps the overlap ends, at rest or not */
   js_fall_mode fall_mode;
   js_fall_end fall_end;
+  double fall_max_time; /* fall.end = rest: s after which a fall not at rest ends (a creeping pile) */
   double fall_fraction; /* short: this fraction of sqrt(2H/g) */
   double jet_time;      /* s after release */
   double jet_interval;  /* s between jet samples */

@@ -213,6 +213,9 @@ static const js_key KEYS[] = {
      "rest: the fall ends once the pile is at rest in the falling frame (kinetic energy per grain below "
      "settle.ke_per_grain, after settle.min_time); the rest of it would only let the stored compression "
      "creep; time: it lasts the whole of fall.mode's duration"},
+    {"fall.max_time", NULL, JS_KEY_DOUBLE, "s", "10e-3", 0, INF, 1, 0, NULL, OFF(process.fall_max_time),
+     "fall.end = rest: a fall still moving after this ends all the same (a pile that creeps under the "
+     "servoed ball; fall_end_reason = 2 in run.h5, with a warning); inf: at rest or at its full duration"},
     {"jet.time", NULL, JS_KEY_DOUBLE, "s", "10e-3", 0, INF, 1, 1, NULL, OFF(process.jet_time),
      "how long the jet is followed after release"},
     {"jet.interval", NULL, JS_KEY_DOUBLE, "s", "2e-5", 0, INF, 1, 1, NULL, OFF(process.jet_interval),

@@ -492,7 +492,8 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"hold_end_t", ps->hold_end_t},
            {"hold_end_ke", ps->hold_end_ke},
            {"hold_end_reason", ps->hold_end_reason},
-           {"fall_end_ke", ps->fall_end_ke}};
+           {"fall_end_ke", ps->fall_end_ke},
+           {"fall_end_reason", ps->fall_end_reason}};
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
     st = js_h5_attr_double(f, a[k].name, a[k].v, err);
@@ -634,8 +635,22 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
        * above all, creeps away from a fixed ball (e = 0.1 on the half scene kept a quarter of the
        * overlap the hold had kept; doc/press-and-jet.md) */
       servo_step(sim);
-      if (t_stage >= fall_duration(cfg) - 0.5 * sim->dt ||
-          (pc->fall_end == JS_FALL_END_REST && fall_at_rest(sim))) {
+      /* a pile still moving after fall.max_time creeps under the servoed ball (e = 0.1 on the
+       * half scene): its weight, what the fall relaxes, is well under 1 % of the press's load,
+       * and the rest of the fall only squeezed a grain at the ball until press.overlap_limit
+       * stopped the servo, and the pile lost a sixth of its overlap (doc/press-and-jet.md) */
+      const bool rest = pc->fall_end == JS_FALL_END_REST;
+      const int reason = t_stage >= fall_duration(cfg) - 0.5 * sim->dt          ? 3
+                         : rest && fall_at_rest(sim)                            ? 1
+                         : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? 2
+                                                                                : 0;
+      if (reason) {
+        ps->fall_end_reason = fall_duration(cfg) > 0.0 ? reason : 0;
+        if (reason == 2 && !r.opt->quiet)
+          fprintf(stderr,
+                  "jetsim: warning: the fall ended at fall.max_time = %g s with the pile still moving "
+                  "(kinetic energy per grain %.3g x m g D, at rest below %g)\n",
+                  pc->fall_max_time, kinetic_per_grain(sim) / m_g_d, pc->settle_ke);
         st = next_stage(&r, JS_STAGE_JET, err);
         continue;
       }

@@ -58,6 +58,9 @@ typedef struct {
   /* what ended the hold: 1 the pile at rest, 2 press.hold_max_time with the overlap kept, the
    * pile still creeping (overlap mode) */
   double hold_end_reason;
+  /* what ended the fall: 1 the pile at rest, 2 fall.max_time with the pile still moving, 3 its
+   * full duration (fall.end = time, or not at rest by then); 0 no fall */
+  double fall_end_reason;
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

@@ -80,6 +80,7 @@ Test(process, stage_end_conditions) {
   cr_expect(fabs(th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t") - fall) <= dt,
             "fall lasted %.6g s, expected %.6g s",
             th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t"), fall);
+  cr_expect_eq(th_run_attr(dir, "fall_end_reason"), 3, "fall.end = time: its full duration");
   /* jet: jet.time after release */
   cr_expect(fabs(th_run_attr(dir, "t_end") - th_run_attr(dir, "release_time") - pc->jet_time) <= dt);
   js_scene_free(&scene);
@@ -102,6 +103,7 @@ Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
             "fall lasted %.6g s (at rest from %g s, full %g s)", fall, pc->settle_min_time, full);
   cr_expect(th_run_attr(dir, "fall_end_ke") < pc->settle_ke, "the fall ends at rest: %g",
             th_run_attr(dir, "fall_end_ke"));
+  cr_expect_eq(th_run_attr(dir, "fall_end_reason"), 1, "ended at rest");
   /* each stage's simulated time and steps, as its end times say; together the whole run */
   const char *stage[] = {"settle", "press", "hold", "fall", "jet"};
   double ends[] = {th_run_attr(dir, "settle_end_t"), th_run_attr(dir, "press_end_t"),
@@ -165,6 +167,21 @@ Test(process, a_hold_still_creeping_ends_at_its_time_with_the_overlap_kept) {
   cr_expect(hold >= 1e-3 && hold <= 1e-3 + 11 * dt, "the hold lasted %.6g s", hold);
   cr_expect(th_run_attr(dir, "hold_end_ke") >= 1e-3, "the pile was still moving: %g m g D",
             th_run_attr(dir, "hold_end_ke"));
+  cr_expect(fabs(th_run_attr(dir, "release_overlap_mean") / 0.003 - 1) <= 0.05 + 1e-9, "kept %.5g D",
+            th_run_attr(dir, "release_overlap_mean"));
+}
+
+/* A fall still moving at fall.max_time ends there (a pile creeping under the servoed ball would
+ * otherwise fall for the whole sqrt(2H/g)); the servo has kept the overlap up to then. Here the
+ * time is below settle.min_time, so that the pile cannot be found at rest first. */
+Test(process, a_fall_still_moving_ends_at_its_max_time_with_the_overlap_kept) {
+  const char *sanitized = getenv("JETSIM_SANITIZED");
+  if (sanitized && *sanitized) cr_skip_test("a whole run: the fall's logic is not what the sanitizers check");
+  char dir[64], msg[8192];
+  run(fresh_dir(dir), "fall.max_time=0.4e-3", NULL, msg, sizeof msg);
+  double dt = th_run_attr(dir, "dt"), fall = th_run_attr(dir, "cost_fall_time");
+  cr_expect_eq(th_run_attr(dir, "fall_end_reason"), 2);
+  cr_expect(fabs(fall - 0.4e-3) <= dt, "the fall lasted %.6g s", fall);
   cr_expect(fabs(th_run_attr(dir, "release_overlap_mean") / 0.003 - 1) <= 0.05 + 1e-9, "kept %.5g D",
             th_run_attr(dir, "release_overlap_mean"));
 }
