@@ -62,7 +62,10 @@ static js_status write_panel_data(sqlite3 *db, const char *study, const char *pa
   int n_keys;
   js_status st = sw_swept_keys(db, study, &keys, &n_keys, err);
   if (st != JS_OK) return st;
-  if (n_keys != 1) {
+  if (n_keys == 0)
+    return js_error_set(err, JS_ERR_INPUT,
+                        "study '%s': no key but init.seed has two values among its done runs yet", study);
+  if (n_keys > 1) {
     st = js_error_set(err, JS_ERR_INPUT,
                       "study '%s' sweeps %d keys besides init.seed among its done runs; a panel draws one "
                       "(jetsweep plot draws each)",

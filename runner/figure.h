@@ -10,7 +10,7 @@
 #include "jetsim.h"
 
 /* Writes png (gnuplot, pngcairo), its script png.gp and one data file per panel beside it,
- * png-<letter>.dat. Every study must be in db, have done runs and sweep exactly one key
+ * png-<letter>.dat. Every study must be in db and its done runs must sweep exactly one key
  * besides init.seed (else JS_ERR_INPUT naming the study). */
 js_status sw_figure_write(sqlite3 *db, const char *const *studies, int n_studies, const char *png,
                           js_error *err);
