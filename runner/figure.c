@@ -142,7 +142,8 @@ js_status sw_figure_write(sqlite3 *db, const char *const *studies, int n_studies
   const int panels = n_studies + 1, cols = panels < 3 ? panels : 3, rows = (panels + cols - 1) / cols;
   fprintf(gp,
           "set terminal pngcairo size %d,%d font ',10'\nset output '%s'\nset multiplot layout %d,%d\n"
-          "set grid\nset ylabel 'early V_{jet} (m/s)'\nset yrange [0:*]\n",
+          "set grid\nset ylabel 'early V_{jet} (m/s)'\nset yrange [0:*]\nset key bottom right\n"
+          "set offsets graph 0.05, graph 0.05, 0, 0\n",
           480 * cols, 400 * rows, png, rows, cols);
   for (int k = 0; k < n_studies; k++) {
     fprintf(gp, "set title \"(%c) %s\\n%d points, %d runs done, %d without a jet", 'a' + k, studies[k],
@@ -156,7 +157,8 @@ js_status sw_figure_write(sqlite3 *db, const char *const *studies, int n_studies
   fprintf(gp,
           "set title \"(%c) V_jet against sqrt(k_n/m*)\\nlines: beta fitted through the origin "
           "to every run\" noenhanced\nset xlabel 'sqrt(k_n/m*) (1/s)'\nunset logscale x\n"
-          "set xrange [0:*]\nset key noenhanced at graph 0.03, graph 0.97 left top Left reverse\nplot ",
+          "set xrange [0:*]\nset offsets 0, graph 0.05, 0, 0\nset key noenhanced at graph 0.03, graph 0.97 "
+          "left top Left reverse\nplot ",
           'a' + n_studies);
   for (int k = 0; k < n_studies; k++)
     fprintf(gp, "%s'%s' using 4:2:3 with yerrorbars pt %d title '%s'", k ? ", " : "", data[k],
