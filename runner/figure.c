@@ -1,6 +1,7 @@
 #include "figure.h"
 
 #include "db.h"
+#include "fit.h"
 #include "replicates.h"
 
 #include <math.h>
@@ -11,35 +12,13 @@
 
 enum { MAX_PANELS = 12 }; /* studies in one figure: letters (a) to (l) */
 
-/* The stored fit through the origin of a study (fit_view): have is false when none. */
-typedef struct {
-  bool have;
-  double beta, ci95, r2; /* m, m, 1 */
-} origin_fit;
-
-static js_status origin_fit_of(sqlite3 *db, const char *study, origin_fit *f, js_error *err) {
-  *f = (origin_fit){0};
-  sqlite3_stmt *s;
-  js_status st = sw_db_prepare(
-      db, "SELECT beta, beta_ci95, r2 FROM fit_view WHERE study = ?1 AND kind = 'origin'", &s, err);
-  bool row = false;
-  if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
-  if (st == JS_OK) st = sw_db_step(db, s, &row, err);
-  if (st == JS_OK && row && sqlite3_column_type(s, 0) != SQLITE_NULL)
-    *f = (origin_fit){true, sqlite3_column_double(s, 0),
-                      sqlite3_column_type(s, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(s, 1),
-                      sqlite3_column_type(s, 2) == SQLITE_NULL ? NAN : sqlite3_column_double(s, 2)};
-  sqlite3_finalize(s);
-  return st;
-}
-
 /* What the figure needs of one study, read from its groups (the seeds of a point together). */
 typedef struct {
   char key[256]; /* the key the study sweeps */
   int points, done, no_jet, not_done;
   bool log_x;        /* the swept values are all positive and span a factor of 20 or more */
   bool omega_varies; /* the points span more than one sqrt(k_n/m*): the beta line means something */
-  origin_fit fit;
+  sw_stored_fit fit;
 } panel;
 
 typedef struct {
@@ -104,7 +83,7 @@ static js_status write_panel_data(sqlite3 *db, const char *study, const char *pa
     st = js_error_set(err, JS_ERR_INPUT, "study '%s' has no done run with a jet to draw", study);
   p->log_x = x_min > 0.0 && x_max >= 20.0 * x_min;
   p->omega_varies = w_max > w_min * (1.0 + 1e-6);
-  if (st == JS_OK) st = origin_fit_of(db, study, &p->fit, err);
+  if (st == JS_OK) st = sw_fit_stored_origin(db, study, &p->fit, err);
   sw_replicates_free(g, n_groups);
   sw_swept_keys_free(keys, n_keys);
   return st;

@@ -101,3 +101,19 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
   }
   return sw_db_end(db, st, err);
 }
+
+js_status sw_fit_stored_origin(sqlite3 *db, const char *study, sw_stored_fit *f, js_error *err) {
+  *f = (sw_stored_fit){false, NAN, NAN, NAN};
+  sqlite3_stmt *s;
+  js_status st = sw_db_prepare(
+      db, "SELECT beta, beta_ci95, r2 FROM fit_view WHERE study = ?1 AND kind = 'origin'", &s, err);
+  bool row = false;
+  if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
+  if (st == JS_OK) st = sw_db_step(db, s, &row, err);
+  if (st == JS_OK && row && sqlite3_column_type(s, 0) != SQLITE_NULL)
+    *f = (sw_stored_fit){true, sqlite3_column_double(s, 0),
+                         sqlite3_column_type(s, 1) == SQLITE_NULL ? NAN : sqlite3_column_double(s, 1),
+                         sqlite3_column_type(s, 2) == SQLITE_NULL ? NAN : sqlite3_column_double(s, 2)};
+  sqlite3_finalize(s);
+  return st;
+}

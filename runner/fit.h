@@ -4,6 +4,7 @@
  * R^2 = 1 - SS_res / SS_tot with SS_tot about the mean of V_jet, for both. */
 
 #include <sqlite3.h>
+#include <stdbool.h>
 
 #include "jetsim.h"
 
@@ -18,6 +19,14 @@ typedef struct {
 
 /* Fits y = beta x and y = a + b x to n points (n >= 2; the linear fit needs n >= 3 for its errors). */
 js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, js_error *err);
+
+/* The fit through the origin stored for a study (fit_view), as the reports read it. */
+typedef struct {
+  bool have;             /* false: no stored fit (then the rest is NaN) */
+  double beta, ci95, r2; /* m, m (half-width of the 95 % interval), 1 */
+} sw_stored_fit;
+
+js_status sw_fit_stored_origin(sqlite3 *db, const char *study, sw_stored_fit *f, js_error *err);
 
 /* Fits the study's done runs and stores both fits in `fits`. */
 js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err);

@@ -2,6 +2,7 @@
 
 #include "csv.h"
 #include "db.h"
+#include "fit.h"
 #include "replicates.h"
 #include "jetsim.h"
 
@@ -110,15 +111,9 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
       fprintf(d, "%.9g %.9g %.9g\n", g[k].omega_n, g[k].v_mean, isnan(g[k].v_ci95) ? 0.0 : g[k].v_ci95), n++;
   if (d) fclose(d);
   sw_replicates_free(g, n_groups);
-  double beta = NAN;
-  bool row = true;
-  sqlite3_stmt *s = NULL;
-  if (st == JS_OK)
-    st = sw_db_prepare(db, "SELECT beta FROM fit_view WHERE study = ?1 AND kind = 'origin'", &s, err);
-  if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
-  if (st == JS_OK) st = sw_db_step(db, s, &row, err);
-  if (st == JS_OK && row) beta = sqlite3_column_double(s, 0);
-  sqlite3_finalize(s);
+  sw_stored_fit fit = {false, NAN, NAN, NAN};
+  if (st == JS_OK) st = sw_fit_stored_origin(db, study, &fit, err);
+  const double beta = fit.beta;
   if (st != JS_OK) {
     fclose(gp);
     return st;
