@@ -640,12 +640,13 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
        * and the rest of the fall only squeezed a grain at the ball until press.overlap_limit
        * stopped the servo, and the pile lost a sixth of its overlap (doc/press-and-jet.md) */
       const bool rest = pc->fall_end == JS_FALL_END_REST;
-      const int reason = t_stage >= fall_duration(cfg) - 0.5 * sim->dt          ? 3
+      const double full = fall_duration(cfg);
+      const int reason = t_stage >= full - 0.5 * sim->dt                        ? 3
                          : rest && fall_at_rest(sim)                            ? 1
                          : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? 2
                                                                                 : 0;
       if (reason) {
-        ps->fall_end_reason = fall_duration(cfg) > 0.0 ? reason : 0;
+        ps->fall_end_reason = full > 0.0 ? reason : 0;
         if (reason == 2 && !r.opt->quiet)
           fprintf(stderr,
                   "jetsim: warning: the fall ended at fall.max_time = %g s with the pile still moving "
