@@ -7,7 +7,7 @@
 enum { JS_PATH_MAX = 1024, JS_SCENE_TEXT_MAX = 1 << 20 };
 
 typedef enum { JS_COHESION_SJKR2 = 0, JS_COHESION_SJKR = 1 } js_cohesion_model;
-typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1, JS_INIT_DEPOSIT = 2 } js_init_mode;
+typedef enum { JS_INIT_LATTICE = 0, JS_INIT_FILE = 1, JS_INIT_DEPOSIT = 2, JS_INIT_POUR = 3 } js_init_mode;
 typedef enum { JS_DAMPING_PREDICTED = 0, JS_DAMPING_HALF = 1 } js_damping_velocity;
 typedef enum {
   JS_PRESS_CONTACT = 0,
@@ -89,6 +89,9 @@ typedef struct {
   double jitter;         /* random shift, fraction of the lattice gap */
   double velocity_sigma; /* m/s, std. dev. of random velocity components */
   double velocity_z;     /* m/s, added to every grain */
+  double pour_rate;      /* pour: grains per second through the entry plane */
+  double pour_height;    /* pour: m, the entry plane above the region's floor; 0 = the region's top */
+  double pour_speed;     /* pour: m/s, downward speed at the entry plane */
   char file[JS_PATH_MAX];
   long seed;
 } js_init_config;

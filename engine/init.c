@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "deposit.h"
+#include "pour.h"
 #include "walls.h"
 
 static void resolve_path(const js_config *cfg, char *out, size_t len) {
@@ -85,6 +86,19 @@ static js_status read_file(const js_config *cfg, js_particles *p, int *count, js
   return st;
 }
 
+const char *js_init_mode_name(js_init_mode mode) {
+  switch (mode) {
+  case JS_INIT_FILE:
+    return "file";
+  case JS_INIT_DEPOSIT:
+    return "deposit";
+  case JS_INIT_POUR:
+    return "pour";
+  default:
+    return "lattice";
+  }
+}
+
 js_status js_init_count(const js_config *cfg, int *n, js_error *err) {
   if (cfg->init.mode == JS_INIT_FILE) return read_file(cfg, NULL, n, err);
   *n = cfg->init.n_grains;
@@ -159,9 +173,10 @@ js_status js_init_fill(const js_config *cfg, js_particles *p, js_error *err) {
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   if (!rng) return js_error_set(err, JS_ERR_NOMEM, "out of memory for the random generator");
   gsl_rng_set(rng, (unsigned long)cfg->init.seed);
-  js_status st =
-      cfg->init.mode == JS_INIT_DEPOSIT ? js_deposit_fill(cfg, p, rng, err) : fill_lattice(cfg, p, rng, err);
-  if (st == JS_OK)
+  js_status st = cfg->init.mode == JS_INIT_DEPOSIT ? js_deposit_fill(cfg, p, rng, err)
+                 : cfg->init.mode == JS_INIT_POUR  ? js_pour_fill(cfg, p, rng, err)
+                                                   : fill_lattice(cfg, p, rng, err);
+  if (st == JS_OK && cfg->init.mode != JS_INIT_POUR) /* the stream's velocities are set */
     for (int i = 0; i < p->n; i++) {
       for (int d = 0; d < 3; d++)
         p->v[i][d] = cfg->init.velocity_sigma > 0 ? gsl_ran_gaussian(rng, cfg->init.velocity_sigma) : 0.0;

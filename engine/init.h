@@ -1,6 +1,7 @@
 #pragma once
 /* Initial grains: a jittered cubic lattice in the tube or the box, filled from the bottom,
- * with radii and velocities from GSL's mt19937 seeded by init.seed; or a CSV file. */
+ * with radii and velocities from GSL's mt19937 seeded by init.seed; a deposited pile
+ * (deposit.h); a poured stream (pour.h); or a CSV file. */
 
 #include "config.h"
 #include "error.h"
@@ -11,3 +12,6 @@ js_status js_init_count(const js_config *cfg, int *n, js_error *err);
 
 /* Appends the grains to p (which has room for js_init_count of them). */
 js_status js_init_fill(const js_config *cfg, js_particles *p, js_error *err);
+
+/* The init.mode value as the scene writes it ("lattice", "file", "deposit", "pour"). */
+const char *js_init_mode_name(js_init_mode mode);

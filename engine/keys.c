@@ -115,14 +115,22 @@ static const js_key KEYS[] = {
     {"ball.rolling_friction", NULL, JS_KEY_MATERIAL, "1", "0", 0, INF, 0, 1, NULL, OFF(ball.rolling_friction),
      "grain-ball rolling friction; 'grain' = the grain's"},
     /* initial state */
-    {"init.mode", NULL, JS_KEY_ENUM, "-", "lattice", 0, 0, 0, 0, "lattice|file|deposit", OFF(init.mode),
+    {"init.mode", NULL, JS_KEY_ENUM, "-", "lattice", 0, 0, 0, 0, "lattice|file|deposit|pour", OFF(init.mode),
      "lattice: n_grains on a jittered cubic lattice; file: CSV of grains; deposit: n_grains dropped one by "
      "one at random, each resting on those below (at rest from the start: a 2 ms settle; its jets differ, "
-     "doc/time-to-result.md)"},
+     "doc/time-to-result.md); pour: n_grains poured in from above at a steady rate (init.pour_*), as the "
+     "paper fills its tube"},
     {"init.n_grains", NULL, JS_KEY_INT, "1", "1000", 1, 1e8, 0, 0, NULL, OFF(init.n_grains),
-     "grain count (lattice and deposit modes)"},
+     "grain count (lattice, deposit and pour modes)"},
     {"init.region", NULL, JS_KEY_ENUM, "-", "tube", 0, 0, 0, 0, "tube|box", OFF(init.region),
-     "where the lattice is built or the grains deposited, from the region's bottom up"},
+     "where the lattice is built, the grains deposited or poured, from the region's bottom up"},
+    {"init.pour_rate", NULL, JS_KEY_DOUBLE, "1/s", "3e5", 0, INF, 1, 1, NULL, OFF(init.pour_rate),
+     "pour: grains per second entering through the plane init.pour_height, at random points of the "
+     "region's cross-section"},
+    {"init.pour_height", NULL, JS_KEY_DOUBLE, "m", "0", 0, INF, 0, 1, NULL, OFF(init.pour_height),
+     "pour: height of the entry plane above the region's floor; 0 = the region's top"},
+    {"init.pour_speed", NULL, JS_KEY_DOUBLE, "m/s", "1", 0, INF, 1, 1, NULL, OFF(init.pour_speed),
+     "pour: downward speed of every grain as it crosses the entry plane"},
     {"init.spacing", NULL, JS_KEY_DOUBLE, "1", "1.1", 1, 100, 0, 0, NULL, OFF(init.spacing),
      "lattice spacing in largest grain diameters"},
     {"init.jitter", NULL, JS_KEY_DOUBLE, "1", "0.5", 0, 1, 0, 0, NULL, OFF(init.jitter),

@@ -8,6 +8,7 @@
 
 #include "export.h"
 #include "hash.h"
+#include "init.h"
 #include "jet.h"
 #include "keys.h"
 #include "output.h"
@@ -560,14 +561,11 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   js_sim *sim = &r.sim;
   js_process_state *ps = &sim->proc;
   if (st == JS_OK && !opt->resume && !cached) {
-    find_wall(sim, "ball")->active = false; /* the ball exists from the press on */
     ps->stage = JS_STAGE_SETTLE;
     ps->fill_wall = js_clock_s() - r.t0; /* from the run's own start, as its wall_seconds */
     if (!opt->quiet)
       fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n,
-              cfg->init.mode == JS_INIT_DEPOSIT ? "deposit"
-                                                : (cfg->init.mode == JS_INIT_FILE ? "file" : "lattice"),
-              ps->fill_wall);
+              js_init_mode_name(cfg->init.mode), ps->fill_wall);
   }
   if (st == JS_OK && !opt->resume && cfg->process.start == JS_START_RELEASE) st = start_at_release(&r, err);
   if (st == JS_OK && cached) { /* this run spent no wall time on what the cache spared */

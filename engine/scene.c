@@ -163,7 +163,7 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
   if (c->tube.enabled && !(c->tube.diameter > 2 * rmax))
     return js_error_set(err, JS_ERR_INPUT, "%s: tube.diameter: %g m is not wider than one grain (%g m)", p,
                         c->tube.diameter, 2 * rmax);
-  if (c->init.mode == JS_INIT_LATTICE || c->init.mode == JS_INIT_DEPOSIT) {
+  if (c->init.mode == JS_INIT_LATTICE || c->init.mode == JS_INIT_DEPOSIT || c->init.mode == JS_INIT_POUR) {
     if (c->init.region == JS_REGION_TUBE && !c->tube.enabled)
       return js_error_set(err, JS_ERR_INPUT, "%s: init.region = tube needs tube.enabled = on", p);
     if (c->init.region == JS_REGION_BOX && !c->box.enabled)
@@ -171,6 +171,13 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
     if (c->init.mode == JS_INIT_DEPOSIT && c->init.region == JS_REGION_TUBE && !c->tube.bottom)
       return js_error_set(err, JS_ERR_INPUT,
                           "%s: init.mode = deposit in the tube needs tube.bottom = on (a floor)", p);
+    /* the stream's velocities are its own: a random or common velocity added to them could make
+     * its grains meet in flight (engine/pour.c) */
+    if (c->init.mode == JS_INIT_POUR && (c->init.velocity_sigma != 0 || c->init.velocity_z != 0))
+      return js_error_set(err, JS_ERR_INPUT,
+                          "%s: init.velocity_sigma and init.velocity_z do not apply to init.mode = pour "
+                          "(init.pour_speed sets the stream's speed)",
+                          p);
   } else if (c->init.file[0] == '\0') {
     return js_error_set(err, JS_ERR_INPUT, "%s: init.mode = file needs init.file", p);
   }

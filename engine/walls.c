@@ -64,6 +64,9 @@ void js_walls_from_config(js_walls *walls, const js_config *cfg) {
     w->t_off = cfg->ball.t_off;
   }
   for (int i = 0; i < walls->n; i++) walls->w[i].active = walls->w[i].t_off > 0.0;
+  /* the process brings the ball in at the press (process.c): before that it is not there, so
+   * neither the fill nor the first forces may meet it where ball.center_z puts it */
+  if (cfg->ball.enabled && cfg->process.enabled) walls->w[walls->n - 1].active = false;
 }
 
 bool js_walls_need_history(const js_derived *d, const js_config *cfg) {
