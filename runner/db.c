@@ -9,7 +9,7 @@
 
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
-enum { SCHEMA_VERSION = 6 };
+enum { SCHEMA_VERSION = 7 };
 
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
@@ -77,6 +77,8 @@ static const char *const MIGRATIONS[SCHEMA_VERSION] = {
     [4] = NULL, /* rekey_runs: run ids gain the study's name */
     [5] = "ALTER TABLE results ADD COLUMN press_end_reason INTEGER;"
           "ALTER TABLE results ADD COLUMN hold_end_reason INTEGER;",
+    [6] = "ALTER TABLE results ADD COLUMN fall_end_reason INTEGER;"
+          "ALTER TABLE results ADD COLUMN settle_packing_fraction REAL;",
 };
 
 /* Schema 4 -> 5: a run's id was its point's hash alone, so that a second study sharing a point
@@ -364,7 +366,8 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
   js_status st = sw_db_prepare(db,
                                "SELECT r.id, r.status, r.point, r.failure, x.v_jet_early, x.t_v_jet_early, "
                                "x.omega_n, x.release_ball_load, x.jet_formed, x.press_end_reason, "
-                               "x.hold_end_reason FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN "
+                               "x.hold_end_reason, x.fall_end_reason, x.settle_packing_fraction FROM runs r "
+                               "JOIN studies s ON s.id = r.study_id LEFT JOIN "
                                "results x ON x.run_id = r.id WHERE s.name = ?1 ORDER BY r.point, r.replicate",
                                &s, err);
   if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
@@ -380,7 +383,9 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
                        .release_ball_load = column_or_nan(s, 7),
                        .jet_formed = sqlite3_column_type(s, 8) == SQLITE_NULL ? -1 : sqlite3_column_int(s, 8),
                        .press_end_reason = sqlite3_column_int(s, 9), /* NULL reads as 0 */
-                       .hold_end_reason = sqlite3_column_int(s, 10)};
+                       .hold_end_reason = sqlite3_column_int(s, 10),
+                       .fall_end_reason = sqlite3_column_int(s, 11),
+                       .settle_packing_fraction = column_or_nan(s, 12)};
     each(user, &r);
   }
   sqlite3_finalize(s);

@@ -175,10 +175,19 @@ static void log_tail(const char *dir, char *out, size_t len) {
 
 /* The optional attributes of run.h5 that the results table keeps, in its column order after
  * t_e_kin_peak; a plain run (no process) has none of them, and they stay NULL. */
-static const char *const PROCESS_ATTRS[] = {
-    "jet_formed",          "press_end_overlap_mean", "press_end_overlap_max", "press_end_elastic_per_grain",
-    "press_end_ball_load", "release_overlap_mean",   "release_overlap_max",   "release_elastic_per_grain",
-    "release_ball_load",   "press_end_reason",       "hold_end_reason"};
+static const char *const PROCESS_ATTRS[] = {"jet_formed",
+                                            "press_end_overlap_mean",
+                                            "press_end_overlap_max",
+                                            "press_end_elastic_per_grain",
+                                            "press_end_ball_load",
+                                            "release_overlap_mean",
+                                            "release_overlap_max",
+                                            "release_elastic_per_grain",
+                                            "release_ball_load",
+                                            "press_end_reason",
+                                            "hold_end_reason",
+                                            "fall_end_reason",
+                                            "settle_packing_fraction"};
 enum { N_PROCESS_ATTRS = sizeof PROCESS_ATTRS / sizeof PROCESS_ATTRS[0] };
 
 typedef struct {
@@ -263,9 +272,9 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
                        "omega_n, n_grains, steps, e_kin_peak, t_e_kin_peak, jet_formed, press_overlap_mean, "
                        "press_overlap_max, press_elastic_per_grain, press_ball_load, release_overlap_mean, "
                        "release_overlap_max, release_elastic_per_grain, release_ball_load, press_end_reason, "
-                       "hold_end_reason) "
+                       "hold_end_reason, fall_end_reason, settle_packing_fraction) "
                        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
-                       "?18, ?19, ?20, ?21)",
+                       "?18, ?19, ?20, ?21, ?22, ?23)",
                        &s, err)) != JS_OK)
     sqlite3_finalize(s);
   else if (!failure) {

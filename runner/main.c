@@ -418,7 +418,9 @@ static void print_result(void *user, const sw_result_row *r) {
   if (r->press_end_reason == 2 && used < sizeof line)
     used += (size_t)snprintf(line + used, sizeof line - used, " [press stopped at press.overlap_limit]");
   if (r->hold_end_reason == 2 && used < sizeof line)
-    snprintf(line + used, sizeof line - used, " [hold ended at press.hold_max_time]");
+    used += (size_t)snprintf(line + used, sizeof line - used, " [hold ended at press.hold_max_time]");
+  if (r->fall_end_reason == 2 && used < sizeof line)
+    snprintf(line + used, sizeof line - used, " [fall ended at fall.max_time]");
   if (!isnan(r->release_ball_load)) snprintf(load, sizeof load, "%.3g", r->release_ball_load);
   if (!isnan(r->v_jet_early))
     printf("%-16s %-11s %12.5g %12.4g %14.6g %10s  %s\n", r->run, r->status, r->v_jet_early,

@@ -488,6 +488,8 @@ Test(runner, a_version_1_database_is_migrated) {
           "ALTER TABLE results DROP COLUMN release_ball_load; "
           "ALTER TABLE results DROP COLUMN press_end_reason; ALTER TABLE results DROP COLUMN "
           "hold_end_reason; "
+          "ALTER TABLE results DROP COLUMN fall_end_reason; ALTER TABLE results DROP COLUMN "
+          "settle_packing_fraction; "
           "DROP VIEW fit_view; ALTER TABLE fits DROP COLUMN beta_ci95; ALTER TABLE fits DROP COLUMN no_jet; "
           "CREATE VIEW fit_view AS SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, "
           "f.intercept_se, f.r2, f.n, f.fitted FROM fits f JOIN studies s ON s.id = f.study_id; "
@@ -503,7 +505,7 @@ Test(runner, a_version_1_database_is_migrated) {
   sw_db_close(db);
   cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 6);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 7);
   /* version 5: the run's id has its study's name in it */
   char id[17], sql[256];
   sw_run_id("r", "s", id);
@@ -522,6 +524,9 @@ Test(runner, a_version_1_database_is_migrated) {
                "version 4: fit_view has beta's interval and the runs without a jet");
   cr_expect_eq(sqlite3_exec(check, "SELECT press_end_reason, hold_end_reason FROM results", NULL, NULL, NULL),
                SQLITE_OK, "version 6: the results say what ended the press and the hold");
+  cr_expect_eq(
+      sqlite3_exec(check, "SELECT fall_end_reason, settle_packing_fraction FROM results", NULL, NULL, NULL),
+      SQLITE_OK, "version 7: the results say what ended the fall and how dense the pile settled");
   sqlite3_close(check);
 }
 
@@ -536,6 +541,8 @@ Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
   snprintf(
       sql, sizeof sql,
       "ALTER TABLE results DROP COLUMN press_end_reason; ALTER TABLE results DROP COLUMN hold_end_reason; "
+      "ALTER TABLE results DROP COLUMN fall_end_reason; ALTER TABLE results DROP COLUMN "
+      "settle_packing_fraction; "
       "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
       "INSERT INTO runs(id, study_id, point, replicate, status, heartbeat) VALUES ('r', 1, '', 0, "
       "'running', %.0f); PRAGMA user_version = 4;",
@@ -561,7 +568,7 @@ Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
   cr_expect_eq(sw_db_open(&db, path, &err), JS_OK, "a runner silent for longer than the lease timeout: %s",
                err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 6);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 7);
 }
 
 /* The mean V_jet of the study's done runs whose point has all the given "key=value" lines. */
@@ -671,6 +678,10 @@ Test(runner, a_run_without_a_jet_is_flagged_shown_and_left_out_of_the_fit, .time
                       "press_overlap_mean AND press_elastic_per_grain > 0 AND release_overlap_mean > 0 AND "
                       "release_elastic_per_grain > 0 AND press_ball_load > 0"),
                3);
+  /* and what ended its fall, and how dense its pile settled */
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM results WHERE fall_end_reason IN (1, 2, 3) AND "
+                          "settle_packing_fraction > 0.3 AND settle_packing_fraction < 0.74"),
+               3);
   char *res[] = {jetsweep, "results", "test-nojet", "--db", db, NULL};
   cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "no jet") != NULL, "results must show the run without a jet: %s", msg);
@@ -773,23 +784,27 @@ static void database_with_one_run(char *dir, char path[1100], const char *point,
 }
 
 /* jetsweep results marks a run whose press stopped at press.overlap_limit (its compression short
- * of the setting) and one whose hold ended at press.hold_max_time (released creeping); a run
- * with neither has no mark. */
-Test(runner, results_mark_a_press_stopped_at_the_limit_and_a_hold_at_its_time) {
+ * of the setting), one whose hold ended at press.hold_max_time (released creeping) and one whose
+ * fall ended at fall.max_time; a run with none of these has no mark. */
+Test(runner, results_mark_a_press_stopped_at_the_limit_and_a_hold_and_a_fall_at_their_time) {
   char dir[] = "/tmp/jetsweep-marks-XXXXXX", path[1100], msg[8192], jetsweep[1024];
   database_with_one_run(dir, path, "grain.density=2000\n", 1.0);
   char *res[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "results", "t", "--db", path, NULL};
   cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
-  cr_expect(!strstr(msg, "press.overlap_limit") && !strstr(msg, "press.hold_max_time"), "%s", msg);
+  cr_expect(!strstr(msg, "press.overlap_limit") && !strstr(msg, "press.hold_max_time") &&
+                !strstr(msg, "fall.max_time"),
+            "%s", msg);
   sqlite3 *raw;
   cr_assert_eq(sqlite3_open(path, &raw), SQLITE_OK);
   cr_assert_eq(
-      sqlite3_exec(raw, "UPDATE results SET press_end_reason = 2, hold_end_reason = 2", NULL, NULL, NULL),
+      sqlite3_exec(raw, "UPDATE results SET press_end_reason = 2, hold_end_reason = 2, fall_end_reason = 2",
+                   NULL, NULL, NULL),
       SQLITE_OK);
   sqlite3_close(raw);
   cr_assert_eq(th_spawn(res, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "[press stopped at press.overlap_limit]"), "%s", msg);
   cr_expect(strstr(msg, "[hold ended at press.hold_max_time]"), "%s", msg);
+  cr_expect(strstr(msg, "[fall ended at fall.max_time]"), "%s", msg);
 }
 
 /* The CSV of results and export: RFC 4180 quoting (a quote inside a value is doubled, a comma
