@@ -31,7 +31,7 @@ help:
 	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
 	@echo "make check-keys doc/keys.md is what jetsim keys prints (tests/check-keys.sh --update)"
 	@echo "make fuzz       the scene and study parsers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
-	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts; the jet from one pile)"
+	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts; the jet from one pile; the poured pile)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS (packing, jet, dilute cloud),"
