@@ -168,9 +168,10 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
       return js_error_set(err, JS_ERR_INPUT, "%s: init.region = tube needs tube.enabled = on", p);
     if (c->init.region == JS_REGION_BOX && !c->box.enabled)
       return js_error_set(err, JS_ERR_INPUT, "%s: init.region = box needs box.enabled = on", p);
-    if (c->init.mode == JS_INIT_DEPOSIT && c->init.region == JS_REGION_TUBE && !c->tube.bottom)
+    if (c->init.mode != JS_INIT_LATTICE && c->init.region == JS_REGION_TUBE && !c->tube.bottom)
       return js_error_set(err, JS_ERR_INPUT,
-                          "%s: init.mode = deposit in the tube needs tube.bottom = on (a floor)", p);
+                          "%s: init.mode = %s in the tube needs tube.bottom = on (a floor)", p,
+                          c->init.mode == JS_INIT_DEPOSIT ? "deposit" : "pour");
     /* the stream's velocities are its own: a random or common velocity added to them could make
      * its grains meet in flight (engine/pour.c) */
     if (c->init.mode == JS_INIT_POUR && (c->init.velocity_sigma != 0 || c->init.velocity_z != 0))

@@ -136,4 +136,5 @@ Test(pour, refuses_a_stream_it_cannot_make) {
   expect_refused("init.pour_height=20e-3", "init.pour_height");
   expect_refused("init.velocity_z=-0.5", "init.velocity_z");
   expect_refused("init.velocity_sigma=0.1", "init.velocity_sigma");
+  expect_refused("tube.bottom=off", "tube.bottom");
 }
