@@ -81,9 +81,8 @@ typedef struct {
   const char *run, *status, *point, *failure; /* failure: "" when none */
   double v_jet_early, t_v_jet_early, omega_n, release_ball_load;
   int jet_formed; /* 1, 0, or -1 when not recorded */
-  /* what ended the press and the hold (results/schema.sql), 0 when not recorded */
-  int press_end_reason, hold_end_reason, fall_end_reason; /* run.h5's codes; 0: none stored */
-  double settle_packing_fraction;                         /* NAN: none stored */
+  /* what ended the press, the hold and the fall (results/schema.sql), 0 when not recorded */
+  int press_end_reason, hold_end_reason, fall_end_reason;
 } sw_result_row;
 
 /* Calls each(user, row) for every run of the study, by point and replicate. */
