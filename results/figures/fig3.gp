@@ -1,5 +1,5 @@
 set terminal pngcairo size 1440,800 font ',10'
-set output '/work/main/results/figures/fig3.png'
+set output 'results/figures/fig3.png'
 set multiplot layout 2,3
 set grid
 set ylabel 'early V_{jet} (m/s)'
@@ -10,32 +10,32 @@ set title "(a) fig3a-friction\n5 points, 15 runs done, 0 without a jet" noenhanc
 set xlabel 'grain.friction' noenhanced
 unset logscale x
 set xrange [*:*]
-plot '/work/main/results/figures/fig3-a.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
+plot 'results/figures/fig3-a.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
 set title "(b) fig3b-restitution\n5 points, 15 runs done, 0 without a jet" noenhanced
 set xlabel 'grain.restitution' noenhanced
 unset logscale x
 set xrange [*:*]
-plot '/work/main/results/figures/fig3-b.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
+plot 'results/figures/fig3-b.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
 set title "(c) fig3c-cohesion\n5 points, 15 runs done, 0 without a jet" noenhanced
 set xlabel 'grain.cohesion' noenhanced
 unset logscale x
 set xrange [*:*]
-plot '/work/main/results/figures/fig3-c.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
+plot 'results/figures/fig3-c.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
 set title "(d) fig3e-060\n3 points, 9 runs done, 0 without a jet" noenhanced
 set xlabel 'grain.density' noenhanced
 unset logscale x
 set xrange [*:*]
-plot '/work/main/results/figures/fig3-d.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
+plot 'results/figures/fig3-d.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
 set title "(e) young\n2 points, 6 runs done, 0 without a jet" noenhanced
 set xlabel 'grain.youngs_modulus' noenhanced
 set logscale x
 set xrange [*:*]
-plot '/work/main/results/figures/fig3-e.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
+plot 'results/figures/fig3-e.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
 set title "(f) V_jet against sqrt(k_n/m*)\nlines: beta fitted through the origin to every run" noenhanced
 set xlabel 'sqrt(k_n/m*) (1/s)'
 unset logscale x
 set xrange [0:*]
 set offsets 0, graph 0.05, 0, 0
 set key noenhanced at graph 0.03, graph 0.97 left top Left reverse
-plot '/work/main/results/figures/fig3-a.dat' using 4:2:3 with yerrorbars pt 5 title 'fig3a-friction', '/work/main/results/figures/fig3-b.dat' using 4:2:3 with yerrorbars pt 7 title 'fig3b-restitution', '/work/main/results/figures/fig3-c.dat' using 4:2:3 with yerrorbars pt 9 title 'fig3c-cohesion', '/work/main/results/figures/fig3-d.dat' using 4:2:3 with yerrorbars pt 11 title 'fig3e-060', '/work/main/results/figures/fig3-e.dat' using 4:2:3 with yerrorbars pt 5 title 'young', 2.99681579e-06*x title 'fig3e-060: beta = 3.00 ± 0.26 µm, R² = 0.908', 3.06650294e-06*x title 'young: beta = 3.07 ± 0.19 µm, R² = 0.985'
+plot 'results/figures/fig3-a.dat' using 4:2:3 with yerrorbars pt 5 title 'fig3a-friction', 'results/figures/fig3-b.dat' using 4:2:3 with yerrorbars pt 7 title 'fig3b-restitution', 'results/figures/fig3-c.dat' using 4:2:3 with yerrorbars pt 9 title 'fig3c-cohesion', 'results/figures/fig3-d.dat' using 4:2:3 with yerrorbars pt 11 title 'fig3e-060', 'results/figures/fig3-e.dat' using 4:2:3 with yerrorbars pt 5 title 'young', 2.99681579e-06*x title 'fig3e-060: beta = 3.00 ± 0.26 µm, R² = 0.908', 3.06650294e-06*x title 'young: beta = 3.07 ± 0.19 µm, R² = 0.985'
 unset multiplot
