@@ -86,19 +86,6 @@ static js_status read_file(const js_config *cfg, js_particles *p, int *count, js
   return st;
 }
 
-const char *js_init_mode_name(js_init_mode mode) {
-  switch (mode) {
-  case JS_INIT_FILE:
-    return "file";
-  case JS_INIT_DEPOSIT:
-    return "deposit";
-  case JS_INIT_POUR:
-    return "pour";
-  default:
-    return "lattice";
-  }
-}
-
 js_status js_init_count(const js_config *cfg, int *n, js_error *err) {
   if (cfg->init.mode == JS_INIT_FILE) return read_file(cfg, NULL, n, err);
   *n = cfg->init.n_grains;

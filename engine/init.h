@@ -12,6 +12,3 @@ js_status js_init_count(const js_config *cfg, int *n, js_error *err);
 
 /* Appends the grains to p (which has room for js_init_count of them). */
 js_status js_init_fill(const js_config *cfg, js_particles *p, js_error *err);
-
-/* The init.mode value as the scene writes it ("lattice", "file", "deposit", "pour"). */
-const char *js_init_mode_name(js_init_mode mode);

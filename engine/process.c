@@ -8,7 +8,6 @@
 
 #include "export.h"
 #include "hash.h"
-#include "init.h"
 #include "jet.h"
 #include "keys.h"
 #include "output.h"
@@ -563,9 +562,12 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   if (st == JS_OK && !opt->resume && !cached) {
     ps->stage = JS_STAGE_SETTLE;
     ps->fill_wall = js_clock_s() - r.t0; /* from the run's own start, as its wall_seconds */
-    if (!opt->quiet)
-      fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n,
-              js_init_mode_name(cfg->init.mode), ps->fill_wall);
+    if (!opt->quiet) {
+      char mode[32]; /* as the scene writes it: the key table names every choice */
+      js_key_format(cfg, js_key_find("init.mode"), mode, sizeof mode);
+      fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n, mode,
+              ps->fill_wall);
+    }
   }
   if (st == JS_OK && !opt->resume && cfg->process.start == JS_START_RELEASE) st = start_at_release(&r, err);
   if (st == JS_OK && cached) { /* this run spent no wall time on what the cache spared */
