@@ -151,13 +151,7 @@ js_status js_deposit_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, j
   const double r_mean = 0.5 * cfg->grain.diameter, s = cfg->grain.radius_spread;
   const double r_max = r_mean * (1 + s);
   double lo[3], hi[3];
-  if (tube) {
-    const double rc = 0.5 * cfg->tube.diameter;
-    lo[0] = lo[1] = -rc, hi[0] = hi[1] = rc;
-    lo[2] = cfg->tube.bottom_z, hi[2] = cfg->tube.bottom_z + cfg->tube.length;
-  } else {
-    memcpy(lo, cfg->box.lo, sizeof lo), memcpy(hi, cfg->box.hi, sizeof hi);
-  }
+  js_walls_region(cfg, lo, hi);
   columns c = {.lo = {lo[0], lo[1]}, .cell = 2 * r_max};
   c.nx = (int)ceil((hi[0] - lo[0]) / c.cell), c.ny = (int)ceil((hi[1] - lo[1]) / c.cell);
   c.nx = c.nx < 1 ? 1 : c.nx, c.ny = c.ny < 1 ? 1 : c.ny;

@@ -92,19 +92,6 @@ js_status js_init_count(const js_config *cfg, int *n, js_error *err) {
   return JS_OK;
 }
 
-/* Whether a grain of radius r at x, shifted by up to `shift` along each axis, stays clear of
- * every wall that exists at t = 0 (e.g. the ball inside the tube). Along a plane's or the
- * tube's axis-aligned normal the shift moves a grain by at most shift (the tube region keeps
- * shift*sqrt(2) itself); towards a sphere by up to shift*sqrt(3). */
-static bool clear_of_walls(const js_walls *walls, const double x[3], double r, double shift) {
-  for (int k = 0; k < walls->n; k++) {
-    const js_wall *w = &walls->w[k];
-    double gap, n[3], reach = w->kind == JS_WALL_SPHERE ? shift * sqrt(3.0) : shift;
-    if (w->active && js_wall_gap(w, x, r, &gap, n) && gap < reach * (1 - 1e-12)) return false;
-  }
-  return true;
-}
-
 /* Lattice sites inside the region, from the bottom up, until n are placed. */
 static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rng, js_error *err) {
   js_walls walls;
@@ -114,14 +101,7 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
   double a = cfg->init.spacing * 2 * r_max;
   double shift = 0.5 * cfg->init.jitter * (a - 2 * r_max);
   double lo[3], hi[3];
-  if (cfg->init.region == JS_REGION_TUBE) {
-    double rc = 0.5 * cfg->tube.diameter;
-    lo[0] = lo[1] = -rc, hi[0] = hi[1] = rc;
-    lo[2] = cfg->tube.bottom_z, hi[2] = cfg->tube.bottom_z + cfg->tube.length;
-  } else {
-    memcpy(lo, cfg->box.lo, sizeof lo);
-    memcpy(hi, cfg->box.hi, sizeof hi);
-  }
+  js_walls_region(cfg, lo, hi);
   int want = cfg->init.n_grains;
   /* sites keep r_max + the largest jitter from every wall */
   double margin = r_max + shift;
@@ -142,7 +122,7 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
           double rc = 0.5 * cfg->tube.diameter;
           if (sqrt(x[0] * x[0] + x[1] * x[1]) + r_max + shift * sqrt(2.0) > rc) continue;
         }
-        if (!clear_of_walls(&walls, x, r_max, shift)) continue;
+        if (!js_walls_clear(&walls, x, r_max, shift)) continue;
         for (int d = 0; d < 3; d++) x[d] += shift * (2 * gsl_rng_uniform(rng) - 1);
         double s = cfg->grain.radius_spread;
         double r = r_mean * (1 + s * (2 * gsl_rng_uniform(rng) - 1));

@@ -2,7 +2,6 @@
 
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "walls.h"
 
@@ -52,15 +51,6 @@ static bool overlaps(const cells *c, const js_particles *p, const double x[3], d
   return false;
 }
 
-/* Whether x is clear of every wall that exists at t = 0. */
-static bool clear_of_walls(const js_walls *walls, const double x[3], double r) {
-  for (int k = 0; k < walls->n; k++) {
-    double gap, n[3];
-    if (walls->w[k].active && js_wall_gap(&walls->w[k], x, r, &gap, n) && gap < 0) return false;
-  }
-  return true;
-}
-
 js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_error *err) {
   const bool tube = cfg->init.region == JS_REGION_TUBE;
   const double r_mean = 0.5 * cfg->grain.diameter, s = cfg->grain.radius_spread, r_max = r_mean * (1 + s);
@@ -68,12 +58,7 @@ js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_e
   const int want = cfg->init.n_grains;
   const double rc = 0.5 * cfg->tube.diameter;
   double lo[3], hi[3];
-  if (tube) {
-    lo[0] = lo[1] = -rc, hi[0] = hi[1] = rc;
-    lo[2] = cfg->tube.bottom_z, hi[2] = cfg->tube.bottom_z + cfg->tube.length;
-  } else {
-    memcpy(lo, cfg->box.lo, sizeof lo), memcpy(hi, cfg->box.hi, sizeof hi);
-  }
+  js_walls_region(cfg, lo, hi);
   const double h = lo[2] + (cfg->init.pour_height > 0 ? cfg->init.pour_height : hi[2] - lo[2]);
   const double T = (want - 1) / rate;
   if (h - r_max < lo[2] || h > hi[2])
@@ -117,7 +102,7 @@ js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_e
       x[0] = lo[0] + r + (hi[0] - lo[0] - 2 * r) * gsl_rng_uniform(rng);
       x[1] = lo[1] + r + (hi[1] - lo[1] - 2 * r) * gsl_rng_uniform(rng);
       if (tube && x[0] * x[0] + x[1] * x[1] > (rc - r) * (rc - r)) continue;
-      if (!overlaps(&c, p, x, r) && clear_of_walls(&walls, x, r)) break;
+      if (!overlaps(&c, p, x, r) && js_walls_clear(&walls, x, r, 0.0)) break;
     }
     if (tries == TRIES) {
       st = js_error_set(err, JS_ERR_INPUT,

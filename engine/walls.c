@@ -96,6 +96,25 @@ void js_walls_free(js_walls *walls) {
   }
 }
 
+void js_walls_region(const js_config *cfg, double lo[3], double hi[3]) {
+  if (cfg->init.region == JS_REGION_TUBE) {
+    const double rc = 0.5 * cfg->tube.diameter;
+    lo[0] = lo[1] = -rc, hi[0] = hi[1] = rc;
+    lo[2] = cfg->tube.bottom_z, hi[2] = cfg->tube.bottom_z + cfg->tube.length;
+  } else {
+    memcpy(lo, cfg->box.lo, 3 * sizeof(double)), memcpy(hi, cfg->box.hi, 3 * sizeof(double));
+  }
+}
+
+bool js_walls_clear(const js_walls *walls, const double x[3], double r, double shift) {
+  for (int k = 0; k < walls->n; k++) {
+    const js_wall *w = &walls->w[k];
+    double gap, n[3], reach = w->kind == JS_WALL_SPHERE ? shift * sqrt(3.0) : shift;
+    if (w->active && js_wall_gap(w, x, r, &gap, n) && gap < reach * (1 - 1e-12)) return false;
+  }
+  return true;
+}
+
 bool js_wall_gap(const js_wall *w, const double x[3], double radius, double *gap, double n[3]) {
   switch (w->kind) {
   case JS_WALL_PLANE: {

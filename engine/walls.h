@@ -48,6 +48,16 @@ typedef struct {
 /* Creates the walls the scene enables (box, plane, tube + bottom, ball). */
 void js_walls_from_config(js_walls *walls, const js_config *cfg);
 
+/* The extent of init.region: the tube's square cross-section from its bottom to its top, or the
+ * box. The fills (lattice, deposit, pour) place their grains inside it. */
+void js_walls_region(const js_config *cfg, double lo[3], double hi[3]);
+
+/* Whether a grain of radius r at x, shifted by up to `shift` along each axis, stays clear of
+ * every wall active at t = 0 (e.g. a ball inside the tube). Along a plane's or the tube's
+ * axis-aligned normal the shift moves a grain by at most shift; towards a sphere by up to
+ * shift*sqrt(3). */
+bool js_walls_clear(const js_walls *walls, const double x[3], double r, double shift);
+
 /* Allocates candidate lists and (with_history) contact histories for n_grains. */
 js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_error *err);
 void js_walls_free(js_walls *walls);
