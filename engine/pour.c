@@ -51,6 +51,9 @@ static bool overlaps(const cells *c, const js_particles *p, const double x[3], d
   return false;
 }
 
+/* Where a grain due at the entry plane h at time t, moving down at v0 there, starts at t = 0. */
+static double start_height(double h, double v0, double g, double t) { return h + v0 * t - 0.5 * g * t * t; }
+
 js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_error *err) {
   const bool tube = cfg->init.region == JS_REGION_TUBE;
   const double r_mean = 0.5 * cfg->grain.diameter, s = cfg->grain.radius_spread, r_max = r_mean * (1 + s);
@@ -60,17 +63,17 @@ js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_e
   double lo[3], hi[3];
   js_walls_region(cfg, lo, hi);
   const double h = lo[2] + (cfg->init.pour_height > 0 ? cfg->init.pour_height : hi[2] - lo[2]);
-  const double T = (want - 1) / rate;
+  const double T = (want - 1) / rate, z_last = start_height(h, v0, g, T); /* the last grain's start */
   if (h - r_max < lo[2] || h > hi[2])
     return js_error_set(err, JS_ERR_INPUT,
                         "init.pour_height: %g m is not between one grain radius above the %s's floor and "
                         "its top (%g m)",
                         h - lo[2], tube ? "tube" : "box", hi[2] - lo[2]);
-  if (!tube && h + v0 * T - 0.5 * g * T * T + r_max > hi[2])
+  if (!tube && z_last + r_max > hi[2])
     return js_error_set(err, JS_ERR_INPUT,
                         "init.pour_rate: the stream's last grains start above the box (at %g m, the box "
                         "ends at %g m): raise init.pour_rate or lower init.pour_height",
-                        h + v0 * T - 0.5 * g * T * T, hi[2]);
+                        z_last, hi[2]);
   if (!(g * T < v0))
     return js_error_set(err, JS_ERR_INPUT,
                         "init.pour_rate: %d grains at %g grains/s take %g s, and at init.pour_speed = %g m/s "
@@ -80,9 +83,8 @@ js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_e
   const double area = tube ? M_PI * (rc - r_mean) * (rc - r_mean) : (hi[0] - lo[0]) * (hi[1] - lo[1]);
   const double top_fraction = rate * (4.0 / 3.0) * M_PI * r_mean * r_mean * r_mean / ((v0 - g * T) * area);
   cells c = {.lo = {lo[0], lo[1], lo[2]}, .cell = 2 * r_max};
-  const double z_top = h + v0 * T - 0.5 * g * T * T + r_max;
   c.n[0] = (int)ceil((hi[0] - lo[0]) / c.cell), c.n[1] = (int)ceil((hi[1] - lo[1]) / c.cell);
-  c.n[2] = (int)ceil((z_top - lo[2]) / c.cell);
+  c.n[2] = (int)ceil((z_last + r_max - lo[2]) / c.cell);
   for (int d = 0; d < 3; d++) c.n[d] = c.n[d] < 1 ? 1 : c.n[d];
   const size_t n_cells = (size_t)c.n[0] * (size_t)c.n[1] * (size_t)c.n[2];
   c.head = malloc(sizeof(int) * n_cells);
@@ -96,7 +98,7 @@ js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_e
   for (int k = 0; st == JS_OK && k < want; k++) {
     const double r = r_mean * (1 + s * (2 * gsl_rng_uniform(rng) - 1));
     const double t_k = k / rate;
-    double x[3] = {0, 0, h + v0 * t_k - 0.5 * g * t_k * t_k};
+    double x[3] = {0, 0, start_height(h, v0, g, t_k)};
     int tries = 0;
     for (; tries < TRIES; tries++) {
       x[0] = lo[0] + r + (hi[0] - lo[0] - 2 * r) * gsl_rng_uniform(rng);
