@@ -24,3 +24,10 @@ void th_liggghts_preamble(FILE *f, const char *data, const js_config *cfg, doubl
           cfg->tube.bottom_z);
   fprintf(f, "fix g all gravity %.17g vector 0 0 -1\nfix integr all nve/sphere\n", cfg->gravity);
 }
+
+void th_liggghts_dump_and_run(FILE *f, const char *dump, long every, long steps) {
+  fprintf(f,
+          "dump d all custom %ld %s id x y z vx vy vz radius\n"
+          "dump_modify d format \"%%d %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g\"\nrun %ld\n",
+          every, dump, steps);
+}

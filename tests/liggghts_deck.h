@@ -17,5 +17,14 @@
 #define TH_LIGGGHTS_MODEL    "model hooke tangential history rolling_friction cdt"
 #define TH_LIGGGHTS_KEYWORDS "tangential_damping on ktToKnUser on"
 
+/* The --set overrides that put jetsim in LIGGGHTS' integration scheme (half-step damping
+ * velocity, no impact correction) with its k_t / k_n, as an initializer list of strings. */
+#define TH_LIGGGHTS_SCHEME                                                                                   \
+  "numerics.damping_velocity=half", "numerics.impact_correction=off", "contact.kt_to_kn=" TH_LIGGGHTS_KT_TO_KN
+
 /* Writes the shared part (to the gravity and the integrator) for time step dt and skin. */
 void th_liggghts_preamble(FILE *f, const char *data, const js_config *cfg, double dt, double skin);
+
+/* Writes a dump of "id x y z vx vy vz radius" every `every` steps to dump (full precision), then
+ * "run steps". */
+void th_liggghts_dump_and_run(FILE *f, const char *dump, long every, long steps);

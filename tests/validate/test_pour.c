@@ -131,39 +131,33 @@ Test(pour, the_same_stream_settles_into_the_same_pile_in_jetsim_and_liggghts, .t
   /* 2. jetsim: the stream from the file, no process, no ball, LIGGGHTS' scheme */
   snprintf(file, sizeof file, "init.file=%s", csv);
   snprintf(run_time, sizeof run_time, "run.time=%.17g", POUR_TIME);
-  char *argv[] = {(char *)th_jetsim(),
-                  "run",
-                  (char *)SCENE,
-                  "--out",
-                  out,
-                  "--quiet",
-                  "--set",
-                  "process.enabled=off",
-                  "--set",
-                  "ball.enabled=off",
-                  "--set",
-                  "init.mode=file",
-                  "--set",
-                  file,
-                  "--set",
-                  run_time,
-                  "--set",
-                  "numerics.damping_velocity=half",
-                  "--set",
-                  "numerics.impact_correction=off",
-                  "--set",
-                  "contact.kt_to_kn=" TH_LIGGGHTS_KT_TO_KN,
-                  NULL};
+  char *argv[24] = {(char *)th_jetsim(),
+                    "run",
+                    (char *)SCENE,
+                    "--out",
+                    out,
+                    "--quiet",
+                    "--set",
+                    "process.enabled=off",
+                    "--set",
+                    "ball.enabled=off",
+                    "--set",
+                    "init.mode=file",
+                    "--set",
+                    file,
+                    "--set",
+                    run_time};
+  char *scheme[] = {TH_LIGGGHTS_SCHEME};
+  int n_args = 16;
+  for (int k = 0; k < 3; k++) argv[n_args++] = "--set", argv[n_args++] = scheme[k];
+  argv[n_args] = NULL;
   char msg[8192];
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "jetsim failed: %s", msg);
   /* 2. LIGGGHTS: the same grains, time step and laws; a frame at the start and at the end */
   FILE *f = fopen(deck, "w");
   cr_assert_not_null(f);
   th_liggghts_preamble(f, data, cfg, d.dt, cfg->numerics.skin * 2 * d.r_max);
-  fprintf(f,
-          "dump d all custom %ld %s id x y z vx vy vz radius\n"
-          "dump_modify d format \"%%d %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g\"\nrun %ld\n",
-          steps, dump, steps);
+  th_liggghts_dump_and_run(f, dump, steps, steps);
   cr_assert_eq(fclose(f), 0);
   char *largv[] = {"/usr/bin/liggghts", "-in", deck, "-log", log, "-screen", "none", NULL};
   cr_assert_eq(th_spawn(largv, msg, sizeof msg), 0, "liggghts failed (%s): %s", log, msg);

@@ -89,8 +89,7 @@ static void jetsim_jet(const char *csv, const char *out, double height, bool lig
       "process.start=release", "--set", "init.mode=file", "--set", file,        "--set",   h};
   int n = 14;
   if (liggghts_scheme) {
-    char *scheme[] = {"numerics.damping_velocity=half", "numerics.impact_correction=off",
-                      "contact.kt_to_kn=" TH_LIGGGHTS_KT_TO_KN};
+    char *scheme[] = {TH_LIGGGHTS_SCHEME};
     for (int k = 0; k < 3; k++) argv[n++] = "--set", argv[n++] = scheme[k];
   }
   argv[n] = NULL;
@@ -125,10 +124,7 @@ static void write_deck(const char *path, const char *data, const char *dump, con
   cr_assert_not_null(f);
   th_liggghts_preamble(f, data, cfg, dt, skin);
   if (v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -v0);
-  fprintf(f,
-          "dump d all custom %ld %s id x y z vx vy vz radius\n"
-          "dump_modify d format \"%%d %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g\"\nrun %ld\n",
-          every, dump, steps);
+  th_liggghts_dump_and_run(f, dump, every, steps);
   cr_assert_eq(fclose(f), 0);
 }
 
