@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #include "h5io.h"
+#include "init.h"
+#include "scene.h"
 #include "keys.h"
 
 void th_fp_traps(void) { feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW); }
@@ -135,4 +137,16 @@ double th_run_attr(const char *dir, const char *name) {
   cr_assert_eq(js_h5_get_attr_double(f, name, &v, &err), JS_OK, "%s: %s", path, err.msg);
   H5Fclose(f);
   return v;
+}
+
+js_particles th_fill(const char *scene_path, const char *const *sets, int n_sets, js_config *cfg_out) {
+  js_scene scene;
+  js_error err = {0};
+  cr_assert_eq(js_scene_open(&scene, scene_path, sets, n_sets, &err), JS_OK, "%s", err.msg);
+  js_particles p;
+  cr_assert_eq(js_particles_alloc(&p, scene.cfg.init.n_grains, &err), JS_OK);
+  cr_assert_eq(js_init_fill(&scene.cfg, &p, &err), JS_OK, "%s", err.msg);
+  *cfg_out = scene.cfg;
+  js_scene_free(&scene);
+  return p;
 }

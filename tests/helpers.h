@@ -11,6 +11,10 @@
 /* Defaults with no gravity, no walls, no friction or rolling: a clean two-body setting. */
 void th_config_bare(js_config *cfg);
 
+/* The grains init.* makes for the scene with the given --set overrides (the test fails if the
+ * scene or the fill does); cfg_out gets the scene's configuration. */
+js_particles th_fill(const char *scene, const char *const *sets, int n_sets, js_config *cfg_out);
+
 /* Creates a sim with the given grains (pos, vel, omega per grain; omega may be NULL). */
 void th_sim_with(js_sim *sim, const js_config *cfg, int n, const double (*x)[3], const double (*v)[3],
                  const double (*w)[3]);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "helpers.h"
 #include "init.h"
 #include "scene.h"
 
@@ -13,15 +14,7 @@ static const char *QUICK = "studies/scenes/quick.scene";
 
 /* The grains init.* makes for the quick scene with the given overrides. */
 static js_particles fill(const char *const *sets, int n_sets, js_config *cfg_out) {
-  js_scene scene;
-  js_error err = {0};
-  cr_assert_eq(js_scene_open(&scene, QUICK, sets, n_sets, &err), JS_OK, "%s", err.msg);
-  js_particles p;
-  cr_assert_eq(js_particles_alloc(&p, scene.cfg.init.n_grains, &err), JS_OK);
-  cr_assert_eq(js_init_fill(&scene.cfg, &p, &err), JS_OK, "%s", err.msg);
-  *cfg_out = scene.cfg;
-  js_scene_free(&scene);
-  return p;
+  return th_fill(QUICK, sets, n_sets, cfg_out);
 }
 
 static void expect_a_resting_pile(const char *spread) {

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "helpers.h"
 #include "init.h"
 #include "scene.h"
 #include "sim.h"
@@ -16,8 +17,10 @@ static const char *QUICK = "studies/scenes/quick.scene";
 
 /* The quick scene (a 2 mm tube 12 mm long) poured at 7.5e4 grains/s through a plane 6 mm above
  * the floor at 1 m/s, with up to two further overrides (NULL: none). */
+#define POUR "init.mode=pour", "init.pour_rate=7.5e4", "init.pour_height=6e-3"
+
 static js_status open_pour2(const char *extra, const char *extra2, js_scene *scene, js_error *err) {
-  const char *sets[] = {"init.mode=pour", "init.pour_rate=7.5e4", "init.pour_height=6e-3", extra, extra2};
+  const char *sets[] = {POUR, extra, extra2};
   return js_scene_open(scene, QUICK, sets, extra2 ? 5 : (extra ? 4 : 3), err);
 }
 
@@ -26,15 +29,8 @@ static js_status open_pour(const char *extra, js_scene *scene, js_error *err) {
 }
 
 static js_particles pour(const char *extra, js_config *cfg_out) {
-  js_scene scene;
-  js_error err = {0};
-  cr_assert_eq(open_pour(extra, &scene, &err), JS_OK, "%s", err.msg);
-  js_particles p;
-  cr_assert_eq(js_particles_alloc(&p, scene.cfg.init.n_grains, &err), JS_OK);
-  cr_assert_eq(js_init_fill(&scene.cfg, &p, &err), JS_OK, "%s", err.msg);
-  *cfg_out = scene.cfg;
-  js_scene_free(&scene);
-  return p;
+  const char *sets[] = {POUR, extra};
+  return th_fill(QUICK, sets, 4, cfg_out);
 }
 
 static void expect_the_stream(const char *spread) {
