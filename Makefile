@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -38,6 +38,7 @@ help:
 	@echo "                effect costs, cost against grain count, sharing a busy machine, the whole quick-scene run against"
 	@echo "                LIGGGHTS on the same protocol (~14 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
+	@echo "make accuracy-half  what the time step costs in V_jet on the half scene (studies/accuracy-half.study, ~35 min)"
 	@echo "make debug      jetsim and jetsweep with the JS_ASSERT invariant checks, in build-debug/bin"
 	@echo "make check-man  the man pages name every option of --help"
 	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
@@ -160,6 +161,11 @@ accuracy: deps
 	$(MAKE) all
 	$(BIN)/jetsweep run studies/accuracy.study -j 2
 	$(BIN)/jetsweep report accuracy studies/accuracy.study
+
+accuracy-half: deps
+	$(MAKE) all
+	$(BIN)/jetsweep run studies/accuracy-half.study -j 2
+	$(BIN)/jetsweep report accuracy studies/accuracy-half.study
 
 demo: deps
 	$(MAKE) all

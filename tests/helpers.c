@@ -82,7 +82,6 @@ int th_spawn(char *const argv[], char *err_out, int len) {
     dup2(pipefd[1], 2);
     close(pipefd[0]);
     close(pipefd[1]); /* else every descendant holds the pipe open */
-    close(pipefd[0]);
     execv(argv[0], argv);
     _exit(127);
   }

@@ -128,6 +128,25 @@ Test(runner, a_scene_that_is_a_directory_is_refused) {
   cr_expect(strstr(msg, "dir.study:3: study.scene") && strstr(msg, "not a regular file"), "%s", msg);
 }
 
+/* Every study this repository ships plans: its keys are the engine's, its values in range and its
+ * scene found (a study a user is told to run must not fail at its first line). */
+Test(runner, every_shipped_study_plans) {
+  DIR *d = opendir("studies");
+  cr_assert(d, "studies/ not found from the working directory");
+  int n = 0;
+  for (struct dirent *e; (e = readdir(d));) {
+    size_t len = strlen(e->d_name);
+    if (len < 7 || strcmp(e->d_name + len - 6, ".study") != 0) continue;
+    char path[1024], msg[4096], jetsweep[1024];
+    snprintf(path, sizeof path, "studies/%s", e->d_name);
+    char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
+    cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "%s: %s", path, msg);
+    n++;
+  }
+  closedir(d);
+  cr_expect_geq(n, 10, "only %d studies found", n);
+}
+
 /* linspace over a whole-number key gives whole numbers (15, not 15.000000000000002) */
 Test(runner, linspace_over_a_whole_number_key) {
   char text[2048];
