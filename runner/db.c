@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "order.h"
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
 enum { SCHEMA_VERSION = 7 };
@@ -157,6 +158,11 @@ static int runs_in_progress(sqlite3 *db) {
   return n;
 }
 
+static int point_collation(void *unused, int la, const void *a, int lb, const void *b) {
+  (void)unused;
+  return sw_point_order(a, (size_t)la, b, (size_t)lb);
+}
+
 js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
   if (sqlite3_open(path, db) != SQLITE_OK) {
     js_error_set(err, JS_ERR_IO, "%s: cannot open database: %s", path, sqlite3_errmsg(*db));
@@ -165,6 +171,14 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
     return JS_ERR_IO;
   }
   sqlite3_busy_timeout(*db, 10000);
+  /* "ORDER BY point COLLATE point" lists the points by their values (order.h); a collation lives in
+   * this connection only, so the schema's views never name it and the sqlite3 shell reads them */
+  if (sqlite3_create_collation(*db, "point", SQLITE_UTF8, NULL, point_collation) != SQLITE_OK) {
+    js_error_set(err, JS_ERR_IO, "%s: cannot register the point order: %s", path, sqlite3_errmsg(*db));
+    sqlite3_close(*db);
+    *db = NULL;
+    return JS_ERR_IO;
+  }
   /* switching a new file to WAL needs an exclusive lock: a second runner starting at the same
    * moment retries for up to 10 s */
   int rc = SQLITE_BUSY;
@@ -363,13 +377,14 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
                             void (*each)(void *user, const sw_result_row *row), void *user, js_error *err) {
   sqlite3_stmt *s;
   bool row = true;
-  js_status st = sw_db_prepare(db,
-                               "SELECT r.id, r.status, r.point, r.failure, x.v_jet_early, x.t_v_jet_early, "
-                               "x.omega_n, x.release_ball_load, x.jet_formed, x.press_end_reason, "
-                               "x.hold_end_reason, x.fall_end_reason FROM runs r JOIN studies s ON s.id = "
-                               "r.study_id LEFT JOIN "
-                               "results x ON x.run_id = r.id WHERE s.name = ?1 ORDER BY r.point, r.replicate",
-                               &s, err);
+  js_status st = sw_db_prepare(
+      db,
+      "SELECT r.id, r.status, r.point, r.failure, x.v_jet_early, x.t_v_jet_early, "
+      "x.omega_n, x.release_ball_load, x.jet_formed, x.press_end_reason, "
+      "x.hold_end_reason, x.fall_end_reason FROM runs r JOIN studies s ON s.id = "
+      "r.study_id LEFT JOIN "
+      "results x ON x.run_id = r.id WHERE s.name = ?1 ORDER BY r.point COLLATE point, r.replicate",
+      &s, err);
   if (st == JS_OK) sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
     const char *failure = (const char *)sqlite3_column_text(s, 3);

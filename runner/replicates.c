@@ -1,6 +1,7 @@
 #include "replicates.h"
 
 #include "db.h"
+#include "order.h"
 
 #include <gsl/gsl_cdf.h>
 #include <math.h>
@@ -72,7 +73,8 @@ void sw_replicates_free(sw_point_group *groups, int n) {
 }
 
 static int cmp_group(const void *a, const void *b) {
-  return strcmp(((const sw_point_group *)a)->point, ((const sw_point_group *)b)->point);
+  const char *pa = ((const sw_point_group *)a)->point, *pb = ((const sw_point_group *)b)->point;
+  return sw_point_order(pa, strlen(pa), pb, strlen(pb));
 }
 
 js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group **groups, int *n,
@@ -81,7 +83,7 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
   sqlite3_stmt *s;
   js_status st = sw_db_prepare(db,
                                "SELECT point, status, v_jet_early, jet_formed, omega_n FROM run_view WHERE "
-                               "study = ?1 ORDER BY point, replicate",
+                               "study = ?1 ORDER BY point COLLATE point, replicate",
                                &s, err);
   if (st != JS_OK) return sqlite3_finalize(s), st;
   sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);

@@ -20,6 +20,7 @@
 #include "fit.h"
 #include "launch.h"
 #include "ledger.h"
+#include "order.h"
 #include "replicates.h"
 #include "h5io.h"
 #include "helpers.h"
@@ -759,6 +760,51 @@ Test(runner, seeds_of_a_point_are_grouped_with_their_confidence_interval) {
   cr_expect_eq(g[0].n_no_jet, 0);
   cr_expect_float_eq(g[1].v_mean, 4.0, 1e-12);
   cr_expect(isnan(g[1].v_ci95), "one run with a jet: no interval");
+  sw_replicates_free(g, n);
+  sw_db_close(db);
+}
+
+static void collect_row(void *user, const sw_result_row *row) {
+  char *order = user;
+  strncat(order, row->run, 8);
+}
+
+/* Points are listed by their values, numbers as numbers: rho = 500 before 2500 (as text it
+ * comes after), E = 5e7 before 1e9, and a text value (fall.mode) as text. */
+Test(runner, points_are_listed_by_their_values) {
+  const char *before[][2] = {
+      {"grain.density=500\n", "grain.density=2500\n"},
+      {"grain.youngs_modulus=50000000\ninit.seed=2", "grain.youngs_modulus=1000000000\ninit.seed=1"},
+      {"a=1\nb=2\n", "a=1\nb=10\n"},
+      {"a=-3\n", "a=0.5\n"},
+      {"fall.mode=full\n", "fall.mode=short\n"},
+      {"a=1\n", "a=1\nb=0\n"},
+      {"a=1\n", "b=0\n"},
+  };
+  for (size_t k = 0; k < sizeof before / sizeof before[0]; k++) {
+    const char *x = before[k][0], *y = before[k][1];
+    cr_expect_lt(sw_point_order(x, strlen(x), y, strlen(y)), 0, "case %zu: %s before %s", k, x, y);
+    cr_expect_gt(sw_point_order(y, strlen(y), x, strlen(x)), 0, "case %zu reversed", k);
+    cr_expect_eq(sw_point_order(x, strlen(x), x, strlen(x)), 0, "case %zu: equal to itself", k);
+  }
+  char dir[] = "/tmp/jetsweep-order-XXXXXX", path[1100];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  const char *sql = "INSERT INTO studies VALUES (1, 'o', 'o.study', 'o.scene', 0);"
+                    "INSERT INTO runs(id, study_id, point, replicate, status) VALUES "
+                    "('c', 1, 'grain.density=8500\ninit.seed=1', 0, 'done'), "
+                    "('a', 1, 'grain.density=500\ninit.seed=1', 0, 'done'), "
+                    "('b', 1, 'grain.density=2500\ninit.seed=1', 0, 'done');";
+  cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  char order[16] = "";
+  cr_assert_eq(sw_db_each_result(db, "o", collect_row, order, &err), JS_OK, "%s", err.msg);
+  cr_expect_str_eq(order, "abc", "the runs of jetsweep results");
+  sw_point_group *g;
+  int n;
+  cr_assert_eq(sw_replicates_collect(db, "o", &g, &n, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(n, 3);
+  cr_expect_str_eq(g[0].point, "grain.density=500\n", "the points of jetsweep results");
+  cr_expect_str_eq(g[2].point, "grain.density=8500\n");
   sw_replicates_free(g, n);
   sw_db_close(db);
 }
