@@ -20,6 +20,7 @@
 
 #include "db.h"
 #include "jetsim.h"
+#include "replicates.h"
 
 typedef struct {
   int n;
@@ -32,21 +33,6 @@ static double sdev(double sum, double sum2, int n) {
   if (n < 2) return NAN;
   double m = sum / n, var = (sum2 - n * m * m) / (n - 1);
   return var > 0 ? sqrt(var) : 0.0;
-}
-
-/* The value of key in a point's "key=value" lines, or NULL. */
-static const char *point_value(const char *point, const char *key, char *buf, size_t len) {
-  size_t klen = strlen(key);
-  for (const char *line = point; *line;) {
-    const char *end = strchr(line, '\n');
-    size_t l = end ? (size_t)(end - line) : strlen(line);
-    if (l > klen && !strncmp(line, key, klen) && line[klen] == '=') {
-      snprintf(buf, len, "%.*s", (int)(l - klen - 1), line + klen + 1);
-      return buf;
-    }
-    line += l + (end ? 1 : 0);
-  }
-  return NULL;
 }
 
 /* The [vary] axes' cells: cells[a][k] for value k of vary axis a. */
@@ -80,11 +66,11 @@ static js_status collect(sqlite3 *db, const sw_study *study, long long study_id,
     int changed = -1, n_changed = 0, index[SW_MAX_AXES] = {0};
     for (int v = 0; v < t->n; v++) {
       const sw_axis *ax = &study->axes[t->axis[v]];
-      char buf[128];
-      const char *val = point_value(point, ax->key, buf, sizeof buf);
+      size_t len;
+      const char *val = sw_point_value(point, ax->key, &len);
       index[v] = -1;
       for (int k = 0; val && k < ax->n; k++)
-        if (!strcmp(ax->values[k], val)) index[v] = k;
+        if (strlen(ax->values[k]) == len && !strncmp(ax->values[k], val, len)) index[v] = k;
       if (index[v] < 0)
         n_changed = 99; /* not a point of this study's axes */
       else if (index[v] > 0)
