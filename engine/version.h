@@ -10,5 +10,6 @@
  * release's -V0, no spring advance at a run's first evaluation; output.release_state and
  * process.start = release. 0.6.0: a smooth ball, the servo through the fall, press.hold_max_time.
  * 0.6.1: fall.max_time (a fall still moving ends there; the process state grew). 0.6.2:
- * init.mode = pour; the process's ball is absent from t = 0 (not only from the first step). */
-#define JS_VERSION "0.6.2"
+ * init.mode = pour; the process's ball is absent from t = 0 (not only from the first step).
+ * 0.6.3: jetsweep lists points by their values (the engine's arithmetic unchanged). */
+#define JS_VERSION "0.6.3"
