@@ -40,7 +40,15 @@ js_status sw_fit_compute(const double *x, const double *y, int n, sw_fit *fit, j
   return JS_OK;
 }
 
-js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err) {
+/* The runs of a fit: sqrt(k_n/m*) and V_jet of each done run with a jet. */
+typedef struct {
+  double *x, *y;
+  int n, cap_x, cap_y;
+  int no_jet; /* done runs that formed no jet */
+} fit_runs;
+
+/* Appends one study's done runs with a jet to r and counts those that formed none. */
+static js_status collect_runs(sqlite3 *db, long long study_id, fit_runs *r, js_error *err) {
   sqlite3_stmt *s;
   if (sw_db_prepare(db,
                     "SELECT x.omega_n, x.v_jet_early FROM runs r JOIN results x ON x.run_id = r.id "
@@ -48,25 +56,20 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
                     &s, err) != JS_OK)
     return sqlite3_finalize(s), JS_ERR_IO;
   sqlite3_bind_int64(s, 1, study_id);
-  int n = 0, cap_x = 0, cap_y = 0;
-  double *x = NULL, *y = NULL;
   js_status st = JS_OK;
   bool row = true;
   while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
-    if (!sw_grow_rows((void **)&x, n, &cap_x, sizeof *x) ||
-        !sw_grow_rows((void **)&y, n, &cap_y, sizeof *y)) {
+    if (!sw_grow_rows((void **)&r->x, r->n, &r->cap_x, sizeof *r->x) ||
+        !sw_grow_rows((void **)&r->y, r->n, &r->cap_y, sizeof *r->y)) {
       st = js_error_set(err, JS_ERR_NOMEM, "out of memory");
       break;
     }
-    x[n] = sqlite3_column_double(s, 0), y[n] = sqlite3_column_double(s, 1);
-    n++;
+    r->x[r->n] = sqlite3_column_double(s, 0), r->y[r->n] = sqlite3_column_double(s, 1);
+    r->n++;
   }
   sqlite3_finalize(s);
-  if (st == JS_OK) st = sw_fit_compute(x, y, n, fit, err);
-  free(x), free(y);
   /* runs that formed no jet have no V_jet: they are not in the fit, and the caller says so */
-  fit->no_jet = 0;
-  s = NULL; /* finalized above */
+  s = NULL;
   if (st == JS_OK)
     st = sw_db_prepare(db,
                        "SELECT count(*) FROM runs r JOIN results x ON x.run_id = r.id WHERE r.study_id = ?1 "
@@ -75,9 +78,25 @@ js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *e
   if (st == JS_OK) {
     sqlite3_bind_int64(s, 1, study_id);
     st = sw_db_step(db, s, &row, err);
-    if (st == JS_OK) fit->no_jet = row ? sqlite3_column_int(s, 0) : 0;
+    if (st == JS_OK) r->no_jet += row ? sqlite3_column_int(s, 0) : 0;
   }
   sqlite3_finalize(s);
+  return st;
+}
+
+js_status sw_fit_studies(sqlite3 *db, const long long *study_ids, int n_studies, sw_fit *fit, js_error *err) {
+  fit_runs r = {0};
+  js_status st = JS_OK;
+  for (int k = 0; k < n_studies && st == JS_OK; k++) st = collect_runs(db, study_ids[k], &r, err);
+  if (st == JS_OK) st = sw_fit_compute(r.x, r.y, r.n, fit, err);
+  free(r.x), free(r.y);
+  fit->no_jet = r.no_jet;
+  return st;
+}
+
+js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err) {
+  js_status st = sw_fit_studies(db, &study_id, 1, fit, err);
+  sqlite3_stmt *s;
   if (st != JS_OK) return st;
   st = sw_db_begin(db, err);
   if (st != JS_OK) return st;

@@ -28,5 +28,9 @@ typedef struct {
 
 js_status sw_fit_stored_origin(sqlite3 *db, const char *study, sw_stored_fit *f, js_error *err);
 
+/* Fits the done runs of several studies together (each run with a jet one point); stores
+ * nothing: a stored fit belongs to one study. */
+js_status sw_fit_studies(sqlite3 *db, const long long *study_ids, int n_studies, sw_fit *fit, js_error *err);
+
 /* Fits the study's done runs and stores both fits in `fits`. */
 js_status sw_fit_study(sqlite3 *db, long long study_id, sw_fit *fit, js_error *err);

@@ -35,7 +35,7 @@ static const char USAGE[] =
     "  jetsweep report accuracy STUDY [--plots DIR] [--db FILE]\n"
     "  jetsweep status [STUDY] [--db FILE]\n"
     "  jetsweep results STUDY [--csv] [--db FILE]\n"
-    "  jetsweep fit STUDY [--db FILE]\n"
+    "  jetsweep fit STUDY... [--db FILE]\n"
     "  jetsweep export STUDY --csv FILE [--db FILE]\n"
     "  jetsweep plot STUDY [--plots DIR] [--db FILE]\n"
     "  jetsweep figure PNG STUDY... [--db FILE]\n"
@@ -66,7 +66,8 @@ static const char USAGE[] =
     "           done, no jet, mean V_jet with its 95 % CI; points in the order of their values;\n"
     "           --csv: the runs only, for scripts\n"
     "  fit      recompute and print the beta fits (every run with a jet; runs that formed no jet\n"
-    "           are left out, with a warning), beta with its 95 % CI\n"
+    "           are left out, with a warning), beta with its 95 % CI; with several studies, one\n"
+    "           fit over all their runs together, printed and not stored\n"
     "  export   write the results table as CSV to FILE\n"
     "  plot     PNG plots (gnuplot) in DIR (default results/plots): V_jet against each swept key,\n"
     "           and V_jet against sqrt(k_n/m*) with the beta line (the paper's Fig. 3); one point\n"
@@ -474,13 +475,37 @@ static int cmd_plot(args *a) {
   return rc;
 }
 
-static int cmd_fit(args *a) {
+/* jetsweep fit STUDY... [--db FILE]: one study's fits are recomputed and stored; several studies
+ * are fitted together (their runs pooled) and nothing is stored. */
+static int cmd_fit(int argc, char **argv) {
+  args a = {.db = "results/results.db"};
+  const char *studies[64];
+  int n = 0;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--db") && i + 1 < argc)
+      a.db = argv[++i];
+    else if (argv[i][0] == '-')
+      return usage_error("unknown option (or missing value)", argv[i]);
+    else if (n < (int)(sizeof studies / sizeof *studies))
+      studies[n++] = argv[i];
+    else
+      return usage_error("a fit pools at most 64 studies", argv[i]);
+  }
+  if (n == 0) return usage_error("usage: jetsweep fit STUDY... [--db FILE]", NULL);
   sqlite3 *db;
-  long long sid;
   js_error err = {0};
-  if (!open_named(a, &db, &sid, &err)) return fail(&err);
+  if (!open_existing(&a, &db, &err)) return fail(&err);
+  long long ids[64];
+  js_status st = JS_OK;
+  for (int k = 0; k < n && st == JS_OK; k++) {
+    st = sw_db_study_id(db, studies[k], &ids[k], &err);
+    if (st == JS_OK && ids[k] < 0)
+      st = js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", studies[k], a.db);
+  }
   sw_fit f;
-  int rc = sw_fit_study(db, sid, &f, &err) == JS_OK ? (print_fit(&f), 0) : fail(&err);
+  if (st == JS_OK) st = n == 1 ? sw_fit_study(db, ids[0], &f, &err) : sw_fit_studies(db, ids, n, &f, &err);
+  if (st == JS_OK && n > 1) printf("the runs of %d studies together (not stored):\n", n);
+  int rc = st == JS_OK ? (print_fit(&f), 0) : fail(&err);
   sw_db_close(db);
   return rc;
 }
@@ -583,7 +608,7 @@ int main(int argc, char **argv) {
     return argc == 3 ? sw_task_main(argv[2]) : usage_error("usage: jetsweep task MANIFEST", NULL);
   if (!strcmp(cmd, "status")) return (rc = parse(argc - 2, argv + 2, &a, 0)) ? rc : cmd_status(&a);
   if (!strcmp(cmd, "results")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_results(&a);
-  if (!strcmp(cmd, "fit")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_fit(&a);
+  if (!strcmp(cmd, "fit")) return cmd_fit(argc - 2, argv + 2);
   if (!strcmp(cmd, "export")) return (rc = parse_args(argc - 2, argv + 2, &a, 1, 1)) ? rc : cmd_export(&a);
   if (!strcmp(cmd, "plot")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plot(&a);
   if (!strcmp(cmd, "figure")) return cmd_figure(argc - 2, argv + 2);

@@ -764,6 +764,47 @@ Test(runner, seeds_of_a_point_are_grouped_with_their_confidence_interval) {
   sw_db_close(db);
 }
 
+/* jetsweep fit A B pools the runs of both studies (the fit of their union, a run without a jet
+ * left out and counted) and stores nothing; a single study's fit is stored. */
+Test(runner, a_fit_pools_several_studies_and_stores_none) {
+  char dir[] = "/tmp/jetsweep-pool-XXXXXX", path[1100];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  const char *sql = "INSERT INTO studies VALUES (1, 'rho', 'r.study', 'r.scene', 0), (2, 'E', 'e.study', "
+                    "'e.scene', 0);"
+                    "INSERT INTO runs(id, study_id, point, replicate, status) VALUES "
+                    "('r1', 1, 'grain.density=500', 0, 'done'), ('r2', 1, 'grain.density=2500', 0, 'done'), "
+                    "('r3', 1, 'grain.density=8500', 0, 'done'), ('e1', 2, 'E=5e7', 0, 'done'), "
+                    "('e2', 2, 'E=1e9', 0, 'done'), ('e3', 2, 'E=2e9', 0, 'done');"
+                    "INSERT INTO results(run_id, v_jet_early, omega_n, jet_formed) VALUES "
+                    "('r1', 1.8, 6e5, 1), ('r2', 0.96, 3.2e5, 1), ('r3', 0.78, 2e5, 1), "
+                    "('e1', 0.86, 2.5e5, 1), ('e2', 2.47, 8.2e5, 1), ('e3', NULL, 9e5, 0);";
+  cr_assert_eq(sw_db_exec(db, sql, &err), JS_OK, "%s", err.msg);
+  double x[] = {6e5, 3.2e5, 2e5, 2.5e5, 8.2e5}, y[] = {1.8, 0.96, 0.78, 0.86, 2.47};
+  sw_fit want, got;
+  cr_assert_eq(sw_fit_compute(x, y, 5, &want, &err), JS_OK, "%s", err.msg);
+  long long ids[] = {1, 2};
+  cr_assert_eq(sw_fit_studies(db, ids, 2, &got, &err), JS_OK, "%s", err.msg);
+  cr_expect_eq(got.n, 5);
+  cr_expect_eq(got.no_jet, 1, "e3 formed no jet");
+  cr_expect_float_eq(got.beta, want.beta, 1e-15);
+  cr_expect_float_eq(got.r2_origin, want.r2_origin, 1e-12);
+  cr_expect_float_eq(got.b, want.b, 1e-15);
+  sqlite3_stmt *s;
+  cr_assert_eq(sqlite3_prepare_v2(db, "SELECT count(*) FROM fits", -1, &s, NULL), SQLITE_OK);
+  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
+  cr_expect_eq(sqlite3_column_int(s, 0), 0, "a pooled fit is not stored");
+  sqlite3_finalize(s);
+  cr_assert_eq(sw_fit_study(db, 1, &got, &err), JS_OK, "%s", err.msg);
+  cr_expect_eq(got.n, 3);
+  cr_assert_eq(sqlite3_prepare_v2(db, "SELECT count(*) FROM fits WHERE study_id = 1", -1, &s, NULL),
+               SQLITE_OK);
+  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
+  cr_expect_eq(sqlite3_column_int(s, 0), 2, "one study's fit is stored, through the origin and free");
+  sqlite3_finalize(s);
+  sw_db_close(db);
+}
+
 static void collect_row(void *user, const sw_result_row *row) {
   char *order = user;
   strncat(order, row->run, 8);
