@@ -136,6 +136,7 @@ js_status sw_figure_write(sqlite3 *db, const char *const *studies, int n_studies
   fprintf(gp,
           "set title \"(%c) V_jet against sqrt(k_n/m*)\\nlines: beta fitted through the origin "
           "to every run\" noenhanced\nset xlabel 'sqrt(k_n/m*) (1/s)'\nunset logscale x\n"
+          "set format x '%%.0s%%c'\n" /* 200k, not 200000: six-digit tick labels run into each other */
           "set xrange [0:*]\nset offsets 0, graph 0.05, 0, 0\nset key noenhanced at graph 0.03, graph 0.97 "
           "left top Left reverse\nplot ",
           'a' + n_studies);

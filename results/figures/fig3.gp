@@ -21,12 +21,12 @@ set xlabel 'grain.cohesion' noenhanced
 unset logscale x
 set xrange [*:*]
 plot 'results/figures/fig3-c.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
-set title "(d) fig3e-060\n3 points, 9 runs done, 0 without a jet" noenhanced
+set title "(d) fig3e-060\n5 points, 15 runs done, 0 without a jet" noenhanced
 set xlabel 'grain.density' noenhanced
 unset logscale x
 set xrange [*:*]
 plot 'results/figures/fig3-d.dat' using 1:2:3 with yerrorlines pt 7 title 'mean, 95% CI of the seeds'
-set title "(e) young\n2 points, 6 runs done, 0 without a jet" noenhanced
+set title "(e) young\n5 points, 15 runs done, 0 without a jet" noenhanced
 set xlabel 'grain.youngs_modulus' noenhanced
 set logscale x
 set xrange [*:*]
@@ -34,8 +34,9 @@ plot 'results/figures/fig3-e.dat' using 1:2:3 with yerrorlines pt 7 title 'mean,
 set title "(f) V_jet against sqrt(k_n/m*)\nlines: beta fitted through the origin to every run" noenhanced
 set xlabel 'sqrt(k_n/m*) (1/s)'
 unset logscale x
+set format x '%.0s%c'
 set xrange [0:*]
 set offsets 0, graph 0.05, 0, 0
 set key noenhanced at graph 0.03, graph 0.97 left top Left reverse
-plot 'results/figures/fig3-a.dat' using 4:2:3 with yerrorbars pt 5 title 'fig3a-friction', 'results/figures/fig3-b.dat' using 4:2:3 with yerrorbars pt 7 title 'fig3b-restitution', 'results/figures/fig3-c.dat' using 4:2:3 with yerrorbars pt 9 title 'fig3c-cohesion', 'results/figures/fig3-d.dat' using 4:2:3 with yerrorbars pt 11 title 'fig3e-060', 'results/figures/fig3-e.dat' using 4:2:3 with yerrorbars pt 5 title 'young', 2.99681579e-06*x title 'fig3e-060: beta = 3.00 ± 0.26 µm, R² = 0.908', 3.06650294e-06*x title 'young: beta = 3.07 ± 0.19 µm, R² = 0.985'
+plot 'results/figures/fig3-a.dat' using 4:2:3 with yerrorbars pt 5 title 'fig3a-friction', 'results/figures/fig3-b.dat' using 4:2:3 with yerrorbars pt 7 title 'fig3b-restitution', 'results/figures/fig3-c.dat' using 4:2:3 with yerrorbars pt 9 title 'fig3c-cohesion', 'results/figures/fig3-d.dat' using 4:2:3 with yerrorbars pt 11 title 'fig3e-060', 'results/figures/fig3-e.dat' using 4:2:3 with yerrorbars pt 5 title 'young', 3.10676334e-06*x title 'fig3e-060: beta = 3.11 ± 0.22 µm, R² = 0.872', 2.97774334e-06*x title 'young: beta = 2.98 ± 0.10 µm, R² = 0.977'
 unset multiplot
