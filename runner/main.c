@@ -501,6 +501,8 @@ static int cmd_fit(int argc, char **argv) {
     st = sw_db_study_id(db, studies[k], &ids[k], &err);
     if (st == JS_OK && ids[k] < 0)
       st = js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", studies[k], a.db);
+    for (int j = 0; j < k && st == JS_OK; j++) /* its runs would count twice */
+      if (ids[j] == ids[k]) st = js_error_set(&err, JS_ERR_INPUT, "study '%s' is named twice", studies[k]);
   }
   sw_fit f;
   if (st == JS_OK) st = n == 1 ? sw_fit_study(db, ids[0], &f, &err) : sw_fit_studies(db, ids, n, &f, &err);

@@ -719,6 +719,10 @@ Test(runner, a_run_without_a_jet_is_flagged_shown_and_left_out_of_the_fit, .time
   char *fit[] = {jetsweep, "fit", "test-nojet", "--db", db, NULL};
   cr_assert_eq(th_spawn(fit, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "left out of the fit") && strstr(msg, "95 % CI"), "%s", msg);
+  char *twice[] = {jetsweep, "fit", "test-nojet", "test-nojet", "--db", db, NULL};
+  cr_expect_eq(th_spawn(twice, msg, sizeof msg), 2, "a study named twice would count its runs twice: %s",
+               msg);
+  cr_expect(strstr(msg, "'test-nojet' is named twice") != NULL, "%s", msg);
 }
 
 Test(runner, seeds_of_a_point_are_grouped_with_their_confidence_interval) {
