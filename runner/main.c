@@ -475,22 +475,34 @@ static int cmd_plot(args *a) {
   return rc;
 }
 
+/* The arguments of a command over several studies: --db FILE and names, the first of them into
+ * *first when first is not NULL (figure's PNG). Returns 0, or the usage error's status. */
+static int parse_names(int argc, char **argv, args *a, const char **first, const char **names, int max,
+                       int *n, const char *too_many) {
+  *a = (args){.db = "results/results.db"};
+  *n = 0;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--db") && i + 1 < argc)
+      a->db = argv[++i];
+    else if (argv[i][0] == '-')
+      return usage_error("unknown option (or missing value)", argv[i]);
+    else if (first && !*first)
+      *first = argv[i];
+    else if (*n < max)
+      names[(*n)++] = argv[i];
+    else
+      return usage_error(too_many, argv[i]);
+  }
+  return 0;
+}
+
 /* jetsweep fit STUDY... [--db FILE]: one study's fits are recomputed and stored; several studies
  * are fitted together (their runs pooled) and nothing is stored. */
 static int cmd_fit(int argc, char **argv) {
-  args a = {.db = "results/results.db"};
+  args a;
   const char *studies[64];
-  int n = 0;
-  for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "--db") && i + 1 < argc)
-      a.db = argv[++i];
-    else if (argv[i][0] == '-')
-      return usage_error("unknown option (or missing value)", argv[i]);
-    else if (n < (int)(sizeof studies / sizeof *studies))
-      studies[n++] = argv[i];
-    else
-      return usage_error("a fit pools at most 64 studies", argv[i]);
-  }
+  int n, rc = parse_names(argc, argv, &a, NULL, studies, 64, &n, "a fit pools at most 64 studies");
+  if (rc) return rc;
   if (n == 0) return usage_error("usage: jetsweep fit STUDY... [--db FILE]", NULL);
   sqlite3 *db;
   js_error err = {0};
@@ -507,33 +519,22 @@ static int cmd_fit(int argc, char **argv) {
   sw_fit f;
   if (st == JS_OK) st = n == 1 ? sw_fit_study(db, ids[0], &f, &err) : sw_fit_studies(db, ids, n, &f, &err);
   if (st == JS_OK && n > 1) printf("the runs of %d studies together (not stored):\n", n);
-  int rc = st == JS_OK ? (print_fit(&f), 0) : fail(&err);
+  rc = st == JS_OK ? (print_fit(&f), 0) : fail(&err);
   sw_db_close(db);
   return rc;
 }
 
 /* jetsweep figure PNG STUDY... [--db FILE] */
 static int cmd_figure(int argc, char **argv) {
-  args a = {.db = "results/results.db"};
-  const char *png = NULL, *studies[13];
-  int n = 0;
-  for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "--db") && i + 1 < argc)
-      a.db = argv[++i];
-    else if (argv[i][0] == '-')
-      return usage_error("unknown option (or missing value)", argv[i]);
-    else if (!png)
-      png = argv[i];
-    else if (n < (int)(sizeof studies / sizeof *studies))
-      studies[n++] = argv[i];
-    else
-      return usage_error("a figure draws at most 12 studies", argv[i]);
-  }
+  args a;
+  const char *png = NULL, *studies[13]; /* one more than a figure draws: sw_figure_write says so */
+  int n, rc = parse_names(argc, argv, &a, &png, studies, 13, &n, "a figure draws at most 12 studies");
+  if (rc) return rc;
   if (!png || n == 0) return usage_error("usage: jetsweep figure PNG STUDY... [--db FILE]", NULL);
   sqlite3 *db;
   js_error err = {0};
   if (!open_existing(&a, &db, &err)) return fail(&err);
-  int rc = sw_figure_write(db, studies, n, png, &err) == JS_OK ? 0 : fail(&err);
+  rc = sw_figure_write(db, studies, n, png, &err) == JS_OK ? 0 : fail(&err);
   if (rc == 0) printf("jetsweep: figure of %d stud%s in %s\n", n, n == 1 ? "y" : "ies", png);
   sw_db_close(db);
   return rc;
