@@ -38,7 +38,7 @@ help:
 	@echo "                effect costs, cost against grain count, sharing a busy machine, the whole quick-scene run against"
 	@echo "                LIGGGHTS on the same protocol (~14 min; BENCH_ONLY=... picks sections)"
 	@echo "make accuracy   what accuracy costs: studies/accuracy.study and its report (~16 min)"
-	@echo "make accuracy-half  what the time step costs in V_jet on the half scene (studies/accuracy-half.study, ~35 min)"
+	@echo "make accuracy-half  what the time step costs in V_jet on the half scene (studies/accuracy-half.study, ~30 min)"
 	@echo "make debug      jetsim and jetsweep with the JS_ASSERT invariant checks, in build-debug/bin"
 	@echo "make check-man  the man pages name every option of --help"
 	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
