@@ -81,10 +81,11 @@ js_status sw_replicates_collect(sqlite3 *db, const char *study, sw_point_group *
                                 js_error *err) {
   *groups = NULL, *n = 0;
   sqlite3_stmt *s;
-  js_status st = sw_db_prepare(db,
-                               "SELECT point, status, v_jet_early, jet_formed, omega_n FROM run_view WHERE "
-                               "study = ?1 ORDER BY point COLLATE point, replicate",
-                               &s, err);
+  js_status st =
+      sw_db_prepare(db,
+                    "SELECT point, status, v_jet_early, jet_formed, omega_n FROM run_view WHERE "
+                    "study = ?1 ORDER BY point, replicate", /* the groups are sorted after (cmp_group) */
+                    &s, err);
   if (st != JS_OK) return sqlite3_finalize(s), st;
   sqlite3_bind_text(s, 1, study, -1, SQLITE_STATIC);
   /* first pass: sums per group (v), second: the sd; the groups are few, a linear search does */
