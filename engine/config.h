@@ -149,6 +149,7 @@ typedef struct {
   int jet_min_grains;          /* ... and the jet cluster holds at least this many grains above the surface */
   double axis_radius;          /* tip search: within this fraction of the tube radius of the axis */
   char cache_dir[JS_PATH_MAX]; /* prepared states by preparation fingerprint; "" = off */
+  char share_dir[JS_PATH_MAX]; /* settled piles shared by the points of a study; "" = off (share.h) */
 } js_process_config;
 
 typedef struct {

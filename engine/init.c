@@ -42,9 +42,7 @@ static int parse_csv_line(const char *line, double vals[10]) {
   return (n == 6 || n == 9 || n == 10) ? n : -1;
 }
 
-static js_status read_file(const js_config *cfg, js_particles *p, int *count, js_error *err) {
-  char path[2 * JS_PATH_MAX];
-  resolve_path(cfg, path, sizeof path);
+js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles *p, int *count, js_error *err) {
   FILE *f = fopen(path, "r");
   if (!f) return js_error_set(err, JS_ERR_IO, "init.file: cannot open '%s'", path);
   char line[1024];
@@ -84,6 +82,12 @@ static js_status read_file(const js_config *cfg, js_particles *p, int *count, js
   if (st == JS_OK && n == 0) st = js_error_set(err, JS_ERR_INPUT, "%s: no grains in the file", path);
   *count = n;
   return st;
+}
+
+static js_status read_file(const js_config *cfg, js_particles *p, int *count, js_error *err) {
+  char path[2 * JS_PATH_MAX];
+  resolve_path(cfg, path, sizeof path);
+  return js_init_read_csv(cfg, path, p, count, err);
 }
 
 js_status js_init_count(const js_config *cfg, int *n, js_error *err) {

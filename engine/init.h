@@ -12,3 +12,8 @@ js_status js_init_count(const js_config *cfg, int *n, js_error *err);
 
 /* Appends the grains to p (which has room for js_init_count of them). */
 js_status js_init_fill(const js_config *cfg, js_particles *p, js_error *err);
+
+/* Reads the grains of an init.file CSV at path (no scene directory prepended), checking each
+ * radius against grain.diameter and grain.radius_spread; appends them to p, or with p NULL only
+ * counts them into *count. Errors name the file and line. */
+js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles *p, int *count, js_error *err);

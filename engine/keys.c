@@ -181,6 +181,10 @@ static const js_key KEYS[] = {
      "shortest settle"},
     {"settle.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.settle_max_time),
      "a settle still moving after this is an error (exit 3)"},
+    {"settle.share_dir", NULL, JS_KEY_STRING, "-", "", 0, 0, 0, 0, NULL, OFF(process.share_dir),
+     "directory of settled piles shared by runs that differ only in material, press, fall or jet keys: "
+     "the pile is settled once with the scene file's material, and each run settles it again with its "
+     "own (doc/time-to-result.md)"},
     {"press.mode", NULL, JS_KEY_ENUM, "-", "overlap", 0, 0, 0, 0, "contact|depth|force|overlap",
      OFF(process.press_mode),
      "contact: press.beyond D past the first full contact (the ball touching grains at the wall); "

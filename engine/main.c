@@ -180,6 +180,10 @@ static int cmd_run(int argc, char **argv) {
   bool scene_process_enabled = scene.cfg.process.enabled;
   js_scene_free(&scene);
   if (st != JS_OK) return fail(&err);
+  if (sum.interrupted && sum.steps == 0) { /* stopped while settling a shared pile (settle.share_dir) */
+    fprintf(stderr, "jetsim: interrupted before the run's first step: no checkpoint, the run starts anew\n");
+    return 128 + stop_signal;
+  }
   if (sum.interrupted) {
     fprintf(stderr, "jetsim: interrupted at step %ld (t = %.6g s); checkpoint written in %s\n", sum.steps,
             sum.t_end, dir);

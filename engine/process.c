@@ -1,5 +1,6 @@
 #include "process.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +12,7 @@
 #include "jet.h"
 #include "keys.h"
 #include "output.h"
+#include "share.h"
 #include "version.h"
 
 /* Stage end conditions on kinetic energy are checked every this many steps. */
@@ -401,6 +403,11 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   if (done == JS_STAGE_SETTLE) {
     ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = packing_fraction(sim);
     if (!r->opt->quiet) fprintf(stderr, "jetsim: settled packing fraction %.4f\n", ps->settle_packing);
+    if (r->opt->pile_out) { /* a shared pile (share.h): its run ends here */
+      ps->stage = JS_STAGE_DONE;
+      return js_export_csv(r->opt->pile_out, &sim->p, "a settled pile shared by the runs of a study (jetsim)",
+                           err);
+    }
   }
   if (done == JS_STAGE_PRESS) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
@@ -536,6 +543,45 @@ static void print_stage_costs(const js_sim *sim, bool cached) {
   fprintf(stderr, "jetsim: total  %8.3f ms %9.0f %7.1f s\n", 1e3 * time, steps, wall);
 }
 
+/* The shared pile this run starts from (share.h), made now by a settle-only run of the base
+ * scene when no run has made it yet. That run writes through a file of this process's own: two
+ * runs may make the same pile at once, and each renames a whole file of the same bytes. */
+static js_status shared_pile(const js_scene *scene, const js_run_options *opt, char *path, size_t len,
+                             bool *interrupted, js_error *err) {
+  *interrupted = false;
+  const js_config *cfg = &scene->cfg;
+  if (cfg->init.mode == JS_INIT_FILE || cfg->process.start != JS_START_FILL)
+    return js_error_set(err, JS_ERR_INPUT,
+                        "%s: settle.share_dir needs a pile the run makes itself (init.mode lattice, deposit "
+                        "or pour, and process.start = fill)",
+                        scene->path);
+  js_scene base;
+  js_status st = js_share_open_base(scene, &base, err);
+  if (st != JS_OK) return js_error_prefix(err, "settle.share_dir, the shared pile's scene"), st;
+  st = js_share_pile_path(scene, &base.cfg, path, len, err);
+  if (st == JS_OK) st = js_make_dirs(cfg->process.share_dir, err);
+  if (st != JS_OK || access(path, R_OK) == 0) return js_scene_free(&base), st;
+  char own[2 * JS_PATH_MAX + 32], dir[2 * JS_PATH_MAX + 32];
+  snprintf(own, sizeof own, "%s.%ld", path, (long)getpid());
+  snprintf(dir, sizeof dir, "%s.%ld.d", path, (long)getpid()); /* for a stop's checkpoint alone */
+  if (!opt->quiet) fprintf(stderr, "jetsim: settling the shared pile %s (the scene file's material)\n", path);
+  js_run_options o = {.out_dir = dir, .quiet = opt->quiet, .stop = opt->stop, .pile_out = own};
+  js_run_summary sum;
+  st = js_process_run(&base, &o, &sum, err);
+  js_scene_free(&base);
+  js_checkpoint_remove_all(dir);
+  rmdir(dir);
+  *interrupted = st == JS_OK && sum.interrupted;
+  if (st != JS_OK || *interrupted) return remove(own), st;
+  if (rename(own, path) != 0) {
+    int e = errno;
+    remove(own);
+    return js_error_set(err, JS_ERR_IO, "%s: cannot rename to %s: %s", own, path, strerror(e));
+  }
+  if (!opt->quiet) fprintf(stderr, "jetsim: shared pile written in %.1f s: %s\n", sum.wall_s, path);
+  return JS_OK;
+}
+
 js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
                          js_error *err) {
   memset(summary, 0, sizeof *summary);
@@ -554,19 +600,36 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     st = cache_path(cfg, cache, sizeof cache, err);
     cached = st == JS_OK && access(cache, R_OK) == 0;
   }
+  const double t_begin = js_clock_s();
+  double pile_wall = 0.0; /* spent here making the shared pile (0 when another run made it) */
+  char pile[2 * JS_PATH_MAX] = "";
+  js_run_options own = *opt; /* with the shared pile to start from */
+  if (st == JS_OK && cfg->process.share_dir[0] && !opt->resume && !cached) {
+    bool stopped = false;
+    st = shared_pile(scene, opt, pile, sizeof pile, &stopped, err);
+    if (st == JS_OK && stopped) return summary->interrupted = true, JS_OK; /* nothing of this run yet */
+    own.pile = pile;
+    pile_wall = js_clock_s() - t_begin;
+  }
   if (st != JS_OK) return st;
+  opt = &own;
   js_runner r;
   st = js_runner_open(&r, scene, opt, cached ? cache : NULL, err);
   js_sim *sim = &r.sim;
   js_process_state *ps = &sim->proc;
   if (st == JS_OK && !opt->resume && !cached) {
     ps->stage = JS_STAGE_SETTLE;
+    if (pile[0]) r.t0 = t_begin; /* the run waited for the shared pile: its fill and wall time hold it */
     ps->fill_wall = js_clock_s() - r.t0; /* from the run's own start, as its wall_seconds */
     if (!opt->quiet) {
       char mode[32]; /* as the scene writes it: the key table names every choice */
       js_key_format(cfg, js_key_find("init.mode"), mode, sizeof mode);
-      fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n, mode,
-              ps->fill_wall);
+      if (pile[0])
+        fprintf(stderr, "jetsim: fill ended: %d grains of the shared pile (init.mode = %s) in %.1f s, %.1f s of "
+                "it making the pile\n", sim->p.n, mode, ps->fill_wall, pile_wall);
+      else
+        fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n, mode,
+                ps->fill_wall);
     }
   }
   if (st == JS_OK && !opt->resume && cfg->process.start == JS_START_RELEASE) st = start_at_release(&r, err);
@@ -678,8 +741,9 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
   jet_summary js = {ps, sim->dt};
-  if (st == JS_OK && !r.interrupted && !opt->quiet) print_stage_costs(sim, cached);
-  if (st == JS_OK && !r.interrupted) st = js_runner_finish(&r, write_summary, &js, err);
+  const bool finish = st == JS_OK && !r.interrupted && !opt->pile_out;
+  if (finish && !opt->quiet) print_stage_costs(sim, cached);
+  if (finish) st = js_runner_finish(&r, write_summary, &js, err);
   js_runner_close(&r);
   return st;
 }

@@ -50,7 +50,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
     if (st == JS_OK) /* not a progress line: where a run began is worth keeping in any log */
       fprintf(stderr, "jetsim: %s %s\n", from ? "starting from the prepared state" : "resuming from", path);
   } else {
-    st = js_sim_create(&r->sim, &scene->cfg, err);
+    st = js_sim_create_from(&r->sim, &scene->cfg, opt->pile, err);
     if (st == JS_OK) st = sample(r, err);
   }
   if (st != JS_OK) return st;

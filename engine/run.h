@@ -18,6 +18,9 @@ typedef struct {
   bool resume;                       /* continue from the newest checkpoint in out_dir */
   bool quiet;                        /* no progress lines */
   const volatile sig_atomic_t *stop; /* set by a signal handler: checkpoint and stop */
+  const char *pile;                  /* NULL, or start from these grains (init.file CSV), not init.* */
+  const char *pile_out;              /* NULL, or a process ends with its settle and writes the grains
+                                      * here, with no run.h5 (share.h) */
 } js_run_options;
 
 typedef struct {

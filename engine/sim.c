@@ -36,14 +36,18 @@ js_status js_sim_create_empty(js_sim *sim, const js_config *cfg, int n_grains, j
   return setup(sim, cfg, n_grains, err);
 }
 
-js_status js_sim_create(js_sim *sim, const js_config *cfg, js_error *err) {
+js_status js_sim_create_from(js_sim *sim, const js_config *cfg, const char *pile, js_error *err) {
   int n;
   memset(sim, 0, sizeof *sim);
-  js_status st = js_init_count(cfg, &n, err);
+  js_status st = pile ? js_init_read_csv(cfg, pile, NULL, &n, err) : js_init_count(cfg, &n, err);
   if (st == JS_OK) st = setup(sim, cfg, n, err);
-  if (st == JS_OK) st = js_init_fill(cfg, &sim->p, err);
+  if (st == JS_OK) st = pile ? js_init_read_csv(cfg, pile, &sim->p, &n, err) : js_init_fill(cfg, &sim->p, err);
   if (st == JS_OK) st = js_sim_start(sim, err);
   return st;
+}
+
+js_status js_sim_create(js_sim *sim, const js_config *cfg, js_error *err) {
+  return js_sim_create_from(sim, cfg, NULL, err);
 }
 
 /* Energy the scene can release, and a floor for quiet scenes (1 % of lifting every grain by

@@ -91,6 +91,10 @@ typedef struct {
  * the first forces. The caller frees with js_sim_free, also after a failure. */
 js_status js_sim_create(js_sim *sim, const js_config *cfg, js_error *err);
 
+/* The same, with the grains of the init.file CSV at pile instead of the ones init.* makes (pile
+ * NULL: init.*); cfg keeps its init keys (a shared pile, share.h). */
+js_status js_sim_create_from(js_sim *sim, const js_config *cfg, const char *pile, js_error *err);
+
 /* The same set-up for grains the caller adds itself: n_grains empty slots; then add grains
  * with js_particles_add (set v, w) and call js_sim_start. */
 js_status js_sim_create_empty(js_sim *sim, const js_config *cfg, int n_grains, js_error *err);

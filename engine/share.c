@@ -1,0 +1,61 @@
+#include "share.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hash.h"
+#include "keys.h"
+#include "version.h"
+
+static bool has_prefix(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
+
+bool js_share_point_key(const char *name) {
+  static const char *const material[] = {
+      "grain.density",  "grain.youngs_modulus", "grain.poisson_ratio", "grain.restitution",
+      "grain.friction", "grain.rolling_friction", "grain.cohesion",    "grain.char_velocity",
+      "ball.friction",  "ball.rolling_friction"};
+  for (size_t i = 0; i < sizeof material / sizeof material[0]; i++)
+    if (!strcmp(name, material[i])) return true;
+  static const char *const unread[] = {"wall.", "contact.", "press.", "fall.", "jet.", "output."};
+  for (size_t i = 0; i < sizeof unread / sizeof unread[0]; i++)
+    if (has_prefix(name, unread[i])) return true;
+  return !strcmp(name, "run.time") || !strcmp(name, "process.height") || !strcmp(name, "process.cache_dir") ||
+         !strcmp(name, "settle.share_dir");
+}
+
+js_status js_share_open_base(const js_scene *scene, js_scene *base, js_error *err) {
+  size_t len = strlen(scene->overrides);
+  char *copy = malloc(len + 1);
+  const char **sets = malloc((len / 2 + 1) * sizeof *sets);
+  if (!copy || !sets) return free(copy), free(sets), js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  memcpy(copy, scene->overrides, len + 1);
+  int n = 0;
+  char *save = NULL;
+  for (char *line = strtok_r(copy, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+    char name[256];
+    snprintf(name, sizeof name, "%.*s", (int)strcspn(line, "="), line);
+    if (!js_share_point_key(name)) sets[n++] = line;
+  }
+  js_status st = js_scene_open(base, scene->path, sets, n, err);
+  free(copy), free(sets);
+  if (st != JS_OK) return st;
+  js_config *c = &base->cfg;
+  c->process.share_dir[0] = c->process.cache_dir[0] = '\0';
+  c->output.checkpoint_interval = c->output.checkpoint_wall = c->output.snapshot_interval = 0.0;
+  return JS_OK;
+}
+
+js_status js_share_pile_path(const js_scene *scene, const js_config *base, char *path, size_t len,
+                           js_error *err) {
+  char *keys = js_config_text(base, JS_KEYS_PREPARATION);
+  char *fp = keys ? malloc(strlen(keys) + 96) : NULL;
+  if (!fp) return free(keys), js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  sprintf(fp, "%sjetsim %s, shared pile as init.file CSV of 10 columns\n", keys, JS_VERSION);
+  unsigned long long h = js_fnv1a(JS_FNV_START, fp, (unsigned long)strlen(fp));
+  free(keys), free(fp);
+  if ((size_t)snprintf(path, len, "%s/settled-%016llx.csv", scene->cfg.process.share_dir, h) >= len)
+    return js_error_set(err, JS_ERR_INPUT, "settle.share_dir: path too long");
+  return JS_OK;
+}
+
