@@ -42,7 +42,8 @@ static int parse_csv_line(const char *line, double vals[10]) {
   return (n == 6 || n == 9 || n == 10) ? n : -1;
 }
 
-js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles *p, int *count, js_error *err) {
+js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles *p, int *count,
+                           js_error *err) {
   FILE *f = fopen(path, "r");
   if (!f) return js_error_set(err, JS_ERR_IO, "init.file: cannot open '%s'", path);
   char line[1024];

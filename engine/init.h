@@ -16,4 +16,5 @@ js_status js_init_fill(const js_config *cfg, js_particles *p, js_error *err);
 /* Reads the grains of an init.file CSV at path (no scene directory prepended), checking each
  * radius against grain.diameter and grain.radius_spread; appends them to p, or with p NULL only
  * counts them into *count. Errors name the file and line. */
-js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles *p, int *count, js_error *err);
+js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles *p, int *count,
+                           js_error *err);

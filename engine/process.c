@@ -625,8 +625,10 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
       char mode[32]; /* as the scene writes it: the key table names every choice */
       js_key_format(cfg, js_key_find("init.mode"), mode, sizeof mode);
       if (pile[0])
-        fprintf(stderr, "jetsim: fill ended: %d grains of the shared pile (init.mode = %s) in %.1f s, %.1f s of "
-                "it making the pile\n", sim->p.n, mode, ps->fill_wall, pile_wall);
+        fprintf(stderr,
+                "jetsim: fill ended: %d grains of the shared pile (init.mode = %s) in %.1f s, %.1f s of "
+                "it making the pile\n",
+                sim->p.n, mode, ps->fill_wall, pile_wall);
       else
         fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n, mode,
                 ps->fill_wall);

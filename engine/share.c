@@ -12,8 +12,8 @@ static bool has_prefix(const char *s, const char *prefix) { return strncmp(s, pr
 
 bool js_share_point_key(const char *name) {
   static const char *const material[] = {
-      "grain.density",  "grain.youngs_modulus", "grain.poisson_ratio", "grain.restitution",
-      "grain.friction", "grain.rolling_friction", "grain.cohesion",    "grain.char_velocity",
+      "grain.density",  "grain.youngs_modulus",   "grain.poisson_ratio", "grain.restitution",
+      "grain.friction", "grain.rolling_friction", "grain.cohesion",      "grain.char_velocity",
       "ball.friction",  "ball.rolling_friction"};
   for (size_t i = 0; i < sizeof material / sizeof material[0]; i++)
     if (!strcmp(name, material[i])) return true;
@@ -47,7 +47,7 @@ js_status js_share_open_base(const js_scene *scene, js_scene *base, js_error *er
 }
 
 js_status js_share_pile_path(const js_scene *scene, const js_config *base, char *path, size_t len,
-                           js_error *err) {
+                             js_error *err) {
   char *keys = js_config_text(base, JS_KEYS_PREPARATION);
   char *fp = keys ? malloc(strlen(keys) + 96) : NULL;
   if (!fp) return free(keys), js_error_set(err, JS_ERR_NOMEM, "out of memory");
@@ -58,4 +58,3 @@ js_status js_share_pile_path(const js_scene *scene, const js_config *base, char 
     return js_error_set(err, JS_ERR_INPUT, "settle.share_dir: path too long");
   return JS_OK;
 }
-

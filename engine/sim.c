@@ -41,7 +41,8 @@ js_status js_sim_create_from(js_sim *sim, const js_config *cfg, const char *pile
   memset(sim, 0, sizeof *sim);
   js_status st = pile ? js_init_read_csv(cfg, pile, NULL, &n, err) : js_init_count(cfg, &n, err);
   if (st == JS_OK) st = setup(sim, cfg, n, err);
-  if (st == JS_OK) st = pile ? js_init_read_csv(cfg, pile, &sim->p, &n, err) : js_init_fill(cfg, &sim->p, err);
+  if (st == JS_OK)
+    st = pile ? js_init_read_csv(cfg, pile, &sim->p, &n, err) : js_init_fill(cfg, &sim->p, err);
   if (st == JS_OK) st = js_sim_start(sim, err);
   return st;
 }

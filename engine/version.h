@@ -11,5 +11,7 @@
  * process.start = release. 0.6.0: a smooth ball, the servo through the fall, press.hold_max_time.
  * 0.6.1: fall.max_time (a fall still moving ends there; the process state grew). 0.6.2:
  * init.mode = pour; the process's ball is absent from t = 0 (not only from the first step).
- * 0.6.3: jetsweep lists points by their values (the engine's arithmetic unchanged). */
-#define JS_VERSION "0.6.3"
+ * 0.6.3: jetsweep lists points by their values (the engine's arithmetic unchanged). 0.7.0:
+ * settle.share_dir, one settled pile per geometry and seed for a study's points (a new key:
+ * checkpoints of 0.6.x do not resume). */
+#define JS_VERSION "0.7.0"
