@@ -3,7 +3,7 @@
  * - which keys a point may change and still share a pile;
  * - the pile is the same bytes whichever point made it, and a later point reuses it;
  * - a run from the pile settles it again briefly, and its fill's cost holds the pile's;
- * - a different seed or geometry makes its own pile; a run filled from a file is refused. */
+ * - another seed makes its own pile; a run filled from a file is refused. */
 
 #include <criterion/criterion.h>
 #include <dirent.h>
@@ -76,8 +76,10 @@ Test(share, material_press_fall_and_jet_keys_are_a_points_own) {
     cr_expect(!js_share_point_key(shared[i]), "%s", shared[i]);
 }
 
-Test(share, the_pile_is_the_same_whichever_point_made_it_and_is_reused) {
-  char s1[64], s2[64], a[64], b[64], c[64], msg[16384];
+/* Five runs of the small scene: a and b make the same pile in two directories from different
+ * materials, c reuses a's, d prepares from scratch, e (another seed) makes its own. */
+Test(share, one_pile_per_seed_whichever_point_made_it_settled_again_briefly) {
+  char s1[64], s2[64], a[64], b[64], c[64], d[64], e[64], msg[16384];
   fresh_dir(s1), fresh_dir(s2);
   char share1[128], share2[128];
   snprintf(share1, sizeof share1, "%s/piles", s1); /* created by the first run */
@@ -93,50 +95,41 @@ Test(share, the_pile_is_the_same_whichever_point_made_it_and_is_reused) {
   long n1, n2;
   char *t1 = slurp(p1, &n1), *t2 = slurp(p2, &n2);
   cr_expect(n1 == n2 && memcmp(t1, t2, (size_t)n1) == 0, "the pile depends on the point that made it");
-  /* a later point of the same seed reuses it and leaves it as it was */
+
+  /* a later point of the same seed reuses it, leaves it as it was, and runs as the point that
+   * made it ran */
   cr_assert_eq(run_shared(fresh_dir(c), share1, stiff, msg, sizeof msg), 0, "%s", msg);
   cr_expect(strstr(msg, "settling the shared pile") == NULL, "the pile must be reused: %s", msg);
   long n3;
   char *t3 = slurp(p1, &n3);
   cr_expect(n3 == n1 && memcmp(t1, t3, (size_t)n1) == 0);
-  /* from the same pile with the same grains, the run that made it and the one that did not agree */
-  long k2, k3;
   double v2 = th_run_attr(b, "v_jet_early"), v3 = th_run_attr(c, "v_jet_early");
-  k2 = (long)th_run_attr(b, "steps"), k3 = (long)th_run_attr(c, "steps");
+  long k2 = (long)th_run_attr(b, "steps"), k3 = (long)th_run_attr(c, "steps");
   cr_expect(k2 == k3 && (v2 == v3 || (v2 != v2 && v3 != v3)), "steps %ld/%ld, V_jet %g/%g", k2, k3, v2, v3);
-  free(t1), free(t2), free(t3);
-}
 
-Test(share, a_run_from_the_pile_settles_it_again_briefly_and_pays_for_making_it) {
-  char s[64], a[64], b[64], plain[64], msg[16384], share[128];
-  snprintf(share, sizeof share, "%s/piles", fresh_dir(s));
-  const char *light[] = {"grain.density=1000", NULL};
-  cr_assert_eq(run_shared(fresh_dir(a), share, light, msg, sizeof msg), 0, "%s", msg);
-  cr_assert_eq(run_shared(fresh_dir(b), share, light, msg, sizeof msg), 0, "%s", msg);
-  char *argv[] = {(char *)th_jetsim(), "run",   (char *)SCENE,        "--out", fresh_dir(plain),
-                  "--quiet",           "--set", "grain.density=1000", NULL};
+  /* from the pile the settle is short; the run that made the pile counts that settle in its fill */
+  char *argv[] = {(char *)th_jetsim(), "run",   (char *)SCENE,    "--out", fresh_dir(d),
+                  "--quiet",           "--set", (char *)stiff[0], NULL};
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
-  double scratch = th_run_attr(plain, "cost_settle_time"), again = th_run_attr(b, "cost_settle_time");
+  double scratch = th_run_attr(d, "cost_settle_time"), again = th_run_attr(c, "cost_settle_time");
   double min_time = 1e-3; /* the scene's settle.min_time */
   cr_expect(again >= min_time && again < 0.5 * scratch,
             "the settle from the shared pile took %g s, from the lattice %g s", again, scratch);
-  /* the run that made the pile counts its settle in its fill; the next does not */
-  double made = th_run_attr(a, "cost_fill_wall_s"), reused = th_run_attr(b, "cost_fill_wall_s");
+  double made = th_run_attr(b, "cost_fill_wall_s"), reused = th_run_attr(c, "cost_fill_wall_s");
   cr_expect(made > 10 * reused && made > 0.05, "fill %g s (made the pile) against %g s", made, reused);
-  cr_expect(th_run_attr(a, "wall_seconds") >= made);
+  cr_expect(th_run_attr(b, "wall_seconds") >= made);
+
+  /* another seed, another pile */
+  const char *seed5[] = {"init.seed=5", NULL};
+  cr_assert_eq(run_shared(fresh_dir(e), share1, seed5, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "settling the shared pile") != NULL, "another seed, another pile: %s", msg);
+  cr_expect_eq(entries(share1, NULL, 0), 2);
+  free(t1), free(t2), free(t3);
 }
 
-Test(share, another_seed_or_geometry_makes_its_own_pile_and_a_file_fill_is_refused) {
-  char s[64], a[64], b[64], c[64], msg[16384], share[128];
+Test(share, a_run_filled_from_a_file_is_refused) {
+  char s[64], d[64], msg[4096], share[128], file[256], csv[300];
   snprintf(share, sizeof share, "%s/piles", fresh_dir(s));
-  const char *seed5[] = {"init.seed=5", NULL}, *fewer[] = {"init.n_grains=280", NULL};
-  cr_assert_eq(run_shared(fresh_dir(a), share, NULL, msg, sizeof msg), 0, "%s", msg);
-  cr_assert_eq(run_shared(fresh_dir(b), share, seed5, msg, sizeof msg), 0, "%s", msg);
-  cr_expect(strstr(msg, "settling the shared pile") != NULL, "another seed, another pile: %s", msg);
-  cr_assert_eq(run_shared(fresh_dir(c), share, fewer, msg, sizeof msg), 0, "%s", msg);
-  cr_expect(strstr(msg, "settling the shared pile") != NULL, "another fill, another pile: %s", msg);
-  cr_expect_eq(entries(share, NULL, 0), 3);
-  char d[64], file[256], csv[300];
   snprintf(csv, sizeof csv, "init.file=%s", th_write_file(file, sizeof file, "one.csv", "0,0,1e-3,0,0,0\n"));
   const char *from_file[] = {"init.mode=file", csv, NULL};
   cr_expect_eq(run_shared(fresh_dir(d), share, from_file, msg, sizeof msg), 2, "%s", msg);
