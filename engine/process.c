@@ -572,6 +572,7 @@ static js_status shared_pile(const js_scene *scene, const js_run_options *opt, c
   js_checkpoint_remove_all(dir);
   rmdir(dir);
   *interrupted = st == JS_OK && sum.interrupted;
+  if (st != JS_OK) js_error_prefix(err, "settle.share_dir, settling the shared pile %s", path);
   if (st != JS_OK || *interrupted) return remove(own), st;
   if (rename(own, path) != 0) {
     int e = errno;
