@@ -79,8 +79,7 @@ js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_er
     w->cand = js_alloc((size_t)n_grains * sizeof(int));
     w->cap_cand = n_grains;
     w->hist = with_history ? js_alloc((size_t)n_grains * sizeof(js_pair_history)) : NULL;
-    w->share = js_alloc((size_t)(n_grains > 0 ? n_grains : 1) * sizeof(js_wall_share));
-    if (!w->cand || !w->share || (with_history && !w->hist)) {
+    if (!w->cand || (with_history && !w->hist)) {
       js_walls_free(walls);
       return js_error_set(err, JS_ERR_NOMEM, "out of memory for wall '%s'", w->name);
     }
@@ -92,10 +91,8 @@ void js_walls_free(js_walls *walls) {
   for (int i = 0; i < walls->n; i++) {
     free(walls->w[i].cand);
     free(walls->w[i].hist);
-    free(walls->w[i].share);
     walls->w[i].cand = NULL;
     walls->w[i].hist = NULL;
-    walls->w[i].share = NULL;
   }
 }
 
@@ -204,23 +201,20 @@ double js_walls_max_moved(const js_walls *walls) {
 }
 
 /* One wall's contacts with the effects fixed at compile time. Grains of one wall's list are
- * distinct, so the candidates can be evaluated in any order and on any thread: each grain's
- * force and torque get the same terms in the same order. What a candidate gives the wall's
- * totals goes to w->share and is summed after, in list order, so that the totals too are the
- * same for any thread count. */
+ * distinct, so the loop writes each grain once; per-candidate force goes to fbuf for the
+ * wall's total, summed in list order (deterministic). */
 static inline __attribute__((always_inline)) void wall_loop(const int tang, const int roll, const int coh,
                                                             const bool poly, js_wall *w, js_particles *p,
                                                             const js_contact_ctx *ctx,
                                                             js_contact_stats *stats) {
   const bool correct = ctx->correct;
-  const int n_cand = w->n_cand;
-  js_wall_share *const share = w->share;
-#pragma omp parallel for schedule(static) if (n_cand >= JS_WALL_OMP_MIN)
-  for (int c = 0; c < n_cand; c++) {
-    static const double zero[3] = {0, 0, 0};
-    const int i = w->cand[c];
-    js_wall_share *sh = &share[c];
-    sh->overlap = -2.0;
+  static const double zero[3] = {0, 0, 0};
+  double fsum[3] = {0, 0, 0}, power = 0.0;
+  long n_contacts = 0;
+  double max_ov = stats->max_overlap;
+  int max_i = stats->max_overlap_grain;
+  for (int c = 0; c < w->n_cand; c++) {
+    int i = w->cand[c];
     double gap;
     js_contact_geom g;
     bool near = js_wall_gap(w, p->x[i], p->radius[i], &gap, g.n);
@@ -232,9 +226,8 @@ static inline __attribute__((always_inline)) void wall_loop(const int tang, cons
           double fc = js_separation_correction(h->delta_prev, -gap, h->fd_prev);
           for (int d = 0; d < 3; d++) {
             p->f[i][d] += fc * g.n[d];
-            sh->f[d] = fc * g.n[d];
+            fsum[d] -= fc * g.n[d];
           }
-          sh->overlap = -1.0;
         }
         memset(h, 0, sizeof *h);
       }
@@ -254,23 +247,12 @@ static inline __attribute__((always_inline)) void wall_loop(const int tang, cons
     for (int d = 0; d < 3; d++) {
       p->f[i][d] += out.f[d];
       p->t[i][d] += out.ti[d];
-      sh->f[d] = out.f[d];
+      fsum[d] -= out.f[d];
     }
-    sh->power = js_dot(out.f, w->velocity);
-    sh->overlap = g.delta / g.ri;
-  }
-  double fsum[3] = {0, 0, 0}, power = 0.0;
-  long n_contacts = 0;
-  double max_ov = stats->max_overlap;
-  int max_i = stats->max_overlap_grain;
-  for (int c = 0; c < n_cand; c++) {
-    const js_wall_share *sh = &share[c];
-    if (sh->overlap == -2.0) continue;
-    for (int d = 0; d < 3; d++) fsum[d] -= sh->f[d];
-    if (sh->overlap == -1.0) continue;
-    power += sh->power;
+    power += js_dot(out.f, w->velocity);
     n_contacts++;
-    if (sh->overlap > max_ov) max_ov = sh->overlap, max_i = w->cand[c];
+    double ov = g.delta / g.ri;
+    if (ov > max_ov) max_ov = ov, max_i = i;
   }
   for (int d = 0; d < 3; d++) w->force[d] = fsum[d];
   w->work += power * ctx->dt;

@@ -20,19 +20,6 @@ typedef enum { JS_WALL_PLANE, JS_WALL_CYLINDER, JS_WALL_SPHERE } js_wall_kind;
  * friction: js_derived.pb). */
 typedef enum { JS_LAW_WALL, JS_LAW_BALL, JS_N_WALL_LAWS } js_wall_law;
 
-/* Wall lists at least this long are evaluated on every thread: below it a parallel region
- * costs more than it saves. */
-enum { JS_WALL_OMP_MIN = 512 };
-
-/* One candidate's part of its wall's totals this step, kept so that the totals are summed in
- * list order whatever thread evaluated the contact. */
-typedef struct {
-  double f[3];    /* subtracted from the wall's force */
-  double power;   /* added to the wall's power */
-  double overlap; /* delta / R of a contact; -1: no contact (only f, of the separation
-                   * correction); -2: nothing */
-} js_wall_share;
-
 typedef struct {
   js_wall_kind kind;
   js_wall_law law;
@@ -48,7 +35,6 @@ typedef struct {
   int n_cand, cap_cand;
   int *cand;
   js_pair_history *hist; /* per grain (storage order), or NULL without contact history */
-  js_wall_share *share;  /* per candidate: what it gives the wall's totals (walls.c) */
   double moved[3];       /* displacement since the last list build */
   double force[3];       /* total force of the grains on the wall, this step */
   double work;           /* J, work done by the wall on the grains so far */

@@ -1,8 +1,7 @@
 /* Reproducibility, bit for bit:
- * - the same scene with 1, 2 and 3 OpenMP threads gives identical final states and wall totals
- *   (every grain sums its pair forces in one order for any thread count; with 3 threads a block
- *   has neighbours on both sides, kernel.c; the tube's list is long enough for its contacts to
- *   run on every thread, walls.c);
+ * - the same scene with 1, 2 and 3 OpenMP threads gives identical final states (every grain
+ *   sums its pair forces in one order for any thread count; with 3 threads a block has
+ *   neighbours on both sides, kernel.c);
  * - a run checkpointed in memory at a step, restored, and continued ends exactly as the run
  *   that was not interrupted;
  * - `jetsim run` killed with SIGKILL after its first checkpoint and resumed with --resume
@@ -33,15 +32,10 @@ static void load(js_scene *scene, const char *const *sets, int n) {
   cr_assert_eq(js_scene_open(scene, SCENE, sets, n, &err), JS_OK, "%s", err.msg);
 }
 
-/* Final state in id order, as one buffer: x, v, w per grain; after them each wall's force and
- * work (4 x JS_MAX_WALLS doubles). */
+/* Final state in id order, as one buffer: x, v, w per grain. */
 static double *state_by_id(const js_sim *sim) {
   int n = sim->p.n;
-  double *s = calloc((size_t)n * 9 + 4 * JS_MAX_WALLS, sizeof(double));
-  for (int k = 0; k < sim->walls.n; k++) {
-    memcpy(s + 9 * n + 4 * k, sim->walls.w[k].force, 24);
-    s[9 * n + 4 * k + 3] = sim->walls.w[k].work;
-  }
+  double *s = calloc((size_t)n * 9, sizeof(double));
   for (int i = 0; i < n; i++) {
     int k = sim->p.id[i];
     memcpy(s + 9 * k, sim->p.x[i], 24);
@@ -51,17 +45,12 @@ static double *state_by_id(const js_sim *sim) {
   return s;
 }
 
-/* longest: the longest wall list met on the way (NULL: not wanted) */
-static double *run_steps(const js_config *cfg, long steps, int threads, int *longest) {
+static double *run_steps(const js_config *cfg, long steps, int threads) {
   omp_set_num_threads(threads);
   js_sim sim;
   js_error err = {0};
   cr_assert_eq(js_sim_create(&sim, cfg, &err), JS_OK, "%s", err.msg);
-  for (long s = 0; s < steps; s++) {
-    cr_assert_eq(js_sim_step(&sim, &err), JS_OK, "%s", err.msg);
-    for (int k = 0; longest && k < sim.walls.n; k++)
-      if (sim.walls.w[k].n_cand > *longest) *longest = sim.walls.w[k].n_cand;
-  }
+  for (long s = 0; s < steps; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK, "%s", err.msg);
   double *state = state_by_id(&sim);
   js_sim_free(&sim);
   return state;
@@ -73,32 +62,12 @@ Test(determinism, one_two_and_three_threads_are_bit_identical) {
   js_scene scene;
   load(&scene, NULL, 0);
   cr_assert(scene.cfg.init.n_grains > JS_OMP_MIN, "the scene must be large enough to use threads");
-  double *a = run_steps(&scene.cfg, 3000, 1, NULL);
-  double *b = run_steps(&scene.cfg, 3000, 2, NULL);
-  double *c = run_steps(&scene.cfg, 3000, 3, NULL);
-  size_t bytes = ((size_t)scene.cfg.init.n_grains * 9 + 4 * JS_MAX_WALLS) * sizeof(double);
-  cr_expect(memcmp(a, b, bytes) == 0, "1 and 2 threads differ (grains or wall totals)");
-  cr_expect(memcmp(a, c, bytes) == 0, "1 and 3 threads differ (grains or wall totals)");
-  free(a), free(b), free(c);
-  js_scene_free(&scene);
-}
-
-/* The scene's grains deposited (resting on each other and on the wall) in a tube so narrow that
- * most of them touch its wall: the tube's contacts then run on every thread (walls.c), and the
- * wall's totals are still summed in one order. */
-Test(determinism, wall_contacts_on_one_two_and_three_threads_are_bit_identical) {
-  const char *narrow[] = {"tube.diameter=1.4e-3", "tube.length=50e-3", "ball.enabled=off",
-                          "init.mode=deposit"};
-  js_scene scene;
-  load(&scene, narrow, 4);
-  int longest = 0;
-  double *a = run_steps(&scene.cfg, 1000, 1, NULL);
-  double *b = run_steps(&scene.cfg, 1000, 2, &longest);
-  double *c = run_steps(&scene.cfg, 1000, 3, NULL);
-  cr_assert(longest >= JS_WALL_OMP_MIN, "the tube's list (%d) must be long enough to use threads", longest);
-  size_t bytes = ((size_t)scene.cfg.init.n_grains * 9 + 4 * JS_MAX_WALLS) * sizeof(double);
-  cr_expect(memcmp(a, b, bytes) == 0, "1 and 2 threads differ (grains or wall totals)");
-  cr_expect(memcmp(a, c, bytes) == 0, "1 and 3 threads differ (grains or wall totals)");
+  double *a = run_steps(&scene.cfg, 3000, 1);
+  double *b = run_steps(&scene.cfg, 3000, 2);
+  double *c = run_steps(&scene.cfg, 3000, 3);
+  size_t bytes = (size_t)scene.cfg.init.n_grains * 9 * sizeof(double);
+  cr_expect(memcmp(a, b, bytes) == 0, "1 and 2 threads differ");
+  cr_expect(memcmp(a, c, bytes) == 0, "1 and 3 threads differ");
   free(a), free(b), free(c);
   js_scene_free(&scene);
 }
@@ -112,7 +81,7 @@ Test(determinism, a_short_run_ends_in_the_pinned_state) {
   static const unsigned long long GOLDEN = 0x99460ca4221cde8bULL;
   js_scene scene;
   load(&scene, NULL, 0);
-  double *a = run_steps(&scene.cfg, 500, 1, NULL);
+  double *a = run_steps(&scene.cfg, 500, 1);
   size_t bytes = (size_t)scene.cfg.init.n_grains * 9 * sizeof(double);
   unsigned long long h = js_fnv1a(JS_FNV_START, a, (unsigned long)bytes);
   cr_expect_eq(h, GOLDEN, "final state hash 0x%016llx, pinned 0x%016llx", h, GOLDEN);
