@@ -76,8 +76,9 @@ Test(share, material_press_fall_and_jet_keys_are_a_points_own) {
     cr_expect(!js_share_point_key(shared[i]), "%s", shared[i]);
 }
 
-/* Five runs of the small scene: a and b make the same pile in two directories from different
- * materials, c reuses a's, d prepares from scratch, e (another seed) makes its own. */
+/* Five runs of the small scene (three under the sanitizers): a and b make the same pile in two
+ * directories from different materials, c reuses a's, d prepares from scratch, e (another
+ * seed) makes its own. */
 Test(share, one_pile_per_seed_whichever_point_made_it_settled_again_briefly) {
   char s1[64], s2[64], a[64], b[64], c[64], d[64], e[64], msg[16384];
   fresh_dir(s1), fresh_dir(s2);
@@ -106,6 +107,13 @@ Test(share, one_pile_per_seed_whichever_point_made_it_settled_again_briefly) {
   double v2 = th_run_attr(b, "v_jet_early"), v3 = th_run_attr(c, "v_jet_early");
   long k2 = (long)th_run_attr(b, "steps"), k3 = (long)th_run_attr(c, "steps");
   cr_expect(k2 == k3 && (v2 == v3 || (v2 != v2 && v3 != v3)), "steps %ld/%ld, V_jet %g/%g", k2, k3, v2, v3);
+
+  /* the sanitizers have seen every path by now: the two runs below only measure (CI time) */
+  const char *sanitized = getenv("JETSIM_SANITIZED");
+  if (sanitized && *sanitized) {
+    free(t1), free(t2), free(t3);
+    return;
+  }
 
   /* from the pile the settle is short; the run that made the pile counts that settle in its fill */
   char *argv[] = {(char *)th_jetsim(), "run",   (char *)SCENE,    "--out", fresh_dir(d),
