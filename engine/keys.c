@@ -7,6 +7,8 @@
 #include <string.h>
 #include <strings.h>
 
+#include "hash.h"
+
 #define OFF(field) offsetof(js_config, field)
 #define INF        HUGE_VAL
 
@@ -470,4 +472,15 @@ js_material js_config_ball_material(const js_config *cfg) {
   m.friction = inherit(cfg->ball.friction, cfg->grain.mat.friction);
   m.rolling_friction = inherit(cfg->ball.rolling_friction, cfg->grain.mat.rolling_friction);
   return m;
+}
+
+js_status js_config_fingerprint(const js_config *cfg, js_keys_filter filter, const char *tag,
+                                unsigned long long *hash, js_error *err) {
+  char *keys = js_config_text(cfg, filter);
+  if (!keys) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  /* FNV-1a runs on: the text and the tag hash as their concatenation does */
+  *hash =
+      js_fnv1a(js_fnv1a(JS_FNV_START, keys, (unsigned long)strlen(keys)), tag, (unsigned long)strlen(tag));
+  free(keys);
+  return JS_OK;
 }

@@ -58,5 +58,11 @@ bool js_key_in(const js_key *key, js_keys_filter filter);
  * if out of memory. */
 char *js_config_text(const js_config *cfg, js_keys_filter filter);
 
+/* The FNV-1a hash (hash.h) of js_config_text(cfg, filter) followed by tag: the name of a file
+ * made from those keys (a prepared state, a shared pile), with the tag saying by which version
+ * and in which format. JS_ERR_NOMEM when the text cannot be made. */
+js_status js_config_fingerprint(const js_config *cfg, js_keys_filter filter, const char *tag,
+                                unsigned long long *hash, js_error *err);
+
 /* Fills cfg with every key's default. */
 void js_config_defaults(js_config *cfg);

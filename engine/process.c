@@ -8,7 +8,6 @@
 #include <unistd.h>
 
 #include "export.h"
-#include "hash.h"
 #include "jet.h"
 #include "keys.h"
 #include "output.h"
@@ -439,14 +438,12 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
 /* The fingerprint: the preparation keys, the engine version and the size of the process state
  * a checkpoint holds (a state from another version or layout is never reused). */
 static js_status cache_path(const js_config *cfg, char *path, size_t len, js_error *err) {
-  char *keys = js_config_text(cfg, JS_KEYS_PREPARATION);
-  char *fp = keys ? malloc(strlen(keys) + 64) : NULL;
-  if (!fp) return free(keys), js_error_set(err, JS_ERR_NOMEM, "out of memory");
-  sprintf(fp, "%sjetsim %s, process state %d\n", keys, JS_VERSION, (int)JS_PROCESS_STATE_DOUBLES);
-  snprintf(path, len, "%s/prepared-%016llx.h5", cfg->process.cache_dir,
-           js_fnv1a(JS_FNV_START, fp, (unsigned long)strlen(fp)));
-  free(keys), free(fp);
-  return JS_OK;
+  char tag[64];
+  snprintf(tag, sizeof tag, "jetsim %s, process state %d\n", JS_VERSION, (int)JS_PROCESS_STATE_DOUBLES);
+  unsigned long long h;
+  js_status st = js_config_fingerprint(cfg, JS_KEYS_PREPARATION, tag, &h, err);
+  if (st == JS_OK) snprintf(path, len, "%s/prepared-%016llx.h5", cfg->process.cache_dir, h);
+  return st;
 }
 
 /* The steps a stage took: its simulated time in steps (every stage ends on a step). */

@@ -4,7 +4,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hash.h"
 #include "keys.h"
 #include "version.h"
 
@@ -48,13 +47,12 @@ js_status js_share_open_base(const js_scene *scene, js_scene *base, js_error *er
 
 js_status js_share_pile_path(const js_scene *scene, const js_config *base, char *path, size_t len,
                              js_error *err) {
-  char *keys = js_config_text(base, JS_KEYS_PREPARATION);
-  char *fp = keys ? malloc(strlen(keys) + 96) : NULL;
-  if (!fp) return free(keys), js_error_set(err, JS_ERR_NOMEM, "out of memory");
-  sprintf(fp, "%sjetsim %s, shared pile as init.file CSV of 10 columns\n", keys, JS_VERSION);
-  unsigned long long h = js_fnv1a(JS_FNV_START, fp, (unsigned long)strlen(fp));
-  free(keys), free(fp);
-  if ((size_t)snprintf(path, len, "%s/settled-%016llx.csv", scene->cfg.process.share_dir, h) >= len)
-    return js_error_set(err, JS_ERR_INPUT, "settle.share_dir: path too long");
-  return JS_OK;
+  char tag[96];
+  snprintf(tag, sizeof tag, "jetsim %s, shared pile as init.file CSV of 10 columns\n", JS_VERSION);
+  unsigned long long h;
+  js_status st = js_config_fingerprint(base, JS_KEYS_PREPARATION, tag, &h, err);
+  if (st == JS_OK &&
+      (size_t)snprintf(path, len, "%s/settled-%016llx.csv", scene->cfg.process.share_dir, h) >= len)
+    st = js_error_set(err, JS_ERR_INPUT, "settle.share_dir: path too long");
+  return st;
 }
