@@ -52,6 +52,9 @@ $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
+# The batched contact law (engine/batch.c says why): no value changes, only vector code.
+$(BUILD)/engine/batch.o: override CFLAGS += -fno-trapping-math -ffp-contract=off
+
 $(BUILD)/libjetsim.a: $(ENGINE_OBJ)
 	ar rcs $@ $^
 

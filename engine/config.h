@@ -104,6 +104,7 @@ typedef struct {
   double energy_guard;                  /* guard: energy gain beyond this fraction of what is available */
   js_damping_velocity damping_velocity; /* velocity the contact forces see (see integrate) */
   bool impact_correction;               /* sub-step impulse of the dashpot at contact onset/separation */
+  bool batch;                           /* grain-grain contacts evaluated in vector batches (same bits) */
   int preset;                           /* js_preset (preset.h): named accuracy/cost settings */
 } js_numerics_config;
 

@@ -179,6 +179,7 @@ typedef struct {
   /* s by which the tangential springs advance: dt, or 0 at a run's first evaluation, where the
    * grains have not moved yet (LIGGGHTS' setup does not update the shear history either) */
   double dt_history;
+  bool batch; /* the grain-grain kernel may evaluate contacts in batches (batch.h) */
 } js_contact_ctx;
 
 /* One contact in touch, the same for a grain pair and a grain on a wall: the coefficients (for

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <string.h>
 
+#include "batch.h"
 #include "contact.h"
 
 /* Grain i's fields, loaded once for all the pairs of its row into a local struct, which no
@@ -17,6 +18,27 @@ static inline __attribute__((always_inline)) grain_i load_grain(const js_particl
   grain_i g = {.r = p->radius[i], .m = p->mass[i]};
   for (int d = 0; d < 3; d++) g.x[d] = p->x[i][d], g.v[d] = p->vp[i][d], g.w[d] = p->wp[i][d];
   return g;
+}
+
+/* Pair k, apart (r2 >= rsum^2, dx = x_i - x_j): returns true and its force on i when it acts this
+ * step, the separation correction of a contact that ended inside the step (its torques are
+ * zero). Pairs apart lose their history. */
+static inline __attribute__((always_inline)) bool pair_apart(js_neighbors *nb, const js_contact_ctx *ctx,
+                                                             int k, double dx, double dy, double dz,
+                                                             double r2, double rsum, double f[3]) {
+  if (!nb->with_history) return false;
+  js_pair_history *h = &nb->hist[k];
+  if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
+    return false; /* apart now and at the last step: nothing to write */
+  bool acts = false;
+  if (ctx->correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
+    const double r = sqrt(r2);
+    const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
+    f[0] = fc * dx, f[1] = fc * dy, f[2] = fc * dz;
+    acts = true;
+  }
+  memset(h, 0, sizeof *h);
+  return acts;
 }
 
 /* The contact of pair k (grain i, its fields in gi, and j = partner[k]): returns true and its
@@ -34,20 +56,9 @@ pair_eval(const int tang, const int roll, const int coh, const bool poly, js_nei
   const double r2 = dx * dx + dy * dy + dz * dz;
   const double rsum = gi->r + rad[j];
   if (r2 >= rsum * rsum) {
-    if (!nb->with_history) return false;
-    js_pair_history *h = &nb->hist[k];
-    if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
-      return false; /* apart now and at the last step: nothing to write */
-    bool acts = false;
-    if (ctx->correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
-      const double r = sqrt(r2);
-      const double fc = js_separation_correction(h->delta_prev, rsum - r, h->fd_prev) / r;
-      f[0] = fc * dx, f[1] = fc * dy, f[2] = fc * dz;
-      for (int d = 0; d < 3; d++) ti[d] = tj[d] = 0.0;
-      acts = true;
-    }
-    memset(h, 0, sizeof *h);
-    return acts;
+    if (!pair_apart(nb, ctx, k, dx, dy, dz, r2, rsum, f)) return false;
+    for (int d = 0; d < 3; d++) ti[d] = tj[d] = 0.0;
+    return true;
   }
   js_contact_geom g;
   const double r = sqrt(r2), rinv = 1.0 / r;
@@ -84,6 +95,132 @@ static int block_start(const js_neighbors *nb, int n, int t, int T) {
       hi = mid;
   }
   return lo;
+}
+
+/* Row i of the block that ends before grain hi, after phase 1 (pair_loop): its grain's sum starts
+ * from p->f[i] and p->t[i], adds its pairs by index (those whose partner lies beyond hi from
+ * their slots) and gives each partner the opposite force and its torque. */
+static inline __attribute__((always_inline)) void own_row(const int tang, const int roll, const int coh,
+                                                          const bool poly, js_neighbors *nb, js_particles *p,
+                                                          const js_contact_ctx *ctx, int i, int hi,
+                                                          long *n_contacts, double *max_ov) {
+  const bool torques = tang || roll;
+  const grain_i gi = load_grain(p, i);
+  double fi[3], ti[3];
+  memcpy(fi, p->f[i], sizeof fi);
+  memcpy(ti, p->t[i], sizeof ti);
+  for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+    const int j = nb->partner[k];
+    if (j >= hi) { /* computed in phase 1 */
+      if (!nb->touch[k]) continue;
+      for (int d = 0; d < 3; d++) fi[d] += nb->force[k][d];
+      if (torques)
+        for (int d = 0; d < 3; d++) ti[d] += nb->torque_i[k][d];
+      continue;
+    }
+    double f[3], tqi[3], tqj[3];
+    if (!pair_eval(tang, roll, coh, poly, nb, p, ctx, &gi, k, f, tqi, tqj, n_contacts, max_ov)) continue;
+    for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
+    if (torques)
+      for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
+  }
+  memcpy(p->f[i], fi, sizeof fi);
+  memcpy(p->t[i], ti, sizeof ti);
+}
+
+/* What own_rows_batched found a pair to be when it gathered the batch. */
+enum { PAIR_SLOT, PAIR_APART, PAIR_APART_ACTS, PAIR_IN_BATCH };
+
+/* Rows [lo, hi) as own_row gives them, for equal-size grains with the impact correction
+ * (js_batch_applies), a run of rows at a time: their pairs are sorted by what they are (apart ones
+ * are settled at once), the contacts in touch gathered into a batch and evaluated together
+ * (batch.h), and then every sum is made in own_row's order, the same bits. A row with more pairs
+ * than a batch holds goes through own_row. */
+static inline __attribute__((always_inline)) void
+own_rows_batched(const int tang, const int roll, const int coh, js_neighbors *nb, js_particles *p,
+                 const js_contact_ctx *ctx, int lo, int hi, long *n_contacts, double *max_ov) {
+  const bool torques = tang || roll;
+  const js_batch_eval eval = js_batch_eval_select(tang, roll, coh);
+  const js_vec3 *x = p->x;
+  const double *rad = p->radius;
+  _Alignas(64) js_contact_batch b;
+  unsigned char what[JS_BATCH];
+  double f_apart[JS_BATCH][3];
+  for (int i0 = lo; i0 < hi;) {
+    const int k0 = nb->row_start[i0];
+    int i1 = i0;
+    while (i1 < hi && nb->row_start[i1 + 1] - k0 <= JS_BATCH) i1++;
+    if (i1 == i0) {
+      own_row(tang, roll, coh, false, nb, p, ctx, i0++, hi, n_contacts, max_ov);
+      continue;
+    }
+    b.m = 0;
+    for (int i = i0; i < i1; i++) {
+      const grain_i gi = load_grain(p, i);
+      for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+        const int j = nb->partner[k], s = k - k0;
+        if (j >= hi) {
+          what[s] = PAIR_SLOT;
+          continue;
+        }
+        const double dx = gi.x[0] - x[j][0], dy = gi.x[1] - x[j][1], dz = gi.x[2] - x[j][2];
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        const double rsum = gi.r + rad[j];
+        if (r2 >= rsum * rsum) {
+          what[s] = pair_apart(nb, ctx, k, dx, dy, dz, r2, rsum, f_apart[s]) ? PAIR_APART_ACTS : PAIR_APART;
+          continue;
+        }
+        what[s] = PAIR_IN_BATCH;
+        const int q = b.m++;
+        const js_pair_history *h = &nb->hist[k];
+        b.dx[q] = dx, b.dy[q] = dy, b.dz[q] = dz, b.r2[q] = r2, b.ri[q] = gi.r, b.rj[q] = rad[j];
+        for (int d = 0; d < 3; d++) {
+          b.vr[d][q] = gi.v[d] - p->vp[j][d], b.wi[d][q] = gi.w[d], b.wj[d][q] = p->wp[j][d];
+          b.shear[d][q] = h->shear[d];
+        }
+        b.delta_prev[q] = h->delta_prev, b.fd_prev[q] = h->fd_prev;
+      }
+    }
+    eval(&b, ctx);
+    *n_contacts += b.m;
+    for (int q = 0; q < b.m; q++)
+      if (b.ov[q] > *max_ov) *max_ov = b.ov[q];
+    int q = 0;
+    for (int i = i0; i < i1; i++) {
+      double fi[3], ti[3];
+      memcpy(fi, p->f[i], sizeof fi);
+      memcpy(ti, p->t[i], sizeof ti);
+      for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
+        const int j = nb->partner[k], s = k - k0;
+        double f[3], tqi[3] = {0.0, 0.0, 0.0}, tqj[3] = {0.0, 0.0, 0.0};
+        if (what[s] == PAIR_APART) continue;
+        if (what[s] == PAIR_SLOT) { /* computed in phase 1 */
+          if (!nb->touch[k]) continue;
+          for (int d = 0; d < 3; d++) fi[d] += nb->force[k][d];
+          if (torques)
+            for (int d = 0; d < 3; d++) ti[d] += nb->torque_i[k][d];
+          continue;
+        }
+        if (what[s] == PAIR_APART_ACTS) {
+          memcpy(f, f_apart[s], sizeof f);
+        } else {
+          js_pair_history *h = &nb->hist[k];
+          for (int d = 0; d < 3; d++) {
+            f[d] = b.f[d][q], tqi[d] = b.ti[d][q], tqj[d] = b.tj[d][q];
+            h->shear[d] = b.shear[d][q];
+          }
+          h->delta_prev = b.delta_prev[q], h->fd_prev = b.fd_prev[q];
+          q++;
+        }
+        for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
+        if (torques)
+          for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
+      }
+      memcpy(p->f[i], fi, sizeof fi);
+      memcpy(p->t[i], ti, sizeof ti);
+    }
+    i0 = i1;
+  }
 }
 
 /* f_i = m_i g + the pair forces on i, t_i likewise, with each pair's force added to both of
@@ -134,30 +271,10 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
       memcpy(p->f[i], f, sizeof f);
       memcpy(p->t[i], tq, sizeof tq);
     }
-    for (int i = lo; i < hi; i++) {
-      const grain_i gi = load_grain(p, i);
-      double fi[3], ti[3];
-      memcpy(fi, p->f[i], sizeof fi);
-      memcpy(ti, p->t[i], sizeof ti);
-      for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
-        const int j = nb->partner[k];
-        if (j >= hi) { /* computed in phase 1 */
-          if (!nb->touch[k]) continue;
-          for (int d = 0; d < 3; d++) fi[d] += nb->force[k][d];
-          if (torques)
-            for (int d = 0; d < 3; d++) ti[d] += nb->torque_i[k][d];
-          continue;
-        }
-        double f[3], tqi[3], tqj[3];
-        if (!pair_eval(tang, roll, coh, poly, nb, p, ctx, &gi, k, f, tqi, tqj, &n_contacts, &max_ov))
-          continue;
-        for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
-        if (torques)
-          for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
-      }
-      memcpy(p->f[i], fi, sizeof fi);
-      memcpy(p->t[i], ti, sizeof ti);
-    }
+    if (js_batch_applies(poly, ctx))
+      own_rows_batched(tang, roll, coh, nb, p, ctx, lo, hi, &n_contacts, &max_ov);
+    else
+      for (int i = lo; i < hi; i++) own_row(tang, roll, coh, poly, nb, p, ctx, i, hi, &n_contacts, &max_ov);
   }
   stats->n_contacts += n_contacts;
   if (max_ov > stats->max_overlap) {

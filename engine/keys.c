@@ -159,6 +159,10 @@ static const js_key KEYS[] = {
     {"numerics.damping_velocity", NULL, JS_KEY_ENUM, "-", "predicted", 0, 0, 0, 0, "predicted|half",
      OFF(numerics.damping_velocity),
      "velocity in damping and tangential slip: predicted full step v+dt*a, or half step (LIGGGHTS)"},
+    {"numerics.batch", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL, OFF(numerics.batch),
+     "evaluate the grain-grain contacts in batches with vector instructions where the law allows (equal "
+     "grains, impact correction on, no force limit); the same results bit for bit, faster; off: one at a "
+     "time"},
     {"numerics.impact_correction", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL,
      OFF(numerics.impact_correction),
      "give the dashpot its sub-step impulse when a contact begins or ends within a step (off: LIGGGHTS)"},

@@ -106,10 +106,11 @@ static void forces(js_sim *sim, bool advance) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
   const bool limit_force = sim->cfg.contact.limit_force, correct = sim->cfg.numerics.impact_correction;
   const double dt_history = advance ? sim->dt : 0.0;
-  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct, sim->dt, dt_history};
+  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean,        limit_force, correct, sim->dt,
+                                dt_history, sim->cfg.numerics.batch};
   const js_contact_ctx walls[JS_N_WALL_LAWS] = {
-      [JS_LAW_WALL] = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history},
-      [JS_LAW_BALL] = {&sim->d.pb, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history}};
+      [JS_LAW_WALL] = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false},
+      [JS_LAW_BALL] = {&sim->d.pb, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false}};
   sim->pair_kernel(&sim->nb, &sim->p, &pairs, sim->gravity, &stats);
   js_walls_force(&sim->walls, &sim->p, sim->wall_eff, walls, &stats);
   sim->stats = stats;

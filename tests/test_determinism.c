@@ -72,6 +72,35 @@ Test(determinism, one_two_and_three_threads_are_bit_identical) {
   js_scene_free(&scene);
 }
 
+/* The batched contacts (numerics.batch, engine/batch.h) give the bits of the contacts one at a
+ * time, on 1, 2 and 3 threads: equal grains (the batch's case), with the scene's tangential
+ * springs, rolling friction, cohesion, ball and tube, and without rolling and cohesion. */
+Test(determinism, batched_contacts_are_bit_identical_to_one_at_a_time) {
+  static const char *const with_all[] = {"grain.radius_spread=0"};
+  static const char *const plain[] = {"grain.radius_spread=0", "grain.rolling_friction=0",
+                                      "grain.cohesion=0"};
+  const struct {
+    const char *const *sets;
+    int n;
+  } cases[] = {{with_all, 1}, {plain, 3}};
+  for (int c = 0; c < 2; c++) {
+    js_scene scene;
+    load(&scene, cases[c].sets, cases[c].n);
+    scene.cfg.numerics.batch = false;
+    double *one = run_steps(&scene.cfg, 1500, 1);
+    scene.cfg.numerics.batch = true;
+    size_t bytes = (size_t)scene.cfg.init.n_grains * 9 * sizeof(double);
+    for (int threads = 1; threads <= 3; threads++) {
+      double *batched = run_steps(&scene.cfg, 1500, threads);
+      cr_expect(memcmp(one, batched, bytes) == 0, "case %d: batched on %d threads differs from one at a time",
+                c, threads);
+      free(batched);
+    }
+    free(one);
+    js_scene_free(&scene);
+  }
+}
+
 /* The arithmetic itself, pinned: the FNV-1a of the final state (x, v, w in id order) after
  * 500 steps of the determinism scene on one thread. Any change to the order or the form of a
  * floating-point operation changes it. When a change is meant to (a new force term, another
