@@ -259,7 +259,7 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
 #pragma omp barrier
     for (int i = lo; i < hi; i++) {
       double f[3] = {0.0, 0.0, -p->mass[i] * gravity}, tq[3] = {0.0, 0.0, 0.0};
-      for (int c = nb->col_start[i]; c < nb->col_start[i + 1]; c++) {
+      for (int c = nb->col_start[i]; c < nb->col_start[i + 1] && T > 1; c++) { /* one thread: no slots */
         const int k = nb->col_pair[c];
         if (k >= first_own_pair) break; /* the rest come from this block's rows */
         JS_ASSERT(nb->partner[k] == i);
