@@ -427,7 +427,8 @@ static bool has_prefix(const char *s, const char *prefix) { return strncmp(s, pr
 bool js_key_in(const js_key *key, js_keys_filter filter) {
   const char *n = key->name;
   if (filter == JS_KEYS_ALL) return true;
-  if (has_prefix(n, "output.") || !strcmp(n, "run.time")) return false;
+  /* numerics.batch changes how the contacts are evaluated, not one bit of a result */
+  if (has_prefix(n, "output.") || !strcmp(n, "run.time") || !strcmp(n, "numerics.batch")) return false;
   if (filter == JS_KEYS_PHYSICS) return true;
   return !has_prefix(n, "fall.") && !has_prefix(n, "jet.") && strcmp(n, "process.height") != 0 &&
          strcmp(n, "process.cache_dir") != 0;

@@ -46,7 +46,8 @@ void js_key_format(const js_config *cfg, const js_key *key, char *buf, size_t le
 
 typedef enum {
   JS_KEYS_ALL,         /* every key */
-  JS_KEYS_PHYSICS,     /* all but run.time and output.*: what a resumed run must share */
+  JS_KEYS_PHYSICS,     /* all but run.time, output.* and numerics.batch (which changes no result): what
+                        * a resumed run must share */
   JS_KEYS_PREPARATION, /* what fill, settle, press and hold depend on: the physics keys but
                         * process.height, process.cache_dir, fall.* and jet.* */
 } js_keys_filter;

@@ -13,5 +13,7 @@
  * init.mode = pour; the process's ball is absent from t = 0 (not only from the first step).
  * 0.6.3: jetsweep lists points by their values (the engine's arithmetic unchanged). 0.7.0:
  * settle.share_dir, one settled pile per geometry and seed for a study's points (a new key:
- * checkpoints of 0.6.x do not resume). */
-#define JS_VERSION "0.7.0"
+ * checkpoints of 0.6.x do not resume). 0.8.0: grain-grain contacts in vector batches,
+ * numerics.batch (the same bits; the key is not part of a checkpoint's fingerprint, so
+ * checkpoints of 0.7.0 resume). */
+#define JS_VERSION "0.8.0"

@@ -341,6 +341,7 @@ static void effects(const bench_config *packing, const bench_config *cloud, long
   static const char *normal_only[] = {"mu_s=0", "mu_r=0", "k_CED=0"};
   static const char *tangential[] = {"mu_s=0.5", "mu_r=0", "k_CED=0"};
   static const char *rolling[] = {"mu_s=0.5", "mu_r=0.01", "k_CED=0"};
+  static const char *rolling_one_at_a_time[] = {"mu_s=0.5", "mu_r=0.01", "k_CED=0", "numerics.batch=off"};
   static const char *cohesion[] = {"mu_s=0.5", "mu_r=0.01", "k_CED=50e3"};
   static const char *generic[] = {"mu_s=1e-9", "mu_r=1e-9", "k_CED=1e-9"};
   static const char *no_correction[] = {"mu_s=0.5", "mu_r=0", "k_CED=0", "numerics.impact_correction=off",
@@ -355,6 +356,7 @@ static void effects(const bench_config *packing, const bench_config *cloud, long
   } rows[] = {{packing, "packing: normal only", normal_only, 3},
               {packing, "packing: + tangential history", tangential, 3},
               {packing, "packing: + rolling (CDT)", rolling, 3},
+              {packing, "packing: + rolling, contacts one at a time (numerics.batch = off)", rolling_one_at_a_time, 4},
               {packing, "packing: + cohesion (SJKR2)", cohesion, 3},
               {packing, "packing: all kernels on, coefficients 1e-9", generic, 3},
               {packing, "packing: tangential, LIGGGHTS scheme (no prediction/correction)", no_correction, 5},
