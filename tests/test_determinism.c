@@ -239,6 +239,8 @@ Test(determinism, kill_and_resume_is_bit_identical) {
                          "--quiet",
                          "--set",
                          "output.checkpoint_interval=1e-4",
+                         "--set", /* changes no result, so a resume may change it */
+                         "numerics.batch=off",
                          NULL};
   cr_assert_eq(th_spawn(resume_argv, msg, sizeof msg), 0, "resume failed: %s", msg);
   long n1, r1, n2, r2;
