@@ -161,8 +161,8 @@ static const js_key KEYS[] = {
      "velocity in damping and tangential slip: predicted full step v+dt*a, or half step (LIGGGHTS)"},
     {"numerics.batch", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL, OFF(numerics.batch),
      "evaluate the grain-grain contacts in batches with vector instructions where the law allows (equal "
-     "grains, impact correction on, no force limit); the same results bit for bit, faster; off: one at a "
-     "time"},
+     "grains, impact correction on, no force limit): the same results bit for bit, faster where most listed "
+     "pairs touch; off: one at a time"},
     {"numerics.impact_correction", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL,
      OFF(numerics.impact_correction),
      "give the dashpot its sub-step impulse when a contact begins or ends within a step (off: LIGGGHTS)"},
