@@ -239,8 +239,6 @@ Test(determinism, kill_and_resume_is_bit_identical) {
                          "--quiet",
                          "--set",
                          "output.checkpoint_interval=1e-4",
-                         "--set", /* changes no result, so a resume may change it */
-                         "numerics.batch=off",
                          NULL};
   cr_assert_eq(th_spawn(resume_argv, msg, sizeof msg), 0, "resume failed: %s", msg);
   long n1, r1, n2, r2;
@@ -260,4 +258,16 @@ Test(determinism, resume_refuses_other_keys) {
   char *argv[] = {(char *)th_jetsim(), "run", (char *)SCENE, "--resume", dir, "--set", "E=200e6", NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "other scene keys") != NULL, "message: %s", msg);
+}
+
+/* numerics.batch changes no bit of a result (batched_contacts_are_bit_identical_to_one_at_a_time),
+ * so it is no part of a checkpoint's fingerprint and a resume may change it. */
+Test(determinism, resume_accepts_another_numerics_batch) {
+  char dir[] = "/tmp/jetsim-batch-XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  run_and_kill(dir, "5e-5", 0);
+  char msg[4096];
+  char *argv[] = {(char *)th_jetsim(), "run",   (char *)SCENE,        "--resume", dir,
+                  "--quiet",           "--set", "numerics.batch=off", NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
