@@ -20,6 +20,17 @@ static inline __attribute__((always_inline)) grain_i load_grain(const js_particl
   return g;
 }
 
+/* Pair (i, j) as a row sees it: d = x_i - x_j, its square length and the sum of the radii. */
+typedef struct {
+  double dx, dy, dz, r2, rsum;
+} pair_distance;
+
+static inline __attribute__((always_inline)) pair_distance distance_of(const js_particles *p,
+                                                                       const grain_i *gi, int j) {
+  const double dx = gi->x[0] - p->x[j][0], dy = gi->x[1] - p->x[j][1], dz = gi->x[2] - p->x[j][2];
+  return (pair_distance){dx, dy, dz, dx * dx + dy * dy + dz * dz, gi->r + p->radius[j]};
+}
+
 /* Pair k, apart (r2 >= rsum^2, dx = x_i - x_j): returns true and its force on i when it acts this
  * step, the separation correction of a contact that ended inside the step (its torques are
  * zero). Pairs apart lose their history. */
@@ -49,12 +60,10 @@ static inline __attribute__((always_inline)) bool
 pair_eval(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb,
           const js_particles *p, const js_contact_ctx *ctx, const grain_i *gi, int k, double f[3],
           double ti[3], double tj[3], long *n_contacts, double *max_ov) {
-  const js_vec3 *x = p->x;
   const double *rad = p->radius;
   const int j = nb->partner[k];
-  const double dx = gi->x[0] - x[j][0], dy = gi->x[1] - x[j][1], dz = gi->x[2] - x[j][2];
-  const double r2 = dx * dx + dy * dy + dz * dz;
-  const double rsum = gi->r + rad[j];
+  const pair_distance pd = distance_of(p, gi, j);
+  const double dx = pd.dx, dy = pd.dy, dz = pd.dz, r2 = pd.r2, rsum = pd.rsum;
   if (r2 >= rsum * rsum) {
     if (!pair_apart(nb, ctx, k, dx, dy, dz, r2, rsum, f)) return false;
     for (int d = 0; d < 3; d++) ti[d] = tj[d] = 0.0;
@@ -97,6 +106,25 @@ static int block_start(const js_neighbors *nb, int n, int t, int T) {
   return lo;
 }
 
+/* Adds pair k's force and torque on i from its phase-1 slot (a partner in a later block), if it
+ * acted. */
+static inline __attribute__((always_inline)) void add_slot(const js_neighbors *nb, int k, bool torques,
+                                                           double fi[3], double ti[3]) {
+  if (!nb->touch[k]) return;
+  for (int d = 0; d < 3; d++) fi[d] += nb->force[k][d];
+  if (torques)
+    for (int d = 0; d < 3; d++) ti[d] += nb->torque_i[k][d];
+}
+
+/* Adds a pair's force f and torque tqi to grain i's sums, and -f and tqj to its partner j. */
+static inline __attribute__((always_inline)) void add_pair(js_particles *p, int j, bool torques,
+                                                           const double f[3], const double tqi[3],
+                                                           const double tqj[3], double fi[3], double ti[3]) {
+  for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
+  if (torques)
+    for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
+}
+
 /* Row i of the block that ends before grain hi, after phase 1 (pair_loop): its grain's sum starts
  * from p->f[i] and p->t[i], adds its pairs by index (those whose partner lies beyond hi from
  * their slots) and gives each partner the opposite force and its torque. */
@@ -112,17 +140,12 @@ static inline __attribute__((always_inline)) void own_row(const int tang, const 
   for (int k = nb->row_start[i]; k < nb->row_start[i + 1]; k++) {
     const int j = nb->partner[k];
     if (j >= hi) { /* computed in phase 1 */
-      if (!nb->touch[k]) continue;
-      for (int d = 0; d < 3; d++) fi[d] += nb->force[k][d];
-      if (torques)
-        for (int d = 0; d < 3; d++) ti[d] += nb->torque_i[k][d];
+      add_slot(nb, k, torques, fi, ti);
       continue;
     }
     double f[3], tqi[3], tqj[3];
-    if (!pair_eval(tang, roll, coh, poly, nb, p, ctx, &gi, k, f, tqi, tqj, n_contacts, max_ov)) continue;
-    for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
-    if (torques)
-      for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
+    if (pair_eval(tang, roll, coh, poly, nb, p, ctx, &gi, k, f, tqi, tqj, n_contacts, max_ov))
+      add_pair(p, j, torques, f, tqi, tqj, fi, ti);
   }
   memcpy(p->f[i], fi, sizeof fi);
   memcpy(p->t[i], ti, sizeof ti);
@@ -141,7 +164,6 @@ own_rows_batched(const int tang, const int roll, const int coh, js_neighbors *nb
                  const js_contact_ctx *ctx, int lo, int hi, long *n_contacts, double *max_ov) {
   const bool torques = tang || roll;
   const js_batch_eval eval = js_batch_eval_select(tang, roll, coh);
-  const js_vec3 *x = p->x;
   const double *rad = p->radius;
   _Alignas(64) js_contact_batch b;
   unsigned char what[JS_BATCH];
@@ -163,9 +185,8 @@ own_rows_batched(const int tang, const int roll, const int coh, js_neighbors *nb
           what[s] = PAIR_SLOT;
           continue;
         }
-        const double dx = gi.x[0] - x[j][0], dy = gi.x[1] - x[j][1], dz = gi.x[2] - x[j][2];
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const double rsum = gi.r + rad[j];
+        const pair_distance pd = distance_of(p, &gi, j);
+        const double dx = pd.dx, dy = pd.dy, dz = pd.dz, r2 = pd.r2, rsum = pd.rsum;
         if (r2 >= rsum * rsum) {
           what[s] = pair_apart(nb, ctx, k, dx, dy, dz, r2, rsum, f_apart[s]) ? PAIR_APART_ACTS : PAIR_APART;
           continue;
@@ -195,10 +216,7 @@ own_rows_batched(const int tang, const int roll, const int coh, js_neighbors *nb
         double f[3], tqi[3] = {0.0, 0.0, 0.0}, tqj[3] = {0.0, 0.0, 0.0};
         if (what[s] == PAIR_APART) continue;
         if (what[s] == PAIR_SLOT) { /* computed in phase 1 */
-          if (!nb->touch[k]) continue;
-          for (int d = 0; d < 3; d++) fi[d] += nb->force[k][d];
-          if (torques)
-            for (int d = 0; d < 3; d++) ti[d] += nb->torque_i[k][d];
+          add_slot(nb, k, torques, fi, ti);
           continue;
         }
         if (what[s] == PAIR_APART_ACTS) {
@@ -212,9 +230,7 @@ own_rows_batched(const int tang, const int roll, const int coh, js_neighbors *nb
           h->delta_prev = b.delta_prev[q], h->fd_prev = b.fd_prev[q];
           q++;
         }
-        for (int d = 0; d < 3; d++) fi[d] += f[d], p->f[j][d] -= f[d];
-        if (torques)
-          for (int d = 0; d < 3; d++) ti[d] += tqi[d], p->t[j][d] += tqj[d];
+        add_pair(p, j, torques, f, tqi, tqj, fi, ti);
       }
       memcpy(p->f[i], fi, sizeof fi);
       memcpy(p->t[i], ti, sizeof ti);
