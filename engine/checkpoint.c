@@ -2,6 +2,8 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +25,14 @@ enum { HIST_DOUBLES = sizeof(js_pair_history) / sizeof(double) };
 static bool hist_is_zero(const js_pair_history *h) {
   static const js_pair_history zero;
   return memcmp(h, &zero, sizeof zero) == 0;
+}
+
+/* Whether every field of h is zero in value (-0 included). */
+static bool hist_is_zero_value(const js_pair_history *h) {
+  const double *v = (const double *)h;
+  for (int d = 0; d < HIST_DOUBLES; d++)
+    if (v[d] != 0.0) return false;
+  return true;
 }
 
 /* Contact histories that are not zero, as (id_i, id_j) and the record of i against j. */
@@ -57,8 +67,8 @@ static js_status write_walls(hid_t f, const js_sim *sim, js_error *err) {
     const js_wall *w = &sim->walls.w[k];
     char name[64];
     snprintf(name, sizeof name, "wall_%02d", k);
-    hid_t g = H5Gcreate2(f, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /%s", name);
+    hid_t g = js_h5_group_create(f, name, err);
+    if (g < 0) return JS_ERR_IO;
     double state[13];
     memcpy(state, w->origin, 3 * sizeof(double));
     memcpy(state + 3, w->moved, 3 * sizeof(double));
@@ -90,6 +100,22 @@ static js_status write_grains(hid_t f, const js_sim *sim, js_error *err) {
   return st;
 }
 
+js_status js_checkpoint_write_grains(const char *path, const js_sim *sim, js_error *err) {
+  char tmp[2 * JS_PATH_MAX + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  hid_t f = js_h5_create(tmp, err);
+  if (f < 0) return JS_ERR_IO;
+  js_status st = js_h5_attr_long(f, "n_grains", sim->p.n, err);
+  if (st == JS_OK) st = write_grains(f, sim, err);
+  if (st == JS_OK) st = write_pairs(f, sim, err);
+  if (st == JS_OK) st = write_walls(f, sim, err);
+  if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
+  if (st == JS_OK && rename(tmp, path) != 0)
+    st = js_error_set(err, JS_ERR_IO, "%s: cannot rename: %s", tmp, strerror(errno));
+  if (st != JS_OK) unlink(tmp);
+  return st;
+}
+
 /* Deletes all but the newest keep checkpoints. */
 static void prune(const char *dir, int keep);
 
@@ -108,6 +134,10 @@ js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_serie
   if (st == JS_OK) st = js_h5_attr_string(f, fingerprint_name(JS_KEYS_PREPARATION), fp_prep, err);
   free(fp), free(fp_prep);
   if (st == JS_OK) st = js_h5_attr_long(f, "step", sim->step, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "dt", sim->dt, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "t_base", sim->t_base, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "step_base", sim->step_base, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, "damping_velocity", sim->damping, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "n_grains", sim->p.n, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "rebuilds", sim->nb.rebuilds, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "energy0", sim->energy0, err);
@@ -201,26 +231,45 @@ js_status js_checkpoint_newest(const char *dir, char *path, size_t len, js_error
   return st;
 }
 
-static js_status read_pairs(hid_t f, js_sim *sim, js_error *err) {
+/* index_of_id[id] = the storage index of the grain with that id: the ids must be 0 .. n-1, each
+ * once (a damaged file is refused, never indexed past its end). */
+static js_status index_grains_by_id(const js_particles *p, int *index_of_id, js_error *err) {
+  for (int i = 0; i < p->n; i++) index_of_id[i] = -1;
+  for (int i = 0; i < p->n; i++) {
+    const int id = p->id[i];
+    if (id < 0 || id >= p->n || index_of_id[id] >= 0)
+      return js_error_set(err, JS_ERR_IO, "checkpoint: grain id %d at index %d is out of range or repeated",
+                          id, i);
+    index_of_id[id] = i;
+  }
+  return JS_OK;
+}
+
+/* The pair histories onto sim's built list. other_law: the file was written under another contact
+ * law (a shared pile); histories that law kept and this one does not are dropped, not an error. */
+static js_status read_pairs(hid_t f, js_sim *sim, bool other_law, js_error *err) {
   long count = js_h5_rows(f, "pair_ids");
   if (count < 0) return js_error_set(err, JS_ERR_IO, "checkpoint: pair histories missing");
-  if (count == 0) return JS_OK;
+  if (count == 0 || (other_law && !sim->nb.with_history)) return JS_OK;
   if (!sim->nb.with_history)
     return js_error_set(err, JS_ERR_IO, "checkpoint: has contact histories this scene does not keep");
   int *ids = malloc((size_t)count * 2 * sizeof(int));
   js_pair_history *hist = malloc((size_t)count * sizeof(js_pair_history));
-  int *index_of_id = malloc((size_t)sim->p.n * sizeof(int));
+  int *index_of_id = malloc((size_t)(sim->p.n > 0 ? sim->p.n : 1) * sizeof(int));
   js_status st = (!ids || !hist || !index_of_id) ? js_error_set(err, JS_ERR_NOMEM, "out of memory") : JS_OK;
   if (st == JS_OK) st = js_h5_read_ints(f, "pair_ids", ids, count, 2, err);
   if (st == JS_OK) st = js_h5_read_doubles(f, "pair_hist", (double *)hist, count, HIST_DOUBLES, err);
+  if (st == JS_OK) st = index_grains_by_id(&sim->p, index_of_id, err);
   if (st == JS_OK) {
-    for (int i = 0; i < sim->p.n; i++) index_of_id[sim->p.id[i]] = i;
     for (long c = 0; st == JS_OK && c < count; c++) {
       int a = ids[2 * c], b = ids[2 * c + 1];
       if (a < 0 || b < 0 || a >= sim->p.n || b >= sim->p.n) {
         st = js_error_set(err, JS_ERR_IO, "checkpoint: bad grain id in pair histories");
         break;
       }
+      /* a record of zeros, some of them -0 (kept by a checkpoint, whose list is rebuilt from the
+       * same positions): a new list from the positions now need not hold its pair */
+      if (other_law && hist_is_zero_value(&hist[c])) continue;
       bool flipped;
       int k = js_neighbors_find(&sim->nb, index_of_id[a], index_of_id[b], &flipped);
       if (k < 0) {
@@ -260,15 +309,19 @@ static js_status read_walls(hid_t f, js_sim *sim, js_error *err) {
   return st;
 }
 
-static js_status read_wall_history(hid_t f, js_sim *sim, js_error *err) {
+/* Each wall's per-grain histories (grains in the file's storage order). other_law: as read_pairs;
+ * a wall whose history the file lacks starts without one. */
+static js_status read_wall_history(hid_t f, js_sim *sim, bool other_law, js_error *err) {
   js_status st = JS_OK;
   for (int k = 0; st == JS_OK && k < sim->walls.n; k++) {
     js_wall *w = &sim->walls.w[k];
     if (!w->hist) continue;
     char name[64];
     snprintf(name, sizeof name, "wall_%02d", k);
-    hid_t g = H5Gopen2(f, name, H5P_DEFAULT);
-    st = js_h5_read_doubles(g, "hist", (double *)w->hist, sim->p.n, HIST_DOUBLES, err);
+    hid_t g = H5Lexists(f, name, H5P_DEFAULT) > 0 ? H5Gopen2(f, name, H5P_DEFAULT) : H5I_INVALID_HID;
+    if (g < 0) return js_error_set(err, JS_ERR_IO, "checkpoint: wall '%s' missing", w->name);
+    if (!other_law || H5Lexists(g, "hist", H5P_DEFAULT) > 0)
+      st = js_h5_read_doubles(g, "hist", (double *)w->hist, sim->p.n, HIST_DOUBLES, err);
     H5Gclose(g);
   }
   return st;
@@ -296,7 +349,8 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   hid_t f = js_h5_open(path, err);
   if (f < 0) return JS_ERR_IO;
   char *saved = NULL, *fp = js_config_text(cfg, must_match);
-  long n = 0, step = 0, rebuilds = 0, n_snap = 0;
+  long n = 0, step = 0, rebuilds = 0, n_snap = 0, step_base = 0, damping = 0;
+  double dt = 0.0, t_base = 0.0;
   js_status st = fp ? js_h5_get_attr_string(f, fingerprint_name(must_match), &saved, err)
                     : js_error_set(err, JS_ERR_NOMEM, "out of memory");
   if (st == JS_OK && strcmp(saved, fp) != 0)
@@ -307,6 +361,13 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   free(saved), free(fp);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "n_grains", &n, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "step", &step, err);
+  if (st == JS_OK) st = js_h5_get_attr_double(f, "dt", &dt, err);
+  if (st == JS_OK) st = js_h5_get_attr_double(f, "t_base", &t_base, err);
+  if (st == JS_OK) st = js_h5_get_attr_long(f, "step_base", &step_base, err);
+  if (st == JS_OK) st = js_h5_get_attr_long(f, "damping_velocity", &damping, err);
+  if (st == JS_OK && !(dt > 0 && isfinite(dt) && isfinite(t_base) && step_base >= 0 && step_base <= step &&
+                       (damping == JS_DAMPING_PREDICTED || damping == JS_DAMPING_HALF)))
+    st = js_error_set(err, JS_ERR_IO, "checkpoint: bad time step, time base or damping velocity");
   if (st == JS_OK) st = js_h5_get_attr_long(f, "rebuilds", &rebuilds, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "n_snapshots", &n_snap, err);
   if (st == JS_OK && (n_snap < 0 || n_snap > (long)(sizeof progress->snapshot_times / sizeof(double))))
@@ -334,19 +395,56 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   if (st == JS_OK) st = read_walls(f, sim, err);
   if (st == JS_OK) {
     sim->step = step;
+    sim->dt = dt, sim->t_base = t_base, sim->step_base = step_base;
+    sim->damping = (js_damping_velocity)damping;
     st = js_neighbors_build_from_ref(&sim->nb, &sim->p, sim->skin, sim->d.r_max, err);
     sim->nb.rebuilds = rebuilds;
   }
   if (st == JS_OK) {
     js_walls_build(&sim->walls, sim->p.x_ref, sim->p.radius, sim->p.n, sim->skin, true);
-    st = read_wall_history(f, sim, err);
+    st = read_wall_history(f, sim, false, err);
   }
-  if (st == JS_OK) st = read_pairs(f, sim, err);
+  if (st == JS_OK) st = read_pairs(f, sim, false, err);
   for (int k = 0; st == JS_OK && k < n_series; k++) st = read_series(f, series[k], err);
   if (st == JS_OK) {
     progress->n_snapshots = (int)n_snap;
     st = js_h5_read_doubles(f, "snapshot_times", progress->snapshot_times, n_snap, 1, err);
   }
+  H5Fclose(f);
+  if (st != JS_OK) js_error_prefix(err, "%s", path);
+  return st;
+}
+
+js_status js_checkpoint_read_grains(const char *path, const js_config *cfg, const js_step_rule *rule,
+                                    js_sim *sim, js_error *err) {
+  memset(sim, 0, sizeof *sim);
+  hid_t f = js_h5_open(path, err);
+  if (f < 0) return JS_ERR_IO;
+  long n = 0;
+  js_status st = js_h5_get_attr_long(f, "n_grains", &n, err);
+  if (st == JS_OK && (n < 1 || n > INT_MAX))
+    st = js_error_set(err, JS_ERR_IO, "checkpoint: bad grain count %ld", n);
+  if (st == JS_OK) st = js_sim_create_empty(sim, cfg, (int)n, err);
+  if (st == JS_OK && rule) sim->dt = rule->dt, sim->damping = rule->damping;
+  js_particles *p = &sim->p;
+  if (st == JS_OK) {
+    p->n = (int)n;
+    st = js_h5_read_ints(f, "id", p->id, n, 1, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "x", &p->x[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "v", &p->v[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "w", &p->w[0][0], n, 3, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "radius", p->radius, n, 1, err);
+    for (int i = 0; st == JS_OK && i < p->n; i++) {
+      memcpy(p->x_ref[i], p->x[i], sizeof(js_vec3)); /* the lists are built here, from the positions */
+      js_particles_set_mass(p, i, cfg->grain.density);
+    }
+  }
+  if (st == JS_OK) st = js_neighbors_build_from_ref(&sim->nb, p, sim->skin, sim->d.r_max, err);
+  if (st == JS_OK) {
+    js_walls_build(&sim->walls, p->x_ref, p->radius, p->n, sim->skin, true);
+    st = read_wall_history(f, sim, true, err);
+  }
+  if (st == JS_OK) st = read_pairs(f, sim, true, err);
   H5Fclose(f);
   if (st != JS_OK) js_error_prefix(err, "%s", path);
   return st;

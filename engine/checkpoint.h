@@ -39,5 +39,18 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
                              js_series *const *series, int n_series, js_run_progress *progress,
                              js_error *err);
 
+/* The grains of sim with their contact histories and the walls, as a checkpoint holds them but
+ * without the process, the series or any wall-clock time, so that the same state gives the same
+ * bytes (a shared pile, share.h); written as path.tmp and renamed. */
+js_status js_checkpoint_write_grains(const char *path, const js_sim *sim, js_error *err);
+
+/* A new run from the grains of the checkpoint at path and their contact histories, the tangential
+ * springs included (a shared pile, share.h): positions, velocities, spins, radii, with cfg's
+ * material, walls and process, stepping by rule (NULL: js_step_rule_jet). Its time, process state
+ * and series start anew. Lists and histories are restored, the forces not yet evaluated: the caller
+ * then calls js_sim_begin. It frees sim with js_sim_free, also after a failure. */
+js_status js_checkpoint_read_grains(const char *path, const js_config *cfg, const js_step_rule *rule,
+                                    js_sim *sim, js_error *err);
+
 /* Removes every checkpoint in dir (after a completed run). */
 void js_checkpoint_remove_all(const char *dir);

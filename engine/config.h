@@ -97,15 +97,17 @@ typedef struct {
 } js_init_config;
 
 typedef struct {
-  double dt_fraction;                   /* dt = dt_fraction * shortest contact time */
+  double dt_fraction;                   /* dt = dt_fraction * shortest contact time (plain runs, the jet) */
+  double preparation_dt_fraction;       /* the same for the process's settle, press, hold and fall */
   double skin;                          /* neighbour skin in largest diameters */
   int sort_every;                       /* spatial re-sort every this many rebuilds */
   double max_overlap;                   /* guard: delta / R above this stops the run */
   double energy_guard;                  /* guard: energy gain beyond this fraction of what is available */
   js_damping_velocity damping_velocity; /* velocity the contact forces see (see integrate) */
-  bool impact_correction;               /* sub-step impulse of the dashpot at contact onset/separation */
-  bool batch;                           /* grain-grain contacts evaluated in vector batches (same bits) */
-  int preset;                           /* js_preset (preset.h): named accuracy/cost settings */
+  js_damping_velocity preparation_damping_velocity; /* the same in the process's preparation */
+  bool impact_correction; /* sub-step impulse of the dashpot at contact onset/separation */
+  bool batch;             /* grain-grain contacts evaluated in vector batches (same bits) */
+  int preset;             /* js_preset (preset.h): named accuracy/cost settings */
 } js_numerics_config;
 
 typedef struct {
@@ -126,13 +128,15 @@ typedef struct {
   double settle_min_time; /* s */
   double settle_max_time; /* s, reaching it is an error */
   js_press_mode press_mode;
-  double press_speed;         /* m/s */
-  double press_gap;           /* ball bottom above the surface at the start, in grain diameters */
-  double press_depth;         /* depth mode: ball bottom below the settled surface, in ball radii, */
-  double press_beyond;        /* plus this many grain diameters */
-  double press_force;         /* force mode: ball load, in pile weights */
-  double press_overlap;       /* overlap mode: mean overlap of the grain contacts, in grain diameters */
-  double press_tolerance;     /* overlap mode: the hold keeps the mean overlap within this fraction of it */
+  double press_speed;     /* m/s */
+  double press_speed_max; /* m/s, the ball's speed under load: press_speed sqrt(load / pile weight), at most
+                             this */
+  double press_gap;       /* ball bottom above the surface at the start, in grain diameters */
+  double press_depth;     /* depth mode: ball bottom below the settled surface, in ball radii, */
+  double press_beyond;    /* plus this many grain diameters */
+  double press_force;     /* force mode: ball load, in pile weights */
+  double press_overlap;   /* overlap mode: mean overlap of the grain contacts, in grain diameters */
+  double press_tolerance; /* overlap mode: the hold keeps the mean overlap within this fraction of it */
   double press_overlap_limit; /* overlap mode: the press ends early when any overlap reaches this, in D */
   double press_max_time;      /* s, reaching it is an error */
   double hold_max_time; /* overlap mode: s after which a hold that keeps the overlap ends, at rest or not */

@@ -67,6 +67,38 @@ static js_status check_finite(const char *name, double v, bool zero_ok, js_error
                       name, v);
 }
 
+double js_stable_step(double omega, double zeta, js_damping_velocity damping) {
+  /* velocity Verlet on x'' = -omega^2 x - 2 zeta omega u. With u the half-step velocity the step is
+   * a leapfrog whose characteristic polynomial is l^2 - (2 - (omega dt)^2 - 2 zeta omega dt) l +
+   * (1 - 2 zeta omega dt); Jury's conditions leave omega dt < 2 (sqrt(1 + zeta^2) - zeta). With the
+   * predicted velocity (its extrapolation by dt/2 a doubles the damping's lead) the bound is the same
+   * with 2 zeta for zeta: checked against the amplification matrix's eigenvalues
+   * (tests/test_derive.c) */
+  const double z = damping == JS_DAMPING_PREDICTED ? 2.0 * zeta : zeta;
+  return 2.0 * (sqrt(1.0 + z * z) - z) / omega;
+}
+
+/* The stiffest mode of a dense pile as a multiple of one contact's frequency sqrt(k_n/m*); its
+ * damping ratio is that multiple of the contact's (the dashpots scale with the springs). Measured
+ * on the pressed half-scene pile, whose agitation sets in where this mode's bound lies
+ * (doc/engine.md, "The preparation's time step"). */
+static const double DENSE_MODE = 3.0;
+/* The share of that bound the preparation's step may take. */
+static const double STABLE_SHARE = 2.0 / 3.0;
+
+/* The longest step the preparation may take: STABLE_SHARE of the bound of the dense mode of the
+ * stiffest, most damped contact kind present. */
+static double preparation_step_bound(const js_derived *d, js_damping_velocity damping) {
+  const js_contact_pair *kinds[2] = {&d->pp_min, &d->pw_min};
+  const double zeta[2] = {d->pp.zeta, d->pw.zeta};
+  double bound = HUGE_VAL;
+  for (int k = 0; k < (d->has_walls ? 2 : 1); k++) {
+    const double omega = sqrt(kinds[k]->kn / kinds[k]->m_star);
+    bound = fmin(bound, js_stable_step(DENSE_MODE * omega, DENSE_MODE * zeta[k], damping));
+  }
+  return STABLE_SHARE * bound;
+}
+
 js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   const js_grain_config *g = &cfg->grain;
   js_material wm = js_config_wall_material(cfg);
@@ -126,9 +158,12 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   out->t_contact = out->pp_min.t_contact;
   if (out->has_walls && out->pw_min.t_contact < out->t_contact) out->t_contact = out->pw_min.t_contact;
   out->dt = cfg->numerics.dt_fraction * out->t_contact;
+  out->dt_preparation = fmin(cfg->numerics.preparation_dt_fraction * out->t_contact,
+                             preparation_step_bound(out, cfg->numerics.preparation_damping_velocity));
   double nu = g->mat.poisson_ratio;
   double shear = g->mat.youngs_modulus / (2 * (1 + nu));
   out->t_rayleigh = M_PI * out->r_min * sqrt(rho / shear) / (0.1631 * nu + 0.8766);
   st = check_finite("the contact time", out->t_contact, false, err);
-  return st == JS_OK ? check_finite("the time step", out->dt, false, err) : st;
+  if (st == JS_OK) st = check_finite("the time step", out->dt, false, err);
+  return st == JS_OK ? check_finite("the preparation's time step", out->dt_preparation, false, err) : st;
 }

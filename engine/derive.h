@@ -40,9 +40,16 @@ typedef struct {
   bool has_walls;
   double t_contact; /* s, shortest among the contact kinds present */
   double dt;        /* s, numerics.dt_fraction * t_contact */
+  /* s, numerics.preparation_dt_fraction * t_contact, at most 2/3 of the step at which the stiffest
+   * damped mode of a dense pile turns unstable (derive.c) */
+  double dt_preparation;
   double t_rayleigh;
   double r_min, r_max, r_mean; /* m */
 } js_derived;
+
+/* The longest step (s) at which velocity Verlet keeps the damped linear mode x'' = -omega^2 x -
+ * 2 zeta omega u bounded, u the velocity the damping sees (numerics.damping_velocity). */
+double js_stable_step(double omega, double zeta, js_damping_velocity damping);
 
 /* Hooke k_n for one pair: (16/15) sqrt(R*) E* [15 m* V^2 / (16 sqrt(R*) E*)]^(1/5). */
 double js_hooke_kn(double e_star, double r_star, double m_star, double v_char);

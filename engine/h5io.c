@@ -23,13 +23,30 @@ hid_t js_h5_open(const char *path, js_error *err) {
   return f;
 }
 
+/* A creation property list of class cls without modification times: the same content then gives
+ * the same bytes (a shared pile written by two runs, test_share.c). H5I_INVALID_HID on failure. */
+static hid_t untimed(hid_t cls) {
+  hid_t pl = H5Pcreate(cls);
+  if (pl >= 0 && H5Pset_obj_track_times(pl, 0) < 0) H5Pclose(pl), pl = H5I_INVALID_HID;
+  return pl;
+}
+
+hid_t js_h5_group_create(hid_t loc, const char *name, js_error *err) {
+  hid_t pl = untimed(H5P_GROUP_CREATE);
+  hid_t g = pl < 0 ? H5I_INVALID_HID : H5Gcreate2(loc, name, H5P_DEFAULT, pl, H5P_DEFAULT);
+  if (pl >= 0) H5Pclose(pl);
+  if (g < 0) js_error_set(err, JS_ERR_IO, "HDF5: cannot create group '%s'", name);
+  return g;
+}
+
 static js_status write_any(hid_t loc, const char *name, hid_t type, const void *data, long rows, int cols,
                            js_error *err) {
   hsize_t dims[2] = {(hsize_t)rows, (hsize_t)cols};
-  hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, NULL);
-  hid_t set = space < 0 ? -1 : H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, NULL), pl = untimed(H5P_DATASET_CREATE);
+  hid_t set = space < 0 || pl < 0 ? -1 : H5Dcreate2(loc, name, type, space, H5P_DEFAULT, pl, H5P_DEFAULT);
   herr_t rc = set < 0 ? -1 : (rows > 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0);
   if (set >= 0) H5Dclose(set);
+  if (pl >= 0) H5Pclose(pl);
   if (space >= 0) H5Sclose(space);
   if (rc < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot write dataset '%s'", name);
   return JS_OK;

@@ -11,6 +11,9 @@ void js_h5_quiet(void);
 
 hid_t js_h5_create(const char *path, js_error *err); /* truncates; H5I_INVALID_HID on failure */
 hid_t js_h5_open(const char *path, js_error *err);   /* read-only */
+/* A group without modification times (as every dataset written here: the same content, the same
+ * bytes); H5I_INVALID_HID on failure, with err filled. */
+hid_t js_h5_group_create(hid_t loc, const char *name, js_error *err);
 
 /* rows x cols datasets (cols = 1: one-dimensional). */
 js_status js_h5_write_doubles(hid_t loc, const char *name, const double *data, long rows, int cols,

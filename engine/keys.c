@@ -147,7 +147,11 @@ static const js_key KEYS[] = {
      "seed of the random generator (GSL mt19937)"},
     /* numerics */
     {"numerics.dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.02", 0, 0.5, 1, 0, NULL, OFF(numerics.dt_fraction),
-     "time step as a fraction of the shortest contact time t_c"},
+     "time step as a fraction of the shortest contact time t_c (a plain run, and the process's jet)"},
+    {"numerics.preparation_dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.02", 0, 0.5, 1, 0, NULL,
+     OFF(numerics.preparation_dt_fraction),
+     "the process's time step in settle, press, hold and fall, as a fraction of t_c: the quasi-static "
+     "preparation of the pile (doc/time-to-result.md prices it in V_jet)"},
     {"numerics.skin", NULL, JS_KEY_DOUBLE, "1", "0.15", 0.001, 5, 0, 0, NULL, OFF(numerics.skin),
      "neighbour-list skin in largest grain diameters"},
     {"numerics.sort_every", NULL, JS_KEY_INT, "1", "4", 0, 1e6, 0, 0, NULL, OFF(numerics.sort_every),
@@ -159,6 +163,10 @@ static const js_key KEYS[] = {
     {"numerics.damping_velocity", NULL, JS_KEY_ENUM, "-", "predicted", 0, 0, 0, 0, "predicted|half",
      OFF(numerics.damping_velocity),
      "velocity in damping and tangential slip: predicted full step v+dt*a, or half step (LIGGGHTS)"},
+    {"numerics.preparation_damping_velocity", NULL, JS_KEY_ENUM, "-", "predicted", 0, 0, 0, 0,
+     "predicted|half", OFF(numerics.preparation_damping_velocity),
+     "numerics.damping_velocity in the process's settle, press, hold and fall: half (LIGGGHTS) stays stable "
+     "at twice the step of predicted in a dense damped pile (doc/engine.md)"},
     {"numerics.batch", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL, OFF(numerics.batch),
      "evaluate the grain-grain contacts in batches with vector instructions where the law allows (equal "
      "grains, impact correction on, no force limit): the same results bit for bit, faster where most listed "
@@ -199,6 +207,10 @@ static const js_key KEYS[] = {
      "overlap: until the grain contacts' mean overlap is press.overlap D, which the hold then keeps"},
     {"press.speed", NULL, JS_KEY_DOUBLE, "m/s", "0.05", 0, INF, 1, 1, NULL, OFF(process.press_speed),
      "speed of the ball coming down"},
+    {"press.speed_max", NULL, JS_KEY_DOUBLE, "m/s", "0.05", 0, INF, 1, 1, NULL, OFF(process.press_speed_max),
+     "once the ball bears more than the pile's weight it comes down at press.speed x sqrt(load / pile "
+     "weight), which keeps the inertial number of the grains it drives at that of the first full load, "
+     "up to this speed (at most press.speed: a constant speed)"},
     {"press.gap", NULL, JS_KEY_DOUBLE, "D", "0.5", 0, INF, 0, 1, NULL, OFF(process.press_gap),
      "ball bottom above the settled surface when the press starts, in grain diameters"},
     {"press.depth", NULL, JS_KEY_DOUBLE, "R_m", "1", 0, INF, 0, 1, NULL, OFF(process.press_depth),
@@ -430,8 +442,11 @@ bool js_key_in(const js_key *key, js_keys_filter filter) {
   /* numerics.batch changes how the contacts are evaluated, not one bit of a result */
   if (has_prefix(n, "output.") || !strcmp(n, "run.time") || !strcmp(n, "numerics.batch")) return false;
   if (filter == JS_KEYS_PHYSICS) return true;
+  /* numerics.dt_fraction and numerics.damping_velocity are the jet's step: the preparation takes
+   * numerics.preparation_* */
   return !has_prefix(n, "fall.") && !has_prefix(n, "jet.") && strcmp(n, "process.height") != 0 &&
-         strcmp(n, "process.cache_dir") != 0;
+         strcmp(n, "process.cache_dir") != 0 && strcmp(n, "numerics.dt_fraction") != 0 &&
+         strcmp(n, "numerics.damping_velocity") != 0;
 }
 
 char *js_config_text(const js_config *cfg, js_keys_filter filter) {

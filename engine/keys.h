@@ -49,7 +49,8 @@ typedef enum {
   JS_KEYS_PHYSICS,     /* all but run.time, output.* and numerics.batch (which changes no result): what
                         * a resumed run must share */
   JS_KEYS_PREPARATION, /* what fill, settle, press and hold depend on: the physics keys but
-                        * process.height, process.cache_dir, fall.* and jet.* */
+                        * process.height, process.cache_dir, fall.*, jet.*, numerics.dt_fraction and
+                        * numerics.damping_velocity (the jet's step) */
 } js_keys_filter;
 
 /* Whether a key belongs to the filter's set. */

@@ -57,6 +57,8 @@ static int derived_rows(const js_sim *sim, derived_row *rows) {
   ROW("t_contact", "s", d->t_contact);
   ROW("dt", "s", sim->dt);
   ROW("dt_over_t_contact", "1", sim->dt / d->t_contact);
+  ROW("dt_preparation", "s", d->dt_preparation);
+  ROW("dt_preparation_over_t_contact", "1", d->dt_preparation / d->t_contact);
   ROW("t_rayleigh", "s", d->t_rayleigh);
   ROW("dt_over_t_rayleigh", "1", sim->dt / d->t_rayleigh);
   ROW("k_cohesion_pp", "N/m", pp->k_cohesion);
@@ -80,8 +82,8 @@ void js_output_info(FILE *out, const js_sim *sim) {
 }
 
 js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, js_error *err) {
-  hid_t g = H5Gcreate2(file, "keys", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /keys");
+  hid_t g = js_h5_group_create(file, "keys", err);
+  if (g < 0) return JS_ERR_IO;
   size_t n_keys;
   const js_key *keys = js_keys(&n_keys);
   js_status st = JS_OK;
@@ -112,8 +114,8 @@ js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, j
 }
 
 js_status js_output_series(hid_t file, const js_series *series, js_error *err) {
-  hid_t g = H5Gcreate2(file, series->group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot create /%s", series->group);
+  hid_t g = js_h5_group_create(file, series->group, err);
+  if (g < 0) return JS_ERR_IO;
   js_status st = JS_OK;
   for (int c = 0; st == JS_OK && c < series->n_cols; c++) {
     st = js_h5_write_doubles(g, series->names[c], series->col[c], series->n, 1, err);
@@ -232,8 +234,8 @@ js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *si
     st = js_output_series(f, contents->series[k], err);
   if (st == JS_OK && contents->extra) st = contents->extra(f, contents->extra_ctx, err);
   if (st == JS_OK) {
-    hid_t g = H5Gcreate2(f, "final", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    st = g < 0 ? js_error_set(err, JS_ERR_IO, "HDF5: cannot create /final") : js_output_state(g, sim, err);
+    hid_t g = js_h5_group_create(f, "final", err);
+    st = g < 0 ? JS_ERR_IO : js_output_state(g, sim, err);
     if (g >= 0) H5Gclose(g);
   }
   if (st == JS_OK) st = js_h5_attr_long(f, "steps", sim->step, err);

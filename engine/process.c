@@ -211,6 +211,18 @@ static js_status start_press(js_runner *r, js_error *err) {
   return js_sim_rebuild(sim, err); /* the ball appeared: new wall lists */
 }
 
+/* The press's speed under load (press.speed_max): press.speed while the ball bears at most the
+ * pile's weight, then press.speed sqrt(load / pile weight), at most press.speed_max. The inertial
+ * number of the shear the ball drives, I = gamma' D sqrt(rho / P), grows with the speed and falls
+ * with sqrt of the pressure under the ball: this speed keeps it at its value at the first full load. */
+static void press_speed_under_load(js_sim *sim) {
+  const js_process_config *pc = &sim->cfg.process;
+  js_wall *ball = find_wall(sim, "ball");
+  double ratio = sim->proc.pile_weight > 0 ? ball->force[2] / sim->proc.pile_weight : 0.0;
+  double speed = pc->press_speed * sqrt(fmax(ratio, 1.0));
+  ball->velocity[2] = -fmax(pc->press_speed, fmin(speed, pc->press_speed_max));
+}
+
 static bool press_done(js_sim *sim) {
   const js_config *cfg = &sim->cfg;
   js_process_state *ps = &sim->proc;
@@ -361,6 +373,7 @@ static js_status start_jet(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = sim->cfg.output.release_state ? write_release_state(r, err) : JS_OK;
   if (st != JS_OK) return st;
+  js_runner_set_step(r, js_step_rule_jet(sim)); /* the jet's own step from here (forces anew below) */
   js_process_release(sim);
   st = js_sim_rebuild(sim, err);
   if (st == JS_OK) js_sim_forces_now(sim); /* the first half kick of the jet sees the kicked grains */
@@ -402,10 +415,9 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   if (done == JS_STAGE_SETTLE) {
     ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = packing_fraction(sim);
     if (!r->opt->quiet) fprintf(stderr, "jetsim: settled packing fraction %.4f\n", ps->settle_packing);
-    if (r->opt->pile_out) { /* a shared pile (share.h): its run ends here */
+    if (r->opt->pile_out) { /* a shared pile (share.h), with its contact histories: its run ends here */
       ps->stage = JS_STAGE_DONE;
-      return js_export_csv(r->opt->pile_out, &sim->p, "a settled pile shared by the runs of a study (jetsim)",
-                           err);
+      return js_checkpoint_write_grains(r->opt->pile_out, sim, err);
     }
   }
   if (done == JS_STAGE_PRESS) {
@@ -447,18 +459,23 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
 }
 
 /* The steps a stage took: its simulated time in steps (every stage ends on a step). */
-static double stage_steps(const js_process_state *ps, int stage, double dt) {
-  return (double)lround(ps->stage_time[stage] / dt);
+/* The step a stage takes: numerics.preparation_dt_fraction's before the release, the jet's after. */
+static double stage_dt(const js_derived *d, int stage) {
+  return stage == JS_STAGE_JET ? d->dt : d->dt_preparation;
+}
+
+static double stage_steps(const js_process_state *ps, int stage, const js_derived *d) {
+  return (double)lround(ps->stage_time[stage] / stage_dt(d, stage));
 }
 
 typedef struct {
   const js_process_state *ps;
-  double dt;
+  const js_derived *d;
 } jet_summary;
 
 static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   const js_process_state *ps = ((const jet_summary *)ctx)->ps;
-  const double dt = ((const jet_summary *)ctx)->dt;
+  const js_derived *d = ((const jet_summary *)ctx)->d;
   struct {
     const char *name;
     double v;
@@ -505,7 +522,7 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
     const char *stage = js_stage_name((js_stage)k);
     const char *what[3] = {"time", "steps", "wall_s"};
-    const double v[3] = {ps->stage_time[k], stage_steps(ps, k, dt), ps->stage_wall[k]};
+    const double v[3] = {ps->stage_time[k], stage_steps(ps, k, d), ps->stage_wall[k]};
     for (int q = 0; st == JS_OK && q < 3; q++) {
       char name[48];
       snprintf(name, sizeof name, "cost_%s_%s", stage, what[q]);
@@ -528,14 +545,15 @@ static void print_stage_costs(const js_sim *sim, bool cached) {
   const js_process_state *ps = &sim->proc;
   double wall = ps->fill_wall, steps = 0, time = 0;
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    wall += ps->stage_wall[k], steps += stage_steps(ps, k, sim->dt), time += ps->stage_time[k];
-  fprintf(stderr,
-          "jetsim: stage    simulated     steps    wall     share   (dt = %.4g s for every stage: "
-          "numerics.dt_fraction of the stiffest contact's duration)\n",
-          sim->dt);
+    wall += ps->stage_wall[k], steps += stage_steps(ps, k, &sim->d), time += ps->stage_time[k];
+  fprintf(
+      stderr,
+      "jetsim: stage    simulated     steps    wall     share   (dt = %.4g s before the release, %.4g s in "
+      "the jet: numerics.preparation_dt_fraction and numerics.dt_fraction of the shortest contact time)\n",
+      sim->d.dt_preparation, sim->d.dt);
   cost_row("fill", 0.0, 0.0, ps->fill_wall, wall, cached);
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], stage_steps(ps, k, sim->dt), ps->stage_wall[k],
+    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], stage_steps(ps, k, &sim->d), ps->stage_wall[k],
              wall, cached && k <= JS_STAGE_HOLD);
   fprintf(stderr, "jetsim: total  %8.3f ms %9.0f %7.1f s\n", 1e3 * time, steps, wall);
 }
@@ -610,6 +628,16 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     pile_wall = js_clock_s() - t_begin;
   }
   if (st != JS_OK) return st;
+  /* the preparation's step (numerics.preparation_dt_fraction) until the release; a run that starts
+   * at the release takes the jet's from the start */
+  js_step_rule preparation;
+  if (cfg->process.start == JS_START_FILL) {
+    js_derived d;
+    st = js_derive(cfg, &d, err);
+    if (st != JS_OK) return st;
+    preparation = (js_step_rule){d.dt_preparation, cfg->numerics.preparation_damping_velocity};
+    own.first_step = &preparation;
+  }
   opt = &own;
   js_runner r;
   st = js_runner_open(&r, scene, opt, cached ? cache : NULL, err);
@@ -644,9 +672,10 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   double wall_mark = js_clock_s();
   double m_g_d = mgd(cfg);
   /* after a failed open there is no time step (dt = 0): nothing below runs, but no (long)inf either */
-  long every_jet = st == JS_OK ? (long)fmax(1.0, round(pc->jet_interval / sim->dt)) : 1;
+  const double dt_jet = sim->d.dt; /* the jet's step (the preparation may take another) */
+  long every_jet = st == JS_OK ? (long)fmax(1.0, round(pc->jet_interval / dt_jet)) : 1;
   long every_jet_snap =
-      st == JS_OK && pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / sim->dt)) : 0;
+      st == JS_OK && pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / dt_jet)) : 0;
   while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r.interrupted) {
     js_stage stage = (js_stage)ps->stage;
     double now = js_clock_s(); /* charged every step, so that a checkpoint holds it up to date */
@@ -685,6 +714,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
             "x m g D, threshold %g)",
             js_stage_name(stage), pc->settle_max_time, kinetic_per_grain(sim) / m_g_d, pc->settle_ke);
     } else if (stage == JS_STAGE_PRESS) {
+      if (pc->press_speed_max > pc->press_speed && sim->step % CHECK_EVERY == 0) press_speed_under_load(sim);
       if (press_done(sim)) {
         st = next_stage(&r, JS_STAGE_HOLD, err);
         continue;
@@ -740,7 +770,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->t_v_jet_early = ps->early.t_max;
   summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
-  jet_summary js = {ps, sim->dt};
+  jet_summary js = {ps, &sim->d};
   const bool finish = st == JS_OK && !r.interrupted && !opt->pile_out;
   if (finish && !opt->quiet) print_stage_costs(sim, cached);
   if (finish) st = js_runner_finish(&r, write_summary, &js, err);

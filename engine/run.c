@@ -21,6 +21,19 @@ static long steps_per(double interval, double dt) {
   return k < 1 ? 1 : k;
 }
 
+/* The output keys' intervals in steps of the current dt. */
+static void output_intervals(js_runner *r) {
+  const js_output_config *out = &r->scene->cfg.output;
+  r->every_sample = steps_per(out->series_interval, r->sim.dt);
+  r->every_snap = steps_per(out->snapshot_interval, r->sim.dt);
+  r->every_ckpt = steps_per(out->checkpoint_interval, r->sim.dt);
+}
+
+void js_runner_set_step(js_runner *r, js_step_rule rule) {
+  js_sim_set_step(&r->sim, rule);
+  output_intervals(r);
+}
+
 static js_status sample(js_runner *r, js_error *err) {
   js_energy e = js_sim_energy(&r->sim);
   js_status st = js_series_sample(&r->main, &r->sim, &e, err);
@@ -50,14 +63,16 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
     if (st == JS_OK) /* not a progress line: where a run began is worth keeping in any log */
       fprintf(stderr, "jetsim: %s %s\n", from ? "starting from the prepared state" : "resuming from", path);
   } else {
-    st = js_sim_create_from(&r->sim, &scene->cfg, opt->pile, err);
+    if (opt->pile) {
+      st = js_checkpoint_read_grains(opt->pile, &scene->cfg, opt->first_step, &r->sim, err);
+      if (st == JS_OK) js_sim_begin(&r->sim);
+    } else {
+      st = js_sim_create_stepping(&r->sim, &scene->cfg, opt->first_step, err);
+    }
     if (st == JS_OK) st = sample(r, err);
   }
   if (st != JS_OK) return st;
-  const js_output_config *out = &scene->cfg.output;
-  r->every_sample = steps_per(out->series_interval, r->sim.dt);
-  r->every_snap = steps_per(out->snapshot_interval, r->sim.dt);
-  r->every_ckpt = steps_per(out->checkpoint_interval, r->sim.dt);
+  output_intervals(r);
   r->last_ckpt = r->last_progress = js_clock_s();
   r->start_step = r->last_progress_step = r->sim.step;
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
@@ -78,8 +93,9 @@ js_status js_runner_step(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = js_sim_step(sim, err);
   if (st != JS_OK) return st;
-  if (sim->step % r->every_sample == 0) st = sample(r, err);
-  if (st == JS_OK && r->every_snap > 0 && sim->step % r->every_snap == 0) {
+  const long steps = js_sim_steps_at_dt(sim); /* the intervals count steps of the current dt */
+  if (steps % r->every_sample == 0) st = sample(r, err);
+  if (st == JS_OK && r->every_snap > 0 && steps % r->every_snap == 0) {
     const long max_snaps = (long)(sizeof r->progress->snapshot_times / sizeof(double));
     if (r->progress->n_snapshots >= max_snaps)
       return js_error_set(err, JS_ERR_INPUT, "output.snapshot_interval: more than %ld snapshots", max_snaps);
@@ -90,7 +106,7 @@ js_status js_runner_step(js_runner *r, js_error *err) {
   if (st != JS_OK) return st;
   double t = js_clock_s(), wall_every = r->scene->cfg.output.checkpoint_wall;
   bool stop = r->opt->stop && *r->opt->stop;
-  if ((r->every_ckpt > 0 && sim->step % r->every_ckpt == 0) ||
+  if ((r->every_ckpt > 0 && steps % r->every_ckpt == 0) ||
       (wall_every > 0 && t - r->last_ckpt >= wall_every) || stop)
     st = js_runner_checkpoint(r, err);
   if (st == JS_OK && stop) r->interrupted = true;

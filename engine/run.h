@@ -18,9 +18,11 @@ typedef struct {
   bool resume;                       /* continue from the newest checkpoint in out_dir */
   bool quiet;                        /* no progress lines */
   const volatile sig_atomic_t *stop; /* set by a signal handler: checkpoint and stop */
-  const char *pile;                  /* NULL, or start from these grains (init.file CSV), not init.* */
-  const char *pile_out;              /* NULL, or a process ends with its settle and writes the grains
-                                      * here, with no run.h5 (share.h) */
+  const char *pile;                  /* NULL, or start from the grains and contact histories of this
+                                      * checkpoint (a shared pile, share.h), not init.* */
+  const char *pile_out;              /* NULL, or a process ends with its settle and writes it here as a
+                                      * checkpoint, with no run.h5 (share.h) */
+  const js_step_rule *first_step;    /* how a new run steps from its start; NULL: js_step_rule_jet */
 } js_run_options;
 
 typedef struct {
@@ -61,6 +63,9 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
 /* One step with sampling, guards, snapshots, periodic checkpoints, progress and the stop
  * request (r->interrupted is set after the checkpoint is written). */
 js_status js_runner_step(js_runner *r, js_error *err);
+
+/* Takes the following steps by rule (js_sim_set_step), the output intervals in its steps. */
+void js_runner_set_step(js_runner *r, js_step_rule rule);
 
 /* A checkpoint now. */
 js_status js_runner_checkpoint(js_runner *r, js_error *err);

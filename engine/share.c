@@ -48,11 +48,11 @@ js_status js_share_open_base(const js_scene *scene, js_scene *base, js_error *er
 js_status js_share_pile_path(const js_scene *scene, const js_config *base, char *path, size_t len,
                              js_error *err) {
   char tag[96];
-  snprintf(tag, sizeof tag, "jetsim %s, shared pile as init.file CSV of 10 columns\n", JS_VERSION);
+  snprintf(tag, sizeof tag, "jetsim %s, shared pile as a checkpoint with contact histories\n", JS_VERSION);
   unsigned long long h;
   js_status st = js_config_fingerprint(base, JS_KEYS_PREPARATION, tag, &h, err);
   if (st == JS_OK &&
-      (size_t)snprintf(path, len, "%s/settled-%016llx.csv", scene->cfg.process.share_dir, h) >= len)
+      (size_t)snprintf(path, len, "%s/settled-%016llx.h5", scene->cfg.process.share_dir, h) >= len)
     st = js_error_set(err, JS_ERR_INPUT, "settle.share_dir: path too long");
   return st;
 }

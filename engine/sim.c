@@ -17,6 +17,7 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   sim->wall_eff[JS_LAW_BALL] = js_effects_of(&sim->d.pb, cfg);
   sim->pair_kernel = js_pair_kernel_select(sim->eff);
   sim->dt = sim->d.dt;
+  sim->damping = cfg->numerics.damping_velocity;
   sim->gravity = cfg->gravity;
   sim->proc.full_load_z = NAN;
   sim->proc.full_contact_z = NAN;
@@ -36,19 +37,19 @@ js_status js_sim_create_empty(js_sim *sim, const js_config *cfg, int n_grains, j
   return setup(sim, cfg, n_grains, err);
 }
 
-js_status js_sim_create_from(js_sim *sim, const js_config *cfg, const char *pile, js_error *err) {
+js_status js_sim_create_stepping(js_sim *sim, const js_config *cfg, const js_step_rule *rule, js_error *err) {
   int n;
   memset(sim, 0, sizeof *sim);
-  js_status st = pile ? js_init_read_csv(cfg, pile, NULL, &n, err) : js_init_count(cfg, &n, err);
+  js_status st = js_init_count(cfg, &n, err);
   if (st == JS_OK) st = setup(sim, cfg, n, err);
-  if (st == JS_OK)
-    st = pile ? js_init_read_csv(cfg, pile, &sim->p, &n, err) : js_init_fill(cfg, &sim->p, err);
+  if (st == JS_OK && rule) sim->dt = rule->dt, sim->damping = rule->damping;
+  if (st == JS_OK) st = js_init_fill(cfg, &sim->p, err);
   if (st == JS_OK) st = js_sim_start(sim, err);
   return st;
 }
 
 js_status js_sim_create(js_sim *sim, const js_config *cfg, js_error *err) {
-  return js_sim_create_from(sim, cfg, NULL, err);
+  return js_sim_create_stepping(sim, cfg, NULL, err);
 }
 
 /* Energy the scene can release, and a floor for quiet scenes (1 % of lifting every grain by
@@ -68,12 +69,15 @@ static void energy_reference(js_sim *sim) {
 
 static void forces(js_sim *sim, bool advance);
 
-js_status js_sim_start(js_sim *sim, js_error *err) {
-  js_status st = js_sim_rebuild(sim, err);
-  if (st != JS_OK) return st;
+void js_sim_begin(js_sim *sim) {
   js_sim_forces_now(sim);
   energy_reference(sim);
-  return JS_OK;
+}
+
+js_status js_sim_start(js_sim *sim, js_error *err) {
+  js_status st = js_sim_rebuild(sim, err);
+  if (st == JS_OK) js_sim_begin(sim);
+  return st;
 }
 
 void js_sim_free(js_sim *sim) {
@@ -190,8 +194,20 @@ static int deepest_pair_grain(const js_sim *sim, double *ov_out) {
   return who;
 }
 
+js_step_rule js_step_rule_jet(const js_sim *sim) {
+  return (js_step_rule){sim->d.dt, sim->cfg.numerics.damping_velocity};
+}
+
+void js_sim_set_step(js_sim *sim, js_step_rule rule) {
+  sim->damping = rule.damping;
+  if (rule.dt == sim->dt) return;
+  sim->t_base = js_sim_time(sim);
+  sim->step_base = sim->step;
+  sim->dt = rule.dt;
+}
+
 js_status js_sim_step(js_sim *sim, js_error *err) {
-  double max_d2 = kick_drift(&sim->p, sim->dt, sim->cfg.numerics.damping_velocity == JS_DAMPING_PREDICTED);
+  double max_d2 = kick_drift(&sim->p, sim->dt, sim->damping == JS_DAMPING_PREDICTED);
   sim->step++;
   js_walls_advance(&sim->walls, js_sim_time(sim), sim->dt);
   double reach = sqrt(max_d2) + js_walls_max_moved(&sim->walls);

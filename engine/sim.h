@@ -13,6 +13,14 @@
 #include "particles.h"
 #include "walls.h"
 
+/* How the integrator steps: the time step and the velocity the contact forces see. A plain run
+ * takes numerics.dt_fraction's and numerics.damping_velocity throughout; the process prepares its
+ * pile with numerics.preparation_* (derive.h). */
+typedef struct {
+  double dt; /* s */
+  js_damping_velocity damping;
+} js_step_rule;
+
 typedef struct {
   double kinetic, rotational, potential, elastic; /* J; potential m g z */
   double total;
@@ -75,7 +83,12 @@ typedef struct {
   js_neighbors nb;
   js_walls walls;
   double dt;
+  js_damping_velocity damping; /* the velocity the contact forces see in this step (js_sim_set_step) */
   long step;
+  /* the time at step_base, where dt last changed (js_sim_set_dt): t = t_base + (step - step_base) dt,
+   * which is step dt exactly for a run whose step never changed (t_base = step_base = 0) */
+  double t_base;
+  long step_base;
   double gravity; /* m/s^2 now: the falling frame has none */
   js_process_state proc;
   double skin;            /* m */
@@ -91,18 +104,35 @@ typedef struct {
  * the first forces. The caller frees with js_sim_free, also after a failure. */
 js_status js_sim_create(js_sim *sim, const js_config *cfg, js_error *err);
 
-/* The same, with the grains of the init.file CSV at pile instead of the ones init.* makes (pile
- * NULL: init.*); cfg keeps its init keys (a shared pile, share.h). */
-js_status js_sim_create_from(js_sim *sim, const js_config *cfg, const char *pile, js_error *err);
+/* The same, stepping by rule from the start (NULL: js_step_rule_jet; the process prepares its
+ * pile by another). */
+js_status js_sim_create_stepping(js_sim *sim, const js_config *cfg, const js_step_rule *rule, js_error *err);
 
 /* The same set-up for grains the caller adds itself: n_grains empty slots; then add grains
  * with js_particles_add (set v, w) and call js_sim_start. */
 js_status js_sim_create_empty(js_sim *sim, const js_config *cfg, int n_grains, js_error *err);
 js_status js_sim_start(js_sim *sim, js_error *err);
 
+/* The second half of js_sim_start, for grains whose lists are built (and histories restored):
+ * the first forces and the energy reference. */
+void js_sim_begin(js_sim *sim);
+
 void js_sim_free(js_sim *sim);
 
-static inline double js_sim_time(const js_sim *sim) { return (double)sim->step * sim->dt; }
+static inline double js_sim_time(const js_sim *sim) {
+  return sim->t_base + (double)(sim->step - sim->step_base) * sim->dt;
+}
+
+/* Steps taken since dt last changed (all of them when it never did): the count that sampling
+ * intervals in steps are taken modulo. */
+static inline long js_sim_steps_at_dt(const js_sim *sim) { return sim->step - sim->step_base; }
+
+/* The rule of a plain run and of the process's jet. */
+js_step_rule js_step_rule_jet(const js_sim *sim);
+
+/* Takes the following steps by rule; the time so far is kept. The time base moves only when dt
+ * changes, so that a run whose step is the same throughout keeps t = step dt bit for bit. */
+void js_sim_set_step(js_sim *sim, js_step_rule rule);
 
 /* One time step. Fails with JS_ERR_NUMERIC when a guard trips (overlap beyond the bound). */
 js_status js_sim_step(js_sim *sim, js_error *err);

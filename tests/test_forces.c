@@ -183,3 +183,47 @@ Test(forces, energy_with_cohesion_includes_its_potential) {
     js_sim_free(&sim);
   }
 }
+
+/* A grain resting on a plane is a damped linear oscillator (k_n of the wall, m* = m): velocity
+ * Verlet keeps its perturbation decaying below js_stable_step and lets it grow above it, for both
+ * velocities the damping may see and a light and a heavy damping. This is the bound the
+ * preparation's step is kept under (derive.c). */
+Test(forces, a_resting_contact_is_stable_below_its_stable_step_and_grows_above) {
+  const js_damping_velocity schemes[2] = {JS_DAMPING_PREDICTED, JS_DAMPING_HALF};
+  const double restitution[2] = {0.7, 0.3};
+  for (int s = 0; s < 2; s++)
+    for (int e = 0; e < 2; e++)
+      for (int above = 0; above < 2; above++) {
+        js_config cfg;
+        th_config_bare(&cfg);
+        cfg.gravity = 9.8;
+        cfg.plane.enabled = true;
+        cfg.grain.mat.restitution = restitution[e];
+        const double R = 0.5 * cfg.grain.diameter;
+        double x[1][3] = {{0, 0, R}}, v[1][3] = {{0, 0, 0}};
+        js_sim sim;
+        th_sim_with(&sim, &cfg, 1, x, v, NULL);
+        const js_contact_pair *pw = &sim.d.pw_mean;
+        const double omega = sqrt(pw->kn / pw->m_star), z_rest = R - sim.p.mass[0] * 9.8 / pw->kn;
+        const double bound = js_stable_step(omega, sim.d.pw.zeta, schemes[s]);
+        const double amp0 = 1e-3 * (R - z_rest); /* a small push: the contact never opens while it decays */
+        sim.p.x[0][2] = z_rest;
+        sim.p.v[0][2] = amp0 * omega;
+        js_sim_forces_now(&sim);
+        js_sim_set_step(&sim, (js_step_rule){(above ? 1.05 : 0.95) * bound, schemes[s]});
+        js_error err;
+        double amp = 0.0;
+        bool guard = false;
+        for (int k = 0; k < 300 && !guard; k++) {
+          guard = js_sim_step(&sim, &err) != JS_OK; /* an overlap guard: it grew without bound */
+          if (k >= 250) amp = fmax(amp, fabs(sim.p.x[0][2] - z_rest) + fabs(sim.p.v[0][2]) / omega);
+        }
+        if (above)
+          cr_expect(guard || amp > 100 * amp0, "%s, e = %g, 1.05 x the bound: amplitude %.3g of %.3g",
+                    s ? "half" : "predicted", restitution[e], amp, amp0);
+        else
+          cr_expect(!guard && amp < amp0, "%s, e = %g, 0.95 x the bound: amplitude %.3g of %.3g",
+                    s ? "half" : "predicted", restitution[e], amp, amp0);
+        js_sim_free(&sim);
+      }
+}

@@ -63,7 +63,9 @@ Test(process, stage_end_conditions) {
   const char *contact[] = {"press.mode=contact", "fall.end=time"};
   cr_assert_eq(js_scene_open(&scene, SCENE, contact, 2, &err), JS_OK, "%s", err.msg);
   const js_process_config *pc = &scene.cfg.process;
-  double D = scene.cfg.grain.diameter, dt = th_run_attr(dir, "dt");
+  /* the step of the stages before the release, and the jet's */
+  double D = scene.cfg.grain.diameter, dt = th_run_attr(dir, "dt_preparation"),
+         dt_jet = th_run_attr(dir, "dt");
   /* settle and hold: at rest (kinetic energy per grain below the threshold), not before min_time */
   cr_expect(th_run_attr(dir, "settle_end_ke") < pc->settle_ke &&
             th_run_attr(dir, "settle_end_t") >= pc->settle_min_time);
@@ -82,7 +84,7 @@ Test(process, stage_end_conditions) {
             th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t"), fall);
   cr_expect_eq(th_run_attr(dir, "fall_end_reason"), 3, "fall.end = time: its full duration");
   /* jet: jet.time after release */
-  cr_expect(fabs(th_run_attr(dir, "t_end") - th_run_attr(dir, "release_time") - pc->jet_time) <= dt);
+  cr_expect(fabs(th_run_attr(dir, "t_end") - th_run_attr(dir, "release_time") - pc->jet_time) <= dt_jet);
   js_scene_free(&scene);
 }
 
@@ -96,8 +98,8 @@ Test(process, fall_ends_at_rest_and_every_stage_reports_its_cost) {
   js_error err = {0};
   cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
   const js_process_config *pc = &scene.cfg.process;
-  double dt = th_run_attr(dir, "dt"),
-         fall = th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t");
+  double dt = th_run_attr(dir, "dt_preparation"), /* the preparation's step, no shorter than the jet's */
+      fall = th_run_attr(dir, "release_time") - th_run_attr(dir, "hold_end_t");
   double full = pc->fall_fraction * sqrt(2 * pc->height / scene.cfg.gravity);
   cr_expect(fall >= pc->settle_min_time - dt && fall < full - dt,
             "fall lasted %.6g s (at rest from %g s, full %g s)", fall, pc->settle_min_time, full);
@@ -162,7 +164,7 @@ Test(process, a_hold_still_creeping_ends_at_its_time_with_the_overlap_kept) {
   if (sanitized && *sanitized) cr_skip_test("a whole run: the hold's logic is not what the sanitizers check");
   char dir[64], msg[8192];
   run(fresh_dir(dir), "init.seed=1", "press.hold_max_time=1e-3", msg, sizeof msg);
-  double dt = th_run_attr(dir, "dt"), hold = th_run_attr(dir, "cost_hold_time");
+  double dt = th_run_attr(dir, "dt_preparation"), hold = th_run_attr(dir, "cost_hold_time");
   cr_expect_eq(th_run_attr(dir, "hold_end_reason"), 2);
   cr_expect(hold >= 1e-3 && hold <= 1e-3 + 11 * dt, "the hold lasted %.6g s", hold);
   cr_expect(th_run_attr(dir, "hold_end_ke") >= 1e-3, "the pile was still moving: %g m g D",
@@ -179,7 +181,7 @@ Test(process, a_fall_still_moving_ends_at_its_max_time_with_the_overlap_kept) {
   if (sanitized && *sanitized) cr_skip_test("a whole run: the fall's logic is not what the sanitizers check");
   char dir[64], msg[8192];
   run(fresh_dir(dir), "fall.max_time=0.4e-3", NULL, msg, sizeof msg);
-  double dt = th_run_attr(dir, "dt"), fall = th_run_attr(dir, "cost_fall_time");
+  double dt = th_run_attr(dir, "dt_preparation"), fall = th_run_attr(dir, "cost_fall_time");
   cr_expect_eq(th_run_attr(dir, "fall_end_reason"), 2);
   cr_expect(fabs(fall - 0.4e-3) <= dt, "the fall lasted %.6g s", fall);
   cr_expect(fabs(th_run_attr(dir, "release_overlap_mean") / 0.003 - 1) <= 0.05 + 1e-9, "kept %.5g D",

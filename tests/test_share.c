@@ -7,12 +7,15 @@
 
 #include <criterion/criterion.h>
 #include <dirent.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "helpers.h"
+#include "checkpoint.h"
+#include "scene.h"
 #include "share.h"
 
 static const char *SCENE = "studies/scenes/test-process.scene";
@@ -142,4 +145,49 @@ Test(share, a_run_filled_from_a_file_is_refused) {
   const char *from_file[] = {"init.mode=file", csv, NULL};
   cr_expect_eq(run_shared(fresh_dir(d), share, from_file, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "settle.share_dir needs a pile the run makes itself") != NULL, "%s", msg);
+}
+
+/* A shared pile carries its contact histories: the tangential springs of a settled pile hold part
+ * of what it stores. Written after 3,000 steps of the determinism scene (every effect on) and read
+ * back as a new run, every grain and every pair's record are the writer's, by grain id. */
+Test(share, a_pile_keeps_its_grains_and_contact_histories) {
+  js_scene scene;
+  js_error err = {0};
+  cr_assert_eq(js_scene_open(&scene, "studies/scenes/test-determinism.scene", NULL, 0, &err), JS_OK, "%s",
+               err.msg);
+  js_sim a, b;
+  cr_assert_eq(js_sim_create(&a, &scene.cfg, &err), JS_OK, "%s", err.msg);
+  omp_set_num_threads(1);
+  for (int s = 0; s < 3000; s++) cr_assert_eq(js_sim_step(&a, &err), JS_OK, "%s", err.msg);
+  char dir[64], path[128];
+  snprintf(path, sizeof path, "%s/pile.h5", fresh_dir(dir));
+  cr_assert_eq(js_checkpoint_write_grains(path, &a, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(js_checkpoint_read_grains(path, &scene.cfg, NULL, &b, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(a.p.n, b.p.n);
+  int *at = malloc((size_t)a.p.n * sizeof(int));
+  for (int i = 0; i < b.p.n; i++) at[b.p.id[i]] = i;
+  long springs = 0, checked = 0;
+  for (int i = 0; i < a.p.n; i++) {
+    const int k = at[a.p.id[i]];
+    cr_expect(memcmp(a.p.x[i], b.p.x[k], sizeof(js_vec3)) == 0 &&
+                  memcmp(a.p.v[i], b.p.v[k], sizeof(js_vec3)) == 0 &&
+                  memcmp(a.p.w[i], b.p.w[k], sizeof(js_vec3)) == 0 && a.p.radius[i] == b.p.radius[k],
+              "grain %d", a.p.id[i]);
+    for (int q = a.nb.row_start[i]; q < a.nb.row_start[i + 1]; q++) {
+      const js_pair_history *h = &a.nb.hist[q];
+      if (h->delta_prev <= 0) continue; /* in touch at the last step: kept */
+      bool flipped;
+      const int m = js_neighbors_find(&b.nb, k, at[a.p.id[a.nb.partner[q]]], &flipped);
+      cr_assert(m >= 0, "pair %d-%d lost", a.p.id[i], a.p.id[a.nb.partner[q]]);
+      const double sign = flipped ? -1.0 : 1.0;
+      for (int d = 0; d < 3; d++) cr_expect_eq(b.nb.hist[m].shear[d], sign * h->shear[d]);
+      cr_expect_eq(b.nb.hist[m].delta_prev, h->delta_prev);
+      springs += h->shear[0] != 0.0, checked++;
+    }
+  }
+  cr_expect(checked >= 50 && springs > checked / 2, "%ld contacts, %ld with a spring", checked, springs);
+  cr_expect_eq(b.step, 0, "a new run: its time starts at 0");
+  free(at);
+  js_sim_free(&a), js_sim_free(&b);
+  js_scene_free(&scene);
 }
