@@ -14,6 +14,34 @@
 #include "output.h"
 
 static const char PREFIX[] = "checkpoint_";
+/* The root attribute holding the digest of everything else in the file (js_h5_digest). */
+static const char CHECKSUM[] = "checksum";
+
+/* Adds the checksum to the closed file at path. */
+static js_status seal(const char *path, js_error *err) {
+  hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return js_error_set(err, JS_ERR_IO, "%s: cannot reopen to add its checksum", path);
+  unsigned long long digest;
+  js_status st = js_h5_digest(f, CHECKSUM, &digest, err);
+  if (st == JS_OK) st = js_h5_attr_long(f, CHECKSUM, (long)digest, err);
+  if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", path);
+  return st;
+}
+
+/* JS_OK when the open file's contents match its checksum; JS_ERR_IO naming path when they do not,
+ * or when it has none (a file cut short, a flipped byte, a changed value: never read as a state). */
+static js_status verify(hid_t f, const char *path, js_error *err) {
+  long saved;
+  unsigned long long digest;
+  js_error ignored;
+  if (js_h5_get_attr_long(f, CHECKSUM, &saved, &ignored) != JS_OK)
+    return js_error_set(err, JS_ERR_IO, "%s is damaged: it has no checksum", path);
+  if (js_h5_digest(f, CHECKSUM, &digest, &ignored) != JS_OK)
+    return js_error_set(err, JS_ERR_IO, "%s is damaged: not every value can be read", path);
+  if ((unsigned long long)saved != digest)
+    return js_error_set(err, JS_ERR_IO, "%s is damaged: its contents do not match its checksum", path);
+  return JS_OK;
+}
 
 /* Attribute names of the two fingerprints a checkpoint carries. */
 static const char *fingerprint_name(js_keys_filter f) {
@@ -110,6 +138,7 @@ js_status js_checkpoint_write_grains(const char *path, const js_sim *sim, js_err
   if (st == JS_OK) st = write_pairs(f, sim, err);
   if (st == JS_OK) st = write_walls(f, sim, err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
+  if (st == JS_OK) st = seal(tmp, err);
   if (st == JS_OK && rename(tmp, path) != 0)
     st = js_error_set(err, JS_ERR_IO, "%s: cannot rename: %s", tmp, strerror(errno));
   if (st != JS_OK) unlink(tmp);
@@ -155,6 +184,7 @@ js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_serie
   if (st == JS_OK) st = write_walls(f, sim, err);
   for (int k = 0; st == JS_OK && k < n_series; k++) st = js_output_series(f, series[k], err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
+  if (st == JS_OK) st = seal(tmp, err);
   if (st == JS_OK && rename(tmp, path) != 0)
     st = js_error_set(err, JS_ERR_IO, "%s: cannot rename: %s", tmp, strerror(errno));
   if (st != JS_OK) unlink(tmp);
@@ -209,22 +239,37 @@ static void prune(const char *dir, int keep) {
 
 void js_checkpoint_remove_all(const char *dir) { prune(dir, 0); }
 
-js_status js_checkpoint_newest(const char *dir, char *path, size_t len, js_error *err) {
+bool js_checkpoint_intact(const char *path) {
+  js_error ignored;
+  hid_t f = js_h5_open(path, &ignored);
+  if (f < 0) return false;
+  bool ok = verify(f, path, &ignored) == JS_OK;
+  H5Fclose(f);
+  return ok;
+}
+
+void js_checkpoint_set_aside(const char *path, const char *why) {
+  char to[2 * JS_PATH_MAX + 16];
+  snprintf(to, sizeof to, "%s.damaged", path);
+  bool moved = rename(path, to) == 0;
+  fprintf(stderr, "jetsim: warning: %s%s%s\n", why, moved ? "; set aside as " : "", moved ? to : "");
+}
+
+js_status js_checkpoint_newest(const char *dir, bool set_aside, char *path, size_t len, js_error *err) {
   char(*names)[64] = malloc(MAX_LISTED * sizeof *names);
   if (!names) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
   int n = list_checkpoints(dir, names, MAX_LISTED);
-  js_status st = js_error_set(err, JS_ERR_IO, "%s: no checkpoint to resume from", dir);
+  js_status st = js_error_set(err, JS_ERR_IO, "%s: no intact checkpoint to resume from", dir);
   for (int i = 0; i < n; i++) {
     snprintf(path, len, "%s/%s", dir, names[i]);
-    js_error ignored;
-    hid_t f = js_h5_open(path, &ignored);
-    if (f < 0) continue; /* unreadable (e.g. cut by a crash): try the previous one */
-    long step;
-    js_status ok = js_h5_get_attr_long(f, "step", &step, &ignored);
-    H5Fclose(f);
-    if (ok == JS_OK) {
+    if (js_checkpoint_intact(path)) {
       st = JS_OK;
       break;
+    }
+    if (set_aside) { /* cut by a crash or damaged since: the previous one is tried */
+      char why[2 * JS_PATH_MAX + 64];
+      snprintf(why, sizeof why, "checkpoint %s is damaged (it does not match its checksum)", path);
+      js_checkpoint_set_aside(path, why);
     }
   }
   free(names);
@@ -348,6 +393,7 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   memset(sim, 0, sizeof *sim);
   hid_t f = js_h5_open(path, err);
   if (f < 0) return JS_ERR_IO;
+  if (verify(f, path, err) != JS_OK) return H5Fclose(f), JS_ERR_IO;
   char *saved = NULL, *fp = js_config_text(cfg, must_match);
   long n = 0, step = 0, rebuilds = 0, n_snap = 0, step_base = 0, damping = 0;
   double dt = 0.0, t_base = 0.0;
@@ -420,6 +466,7 @@ js_status js_checkpoint_read_grains(const char *path, const js_config *cfg, cons
   memset(sim, 0, sizeof *sim);
   hid_t f = js_h5_open(path, err);
   if (f < 0) return JS_ERR_IO;
+  if (verify(f, path, err) != JS_OK) return H5Fclose(f), JS_ERR_IO;
   long n = 0;
   js_status st = js_h5_get_attr_long(f, "n_grains", &n, err);
   if (st == JS_OK && (n < 1 || n > INT_MAX))

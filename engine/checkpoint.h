@@ -28,8 +28,16 @@ js_status js_checkpoint_write(const char *dir, const js_sim *sim, js_series *con
 js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_series *const *series,
                                    int n_series, const js_run_progress *progress, js_error *err);
 
-/* Path of the newest readable checkpoint in dir (fails with JS_ERR_IO if none). */
-js_status js_checkpoint_newest(const char *dir, char *path, size_t len, js_error *err);
+/* Path of the newest intact checkpoint in dir: one that opens and matches its checksum (fails
+ * with JS_ERR_IO if none). With set_aside, each newer one that is damaged is renamed to
+ * NAME.damaged, with a warning on stderr, and never tried again. */
+js_status js_checkpoint_newest(const char *dir, bool set_aside, char *path, size_t len, js_error *err);
+
+/* Whether the checkpoint (or prepared state, or shared pile) at path opens and matches its checksum. */
+bool js_checkpoint_intact(const char *path);
+
+/* Renames the checkpoint at path to path.damaged and prints why on stderr (a warning). */
+void js_checkpoint_set_aside(const char *path, const char *why);
 
 /* Restores sim (created here for cfg; free with js_sim_free) and the series of the list
  * (initialised with their columns; a group the file lacks stays empty) from path. The keys

@@ -1,5 +1,7 @@
 #include "h5io.h"
 
+#include "hash.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -163,5 +165,84 @@ js_status js_h5_get_attr_string(hid_t loc, const char *name, char **v, js_error 
     return js_error_set(err, JS_ERR_IO, "HDF5: cannot read attribute '%s'", name);
   }
   *v = buf;
+  return JS_OK;
+}
+
+/* The digest's state: the sum of one FNV-1a hash per object (dataset or attribute: its path, its
+ * type's size and class and its bytes), so that the order objects are visited in does not matter. */
+typedef struct {
+  unsigned long long sum;
+  const char *skip; /* an attribute of the root left out: the digest's own */
+  bool failed;
+} digest_state;
+
+/* FNV-1a of an object's path, its type's class and size, and n_bytes of data. */
+static unsigned long long object_hash(const char *path, hid_t type, const void *data, size_t n_bytes) {
+  unsigned long long h = js_fnv1a(JS_FNV_START, path, (unsigned long)strlen(path) + 1);
+  const int cls = (int)H5Tget_class(type);
+  const size_t size = H5Tget_size(type);
+  h = js_fnv1a(h, &cls, sizeof cls);
+  h = js_fnv1a(h, &size, sizeof size);
+  return js_fnv1a(h, data, (unsigned long)n_bytes);
+}
+
+static herr_t digest_attribute(hid_t loc, const char *name, const H5A_info_t *info, void *op) {
+  (void)info;
+  digest_state *d = op;
+  char path[600];
+  ssize_t n = H5Iget_name(loc, path, sizeof path - 300);
+  if (n < 0) return d->failed = true, -1;
+  if (d->skip && !strcmp(path, "/") && !strcmp(name, d->skip)) return 0;
+  snprintf(path + n, sizeof path - (size_t)n, "@%s", name);
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), ft = a < 0 ? -1 : H5Aget_type(a);
+  hid_t mt =
+      ft < 0 ? -1 : (H5Tget_class(ft) == H5T_STRING ? H5Tcopy(ft) : H5Tget_native_type(ft, H5T_DIR_ASCEND));
+  hid_t space = a < 0 ? -1 : H5Aget_space(a);
+  hssize_t count = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+  size_t bytes = mt < 0 || count < 0 ? 0 : (size_t)count * H5Tget_size(mt);
+  void *buf = bytes ? calloc(1, bytes) : NULL;
+  herr_t rc = mt < 0 || count < 0 || (bytes && !buf) ? -1 : (bytes ? H5Aread(a, mt, buf) : 0);
+  if (rc >= 0) d->sum += object_hash(path, mt, buf, bytes);
+  free(buf);
+  if (space >= 0) H5Sclose(space);
+  if (mt >= 0) H5Tclose(mt);
+  if (ft >= 0) H5Tclose(ft);
+  if (a >= 0) H5Aclose(a);
+  if (rc < 0) d->failed = true;
+  return rc < 0 ? -1 : 0;
+}
+
+static herr_t digest_object(hid_t root, const char *name, const H5O_info_t *info, void *op) {
+  digest_state *d = op;
+  hid_t o = H5Oopen(root, name, H5P_DEFAULT);
+  if (o < 0) return d->failed = true, -1;
+  hsize_t at = 0;
+  herr_t rc = H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, &at, digest_attribute, d);
+  if (rc >= 0 && info->type == H5O_TYPE_DATASET) {
+    hid_t ft = H5Dget_type(o), mt = ft < 0 ? -1 : H5Tget_native_type(ft, H5T_DIR_ASCEND);
+    hid_t space = H5Dget_space(o);
+    hssize_t count = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+    size_t bytes = mt < 0 || count < 0 ? 0 : (size_t)count * H5Tget_size(mt);
+    void *buf = bytes ? malloc(bytes) : NULL;
+    rc = mt < 0 || count < 0 || (bytes && !buf)
+             ? -1
+             : (bytes ? H5Dread(o, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) : 0);
+    if (rc >= 0) d->sum += object_hash(name, mt, buf, bytes);
+    free(buf);
+    if (space >= 0) H5Sclose(space);
+    if (mt >= 0) H5Tclose(mt);
+    if (ft >= 0) H5Tclose(ft);
+  }
+  H5Oclose(o);
+  if (rc < 0) d->failed = true;
+  return rc < 0 ? -1 : 0;
+}
+
+js_status js_h5_digest(hid_t file, const char *skip, unsigned long long *digest, js_error *err) {
+  digest_state d = {0, skip, false};
+  herr_t rc = H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, digest_object, &d, H5O_INFO_BASIC);
+  if (rc < 0 || d.failed)
+    return js_error_set(err, JS_ERR_IO, "HDF5: cannot read every object to check the file");
+  *digest = d.sum;
   return JS_OK;
 }

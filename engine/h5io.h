@@ -33,5 +33,10 @@ js_status js_h5_attr_long(hid_t loc, const char *name, long v, js_error *err);
 js_status js_h5_attr_string(hid_t loc, const char *name, const char *v, js_error *err);
 js_status js_h5_get_attr_double(hid_t loc, const char *name, double *v, js_error *err);
 js_status js_h5_get_attr_long(hid_t loc, const char *name, long *v, js_error *err);
+/* A digest of every dataset and attribute in the file (their paths, types and bytes as read),
+ * but the root attribute named skip (may be NULL): two files with the same objects and values have
+ * the same digest, and a byte changed in any value changes it (checkpoints carry theirs). */
+js_status js_h5_digest(hid_t file, const char *skip, unsigned long long *digest, js_error *err);
+
 /* Allocates *v (caller frees). */
 js_status js_h5_get_attr_string(hid_t loc, const char *name, char **v, js_error *err);

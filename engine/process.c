@@ -575,6 +575,9 @@ static js_status shared_pile(const js_scene *scene, const js_run_options *opt, c
   if (st != JS_OK) return js_error_prefix(err, "settle.share_dir, the shared pile's scene"), st;
   st = js_share_pile_path(scene, &base.cfg, path, len, err);
   if (st == JS_OK) st = js_make_dirs(cfg->process.share_dir, err);
+  if (st == JS_OK && access(path, R_OK) == 0 && !js_checkpoint_intact(path))
+    js_checkpoint_set_aside(path,
+                            "the shared pile is damaged (it does not match its checksum): settling it anew");
   if (st != JS_OK || access(path, R_OK) == 0) return js_scene_free(&base), st;
   char own[2 * JS_PATH_MAX + 32], dir[2 * JS_PATH_MAX + 32];
   snprintf(own, sizeof own, "%s.%ld", path, (long)getpid());
@@ -615,6 +618,11 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   if (cfg->process.cache_dir[0] && !opt->resume && cfg->process.start == JS_START_FILL) {
     st = cache_path(cfg, cache, sizeof cache, err);
     cached = st == JS_OK && access(cache, R_OK) == 0;
+    if (cached && !js_checkpoint_intact(cache)) { /* prepared anew, and written again after the hold */
+      js_checkpoint_set_aside(cache, "the prepared state in process.cache_dir is damaged (it does not match "
+                                     "its checksum): preparing the pile anew");
+      cached = false;
+    }
   }
   const double t_begin = js_clock_s();
   double pile_wall = 0.0; /* spent here making the shared pile (0 when another run made it) */

@@ -40,6 +40,25 @@ static js_status sample(js_runner *r, js_error *err) {
   return st == JS_OK ? js_sim_check(&r->sim, &e, err) : st;
 }
 
+/* The newest checkpoint of the run that reads whole, past any that are damaged (each set aside,
+ * with a warning): one whose keys differ is an error, not a reason to go further back. */
+static js_status resume_newest_intact(js_runner *r, js_error *err) {
+  char path[2 * JS_PATH_MAX];
+  for (;;) {
+    js_status st = js_checkpoint_newest(r->opt->out_dir, true, path, sizeof path, err);
+    if (st != JS_OK) return st;
+    st = js_checkpoint_read(path, &r->scene->cfg, JS_KEYS_PHYSICS, &r->sim, r->all, 2, r->progress, err);
+    if (st == JS_OK) {
+      fprintf(stderr, "jetsim: resuming from %s\n", path);
+      return JS_OK;
+    }
+    if (st != JS_ERR_IO) return st;
+    js_sim_free(&r->sim);
+    for (int k = 0; k < 2; k++) r->all[k]->n = 0;
+    js_checkpoint_set_aside(path, err->msg);
+  }
+}
+
 js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_options *opt, const char *from,
                          js_error *err) {
   memset(r, 0, sizeof *r);
@@ -53,15 +72,12 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   if (!r->progress) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
   js_status st = js_make_dirs(opt->out_dir, err);
   if (st != JS_OK) return st;
-  if (opt->resume || from) {
-    char path[2 * JS_PATH_MAX];
-    st = from ? (snprintf(path, sizeof path, "%s", from), JS_OK)
-              : js_checkpoint_newest(opt->out_dir, path, sizeof path, err);
-    if (st == JS_OK)
-      st = js_checkpoint_read(path, &scene->cfg, from ? JS_KEYS_PREPARATION : JS_KEYS_PHYSICS, &r->sim,
-                              r->all, from ? 0 : 2, r->progress, err);
+  if (from) {
+    st = js_checkpoint_read(from, &scene->cfg, JS_KEYS_PREPARATION, &r->sim, r->all, 0, r->progress, err);
     if (st == JS_OK) /* not a progress line: where a run began is worth keeping in any log */
-      fprintf(stderr, "jetsim: %s %s\n", from ? "starting from the prepared state" : "resuming from", path);
+      fprintf(stderr, "jetsim: starting from the prepared state %s\n", from);
+  } else if (opt->resume) {
+    st = resume_newest_intact(r, err);
   } else {
     if (opt->pile) {
       st = js_checkpoint_read_grains(opt->pile, &scene->cfg, opt->first_step, &r->sim, err);

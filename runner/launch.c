@@ -15,7 +15,7 @@
 bool sw_has_checkpoint(const char *dir) {
   char path[2 * JS_PATH_MAX];
   js_error ignored;
-  return js_checkpoint_newest(dir, path, sizeof path, &ignored) == JS_OK;
+  return js_checkpoint_newest(dir, false, path, sizeof path, &ignored) == JS_OK;
 }
 
 bool sw_run_complete(const char *dir, double *wall_s) {

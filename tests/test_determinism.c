@@ -143,7 +143,7 @@ Test(determinism, in_memory_checkpoint_restore_is_bit_identical) {
 
   char path[2 * JS_PATH_MAX];
   js_sim restored;
-  cr_assert_eq(js_checkpoint_newest(dir, path, sizeof path, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(js_checkpoint_newest(dir, false, path, sizeof path, &err), JS_OK, "%s", err.msg);
   cr_assert_eq(js_checkpoint_read(path, &scene.cfg, JS_KEYS_PHYSICS, &restored, list2, 1, progress, &err),
                JS_OK, "%s", err.msg);
   cr_expect_eq(restored.step, 1700);
@@ -181,7 +181,7 @@ static double *read_run(const char *dir, long *n_out, long *rows_out) {
 static int has_checkpoint(const char *dir) {
   char path[2048];
   js_error err;
-  return js_checkpoint_newest(dir, path, sizeof path, &err) == JS_OK;
+  return js_checkpoint_newest(dir, false, path, sizeof path, &err) == JS_OK;
 }
 
 /* Starts `jetsim run SCENE --out dir` checkpointing every `interval` (text, s), waits until a

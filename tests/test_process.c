@@ -333,7 +333,7 @@ Test(process, the_pile_at_release_is_written_and_a_jet_starts_from_it) {
 static int newest_stage(const char *dir) {
   char path[2048];
   js_error err;
-  if (js_checkpoint_newest(dir, path, sizeof path, &err) != JS_OK) return -1;
+  if (js_checkpoint_newest(dir, false, path, sizeof path, &err) != JS_OK) return -1;
   hid_t f = js_h5_open(path, &err);
   if (f < 0) return -1;
   double state[JS_PROCESS_STATE_DOUBLES];
