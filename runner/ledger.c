@@ -92,6 +92,26 @@ js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_erro
   return sw_db_end(db, st, err);
 }
 
+js_status sw_ledger_release(sqlite3 *db, long long study_id, int *released, js_error *err) {
+  *released = 0;
+  sqlite3_stmt *u = NULL;
+  if (sqlite3_prepare_v2(
+          db,
+          /* the runner stopped, not the engine: its claim was no attempt of the run's own */
+          "UPDATE runs SET status = 'interrupted', pid = NULL, attempts = max(attempts - 1, 0) "
+          "WHERE study_id = ?1 AND status = 'running' AND backend = 'local' AND pid = ?2 "
+          "AND lease_start = ?3",
+          -1, &u, NULL) != SQLITE_OK)
+    return sw_db_fail(db, err);
+  sqlite3_bind_int64(u, 1, study_id);
+  sqlite3_bind_int64(u, 2, (long long)getpid());
+  sqlite3_bind_int64(u, 3, sw_start_ticks(getpid()));
+  js_status st = sw_db_write(db, u, err);
+  if (st == JS_OK) *released = sqlite3_changes(db);
+  sqlite3_finalize(u);
+  return st;
+}
+
 js_status sw_ledger_heartbeat(sqlite3 *db, const sw_lease *lease, js_error *err) {
   if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
   sqlite3_stmt *s;

@@ -35,6 +35,11 @@ void sw_lease_self(sw_lease *lease, const char *backend, char *host);
  * SW_LEASE_TIMEOUT_S. Slurm runs are left to the Slurm backend. *found counts them. */
 js_status sw_ledger_recover(sqlite3 *db, long long study_id, int *found, js_error *err);
 
+/* Marks the study's local runs that this runner (this process) claimed and still holds as
+ * interrupted: a runner that stops on an error gives its claims back, so that no run shows as
+ * running after it. *released counts them. */
+js_status sw_ledger_release(sqlite3 *db, long long study_id, int *released, js_error *err);
+
 /* Refreshes the heartbeat of the runs leased by lease. */
 js_status sw_ledger_heartbeat(sqlite3 *db, const sw_lease *lease, js_error *err);
 

@@ -345,13 +345,24 @@ static int cmd_run(args *a) {
       a->slurm ? sw_slurm_backend(&backend, &sweep, &err) : sw_local_backend(&backend, &sweep, &err);
   if (st == JS_OK) st = sw_sched_run(&sweep, &backend, &err);
   int rc = st == JS_OK ? 0 : fail(&err);
+  if (st != JS_OK) { /* the claims this runner still holds, given back (best effort: the database may be what
+                        failed) */
+    int released = 0;
+    js_error ignored;
+    if (sw_ledger_release(db, sid, &released, &ignored) == JS_OK && released > 0)
+      fprintf(stderr, "jetsweep: %d run%s marked interrupted: the same command resumes %s\n", released,
+              released == 1 ? "" : "s", released == 1 ? "it" : "them");
+  }
   if (st == JS_OK && study.fit_beta && !stop_requested && !a->detach) {
     sw_fit f;
     js_error ferr = {0};
-    if (sw_fit_study(db, sid, &f, &ferr) == JS_OK)
+    js_status fst = sw_fit_study(db, sid, &f, &ferr);
+    if (fst == JS_OK)
       print_fit(&f);
-    else
+    else if (fst == JS_ERR_INPUT || fst == JS_ERR_NUMERIC) /* too few runs, or runs that fit no line */
       fprintf(stderr, "jetsweep: no fit: %s\n", ferr.msg);
+    else /* the database could not be read: the study's results are not what they seem */
+      rc = fail(&ferr);
   }
   if (rc == 0 && stop_requested) rc = 130;
   if (a->detach && st == JS_OK)

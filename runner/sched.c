@@ -48,6 +48,17 @@ js_status sw_sched_run(const sw_sweep *s, sw_backend *b, js_error *err) {
     }
     usleep((useconds_t)(1e6 * b->ops->pause_s(b->self)));
   }
+  if (st != JS_OK && active > 0 && !strcmp(b->ops->name, "local")) {
+    /* an error ends the sweep: the engines checkpoint and stop before the runner does, so that none
+     * goes on writing a run directory that another runner will claim (Slurm jobs run on without it) */
+    js_error ignored;
+    b->ops->stop(b->self, s);
+    for (double until = sw_now() + 120; active > 0 && sw_now() < until;) {
+      if (b->ops->watch(b->self, s, &active, &ignored) != JS_OK)
+        continue; /* the job is reaped all the same */
+      usleep(50000);
+    }
+  }
   if (!opt->quiet) progress(s->counts, active, 0, total, t0);
   b->ops->destroy(b->self);
   return st;

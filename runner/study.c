@@ -96,6 +96,11 @@ static int parse_values(ctx *c, const char *key, const char *text, sw_axis *axis
       snprintf(axis->values[axis->n++], 64, "%s", tok);
   }
   if (axis->n == 0) return fail(c, "key '%s': no values%s", key, "");
+  /* canonical numbers: 1000 and 1e3 are one value, and would make the same point twice */
+  for (int i = 0; i < axis->n; i++)
+    for (int j = 0; j < i; j++)
+      if (!strcmp(axis->values[i], axis->values[j]))
+        return fail(c, "key '%s': the value %s is listed twice", key, axis->values[i]);
   return 0;
 }
 
@@ -155,6 +160,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
   char full[128];
   if (!strcmp(section, "fixed")) {
     if (scene_key(c, name, full) || check_value(c, full, value)) return 1;
+    for (int f = 0; f < s->n_fixed; f++)
+      if (!strcmp(s->fixed[f][0], full)) return fail(c, "key '%s' is fixed twice%s", full, "");
     if (s->n_fixed == SW_MAX_AXES) return fail(c, "too many [fixed] keys%s%s", "", "");
     snprintf(s->fixed[s->n_fixed][0], 128, "%s", full);
     char num[64];
@@ -197,8 +204,14 @@ static js_status load(sw_study *study, const char *path, js_error *err) {
   study->replicates = 1;
   study->fit_beta = true;
   snprintf(study->path, sizeof study->path, "%s", path);
+  struct stat sb;
+  /* a path the user gave that names no study file is bad input (exit 2), not an I/O failure */
+  if (stat(path, &sb) != 0)
+    return js_error_set(err, JS_ERR_INPUT, "%s: cannot open the study file: %s", path, strerror(errno));
+  if (!S_ISREG(sb.st_mode))
+    return js_error_set(err, JS_ERR_INPUT, "%s: not a study file (a directory?)", path);
   FILE *f = fopen(path, "r");
-  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open study file", path);
+  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open study file: %s", path, strerror(errno));
   js_ini_file rd = {.file = f};
   ctx c = {study, &rd, err, 0};
   js_status st = js_ini_parse_file(&rd, on_key, &c, &c.failed, path, err);
@@ -247,12 +260,13 @@ static int cmp_kv(const void *a, const void *b) { return strcmp(((const kv *)a)-
 
 static js_status read_all(const char *path, char **out, long *len, js_error *err) {
   FILE *f = fopen(path, "rb");
-  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open scene file", path);
+  /* the scene a study names: a missing one is bad input (exit 2) */
+  if (!f) return js_error_set(err, JS_ERR_INPUT, "%s: cannot open the scene file: %s", path, strerror(errno));
   struct stat st;
   /* a directory opens too, and its "size" is no file's (found by fuzzing: scene = scenes/) */
   if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
     fclose(f);
-    return js_error_set(err, JS_ERR_IO, "%s: the scene is not a regular file", path);
+    return js_error_set(err, JS_ERR_INPUT, "%s: the scene is not a regular file", path);
   }
   *len = (long)st.st_size;
   *out = malloc((size_t)*len + 1);
@@ -281,10 +295,11 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
   /* the [vary] keys are one more dimension: the base point, then each other value alone */
   bool has_vary = false;
   for (int a = 0; a < study->n_axes; a++) has_vary |= study->axes[a].vary;
+  enum { MAX_POINTS = 100000 };
   long total = study->replicates * (has_vary ? 1 + n_vary : 1);
-  for (int d = 0; d < n_dims; d++) total *= study->axes[dim_axis[d]].n;
-  if (total > 100000)
-    return js_error_set(err, JS_ERR_INPUT, "%s: %ld points: more than 100,000", study->path, total);
+  for (int d = 0; d < n_dims && total <= MAX_POINTS; d++) total *= study->axes[dim_axis[d]].n;
+  /* stops multiplying past the bound: 7 axes of 1,024 values would overflow a long */
+  if (total > MAX_POINTS) return js_error_set(err, JS_ERR_INPUT, "%s: more than 100,000 points", study->path);
   char *scene_text = NULL;
   long scene_len = 0;
   js_status st = read_all(study->scene, &scene_text, &scene_len, err);

@@ -115,7 +115,7 @@ Test(runner, a_missing_scene_names_the_study_line) {
   th_write_file(path, sizeof path, "lost.study",
                 "[study]\nname = lost\n\nscene = nowhere.scene\n[sweep]\nrho = 1, 2\n");
   char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
-  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 4, "%s", msg);
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "bad input: %s", msg);
   cr_expect(strstr(msg, "lost.study:4: study.scene") && strstr(msg, "nowhere.scene"), "%s", msg);
 }
 
@@ -125,8 +125,42 @@ Test(runner, a_scene_that_is_a_directory_is_refused) {
   char path[1024], msg[4096], jetsweep[1024];
   th_write_file(path, sizeof path, "dir.study", "[study]\nname = dir\nscene = .\n[sweep]\nrho = 1, 2\n");
   char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
-  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 4, "%s", msg);
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "bad input: %s", msg);
   cr_expect(strstr(msg, "dir.study:3: study.scene") && strstr(msg, "not a regular file"), "%s", msg);
+}
+
+/* Study files the user gets wrong are bad input (exit 2) with a message that names the problem:
+ * a path that is missing or a directory, a key fixed twice, one value listed twice under two
+ * spellings, more points than the bound (7 axes of 1,024 values once overflowed to "0 points"). */
+Test(runner, study_files_that_cannot_be_right_exit_2) {
+  char jetsweep[1024], msg[4096], path[1024], dir[64], cwd[1024];
+  strcpy(dir, "/tmp/jetsweep-bad-XXXXXX");
+  cr_assert_not_null(mkdtemp(dir));
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "plan", path, NULL};
+  snprintf(path, sizeof path, "%s/missing.study", dir);
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "missing.study") && strstr(msg, "No such file"), "%s", msg);
+  snprintf(path, sizeof path, "%s", dir);
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "not a study file") != NULL, "%s", msg);
+  char scene[1100];
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  snprintf(scene, sizeof scene, "%s/studies/scenes/test-process.scene", cwd);
+  char big[8192] = "[sweep]\n";
+  const char *keys[] = {"rho", "mu_s", "e", "E", "mu_r", "k_CED", "init.seed"};
+  const char *ranges[] = {"1000, 2000", "0.1, 0.9", "0.1, 0.9", "1e7, 1e8", "0, 0.1", "0, 1e4", "1, 1024"};
+  for (int k = 0; k < 7; k++)
+    snprintf(big + strlen(big), sizeof big - strlen(big), "%s = linspace(%s, 1024)\n", keys[k], ranges[k]);
+  const char *bodies[] = {"[fixed]\nmu_s = 0.3\ngrain.friction = 0.4\n[sweep]\nrho = 1000, 2000\n",
+                          "[sweep]\nrho = 1000, 1e3\n", big};
+  const char *says[] = {"fixed twice", "listed twice", "more than 100,000 points"};
+  for (int b = 0; b < 3; b++) {
+    char text[9000];
+    snprintf(text, sizeof text, "[study]\nname = bad%d\nscene = %s\n%s", b, scene, bodies[b]);
+    th_write_file(path, sizeof path, "bad.study", text);
+    cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s: %s", says[b], msg);
+    cr_expect(strstr(msg, says[b]) != NULL, "%s: %s", says[b], msg);
+  }
 }
 
 /* Every study this repository ships plans: its keys are the engine's, its values in range and its
@@ -466,6 +500,21 @@ Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600
   /* nothing left to run, but the study still has a point failed for good: exit 3 again */
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 3, "a study with a point failed for good exits 3: %s", msg);
   cr_expect(strstr(msg, "ran 0, done 0") && strstr(msg, "1 point failed for good"), "%s", msg);
+}
+
+/* A runner that stops on an error (here: the run directory cannot be made, since --out names a
+ * file) gives back the claims it holds: no run shows as running after it has exited. */
+Test(runner, a_runner_stopped_by_an_error_leaves_no_run_running, .timeout = 300) {
+  char dir[] = "/tmp/jetsweep-claim-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  sweep_dirs(dir, db, out, jetsweep);
+  snprintf(out, sizeof out, "%s/a-file", dir);
+  FILE *f = fopen(out, "w");
+  cr_assert_not_null(f);
+  fclose(f);
+  char *argv[] = {jetsweep, "run", "studies/test-faults.study", "-j", "2", "--db", db, "--out", out, NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 4, "%s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'running'"), 0,
+               "claims left running after the runner exited: %s", msg);
 }
 
 /* The exit status of jetsweep run is how the study stands: an attempt that failed and was
