@@ -58,13 +58,17 @@ static js_status check_cohesion(const js_contact_pair *p, double k_ced, const ch
                       kind, p->k_cohesion, p->kn, k_ced * p->kn / p->k_cohesion);
 }
 
-/* A derived quantity must be finite and positive (or zero where zero_ok). */
-static js_status check_finite(const char *name, double v, bool zero_ok, js_error *err) {
+/* A derived quantity must be finite and positive (or zero where zero_ok); the message names the
+ * keys it is made of, with the values the user gave them. */
+static js_status check_finite(const js_config *cfg, const char *name, double v, bool zero_ok, js_error *err) {
   if (isfinite(v) && (v > 0 || (zero_ok && v == 0))) return JS_OK;
-  return js_error_set(err, JS_ERR_INPUT,
-                      "the grain and contact keys give %s = %g: not a finite positive number (a value far "
-                      "outside its physical range?)",
-                      name, v);
+  const js_grain_config *g = &cfg->grain;
+  return js_error_set(
+      err, JS_ERR_INPUT,
+      "grain.youngs_modulus = %g Pa, grain.density = %g kg/m^3, grain.char_velocity = %g m/s and "
+      "grain.diameter = %g m give %s = %g, not a finite positive number: one of them (or of the "
+      "wall's) lies far outside its physical range",
+      g->mat.youngs_modulus, g->density, g->char_velocity, g->diameter, name, v);
 }
 
 double js_stable_step(double omega, double zeta, js_damping_velocity damping) {
@@ -146,11 +150,11 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
                                                m_min * m_max / (m_min + m_max), cm, false);
   /* values each in range can still overflow together (rho = 1e308 makes every mass inf): refuse
    * them here, not at the first step */
-  js_status st = check_finite("k_n (grain-grain)", out->pp_min.kn, false, err);
-  if (st == JS_OK) st = check_finite("k_n (grain-wall)", out->pw_min.kn, false, err);
-  if (st == JS_OK) st = check_finite("m* of the smallest grains", m_min / 2, false, err);
-  if (st == JS_OK) st = check_finite("gamma_n", out->pp_min.gamma_n, true, err);
-  if (st == JS_OK) st = check_finite("k_n (smallest with largest grain)", pp_mixed.kn, false, err);
+  js_status st = check_finite(cfg, "k_n (grain-grain)", out->pp_min.kn, false, err);
+  if (st == JS_OK) st = check_finite(cfg, "k_n (grain-wall)", out->pw_min.kn, false, err);
+  if (st == JS_OK) st = check_finite(cfg, "m* of the smallest grains", m_min / 2, false, err);
+  if (st == JS_OK) st = check_finite(cfg, "gamma_n", out->pp_min.gamma_n, true, err);
+  if (st == JS_OK) st = check_finite(cfg, "k_n (smallest with largest grain)", pp_mixed.kn, false, err);
   if (st == JS_OK) st = check_cohesion(&pp_mixed, out->pp.k_ced, "grain-grain", err);
   if (st == JS_OK && out->has_walls) st = check_cohesion(&out->pw_min, out->pw.k_ced, "grain-wall", err);
   if (st != JS_OK) return st;
@@ -163,7 +167,7 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   double nu = g->mat.poisson_ratio;
   double shear = g->mat.youngs_modulus / (2 * (1 + nu));
   out->t_rayleigh = M_PI * out->r_min * sqrt(rho / shear) / (0.1631 * nu + 0.8766);
-  st = check_finite("the contact time", out->t_contact, false, err);
-  if (st == JS_OK) st = check_finite("the time step", out->dt, false, err);
-  return st == JS_OK ? check_finite("the preparation's time step", out->dt_preparation, false, err) : st;
+  st = check_finite(cfg, "the contact time", out->t_contact, false, err);
+  if (st == JS_OK) st = check_finite(cfg, "the time step", out->dt, false, err);
+  return st == JS_OK ? check_finite(cfg, "the preparation's time step", out->dt_preparation, false, err) : st;
 }

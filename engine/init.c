@@ -85,10 +85,42 @@ js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles 
   return st;
 }
 
+/* Every grain of a file on the inside of each wall active at t = 0 (in front of a plane, inside the
+ * tube's extent, outside the ball), overlapping none by more than numerics.max_overlap of its
+ * radius: a grain beyond a wall would fall through it or be thrown out by a spring compressed past
+ * any physical state, and a run would go on as if nothing were wrong. */
+static js_status check_against_walls(const js_config *cfg, const js_particles *p, const char *path,
+                                     js_error *err) {
+  js_walls walls;
+  js_walls_from_config(&walls, cfg);
+  for (int i = 0; i < p->n; i++)
+    for (int k = 0; k < walls.n; k++) {
+      const js_wall *w = &walls.w[k];
+      if (!w->active) continue;
+      const double *x = p->x[i], r = p->radius[i];
+      double gap, n[3],
+          along = (x[0] - w->origin[0]) * w->normal[0] + (x[1] - w->origin[1]) * w->normal[1] +
+                  (x[2] - w->origin[2]) * w->normal[2];
+      const char *where = NULL;
+      if (w->kind == JS_WALL_PLANE && along <= 0.0) where = "behind";
+      if (w->kind == JS_WALL_CYLINDER && (x[2] < w->origin[2] || x[2] > w->origin[2] + w->length))
+        where = "outside the length of";
+      if (!where && js_wall_gap(w, x, r, &gap, n) && gap < -cfg->numerics.max_overlap * r) where = "through";
+      if (where)
+        return js_error_set(
+            err, JS_ERR_INPUT,
+            "%s: grain %d (x = %g, %g, %g m) lies %s the wall '%s' (grains must start inside "
+            "the walls, overlapping none by more than numerics.max_overlap = %g of their radius)",
+            path, i + 1, x[0], x[1], x[2], where, w->name, cfg->numerics.max_overlap);
+    }
+  return JS_OK;
+}
+
 static js_status read_file(const js_config *cfg, js_particles *p, int *count, js_error *err) {
   char path[2 * JS_PATH_MAX];
   resolve_path(cfg, path, sizeof path);
-  return js_init_read_csv(cfg, path, p, count, err);
+  js_status st = js_init_read_csv(cfg, path, p, count, err);
+  return st == JS_OK && p ? check_against_walls(cfg, p, path, err) : st;
 }
 
 js_status js_init_count(const js_config *cfg, int *n, js_error *err) {

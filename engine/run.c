@@ -85,6 +85,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
     } else {
       st = js_sim_create_stepping(&r->sim, &scene->cfg, opt->first_step, err);
     }
+    if (st == JS_OK) st = js_sim_check_start(&r->sim, err);
     if (st == JS_OK) st = sample(r, err);
   }
   if (st != JS_OK) return st;

@@ -5,12 +5,14 @@
 #include <string.h>
 
 #include "init.h"
+#include "memory.h"
 #include "contact.h"
 
 static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) {
   memset(sim, 0, sizeof *sim);
   sim->cfg = *cfg;
-  js_status st = js_derive(cfg, &sim->d, err);
+  js_status st = js_memory_check(n, err); /* before anything is allocated */
+  if (st == JS_OK) st = js_derive(cfg, &sim->d, err);
   if (st != JS_OK) return st;
   sim->eff = js_effects_of(&sim->d.pp, cfg);
   sim->wall_eff[JS_LAW_WALL] = js_effects_of(&sim->d.pw, cfg);
@@ -204,6 +206,18 @@ void js_sim_set_step(js_sim *sim, js_step_rule rule) {
   sim->t_base = js_sim_time(sim);
   sim->step_base = sim->step;
   sim->dt = rule.dt;
+}
+
+js_status js_sim_check_start(const js_sim *sim, js_error *err) {
+  if (!(sim->stats.max_overlap > sim->cfg.numerics.max_overlap)) return JS_OK;
+  double ov = sim->stats.max_overlap;
+  int i = sim->stats.max_overlap_grain;
+  if (i == -2) i = deepest_pair_grain(sim, &ov);
+  return js_error_set(
+      err, JS_ERR_INPUT,
+      "at the start, grain %d overlaps by %.3g of its radius, beyond numerics.max_overlap = %g "
+      "(two grains at one place in init.file?)",
+      i >= 0 ? sim->p.id[i] : -1, ov, sim->cfg.numerics.max_overlap);
 }
 
 js_status js_sim_step(js_sim *sim, js_error *err) {

@@ -134,6 +134,10 @@ js_step_rule js_step_rule_jet(const js_sim *sim);
  * changes, so that a run whose step is the same throughout keeps t = step dt bit for bit. */
 void js_sim_set_step(js_sim *sim, js_step_rule rule);
 
+/* JS_ERR_INPUT when the first forces found an overlap beyond numerics.max_overlap: grains given
+ * at one place (a file), which the first step would turn into NaN forces. */
+js_status js_sim_check_start(const js_sim *sim, js_error *err);
+
 /* One time step. Fails with JS_ERR_NUMERIC when a guard trips (overlap beyond the bound). */
 js_status js_sim_step(js_sim *sim, js_error *err);
 

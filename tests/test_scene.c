@@ -219,7 +219,7 @@ Test(scene, a_grain_file_radius_outside_the_grain_keys_is_refused) {
   char scene[1024], dir[1024], csv[1100], msg[4096];
   th_write_file(scene, sizeof scene, "file.scene",
                 "[grain]\ndiameter = 1e-3\n[init]\nmode = file\nfile = grains.csv\nregion = box\n"
-                "[box]\nenabled = on\n");
+                "[box]\nenabled = on\nzhi = 10e-3\n");
   snprintf(dir, sizeof dir, "%s", scene);
   *strrchr(dir, '/') = '\0';
   snprintf(csv, sizeof csv, "%s/grains.csv", dir);
@@ -236,6 +236,54 @@ Test(scene, a_grain_file_radius_outside_the_grain_keys_is_refused) {
   fputs("0,0,0.001,0,0,0,0,0,0,0.0005\n0,0,0.004,0,0,0,0,0,0,0.00074\n", f);
   fclose(f);
   cr_expect_eq(run_info(scene, "grain.radius_spread=0.5", msg, sizeof msg), 0, "%s", msg);
+}
+
+/* Grains a file places beyond a wall, or two at one place, are refused before the first step with
+ * exit 2 and the grain named: a grain at z = 1e308 or below the floor once ran to exit 0 with a
+ * run.h5, a grain outside the tube stopped at a guard (exit 3), two at one place ended as "position
+ * is -nan" at step 51. A scene too large for the machine stops with exit 5 and the estimate instead
+ * of being killed by the kernel's out-of-memory killer. */
+Test(scene, file_grains_beyond_a_wall_or_at_one_place_and_a_scene_too_large_are_refused) {
+  char scene[1024], dir[1024], csv[1100], msg[4096];
+  th_write_file(scene, sizeof scene, "tube.scene",
+                "[tube]\nenabled = on\ndiameter = 4e-3\nlength = 10e-3\n[init]\nmode = file\nfile = g.csv\n"
+                "[run]\ntime = 1e-5\n");
+  snprintf(dir, sizeof dir, "%s", scene);
+  *strrchr(dir, '/') = '\0';
+  snprintf(csv, sizeof csv, "%s/g.csv", dir);
+  const struct {
+    const char *grains, *says;
+  } cases[] = {{"0,0,1e-3,0,0,0\n0,0,1e308,0,0,0\n", "outside the length of the wall 'tube'"},
+               {"0,0,1e-3,0,0,0\n0,0,-1e-3,0,0,0\n", "grain 2 (x = 0, 0, -0.001 m) lies"},
+               {"0,0,1e-3,0,0,0\n3e-3,0,2e-3,0,0,0\n", "through the wall 'tube'"},
+               {"0,0,1e-3,0,0,0\n0,0,1e-3,0,0,0\n", "at the start, grain"}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    FILE *f = fopen(csv, "w");
+    cr_assert_not_null(f);
+    fputs(cases[k].grains, f);
+    fclose(f);
+    char out[1200];
+    snprintf(out, sizeof out, "%s/out%zu", dir, k);
+    char *argv[] = {(char *)th_jetsim(), "run", scene, "--out", out, "--quiet", NULL};
+    cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s: %s", cases[k].says, msg);
+    cr_expect(strstr(msg, cases[k].says) != NULL, "expected '%s': %s", cases[k].says, msg);
+  }
+  char *argv[] = {(char *)th_jetsim(), "info", "studies/scenes/quick.scene", "--set",
+                  "init.n_grains=1e8", NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 5, "%s", msg);
+  cr_expect(strstr(msg, "100000000 grains need about") && strstr(msg, "GiB"), "%s", msg);
+}
+
+/* Values each within their key's range can still give no contact law together (E = 1e300 Pa and
+ * rho = 1e-300 kg/m^3 make k_n 0): the message names the keys and the values the user wrote, not
+ * only the derived quantity. */
+Test(scene, keys_that_give_no_contact_law_are_named) {
+  char msg[4096];
+  char *argv[] = {(char *)th_jetsim(), "info", "studies/scenes/quick.scene", "--set", "E=1e300", "--set",
+                  "rho=1e-300",        NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "grain.youngs_modulus = 1e+300 Pa") && strstr(msg, "grain.density = 1e-300"), "%s",
+            msg);
 }
 
 /* output.series_interval is checked against run.time in a plain run; the process, which
