@@ -14,35 +14,6 @@
 #include "output.h"
 
 static const char PREFIX[] = "checkpoint_";
-/* The root attribute holding the digest of everything else in the file (js_h5_digest). */
-static const char CHECKSUM[] = "checksum";
-
-/* Adds the checksum to the closed file at path. */
-static js_status seal(const char *path, js_error *err) {
-  hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
-  if (f < 0) return js_error_set(err, JS_ERR_IO, "%s: cannot reopen to add its checksum", path);
-  unsigned long long digest;
-  js_status st = js_h5_digest(f, CHECKSUM, &digest, err);
-  if (st == JS_OK) st = js_h5_attr_long(f, CHECKSUM, (long)digest, err);
-  if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", path);
-  return st;
-}
-
-/* JS_OK when the open file's contents match its checksum; JS_ERR_IO naming path when they do not,
- * or when it has none (a file cut short, a flipped byte, a changed value: never read as a state). */
-static js_status verify(hid_t f, const char *path, js_error *err) {
-  long saved;
-  unsigned long long digest;
-  js_error ignored;
-  if (js_h5_get_attr_long(f, CHECKSUM, &saved, &ignored) != JS_OK)
-    return js_error_set(err, JS_ERR_IO, "%s is damaged: it has no checksum", path);
-  if (js_h5_digest(f, CHECKSUM, &digest, &ignored) != JS_OK)
-    return js_error_set(err, JS_ERR_IO, "%s is damaged: not every value can be read", path);
-  if ((unsigned long long)saved != digest)
-    return js_error_set(err, JS_ERR_IO, "%s is damaged: its contents do not match its checksum", path);
-  return JS_OK;
-}
-
 /* Attribute names of the two fingerprints a checkpoint carries. */
 static const char *fingerprint_name(js_keys_filter f) {
   return f == JS_KEYS_PREPARATION ? "fingerprint_preparation" : "fingerprint";
@@ -131,14 +102,14 @@ static js_status write_grains(hid_t f, const js_sim *sim, js_error *err) {
 js_status js_checkpoint_write_grains(const char *path, const js_sim *sim, js_error *err) {
   char tmp[2 * JS_PATH_MAX + 8];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  hid_t f = js_h5_create(tmp, err);
+  hid_t f = js_h5_create_sealable(tmp, err);
   if (f < 0) return JS_ERR_IO;
   js_status st = js_h5_attr_long(f, "n_grains", sim->p.n, err);
   if (st == JS_OK) st = write_grains(f, sim, err);
   if (st == JS_OK) st = write_pairs(f, sim, err);
   if (st == JS_OK) st = write_walls(f, sim, err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
-  if (st == JS_OK) st = seal(tmp, err);
+  if (st == JS_OK) st = js_h5_seal(tmp, err);
   if (st == JS_OK && rename(tmp, path) != 0)
     st = js_error_set(err, JS_ERR_IO, "%s: cannot rename: %s", tmp, strerror(errno));
   if (st != JS_OK) unlink(tmp);
@@ -154,7 +125,7 @@ js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_serie
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   char *fp = js_config_text(&sim->cfg, JS_KEYS_PHYSICS),
        *fp_prep = js_config_text(&sim->cfg, JS_KEYS_PREPARATION);
-  hid_t f = fp && fp_prep ? js_h5_create(tmp, err) : H5I_INVALID_HID;
+  hid_t f = fp && fp_prep ? js_h5_create_sealable(tmp, err) : H5I_INVALID_HID;
   if (f < 0) {
     free(fp), free(fp_prep);
     return fp && fp_prep ? JS_ERR_IO : js_error_set(err, JS_ERR_NOMEM, "out of memory writing a checkpoint");
@@ -184,7 +155,7 @@ js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_serie
   if (st == JS_OK) st = write_walls(f, sim, err);
   for (int k = 0; st == JS_OK && k < n_series; k++) st = js_output_series(f, series[k], err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
-  if (st == JS_OK) st = seal(tmp, err);
+  if (st == JS_OK) st = js_h5_seal(tmp, err);
   if (st == JS_OK && rename(tmp, path) != 0)
     st = js_error_set(err, JS_ERR_IO, "%s: cannot rename: %s", tmp, strerror(errno));
   if (st != JS_OK) unlink(tmp);
@@ -241,11 +212,7 @@ void js_checkpoint_remove_all(const char *dir) { prune(dir, 0); }
 
 bool js_checkpoint_intact(const char *path) {
   js_error ignored;
-  hid_t f = js_h5_open(path, &ignored);
-  if (f < 0) return false;
-  bool ok = verify(f, path, &ignored) == JS_OK;
-  H5Fclose(f);
-  return ok;
+  return js_h5_check_seal(path, &ignored) == JS_OK;
 }
 
 void js_checkpoint_set_aside(const char *path, const char *why) {
@@ -268,7 +235,7 @@ js_status js_checkpoint_newest(const char *dir, bool set_aside, char *path, size
     }
     if (set_aside) { /* cut by a crash or damaged since: the previous one is tried */
       char why[2 * JS_PATH_MAX + 64];
-      snprintf(why, sizeof why, "checkpoint %s is damaged (it does not match its checksum)", path);
+      snprintf(why, sizeof why, "checkpoint %s is damaged (its bytes do not match its seal)", path);
       js_checkpoint_set_aside(path, why);
     }
   }
@@ -391,9 +358,8 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
                              js_series *const *series, int n_series, js_run_progress *progress,
                              js_error *err) {
   memset(sim, 0, sizeof *sim);
-  hid_t f = js_h5_open(path, err);
+  hid_t f = js_h5_open_sealed(path, err);
   if (f < 0) return JS_ERR_IO;
-  if (verify(f, path, err) != JS_OK) return H5Fclose(f), JS_ERR_IO;
   char *saved = NULL, *fp = js_config_text(cfg, must_match);
   long n = 0, step = 0, rebuilds = 0, n_snap = 0, step_base = 0, damping = 0;
   double dt = 0.0, t_base = 0.0;
@@ -464,9 +430,8 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
 js_status js_checkpoint_read_grains(const char *path, const js_config *cfg, const js_step_rule *rule,
                                     js_sim *sim, js_error *err) {
   memset(sim, 0, sizeof *sim);
-  hid_t f = js_h5_open(path, err);
+  hid_t f = js_h5_open_sealed(path, err);
   if (f < 0) return JS_ERR_IO;
-  if (verify(f, path, err) != JS_OK) return H5Fclose(f), JS_ERR_IO;
   long n = 0;
   js_status st = js_h5_get_attr_long(f, "n_grains", &n, err);
   if (st == JS_OK && (n < 1 || n > INT_MAX))

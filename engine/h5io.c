@@ -2,6 +2,9 @@
 
 #include "hash.h"
 
+#include <errno.h>
+#include <stdbool.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -168,81 +171,64 @@ js_status js_h5_get_attr_string(hid_t loc, const char *name, char **v, js_error 
   return JS_OK;
 }
 
-/* The digest's state: the sum of one FNV-1a hash per object (dataset or attribute: its path, its
- * type's size and class and its bytes), so that the order objects are visited in does not matter. */
-typedef struct {
-  unsigned long long sum;
-  const char *skip; /* an attribute of the root left out: the digest's own */
-  bool failed;
-} digest_state;
+/* A sealed file: HDF5 after a user block of SEAL_BYTES that HDF5 never reads, which holds the
+ * magic line, the size of the rest and its FNV-1a. */
+enum { SEAL_BYTES = 512 };
+static const char SEAL_MAGIC[] = "jetsim sealed HDF5 1\n";
 
-/* FNV-1a of an object's path, its type's class and size, and n_bytes of data. */
-static unsigned long long object_hash(const char *path, hid_t type, const void *data, size_t n_bytes) {
-  unsigned long long h = js_fnv1a(JS_FNV_START, path, (unsigned long)strlen(path) + 1);
-  const int cls = (int)H5Tget_class(type);
-  const size_t size = H5Tget_size(type);
-  h = js_fnv1a(h, &cls, sizeof cls);
-  h = js_fnv1a(h, &size, sizeof size);
-  return js_fnv1a(h, data, (unsigned long)n_bytes);
+hid_t js_h5_create_sealable(const char *path, js_error *err) {
+  hid_t pl = H5Pcreate(H5P_FILE_CREATE);
+  hid_t f = pl >= 0 && H5Pset_userblock(pl, SEAL_BYTES) >= 0 ? H5Fcreate(path, H5F_ACC_TRUNC, pl, H5P_DEFAULT)
+                                                             : H5I_INVALID_HID;
+  if (pl >= 0) H5Pclose(pl);
+  if (f < 0) js_error_set(err, JS_ERR_IO, "%s: cannot create HDF5 file", path);
+  return f;
 }
 
-static herr_t digest_attribute(hid_t loc, const char *name, const H5A_info_t *info, void *op) {
-  (void)info;
-  digest_state *d = op;
-  char path[600];
-  ssize_t n = H5Iget_name(loc, path, sizeof path - 300);
-  if (n < 0) return d->failed = true, -1;
-  if (d->skip && !strcmp(path, "/") && !strcmp(name, d->skip)) return 0;
-  snprintf(path + n, sizeof path - (size_t)n, "@%s", name);
-  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), ft = a < 0 ? -1 : H5Aget_type(a);
-  hid_t mt =
-      ft < 0 ? -1 : (H5Tget_class(ft) == H5T_STRING ? H5Tcopy(ft) : H5Tget_native_type(ft, H5T_DIR_ASCEND));
-  hid_t space = a < 0 ? -1 : H5Aget_space(a);
-  hssize_t count = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
-  size_t bytes = mt < 0 || count < 0 ? 0 : (size_t)count * H5Tget_size(mt);
-  void *buf = bytes ? calloc(1, bytes) : NULL;
-  herr_t rc = mt < 0 || count < 0 || (bytes && !buf) ? -1 : (bytes ? H5Aread(a, mt, buf) : 0);
-  if (rc >= 0) d->sum += object_hash(path, mt, buf, bytes);
-  free(buf);
-  if (space >= 0) H5Sclose(space);
-  if (mt >= 0) H5Tclose(mt);
-  if (ft >= 0) H5Tclose(ft);
-  if (a >= 0) H5Aclose(a);
-  if (rc < 0) d->failed = true;
-  return rc < 0 ? -1 : 0;
+/* The size and FNV-1a of the bytes after the user block of the open file f; false on a read error. */
+static bool hash_after_block(FILE *f, long *size, unsigned long long *hash) {
+  if (fseek(f, SEAL_BYTES, SEEK_SET) != 0) return false;
+  unsigned long long h = JS_FNV_START;
+  long n = 0;
+  unsigned char buf[65536];
+  size_t k;
+  while ((k = fread(buf, 1, sizeof buf, f)) > 0) h = js_fnv1a(h, buf, (unsigned long)k), n += (long)k;
+  *size = n, *hash = h;
+  return !ferror(f);
 }
 
-static herr_t digest_object(hid_t root, const char *name, const H5O_info_t *info, void *op) {
-  digest_state *d = op;
-  hid_t o = H5Oopen(root, name, H5P_DEFAULT);
-  if (o < 0) return d->failed = true, -1;
-  hsize_t at = 0;
-  herr_t rc = H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, &at, digest_attribute, d);
-  if (rc >= 0 && info->type == H5O_TYPE_DATASET) {
-    hid_t ft = H5Dget_type(o), mt = ft < 0 ? -1 : H5Tget_native_type(ft, H5T_DIR_ASCEND);
-    hid_t space = H5Dget_space(o);
-    hssize_t count = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
-    size_t bytes = mt < 0 || count < 0 ? 0 : (size_t)count * H5Tget_size(mt);
-    void *buf = bytes ? malloc(bytes) : NULL;
-    rc = mt < 0 || count < 0 || (bytes && !buf)
-             ? -1
-             : (bytes ? H5Dread(o, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) : 0);
-    if (rc >= 0) d->sum += object_hash(name, mt, buf, bytes);
-    free(buf);
-    if (space >= 0) H5Sclose(space);
-    if (mt >= 0) H5Tclose(mt);
-    if (ft >= 0) H5Tclose(ft);
-  }
-  H5Oclose(o);
-  if (rc < 0) d->failed = true;
-  return rc < 0 ? -1 : 0;
+js_status js_h5_seal(const char *path, js_error *err) {
+  FILE *f = fopen(path, "r+b");
+  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot reopen to seal it: %s", path, strerror(errno));
+  long size = 0;
+  unsigned long long hash = 0;
+  char block[SEAL_BYTES] = {0};
+  bool ok = hash_after_block(f, &size, &hash);
+  snprintf(block, sizeof block, "%ssize=%ld\nfnv1a=%016llx\n", SEAL_MAGIC, size, hash);
+  ok = ok && fseek(f, 0, SEEK_SET) == 0 && fwrite(block, 1, sizeof block, f) == sizeof block;
+  if (fclose(f) != 0) ok = false;
+  return ok ? JS_OK : js_error_set(err, JS_ERR_IO, "%s: cannot seal: %s", path, strerror(errno));
 }
 
-js_status js_h5_digest(hid_t file, const char *skip, unsigned long long *digest, js_error *err) {
-  digest_state d = {0, skip, false};
-  herr_t rc = H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, digest_object, &d, H5O_INFO_BASIC);
-  if (rc < 0 || d.failed)
-    return js_error_set(err, JS_ERR_IO, "HDF5: cannot read every object to check the file");
-  *digest = d.sum;
+js_status js_h5_check_seal(const char *path, js_error *err) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+  char block[SEAL_BYTES + 1] = {0};
+  long size = -1, want = -2;
+  unsigned long long hash = 0, saved = 1;
+  bool read = fread(block, 1, SEAL_BYTES, f) == SEAL_BYTES;
+  const size_t m = sizeof SEAL_MAGIC - 1;
+  bool parsed =
+      read && !strncmp(block, SEAL_MAGIC, m) && sscanf(block + m, "size=%ld\nfnv1a=%llx", &want, &saved) == 2;
+  bool hashed = parsed && hash_after_block(f, &size, &hash);
+  fclose(f);
+  if (!parsed) return js_error_set(err, JS_ERR_IO, "%s is damaged or not jetsim's: no seal", path);
+  if (!hashed || size != want || hash != saved)
+    return js_error_set(err, JS_ERR_IO, "%s is damaged: its bytes do not match its seal", path);
   return JS_OK;
+}
+
+hid_t js_h5_open_sealed(const char *path, js_error *err) {
+  if (js_h5_check_seal(path, err) != JS_OK) return H5I_INVALID_HID;
+  return js_h5_open(path, err);
 }

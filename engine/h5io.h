@@ -15,6 +15,14 @@ hid_t js_h5_open(const char *path, js_error *err);   /* read-only */
  * bytes); H5I_INVALID_HID on failure, with err filled. */
 hid_t js_h5_group_create(hid_t loc, const char *name, js_error *err);
 
+/* Sealed files (checkpoints, prepared states, shared piles): created with a user block that HDF5
+ * does not read, sealed once closed with the size and FNV-1a of every byte after it, and opened
+ * only when those match, so that HDF5 never parses a file that is damaged or not jetsim's. */
+hid_t js_h5_create_sealable(const char *path, js_error *err); /* truncates; H5I_INVALID_HID on failure */
+js_status js_h5_seal(const char *path, js_error *err);        /* the closed file at path */
+js_status js_h5_check_seal(const char *path, js_error *err);  /* JS_ERR_IO naming path when damaged */
+hid_t js_h5_open_sealed(const char *path, js_error *err);     /* read-only, after js_h5_check_seal */
+
 /* rows x cols datasets (cols = 1: one-dimensional). */
 js_status js_h5_write_doubles(hid_t loc, const char *name, const double *data, long rows, int cols,
                               js_error *err);
@@ -33,10 +41,5 @@ js_status js_h5_attr_long(hid_t loc, const char *name, long v, js_error *err);
 js_status js_h5_attr_string(hid_t loc, const char *name, const char *v, js_error *err);
 js_status js_h5_get_attr_double(hid_t loc, const char *name, double *v, js_error *err);
 js_status js_h5_get_attr_long(hid_t loc, const char *name, long *v, js_error *err);
-/* A digest of every dataset and attribute in the file (their paths, types and bytes as read),
- * but the root attribute named skip (may be NULL): two files with the same objects and values have
- * the same digest, and a byte changed in any value changes it (checkpoints carry theirs). */
-js_status js_h5_digest(hid_t file, const char *skip, unsigned long long *digest, js_error *err);
-
 /* Allocates *v (caller frees). */
 js_status js_h5_get_attr_string(hid_t loc, const char *name, char **v, js_error *err);

@@ -1,8 +1,8 @@
-/* Checkpoints that verify themselves: each carries a checksum of its contents, and a resume takes
- * the newest one that is intact. Two checkpoints of the determinism scene (every effect on) are
- * written in process at steps 1,000 and 1,500; the newer one is damaged in one of four ways (cut
- * to half its size, 4 KiB of garbage in its middle, a grain id out of range with the checksum
- * made to match, one position moved by 1e-5 m); `jetsim run --resume` must then warn, set it
+/* Checkpoints that verify themselves: each is sealed with the size and FNV-1a of its bytes (h5io.h),
+ * checked before HDF5 reads it, and a resume takes the newest one that is intact. Two checkpoints of the
+ * determinism scene (every effect on) are written in process at steps 1,000 and 1,500; the newer one is
+ * damaged in one of four ways (cut to half its size, 4 KiB of garbage in its middle, a grain id out of range
+ * with the seal made to match, one position moved by 1e-5 m); `jetsim run --resume` must then warn, set it
  * aside and continue from the older one to the final state of a run that was never interrupted,
  * bit for bit. With both damaged, the resume stops with exit 4 and says so. */
 
@@ -112,14 +112,10 @@ static void change_first(const char *path, const char *name, bool ints, double v
     free(v);
   }
   H5Dclose(set);
-  if (reseal) { /* a writer that wrote a bad value and sealed it: the checksum matches */
-    unsigned long long digest;
-    js_error err = {0};
-    cr_assert_eq(js_h5_digest(f, "checksum", &digest, &err), JS_OK, "%s", err.msg);
-    cr_assert_geq(H5Adelete(f, "checksum"), 0);
-    cr_assert_eq(js_h5_attr_long(f, "checksum", (long)digest, &err), JS_OK);
-  }
   cr_assert_geq(H5Fclose(f), 0);
+  js_error err = {0};
+  /* a writer that wrote a bad value and sealed it: the seal matches, the reader's checks must catch it */
+  if (reseal) cr_assert_eq(js_h5_seal(path, &err), JS_OK, "%s", err.msg);
 }
 
 static void truncate_half(const char *path) {
