@@ -30,7 +30,7 @@ help:
 	@echo "                (3 densities x 3 seeds, the beta fit, pictures of one jet; ~3 min)"
 	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
 	@echo "make check-keys doc/keys.md is what jetsim keys prints (tests/check-keys.sh --update)"
-	@echo "make fuzz       the scene and study parsers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
+	@echo "make fuzz       the scene, study, grain-file and checkpoint readers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts; the jet from one pile; the poured pile)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
@@ -203,7 +203,7 @@ format:
 format-check:
 	@clang-format --dry-run --Werror engine/*.c engine/*.h engine/tools/*.c runner/*.c runner/*.h tests/*.c tests/*.h tests/*/*.c && echo "format: ok"
 
-# The scene and study parsers under libFuzzer (tests/fuzz/fuzz_parsers.c), built with clang,
+# The readers of scenes, studies, grain files and checkpoints under libFuzzer (tests/fuzz/fuzz_parsers.c), built with clang,
 # AddressSanitizer and UndefinedBehaviorSanitizer. fuzz-smoke runs it briefly in `make test`
 # from the files in studies/ as seeds; `make fuzz FUZZ_SECONDS=N` runs it longer (default 10
 # min) and keeps what it finds in build-fuzz/corpus. A finding is written as build-fuzz/crash-*.
@@ -217,8 +217,9 @@ $(BUILD)/fuzz_parsers: $(BUILD)/tests/fuzz/fuzz_parsers.o $(BUILD)/librunner.a $
 fuzz-build:
 	$(MAKE) CC=clang BUILD=build-fuzz BIN=build-fuzz/bin CFLAGS="$(FUZZ_CFLAGS)" build-fuzz/fuzz_parsers
 
-# seeds: the first byte picks the parser (even: scene, odd: study), as the target reads it;
-# tests/fuzz/seeds holds the bad inputs found by hand (long lines, NUL, hex, BOM, ...)
+# seeds: the first byte picks the reader (mod 4: scene, study, grain file, checkpoint), as the target
+# reads it; tests/fuzz/seeds holds a grain file, a sealed checkpoint of 20 grains and the bad inputs
+# found by hand (long lines, NUL, hex, BOM, ...)
 fuzz-seeds:
 	@rm -rf build-fuzz/seeds && mkdir -p build-fuzz/seeds build-fuzz/corpus
 	@for f in studies/scenes/*.scene; do { printf '\000'; cat "$$f"; } > build-fuzz/seeds/$$(basename $$f); done

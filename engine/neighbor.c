@@ -44,7 +44,7 @@ void js_neighbors_free(js_neighbors *nb) {
 
 /* Grows the pair arrays to hold at least need pairs (keeps old_* arrays the same size). */
 static js_status reserve_pairs(js_neighbors *nb, int need, js_error *err) {
-  if (need <= nb->cap_pairs) return JS_OK;
+  if (need <= nb->cap_pairs && nb->partner) return JS_OK; /* a list of no pairs still gets its arrays */
   int cap = need + need / 4 + 64;
   bool with = nb->with_history;
   size_t v3 = (size_t)cap * sizeof(js_vec3), iz = (size_t)cap * sizeof(int);
