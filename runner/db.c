@@ -1,5 +1,7 @@
 #include "db.h"
 
+#include <ctype.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -208,6 +210,53 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
     sqlite3_close(*db);
     *db = NULL;
   }
+  return st;
+}
+
+/* path as a file: URI (RFC 3986: every byte but the unreserved ones and '/' percent-encoded). */
+static void file_uri(const char *path, const char *query, char *out, size_t len) {
+  size_t k = (size_t)snprintf(out, len, "file:");
+  for (const unsigned char *c = (const unsigned char *)path; *c && k + 4 < len; c++)
+    if (isalnum(*c) || strchr("-._~/", *c))
+      out[k++] = (char)*c;
+    else
+      k += (size_t)snprintf(out + k, len - k, "%%%02X", *c);
+  snprintf(out + k, len - k, "%s", query);
+}
+
+js_status sw_db_open_query(sqlite3 **db, const char *path, js_error *err) {
+  *db = NULL;
+  char dir[4096], uri[3 * 4096 + 32];
+  snprintf(dir, sizeof dir, "%s", path);
+  char *slash = strrchr(dir, '/');
+  if (slash) *slash = '\0';
+  /* a WAL database is read through its -shm file, which a read-only directory cannot hold: there it
+   * is read as immutable (no locks: what a runner writes meanwhile is not seen) */
+  bool immutable = access(slash ? (dir[0] ? dir : "/") : ".", W_OK) != 0;
+  file_uri(path, immutable ? "?immutable=1" : "", uri, sizeof uri);
+  if (sqlite3_open_v2(uri, db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, NULL) != SQLITE_OK) {
+    js_error_set(err, JS_ERR_IO, "%s: cannot open database: %s", path, sqlite3_errmsg(*db));
+    sqlite3_close(*db);
+    *db = NULL;
+    return JS_ERR_IO;
+  }
+  sqlite3_busy_timeout(*db, 10000);
+  js_status st = JS_OK;
+  if (sqlite3_create_collation(*db, "point", SQLITE_UTF8, NULL, point_collation) != SQLITE_OK)
+    st = js_error_set(err, JS_ERR_IO, "%s: cannot register the point order: %s", path, sqlite3_errmsg(*db));
+  int v = st == JS_OK ? user_version(*db) : -1;
+  if (st == JS_OK && v < 0)
+    st = js_error_set(err, JS_ERR_IO, "%s: cannot read the schema version: %s", path, sqlite3_errmsg(*db));
+  else if (st == JS_OK && v < SCHEMA_VERSION)
+    st = js_error_set(
+        err, JS_ERR_IO,
+        "%s: schema version %d, older than this jetsweep's %d: a query never changes a database; "
+        "the next `jetsweep run` on it upgrades it",
+        path, v, SCHEMA_VERSION);
+  else if (st == JS_OK && v > SCHEMA_VERSION)
+    st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v,
+                      SCHEMA_VERSION);
+  if (st != JS_OK) sqlite3_close(*db), *db = NULL;
   return st;
 }
 

@@ -16,6 +16,12 @@ enum { SW_LEASE_TIMEOUT_S = 300 };
  * runs in it are in progress (their runner's heartbeat younger than SW_LEASE_TIMEOUT_S): that
  * runner, an older jetsweep, could not record them in the new schema. Then it fails, saying so. */
 js_status sw_db_open(sqlite3 **db, const char *path, js_error *err);
+
+/* Opens an existing database for queries alone (status, results, export, plot, figure, report,
+ * plan): read-only, never upgraded (an older schema is an error saying that the next `jetsweep run`
+ * upgrades it, since a runner of that older version may still be at work on it), and in a directory
+ * this user cannot write (where a WAL database's -shm file cannot be made) read as immutable. */
+js_status sw_db_open_query(sqlite3 **db, const char *path, js_error *err);
 void sw_db_close(sqlite3 *db);
 
 /* Runs SQL without results; err names the statement's failure. */

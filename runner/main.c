@@ -230,7 +230,7 @@ static int cmd_plan(args *a) {
   long long sid = -1;
   js_status st = JS_OK;
   if (access(a->db, R_OK) == 0) {
-    st = sw_db_open(&db, a->db, &err);
+    st = sw_db_open_query(&db, a->db, &err);
     if (st == JS_OK) st = sw_db_study_id(db, study.name, &sid, &err);
   }
   if (st == JS_OK) printf("study %s: %d points on %s\n", study.name, n, study.scene);
@@ -384,18 +384,19 @@ static int cmd_run(args *a) {
   return rc;
 }
 
-static int open_existing(args *a, sqlite3 **db, js_error *err) {
+/* The existing database: for queries alone (query: read-only, never upgraded) or to write. */
+static int open_existing(args *a, bool query, sqlite3 **db, js_error *err) {
   if (access(a->db, R_OK) != 0) {
     js_error_set(err, JS_ERR_IO, "%s: no database yet (run a study first)", a->db);
     return 0;
   }
-  return sw_db_open(db, a->db, err) == JS_OK;
+  return (query ? sw_db_open_query(db, a->db, err) : sw_db_open(db, a->db, err)) == JS_OK;
 }
 
 /* The existing database and, when a->study is given, that study in it: an unknown study is
  * an input error (exit 2), never an empty answer. */
 static int open_named(args *a, sqlite3 **db, long long *sid, js_error *err) {
-  if (!open_existing(a, db, err)) return 0;
+  if (!open_existing(a, true, db, err)) return 0;
   *sid = -1;
   if (a->study && sw_db_study_id(*db, a->study, sid, err) != JS_OK) return sw_db_close(*db), 0;
   if (!a->study || *sid >= 0) return 1;
@@ -517,7 +518,7 @@ static int cmd_fit(int argc, char **argv) {
   if (n == 0) return usage_error("usage: jetsweep fit STUDY... [--db FILE]", NULL);
   sqlite3 *db;
   js_error err = {0};
-  if (!open_existing(&a, &db, &err)) return fail(&err);
+  if (!open_existing(&a, n > 1, &db, &err)) return fail(&err);
   long long ids[64];
   js_status st = JS_OK;
   for (int k = 0; k < n && st == JS_OK; k++) {
@@ -544,7 +545,7 @@ static int cmd_figure(int argc, char **argv) {
   if (!png || n == 0) return usage_error("usage: jetsweep figure PNG STUDY... [--db FILE]", NULL);
   sqlite3 *db;
   js_error err = {0};
-  if (!open_existing(&a, &db, &err)) return fail(&err);
+  if (!open_existing(&a, true, &db, &err)) return fail(&err);
   rc = sw_figure_write(db, studies, n, png, &err) == JS_OK ? 0 : fail(&err);
   if (rc == 0) printf("jetsweep: figure of %d stud%s in %s\n", n, n == 1 ? "y" : "ies", png);
   sw_db_close(db);
@@ -553,10 +554,10 @@ static int cmd_figure(int argc, char **argv) {
 
 /* The study file and the existing database (report, cancel); *sid is -1 when the study is
  * not in it. Returns 0, or the exit status of a failure (nothing left to free). */
-static int open_study(args *a, sw_study *study, sqlite3 **db, long long *sid) {
+static int open_study(args *a, bool query, sw_study *study, sqlite3 **db, long long *sid) {
   js_error err = {0};
   if (sw_study_load(study, a->study, &err) != JS_OK) return fail(&err);
-  if (!open_existing(a, db, &err)) return sw_study_free(study), fail(&err);
+  if (!open_existing(a, query, db, &err)) return sw_study_free(study), fail(&err);
   if (sw_db_study_id(*db, study->name, sid, &err) != JS_OK)
     return sw_db_close(*db), sw_study_free(study), fail(&err);
   return 0;
@@ -567,7 +568,7 @@ static int cmd_report(args *a) {
   js_error err = {0};
   sqlite3 *db;
   long long sid;
-  int rc = open_study(a, &study, &db, &sid);
+  int rc = open_study(a, true, &study, &db, &sid);
   if (rc) return rc;
   if (sid < 0)
     rc = (js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", study.name, a->db), fail(&err));
@@ -583,7 +584,7 @@ static int cmd_cancel(args *a) {
   js_error err = {0};
   sqlite3 *db;
   long long sid;
-  int cancelled = 0, rc = open_study(a, &study, &db, &sid);
+  int cancelled = 0, rc = open_study(a, false, &study, &db, &sid);
   if (rc) return rc;
   if (sid >= 0) {
     sw_run_options opt = {.out_root = a->out};

@@ -624,7 +624,7 @@ Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
   char msg[4096], jetsweep[1024];
   char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "status", "--db", path, NULL};
   cr_expect_neq(th_spawn(argv, msg, sizeof msg), 0, "jetsweep status refuses too: %s", msg);
-  cr_expect(strstr(msg, "in progress"), "%s", msg);
+  cr_expect(strstr(msg, "schema version 4") && strstr(msg, "a query never changes a database"), "%s", msg);
   cr_expect_eq(db_int(path, "PRAGMA user_version"), 4);
 
   snprintf(sql, sizeof sql, "UPDATE runs SET heartbeat = %.0f",
@@ -638,6 +638,60 @@ Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
                err.msg);
   sw_db_close(db);
   cr_expect_eq(db_int(path, "PRAGMA user_version"), 7);
+}
+
+/* A query never upgrades a database, even with no runner at work: an older runner may still come
+ * back to it between two of its runs. And a database in a directory its reader cannot write (a WAL
+ * file's -shm cannot be made there) is read all the same. */
+Test(runner, queries_read_an_older_or_unwritable_database_without_changing_it) {
+  char dir[] = "/tmp/jetsweep-query-XXXXXX", path[1100], msg[4096], jetsweep[1024];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  cr_assert_eq(
+      sw_db_exec(db, "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0);", &err),
+      JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  char *argv[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "status", "--db", path, NULL};
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  /* read by a user who cannot write the directory: as root, nobody (setpriv drops to it), running a
+   * copy of jetsweep in the directory (the checkout's own may lie where nobody cannot reach) */
+  cr_assert_eq(chmod(dir, 0755), 0);
+  cr_assert_eq(chmod(path, 0644), 0);
+  char copy[1200];
+  snprintf(copy, sizeof copy, "%s/jetsweep", dir);
+  FILE *from = fopen(jetsweep, "rb"), *to = fopen(copy, "wb");
+  cr_assert(from && to, "copying %s", jetsweep);
+  char buf[65536];
+  for (size_t k; (k = fread(buf, 1, sizeof buf, from)) > 0;) cr_assert_eq(fwrite(buf, 1, k, to), k);
+  fclose(from), fclose(to);
+  cr_assert_eq(chmod(copy, 0755), 0);
+  char *as_nobody[] = {"/usr/bin/setpriv",
+                       "--reuid=65534",
+                       "--regid=65534",
+                       "--clear-groups",
+                       copy,
+                       "status",
+                       "--db",
+                       path,
+                       NULL};
+  if (geteuid() == 0) {
+    cr_expect_eq(th_spawn(as_nobody, msg, sizeof msg), 0, "a reader who cannot write the directory: %s", msg);
+    cr_expect(strstr(msg, "study") != NULL, "%s", msg);
+  } else {
+    cr_assert_eq(chmod(dir, 0555), 0);
+    cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "a directory this user cannot write: %s", msg);
+    cr_assert_eq(chmod(dir, 0755), 0);
+  }
+  /* an older schema, no runner anywhere: refused by a query, the file untouched */
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(sw_db_exec(db,
+                          "ALTER TABLE results DROP COLUMN settle_packing_fraction; PRAGMA user_version = 6;",
+                          &err),
+               JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_expect_neq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "the next `jetsweep run` on it upgrades it") != NULL, "%s", msg);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 6, "a query must not upgrade the file");
 }
 
 /* The mean V_jet of the study's done runs whose point has all the given "key=value" lines. */

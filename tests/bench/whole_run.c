@@ -1,6 +1,9 @@
-/* The whole-run row: jetsim's whole process against LIGGGHTS 3.8 on the same protocol.
+/* The whole-run row: jetsim's whole process against LIGGGHTS 3.8, the time to the same result.
  * 1. jetsim runs the scene (fill, settle, press, hold, fall, release, jet, run.h5 written) as a
- *    process on one thread; its run.h5 gives each stage's steps and wall time and the press.
+ *    process on one thread twice: with the paper's protocol (0.8.0's preparation: t_c/50 in every
+ *    stage, PAPER_PROTOCOL) and with its defaults (the preparation's own step, doc/engine.md),
+ *    whose V_jet doc/time-to-result.md shows to be the same within the seed scatter; the first's
+ *    run.h5 gives each stage's steps and wall time and the press.
  * 2. LIGGGHTS gets the same grains at t = 0 (the scene's fill, written through engine/export.c),
  *    the same laws (Hooke, tangential history, k_t = 0.285714286 k_n, CDT rolling), the tube and
  *    its bottom as primitive walls, the ball as an STL icosphere (5,120 facets) that
@@ -10,7 +13,7 @@
  *    data file's one atom type), so jetsim's ball is given the grain's friction for this row.
  * LIGGGHTS is told how long each stage lasts; jetsim finds out (its end checks are in its time),
  * and its overlap hold moves the ball a little where LIGGGHTS' stays still. What is compared is the
- * cost of the same process, not its result. Rounds alternate the two; medians. */
+ * cost of the same process, not its result. Rounds alternate the three; medians. */
 
 #include "whole_run.h"
 
@@ -163,6 +166,40 @@ static int loop_times(const char *log, double *t, int max) {
   return n;
 }
 
+/* The keys that give the paper's protocol, jetsim 0.8.0's preparation: t_c/50 with the predicted
+ * velocity in every stage, the ball 0.5 D above the pile, a constant press speed. */
+static const char *const PAPER_PROTOCOL[] = {"numerics.preparation_dt_fraction=0.02",
+                                             "numerics.preparation_damping_velocity=predicted",
+                                             "press.gap=0.5", "press.speed_max=0.05", NULL};
+
+/* jetsim run SCENE into out on one thread, the ball with the grain's material (the LIGGGHTS deck's
+ * mesh has the one atom type's), with the extra --set assignments; its wall time, or < 0. */
+static double run_jetsim(const char *jetsim, const char *scene_path, const char *out,
+                         const char *const *extra) {
+  char *argv[32] = {(char *)jetsim,
+                    "run",
+                    (char *)scene_path,
+                    "--set",
+                    "ball.friction=grain",
+                    "--set",
+                    "ball.rolling_friction=grain",
+                    "--out",
+                    (char *)out,
+                    "--quiet",
+                    "--threads",
+                    "1"};
+  int a = 12;
+  for (int k = 0; extra && extra[k] && a < 30; k++) argv[a++] = "--set", argv[a++] = (char *)extra[k];
+  argv[a] = NULL;
+  return bench_timed_child((js_child){.argv = argv}, NULL);
+}
+
+static double total_steps(const run_record *r) {
+  double n = 0;
+  for (int k = 0; k < STAGES; k++) n += r->steps[k];
+  return n;
+}
+
 void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
   const char *jetsim = getenv("JETSIM") ? getenv("JETSIM") : "bin/jetsim";
   js_scene scene;
@@ -176,31 +213,25 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
   snprintf(stl, sizeof stl, "%s/whole-ball.stl", dir);
   snprintf(deck, sizeof deck, "%s/whole.liggghts", dir);
   snprintf(log, sizeof log, "%s/whole-liggghts.log", dir);
-  double tj[MAX_ROUNDS], tl[MAX_ROUNDS], stage_l[MAX_ROUNDS][STAGES + 1] = {{0}};
-  run_record rec[MAX_ROUNDS];
+  double tj[MAX_ROUNDS], tp[MAX_ROUNDS], tl[MAX_ROUNDS], stage_l[MAX_ROUNDS][STAGES + 1] = {{0}};
+  run_record rec[MAX_ROUNDS], def[MAX_ROUNDS];
   bool deck_written = false;
   int done = 0;
-  printf("\n## Whole run: %s, jetsim (1 thread) against LIGGGHTS 3.8 (1 rank) on the same protocol\n",
+  printf("\n## Whole run: %s, jetsim (1 thread) with its defaults and with the paper's protocol, against "
+         "LIGGGHTS 3.8 (1 rank) on the paper's protocol\n",
          scene_path);
   for (int r = 0; r < rounds; r++) {
-    snprintf(out, sizeof out, "%s/whole-jetsim-%d", dir, r);
-    /* the deck's ball mesh has the one atom type's material, the grain's: jetsim's ball too */
-    char *jargv[] = {(char *)jetsim,
-                     "run",
-                     (char *)scene_path,
-                     "--set",
-                     "ball.friction=grain",
-                     "--set",
-                     "ball.rolling_friction=grain",
-                     "--out",
-                     out,
-                     "--quiet",
-                     "--threads",
-                     "1",
-                     NULL};
-    tj[r] = bench_timed_child((js_child){.argv = jargv}, NULL);
-    if (tj[r] < 0 || !read_record(out, &rec[r])) {
+    /* the paper's protocol: its steps are the deck's, stage by stage */
+    snprintf(out, sizeof out, "%s/whole-jetsim-paper-%d", dir, r);
+    tp[r] = run_jetsim(jetsim, scene_path, out, PAPER_PROTOCOL);
+    if (tp[r] < 0 || !read_record(out, &rec[r])) {
       fprintf(stderr, "bench: whole: %s did not run the scene\n", jetsim);
+      break;
+    }
+    snprintf(out, sizeof out, "%s/whole-jetsim-%d", dir, r);
+    tj[r] = run_jetsim(jetsim, scene_path, out, NULL);
+    if (tj[r] < 0 || !read_record(out, &def[r])) {
+      fprintf(stderr, "bench: whole: %s did not run the scene with its defaults\n", jetsim);
       break;
     }
     if (!deck_written) { /* the protocol of the first round's run, for every LIGGGHTS round */
@@ -227,23 +258,32 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
     /* the deck's runs: settle, press, hold, [fall], jet */
     for (int k = 0, run = 0; k < STAGES && run < n; k++)
       if (k != 3 || has_fall) stage_l[r][k] = lt[run++];
-    printf("  round %d: jetsim %.1f s, LIGGGHTS %.1f s\n", r + 1, tj[r], tl[r]);
+    printf("  round %d: jetsim %.1f s (defaults), %.1f s (the paper's protocol), LIGGGHTS %.1f s\n", r + 1,
+           tj[r], tp[r], tl[r]);
     done++;
   }
   if (done > 0) {
-    double mj = bench_median(tj, done), ml = bench_median(tl, done);
-    printf("\n| whole run (wall s, median of %d) | jetsim 1 thread | LIGGGHTS 1 rank | LIGGGHTS / jetsim |\n"
-           "|---|---|---|---|\n| %s | %.1f | %.1f | %.2f x |\n",
-           done, scene_path, mj, ml, ml / mj);
-    printf("\n| stage | steps | jetsim wall (s) | LIGGGHTS loop (s) | LIGGGHTS / jetsim "
-           "|\n|---|---|---|---|---|\n");
+    double mj = bench_median(tj, done), mp = bench_median(tp, done), ml = bench_median(tl, done);
+    printf(
+        "\n| whole run (wall s, median of %d) | jetsim, defaults | jetsim, the paper's protocol | LIGGGHTS, "
+        "the "
+        "paper's protocol | time to the same result: LIGGGHTS / jetsim defaults | at equal steps: LIGGGHTS / "
+        "jetsim |\n|---|---|---|---|---|---|\n| %s (steps %.0f / %.0f / %.0f) | %.1f | %.1f | %.1f | %.2f x "
+        "| %.2f x "
+        "|\n",
+        done, scene_path, total_steps(&def[0]), total_steps(&rec[0]), total_steps(&rec[0]), mj, mp, ml,
+        ml / mj, ml / mp);
+    printf("\n| stage | steps: defaults / the paper's protocol | jetsim defaults (s) | jetsim, the paper's "
+           "protocol "
+           "(s) | LIGGGHTS loop (s) | LIGGGHTS / jetsim defaults |\n|---|---|---|---|---|---|\n");
     for (int k = 0; k < STAGES; k++) {
-      double wj[MAX_ROUNDS], wl[MAX_ROUNDS];
-      for (int r = 0; r < done; r++) wj[r] = rec[r].wall[k], wl[r] = stage_l[r][k];
-      double a = bench_median(wj, done), b = bench_median(wl, done);
+      double wj[MAX_ROUNDS], wp[MAX_ROUNDS], wl[MAX_ROUNDS];
+      for (int r = 0; r < done; r++) wj[r] = def[r].wall[k], wp[r] = rec[r].wall[k], wl[r] = stage_l[r][k];
+      double a = bench_median(wj, done), p = bench_median(wp, done), b = bench_median(wl, done);
       char ratio[32] = "-";
       if (a > 0 && b > 0) snprintf(ratio, sizeof ratio, "%.2f x", b / a);
-      printf("| %s | %.0f | %.1f | %.1f | %s |\n", STAGE[k], rec[0].steps[k], a, b, ratio);
+      printf("| %s | %.0f / %.0f | %.1f | %.1f | %.1f | %s |\n", STAGE[k], def[0].steps[k], rec[0].steps[k],
+             a, p, b, ratio);
     }
   }
   js_scene_free(&scene);
