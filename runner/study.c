@@ -96,12 +96,31 @@ static int parse_values(ctx *c, const char *key, const char *text, sw_axis *axis
       snprintf(axis->values[axis->n++], 64, "%s", tok);
   }
   if (axis->n == 0) return fail(c, "key '%s': no values%s", key, "");
-  /* canonical numbers: 1000 and 1e3 are one value, and would make the same point twice */
-  for (int i = 0; i < axis->n; i++)
-    for (int j = 0; j < i; j++)
-      if (!strcmp(axis->values[i], axis->values[j]))
-        return fail(c, "key '%s': the value %s is listed twice", key, axis->values[i]);
   return 0;
+}
+
+/* Whether positions i and j of the study's axis a (of a zip group: of every axis of its group)
+ * hold the same values: one point made twice. */
+static bool same_values(const sw_study *s, int a, int i, int j) {
+  for (int b = 0; b < s->n_axes; b++) {
+    bool member = b == a || (s->axes[a].group[0] && !strcmp(s->axes[a].group, s->axes[b].group));
+    if (member && strcmp(s->axes[b].values[i], s->axes[b].values[j]) != 0) return false;
+  }
+  return true;
+}
+
+/* No axis lists one value twice (numbers are canonical: 1000 and 1e3 are one value), and no zip
+ * group one combination twice: each would make the same point twice. */
+static js_status check_distinct(const sw_study *s, js_error *err) {
+  for (int a = 0; a < s->n_axes; a++)
+    for (int i = 0; i < s->axes[a].n; i++)
+      for (int j = 0; j < i; j++)
+        if (same_values(s, a, i, j))
+          return js_error_set(err, JS_ERR_INPUT, "%s: key '%s': the value %s is listed twice%s%s%s", s->path,
+                              s->axes[a].key, s->axes[a].values[i], s->axes[a].group[0] ? " in [zip." : "",
+                              s->axes[a].group,
+                              s->axes[a].group[0] ? "] with the same values of its other keys" : "");
+  return JS_OK;
 }
 
 /* Resolves a scene key or alias; checks every value with the engine's own table. */
@@ -229,6 +248,7 @@ static js_status load(sw_study *study, const char *path, js_error *err) {
         return js_error_set(err, JS_ERR_INPUT, "%s: key '%s' is both fixed and swept", path,
                             study->axes[a].key);
   /* a zip group's keys advance together: equal lengths */
+  js_status distinct = JS_OK;
   for (int a = 0; a < study->n_axes; a++)
     for (int b = a + 1; b < study->n_axes; b++)
       if (study->axes[a].group[0] && !strcmp(study->axes[a].group, study->axes[b].group) &&
@@ -236,7 +256,8 @@ static js_status load(sw_study *study, const char *path, js_error *err) {
         return js_error_set(err, JS_ERR_INPUT, "%s: [zip.%s]: '%s' has %d values, '%s' %d", path,
                             study->axes[a].group, study->axes[a].key, study->axes[a].n, study->axes[b].key,
                             study->axes[b].n);
-  return JS_OK;
+  distinct = check_distinct(study, err);
+  return distinct;
 }
 
 /* Loads the study; on failure frees what was allocated (the axes' values). */

@@ -152,15 +152,23 @@ Test(runner, study_files_that_cannot_be_right_exit_2) {
   for (int k = 0; k < 7; k++)
     snprintf(big + strlen(big), sizeof big - strlen(big), "%s = linspace(%s, 1024)\n", keys[k], ranges[k]);
   const char *bodies[] = {"[fixed]\nmu_s = 0.3\ngrain.friction = 0.4\n[sweep]\nrho = 1000, 2000\n",
-                          "[sweep]\nrho = 1000, 1e3\n", big};
-  const char *says[] = {"fixed twice", "listed twice", "more than 100,000 points"};
-  for (int b = 0; b < 3; b++) {
+                          "[sweep]\nrho = 1000, 1e3\n", big,
+                          "[zip.case]\nrho = 1000, 1e3, 1000\ninit.seed = 1, 2, 1\n"};
+  const char *says[] = {"fixed twice", "listed twice", "more than 100,000 points",
+                        "listed twice in [zip.case]"};
+  for (int b = 0; b < 4; b++) {
     char text[9000];
     snprintf(text, sizeof text, "[study]\nname = bad%d\nscene = %s\n%s", b, scene, bodies[b]);
     th_write_file(path, sizeof path, "bad.study", text);
     cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s: %s", says[b], msg);
     cr_expect(strstr(msg, says[b]) != NULL, "%s: %s", says[b], msg);
   }
+  /* a zip group may repeat a value with other values of its other keys: distinct points */
+  char text[9000];
+  snprintf(text, sizeof text,
+           "[study]\nname = zipped\nscene = %s\n[zip.case]\nrho = 1000, 1e3\ninit.seed = 1, 2\n", scene);
+  th_write_file(path, sizeof path, "bad.study", text);
+  cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
 
 /* Every study this repository ships plans: its keys are the engine's, its values in range and its
