@@ -86,9 +86,10 @@ js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles 
 }
 
 /* Every grain of a file on the inside of each wall active at t = 0 (in front of a plane, inside the
- * tube's extent, outside the ball), overlapping none by more than numerics.max_overlap of its
- * radius: a grain beyond a wall would fall through it or be thrown out by a spring compressed past
- * any physical state, and a run would go on as if nothing were wrong. */
+ * tube or above its open top within its radius and at most its length higher, outside the ball),
+ * overlapping none by more than numerics.max_overlap of its radius: a grain beyond a wall would fall
+ * through it or be thrown out by a spring compressed past any physical state, and a run would go on
+ * as if nothing were wrong. */
 static js_status check_against_walls(const js_config *cfg, const js_particles *p, const char *path,
                                      js_error *err) {
   js_walls walls;
@@ -103,8 +104,15 @@ static js_status check_against_walls(const js_config *cfg, const js_particles *p
                   (x[2] - w->origin[2]) * w->normal[2];
       const char *where = NULL;
       if (w->kind == JS_WALL_PLANE && along <= 0.0) where = "behind";
-      if (w->kind == JS_WALL_CYLINDER && (x[2] < w->origin[2] || x[2] > w->origin[2] + w->length))
-        where = "outside the length of";
+      if (w->kind == JS_WALL_CYLINDER) {
+        /* above the open top a grain falls in (a stream, doc/process.md) if it lies within the tube's
+         * radius and no more than the tube's length above it; below its bottom it is outside */
+        const double z = x[2] - w->origin[2], dx = x[0] - w->origin[0], dy = x[1] - w->origin[1];
+        if (z < 0.0 || z > 2.0 * w->length)
+          where = "outside the length of";
+        else if (z > w->length && sqrt(dx * dx + dy * dy) > w->radius - r)
+          where = "above the top, outside the radius of";
+      }
       if (!where && js_wall_gap(w, x, r, &gap, n) && gap < -cfg->numerics.max_overlap * r) where = "through";
       if (where)
         return js_error_set(

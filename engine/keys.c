@@ -148,10 +148,12 @@ static const js_key KEYS[] = {
     /* numerics */
     {"numerics.dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.02", 0, 0.5, 1, 0, NULL, OFF(numerics.dt_fraction),
      "time step as a fraction of the shortest contact time t_c (a plain run, and the process's jet)"},
-    {"numerics.preparation_dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.02", 0, 0.5, 1, 0, NULL,
+    {"numerics.preparation_dt_fraction", NULL, JS_KEY_DOUBLE, "1", "0.1", 0, 0.5, 1, 0, NULL,
      OFF(numerics.preparation_dt_fraction),
-     "the process's time step in settle, press, hold and fall, as a fraction of t_c: the quasi-static "
-     "preparation of the pile (doc/time-to-result.md prices it in V_jet)"},
+     "the process's time step in settle, press, hold and fall as a fraction of t_c, at most 2/3 of the step "
+     "at "
+     "which a dense pile's stiffest damped mode turns unstable (jetsim info: dt_preparation; doc/engine.md); "
+     "0.02 with numerics.preparation_damping_velocity = predicted is 0.8.0's preparation"},
     {"numerics.skin", NULL, JS_KEY_DOUBLE, "1", "0.15", 0.001, 5, 0, 0, NULL, OFF(numerics.skin),
      "neighbour-list skin in largest grain diameters"},
     {"numerics.sort_every", NULL, JS_KEY_INT, "1", "4", 0, 1e6, 0, 0, NULL, OFF(numerics.sort_every),
@@ -163,8 +165,8 @@ static const js_key KEYS[] = {
     {"numerics.damping_velocity", NULL, JS_KEY_ENUM, "-", "predicted", 0, 0, 0, 0, "predicted|half",
      OFF(numerics.damping_velocity),
      "velocity in damping and tangential slip: predicted full step v+dt*a, or half step (LIGGGHTS)"},
-    {"numerics.preparation_damping_velocity", NULL, JS_KEY_ENUM, "-", "predicted", 0, 0, 0, 0,
-     "predicted|half", OFF(numerics.preparation_damping_velocity),
+    {"numerics.preparation_damping_velocity", NULL, JS_KEY_ENUM, "-", "half", 0, 0, 0, 0, "predicted|half",
+     OFF(numerics.preparation_damping_velocity),
      "numerics.damping_velocity in the process's settle, press, hold and fall: half (LIGGGHTS) stays stable "
      "at twice the step of predicted in a dense damped pile (doc/engine.md)"},
     {"numerics.batch", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL, OFF(numerics.batch),
@@ -211,8 +213,9 @@ static const js_key KEYS[] = {
      "once the ball bears more than the pile's weight it comes down at press.speed x sqrt(load / pile "
      "weight), which keeps the inertial number of the grains it drives at that of the first full load, "
      "up to this speed (at most press.speed: a constant speed)"},
-    {"press.gap", NULL, JS_KEY_DOUBLE, "D", "0.5", 0, INF, 0, 1, NULL, OFF(process.press_gap),
-     "ball bottom above the settled surface when the press starts, in grain diameters"},
+    {"press.gap", NULL, JS_KEY_DOUBLE, "D", "0.05", 0, INF, 0, 1, NULL, OFF(process.press_gap),
+     "ball bottom above the settled surface (and above every grain under it) when the press starts, in grain "
+     "diameters: the ball comes down through free space until it touches"},
     {"press.depth", NULL, JS_KEY_DOUBLE, "R_m", "1", 0, INF, 0, 1, NULL, OFF(process.press_depth),
      "depth mode: ball bottom below the settled surface in ball radii (1: the lower hemisphere)"},
     {"press.beyond", NULL, JS_KEY_DOUBLE, "D", "0.25", -INF, INF, 1, 1, NULL, OFF(process.press_beyond),

@@ -10,12 +10,25 @@
  * beyond its seed scatter; the time step is then bounded by the two-body closed forms
  * (tests/test_impact.c): t_c/30 keeps rebound ratio and contact time within 3 %, t_c/50
  * within 1.1 %, t_c/200 within 0.07 %. The neighbour skin is left at 0.15: it only costs. */
-static const char *const FAST[] = {"numerics.dt_fraction=0.0333", "settle.ke_per_grain=1e-2",
-                                   "press.speed=0.1", NULL};
-static const char *const DEFAULT[] = {"numerics.dt_fraction=0.02", "settle.ke_per_grain=1e-3",
-                                      "press.speed=0.05", NULL};
-static const char *const CONVERGED[] = {"numerics.dt_fraction=0.005", "settle.ke_per_grain=1e-4",
-                                        "press.speed=0.02", NULL};
+static const char *const FAST[] = {"numerics.dt_fraction=0.0333",
+                                   "numerics.preparation_dt_fraction=0.1",
+                                   "numerics.preparation_damping_velocity=half",
+                                   "settle.ke_per_grain=1e-2",
+                                   "press.speed=0.1",
+                                   NULL};
+static const char *const DEFAULT[] = {"numerics.dt_fraction=0.02",
+                                      "numerics.preparation_dt_fraction=0.1",
+                                      "numerics.preparation_damping_velocity=half",
+                                      "settle.ke_per_grain=1e-3",
+                                      "press.speed=0.05",
+                                      NULL};
+/* the preparation as fine as the jet: t_c/200 with the predicted velocity in every stage */
+static const char *const CONVERGED[] = {"numerics.dt_fraction=0.005",
+                                        "numerics.preparation_dt_fraction=0.005",
+                                        "numerics.preparation_damping_velocity=predicted",
+                                        "settle.ke_per_grain=1e-4",
+                                        "press.speed=0.02",
+                                        NULL};
 
 const char *const *js_preset_assignments(js_preset preset) {
   switch (preset) {

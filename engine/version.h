@@ -15,5 +15,7 @@
  * settle.share_dir, one settled pile per geometry and seed for a study's points (a new key:
  * checkpoints of 0.6.x do not resume). 0.8.0: grain-grain contacts in vector batches,
  * numerics.batch (the same bits; the key is not part of a checkpoint's fingerprint, so
- * checkpoints of 0.7.0 resume). */
-#define JS_VERSION "0.8.0"
+ * checkpoints of 0.7.0 resume). 0.9.0: the preparation's own time step and damping velocity
+ * (numerics.preparation_*), the ball starting 0.05 D above the pile, shared piles with their contact
+ * histories, sealed checkpoints (checkpoints of 0.8.0 do not resume: new keys, and no seal). */
+#define JS_VERSION "0.9.0"

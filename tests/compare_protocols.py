@@ -3,7 +3,10 @@
 that changed this way). A protocol is the set of values of the keys named by --protocol; a point
 is the set of values of the keys named by --point; the runs of a point differ in init.seed.
 
-Usage: compare_protocols.py DB STUDY --protocol KEY[,KEY...] --point KEY[,KEY...] [--reference N]
+Usage: compare_protocols.py DB STUDY[,STUDY...] --protocol KEY[,KEY...] --point KEY[,KEY...] [--reference N]
+
+The runs of several studies are compared as one (a key a study leaves out has its default there,
+shown as "").
 
 Prints markdown: per point and protocol the seeds' V_jet, mean and 95 % CI (Student's t), the
 paired difference from the reference protocol (the first by default) with its 95 % CI, the
@@ -57,7 +60,12 @@ def load(db, study, protocol_keys, point_keys):
         "SELECT r.id, r.artifact, r.wall_s, x.v_jet_early, x.omega_n, x.release_overlap_mean,"
         " x.release_elastic_per_grain, x.release_ball_load, x.settle_packing_fraction, x.jet_formed"
         " FROM runs r JOIN studies s ON s.id = r.study_id JOIN results x ON x.run_id = r.id"
-        " WHERE s.name = ? AND r.status = 'done'", (study,)).fetchall()
+        " WHERE s.name = ? AND r.status = 'done'", (study,)).fetchall() if "," not in study else \
+        [row for name in study.split(",") for row in con.execute(
+            "SELECT r.id, r.artifact, r.wall_s, x.v_jet_early, x.omega_n, x.release_overlap_mean,"
+            " x.release_elastic_per_grain, x.release_ball_load, x.settle_packing_fraction, x.jet_formed"
+            " FROM runs r JOIN studies s ON s.id = r.study_id JOIN results x ON x.run_id = r.id"
+            " WHERE s.name = ? AND r.status = 'done'", (name,)).fetchall()]
     runs = []
     for rid, artifact, wall, v, omega, ov, el, load_w, phi, jet in rows:
         params = dict(con.execute("SELECT key, value_text FROM params WHERE run_id = ?", (rid,)))

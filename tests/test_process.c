@@ -427,11 +427,11 @@ static void run_quick(char dir[64], const char *const *sets, const char *threads
   const char *sanitized = getenv("JETSIM_SANITIZED");
   if (sanitized && *sanitized) cr_skip_test("the quick scene takes minutes under the sanitizers");
   char msg[8192];
-  char *argv[20] = {
+  char *argv[24] = {
       (char *)th_jetsim(), "run",          "studies/scenes/quick.scene", "--out", fresh_dir(dir), "--quiet",
       "--threads",         (char *)threads};
   int n = 8;
-  for (int k = 0; k < 4 && sets[k]; k++) argv[n++] = "--set", argv[n++] = (char *)sets[k];
+  for (int k = 0; k < 7 && sets[k]; k++) argv[n++] = "--set", argv[n++] = (char *)sets[k];
   argv[n] = NULL;
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
@@ -462,13 +462,20 @@ Test(process, quick_scene_forms_a_jet) {
 }
 
 /* A press ended by press.overlap_limit (a grain caught between ball and tube) keeps the
- * compression it reached through the hold: the quick scene with mu_s = 0.9, seed 1 and a ball
- * with the grain's friction (the default ball is smooth, and a caught grain rolls out) stops at
- * the limit at 0.0029 D. With the ball fixed after the limit, the pile crept away from it and
- * kept 1.1e-5 D and 0.08 pile weights at release; the hold now follows the pile down. */
+ * compression it reached through the hold: the quick scene with mu_s = 0.9, seed 1, a ball with
+ * the grain's friction (the default ball is smooth, and a caught grain rolls out) and 0.8.0's
+ * preparation (t_c/50, the predicted velocity, the ball 0.5 D above the pile) stops at the limit
+ * at 0.0026 D. With the ball fixed after the limit, the pile crept away from it and kept 1.1e-5 D
+ * and 0.08 pile weights at release; the hold now follows the pile down. Which piles catch a grain
+ * is chance: under the defaults since 0.9.0 this seed's pile does, early (0.0017 D), and its
+ * caught grain keeps the ball from following (the hold never squeezes it further): it keeps 1 %
+ * (doc/press-and-jet.md, "A grain caught under a frictional ball"). */
 Test(process, a_press_stopped_by_the_overlap_limit_keeps_its_compression, .timeout = 600) {
   char dir[64];
-  run_quick(dir, (const char *[]){"mu_s=0.9", "ball.friction=grain", "ball.rolling_friction=grain", NULL},
+  run_quick(dir,
+            (const char *[]){"mu_s=0.9", "ball.friction=grain", "ball.rolling_friction=grain",
+                             "numerics.preparation_dt_fraction=0.02",
+                             "numerics.preparation_damping_velocity=predicted", "press.gap=0.5", NULL},
             "1"); /* seed 1, the scene's */
   cr_assert_eq(th_run_attr(dir, "press_end_reason"), 2, "this case must stop at the limit");
   double at_press = th_run_attr(dir, "press_end_overlap_mean"),

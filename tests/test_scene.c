@@ -38,8 +38,8 @@ static const bad_case CASES[] = {
     {"tube narrower than a grain", "[tube]\nenabled = on\ndiameter = 1e-4\n", "scene.scene", "tube.diameter"},
     {"hexadecimal", "[grain]\ndensity = 0x10\n", "scene.scene:2", "grain.density"},
     /* each in its range, together beyond a double: refused at set-up, not at the first step */
-    {"overflow at set-up", "[grain]\ndensity = 1e308\n", "grain and contact keys", "not a finite"},
-    {"underflow at set-up", "[grain]\ndensity = 1e-300\n", "grain and contact keys", "not a finite"},
+    {"overflow at set-up", "[grain]\ndensity = 1e308\n", "grain.density = 1e+308", "not a finite"},
+    {"underflow at set-up", "[grain]\ndensity = 1e-300\n", "grain.density = 1e-300", "not a finite"},
     /* a comment past the parser's 199 characters used to end in a key of its own */
     {"line too long",
      "[grain]\n# "
@@ -253,10 +253,12 @@ Test(scene, file_grains_beyond_a_wall_or_at_one_place_and_a_scene_too_large_are_
   snprintf(csv, sizeof csv, "%s/g.csv", dir);
   const struct {
     const char *grains, *says;
-  } cases[] = {{"0,0,1e-3,0,0,0\n0,0,1e308,0,0,0\n", "outside the length of the wall 'tube'"},
-               {"0,0,1e-3,0,0,0\n0,0,-1e-3,0,0,0\n", "grain 2 (x = 0, 0, -0.001 m) lies"},
-               {"0,0,1e-3,0,0,0\n3e-3,0,2e-3,0,0,0\n", "through the wall 'tube'"},
-               {"0,0,1e-3,0,0,0\n0,0,1e-3,0,0,0\n", "at the start, grain"}};
+  } cases[] = {
+      {"0,0,1e-3,0,0,0\n0,0,1e308,0,0,0\n", "outside the length of the wall 'tube'"},
+      {"0,0,1e-3,0,0,0\n0,0,-1e-3,0,0,0\n", "grain 2 (x = 0, 0, -0.001 m) lies"},
+      {"0,0,1e-3,0,0,0\n3e-3,0,2e-3,0,0,0\n", "through the wall 'tube'"},
+      {"0,0,1e-3,0,0,0\n1.99e-3,0,15e-3,0,0,0\n", "above the top, outside the radius of the wall 'tube'"},
+      {"0,0,1e-3,0,0,0\n0,0,1e-3,0,0,0\n", "at the start, grain"}};
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     FILE *f = fopen(csv, "w");
     cr_assert_not_null(f);
@@ -268,6 +270,13 @@ Test(scene, file_grains_beyond_a_wall_or_at_one_place_and_a_scene_too_large_are_
     cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s: %s", cases[k].says, msg);
     cr_expect(strstr(msg, cases[k].says) != NULL, "expected '%s': %s", cases[k].says, msg);
   }
+  /* a stream above the open top, within the radius, falls in: accepted */
+  FILE *f = fopen(csv, "w");
+  cr_assert_not_null(f);
+  fputs("0,0,1e-3,0,0,0\n1e-3,0,15e-3,0,0,-0.5\n", f);
+  fclose(f);
+  char *info[] = {(char *)th_jetsim(), "info", scene, NULL};
+  cr_expect_eq(th_spawn(info, msg, sizeof msg), 0, "a grain falling into the tube: %s", msg);
   char *argv[] = {(char *)th_jetsim(), "info", "studies/scenes/quick.scene", "--set",
                   "init.n_grains=1e8", NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 5, "%s", msg);

@@ -46,7 +46,7 @@ typedef struct {
  * V sqrt(m_star / k_n) = 1.9 % of R (Table 2); the pressed packing holds several times that. 10 % of
  * R, well inside the guard's 25 %, is where the soft-sphere picture is still sound. The soft
  * grains (k_n 3.3x smaller) and cohesion near the collapse (net stiffness 10 % of k_n) are
- * allowed 20 %. */
+ * allowed 20 %, the impact at H = 100 mm 15 % (below). */
 static stress_case cases[] = {
     {"stiff E=10GPa V=1", {"E=10e9", "V=1"}, MUST_RUN, 0.10, false},
     {"soft E=5MPa", {"E=5e6"}, MUST_RUN, 0.20, false},
@@ -63,8 +63,20 @@ static stress_case cases[] = {
     {"frictionless mu_s=0", {"mu_s=0"}, MUST_RUN, 0.10, false},
     {"rolling mu_r=0.5", {"mu_r=0.5"}, MUST_RUN, 0.10, false},
     {"dt = t_c/8", {"numerics.dt_fraction=0.125"}, RUN_OR_GUARD, 0.10, false},
+    /* the preparation asked for t_c/2: it takes its stability bound (doc/engine.md), t_c/10 here
+     * and t_c/33 at e = 0.1, whose dashpots the bound is strictest for */
+    {"preparation at its bound", {"numerics.preparation_dt_fraction=0.5"}, MUST_RUN, 0.10, false},
+    {"bound, damped e=0.1", {"numerics.preparation_dt_fraction=0.5", "e=0.1"}, MUST_RUN, 0.10, false},
+    {"bound, predicted e=0.3",
+     {"numerics.preparation_dt_fraction=0.5", "e=0.3", "numerics.preparation_damping_velocity=predicted"},
+     MUST_RUN,
+     0.10,
+     false},
     {"abrupt release H=0", {"process.height=0"}, MUST_RUN, 0.10, false},
-    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.10, false},
+    /* an impact 2.24 times the paper's V_0 overlaps more: over seeds 1-8 of this scene the largest
+     * overlap of the jet stage is 0.080-0.118 R under 0.9.0's preparation and 0.085-0.110 R under
+     * 0.8.0's (seed 4, this scene's, 0.103 and 0.085 R): 0.10 R held here by the seed's chance */
+    {"release H=100mm", {"process.height=100e-3"}, MUST_RUN, 0.15, false},
 };
 
 ParameterizedTestParameters(stress, hard_case) {
