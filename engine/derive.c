@@ -76,8 +76,8 @@ double js_stable_step(double omega, double zeta, js_damping_velocity damping) {
    * a leapfrog whose characteristic polynomial is l^2 - (2 - (omega dt)^2 - 2 zeta omega dt) l +
    * (1 - 2 zeta omega dt); Jury's conditions leave omega dt < 2 (sqrt(1 + zeta^2) - zeta). With the
    * predicted velocity (its extrapolation by dt/2 a doubles the damping's lead) the bound is the same
-   * with 2 zeta for zeta: checked against the amplification matrix's eigenvalues
-   * (tests/test_derive.c) */
+   * with 2 zeta for zeta, as the eigenvalues of the step's 3x3 amplification matrix show; both are
+   * checked on the engine's own integrator (tests/test_forces.c) */
   const double z = damping == JS_DAMPING_PREDICTED ? 2.0 * zeta : zeta;
   return 2.0 * (sqrt(1.0 + z * z) - z) / omega;
 }

@@ -458,12 +458,12 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
   return st;
 }
 
-/* The steps a stage took: its simulated time in steps (every stage ends on a step). */
 /* The step a stage takes: numerics.preparation_dt_fraction's before the release, the jet's after. */
 static double stage_dt(const js_derived *d, int stage) {
   return stage == JS_STAGE_JET ? d->dt : d->dt_preparation;
 }
 
+/* The steps a stage took: its simulated time in its steps (every stage ends on a step). */
 static double stage_steps(const js_process_state *ps, int stage, const js_derived *d) {
   return (double)lround(ps->stage_time[stage] / stage_dt(d, stage));
 }
@@ -577,7 +577,7 @@ static js_status shared_pile(const js_scene *scene, const js_run_options *opt, c
   if (st == JS_OK) st = js_make_dirs(cfg->process.share_dir, err);
   if (st == JS_OK && access(path, R_OK) == 0 && !js_checkpoint_intact(path))
     js_checkpoint_set_aside(path,
-                            "the shared pile is damaged (it does not match its checksum): settling it anew");
+                            "the shared pile is damaged (its bytes do not match its seal): settling it anew");
   if (st != JS_OK || access(path, R_OK) == 0) return js_scene_free(&base), st;
   char own[2 * JS_PATH_MAX + 32], dir[2 * JS_PATH_MAX + 32];
   snprintf(own, sizeof own, "%s.%ld", path, (long)getpid());
@@ -619,8 +619,8 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
     st = cache_path(cfg, cache, sizeof cache, err);
     cached = st == JS_OK && access(cache, R_OK) == 0;
     if (cached && !js_checkpoint_intact(cache)) { /* prepared anew, and written again after the hold */
-      js_checkpoint_set_aside(cache, "the prepared state in process.cache_dir is damaged (it does not match "
-                                     "its checksum): preparing the pile anew");
+      js_checkpoint_set_aside(cache, "the prepared state in process.cache_dir is damaged (its bytes do not "
+                                     "match its seal): preparing the pile anew");
       cached = false;
     }
   }
