@@ -246,15 +246,16 @@ own_rows_batched(const int tang, const int roll, const int coh, js_neighbors *nb
  * into T blocks; a pair whose partner lies in a later block is computed first (phase 1) into
  * its slot, and after a barrier the later block starts its grains' sums from those slots
  * (they hold the lowest pair indices), then every block runs its own rows. */
-static inline __attribute__((always_inline)) void pair_loop(const int tang, const int roll, const int coh,
-                                                            const bool poly, js_neighbors *nb,
-                                                            js_particles *p, const js_contact_ctx *ctx_in,
-                                                            double gravity, js_contact_stats *stats) {
+int js_pair_kernel_threads(int n_grains) { return n_grains > JS_OMP_MIN ? omp_get_max_threads() : 1; }
+
+static inline __attribute__((always_inline)) void
+pair_loop(const int tang, const int roll, const int coh, const bool poly, js_neighbors *nb, js_particles *p,
+          const js_contact_ctx *ctx_in, double gravity, js_contact_stats *stats, const js_block_tail *tail) {
   const int n = p->n;
   const bool torques = tang || roll;
   long n_contacts = 0;
   double max_ov = 0.0;
-  const int teams = n > JS_OMP_MIN ? omp_get_max_threads() : 1;
+  const int teams = js_pair_kernel_threads(n);
 #pragma omp parallel num_threads(teams) reduction(+ : n_contacts) reduction(max : max_ov) if (teams > 1)
   {
     /* a copy of the context in each thread, which no store of a force can alias, so that its
@@ -291,6 +292,8 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
       own_rows_batched(tang, roll, coh, nb, p, ctx, lo, hi, &n_contacts, &max_ov);
     else
       for (int i = lo; i < hi; i++) own_row(tang, roll, coh, poly, nb, p, ctx, i, hi, &n_contacts, &max_ov);
+    /* the block's grains have every pair force now: the rows of this block touch only its own grains */
+    if (tail) tail->fn(tail->ctx, lo, hi, t);
   }
   stats->n_contacts += n_contacts;
   if (max_ov > stats->max_overlap) {
@@ -301,8 +304,8 @@ static inline __attribute__((always_inline)) void pair_loop(const int tang, cons
 
 #define PAIR_VARIANT(T, R, C, P)                                                                             \
   static void pair_##T##R##C##P(js_neighbors *nb, js_particles *p, const js_contact_ctx *ctx, double g,      \
-                                js_contact_stats *st) {                                                      \
-    pair_loop(T, R, C, P, nb, p, ctx, g, st);                                                                \
+                                js_contact_stats *st, const js_block_tail *tail) {                           \
+    pair_loop(T, R, C, P, nb, p, ctx, g, st, tail);                                                          \
   }
 #define PAIR_VARIANTS_C(T, R, P) PAIR_VARIANT(T, R, 0, P) PAIR_VARIANT(T, R, 1, P) PAIR_VARIANT(T, R, 2, P)
 #define PAIR_VARIANTS_R(T, P)    PAIR_VARIANTS_C(T, 0, P) PAIR_VARIANTS_C(T, 1, P)

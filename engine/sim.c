@@ -69,7 +69,7 @@ static void energy_reference(js_sim *sim) {
   sim->energy_floor = 0.01 * mass * (sim->cfg.gravity + 1.0) * 2.0 * sim->d.r_mean;
 }
 
-static void forces(js_sim *sim, bool advance);
+static void forces(js_sim *sim, bool advance, bool kick);
 
 void js_sim_begin(js_sim *sim) {
   js_sim_forces_now(sim);
@@ -107,8 +107,28 @@ js_status js_sim_rebuild(js_sim *sim, js_error *err) {
   return st;
 }
 
-/* advance: whether the tangential springs grow by this step's slip (not at the first evaluation) */
-static void forces(js_sim *sim, bool advance) {
+static void kick_range(js_particles *p, double dt, int lo, int hi);
+
+/* What each block of grains does in the kernel's parallel region after its pair forces: its walls'
+ * contacts, and (kick) the step's second half kick. */
+typedef struct {
+  js_sim *sim;
+  const js_contact_ctx *walls; /* indexed by js_wall_law */
+  bool kick;
+  js_wall_stats *stats; /* one per block */
+} block_tail;
+
+static void block_tail_fn(void *ctx, int lo, int hi, int thread) {
+  block_tail *c = ctx;
+  js_sim *sim = c->sim;
+  js_walls_force_block(&sim->walls, &sim->p, sim->wall_eff, c->walls, lo, hi, &c->stats[thread]);
+  if (c->kick) kick_range(&sim->p, sim->dt, lo, hi);
+}
+
+/* advance: whether the tangential springs grow by this step's slip (not at the first evaluation);
+ * kick: the second half kick follows in the same parallel region, each block's grains once their
+ * forces are complete (pairs, then the walls in order, as for one thread: the same bits) */
+static void forces(js_sim *sim, bool advance, bool kick) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
   const bool limit_force = sim->cfg.contact.limit_force, correct = sim->cfg.numerics.impact_correction;
   const double dt_history = advance ? sim->dt : 0.0;
@@ -117,17 +137,24 @@ static void forces(js_sim *sim, bool advance) {
   const js_contact_ctx walls[JS_N_WALL_LAWS] = {
       [JS_LAW_WALL] = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false},
       [JS_LAW_BALL] = {&sim->d.pb, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false}};
-  sim->pair_kernel(&sim->nb, &sim->p, &pairs, sim->gravity, &stats);
-  js_walls_force(&sim->walls, &sim->p, sim->wall_eff, walls, &stats);
+  const int blocks = js_pair_kernel_threads(sim->p.n);
+  js_wall_stats per_block[blocks];
+  for (int b = 0; b < blocks; b++) per_block[b] = (js_wall_stats){0, 0.0, -1, -1, -1};
+  block_tail tail_ctx = {sim, walls, kick, per_block};
+  const js_block_tail tail = {block_tail_fn, &tail_ctx};
+  sim->pair_kernel(&sim->nb, &sim->p, &pairs, sim->gravity, &stats, &tail);
+  js_walls_totals(&sim->walls, walls);
+  js_wall_stats best = {0, 0.0, -1, -1, -1};
+  for (int b = 0; b < blocks; b++) js_wall_stats_merge(&stats, &best, &per_block[b]);
   sim->stats = stats;
 }
 
-void js_sim_forces(js_sim *sim) { forces(sim, true); }
+void js_sim_forces(js_sim *sim) { forces(sim, true, false); }
 
 void js_sim_forces_now(js_sim *sim) {
   memcpy(sim->p.vp, sim->p.v, (size_t)sim->p.n * sizeof(js_vec3));
   memcpy(sim->p.wp, sim->p.w, (size_t)sim->p.n * sizeof(js_vec3));
-  forces(sim, false);
+  forces(sim, false, false);
 }
 
 /* The first half kick and the drift: v += dt/2 F/m, w += dt/2 T/I, x += dt v, and the
@@ -164,15 +191,14 @@ static double kick_drift(js_particles *p, double dt, bool predict) {
   return max_d2;
 }
 
-/* The second half kick: v += dt/2 F/m, w += dt/2 T/I. */
-static void kick(js_particles *p, double dt) {
-  const int n = p->n;
+/* The second half kick of grains lo .. hi-1: v += dt/2 F/m, w += dt/2 T/I (each block's own, in the
+ * kernel's parallel region). */
+static void kick_range(js_particles *p, double dt, int lo, int hi) {
   const double h = 0.5 * dt;
   double *restrict v = &p->v[0][0], *restrict w = &p->w[0][0];
   const double *restrict f = &p->f[0][0], *restrict t = &p->t[0][0];
   const double *restrict im = p->inv_mass, *restrict ii = p->inv_inertia;
-#pragma omp parallel for schedule(static) if (n > JS_OMP_MIN)
-  for (int i = 0; i < n; i++) {
+  for (int i = lo; i < hi; i++) {
     /* components written out: a 3-long inner loop compiled to more instructions (callgrind) */
     const int e = 3 * i;
     v[e] += h * f[e] * im[i], v[e + 1] += h * f[e + 1] * im[i], v[e + 2] += h * f[e + 2] * im[i];
@@ -229,8 +255,7 @@ js_status js_sim_step(js_sim *sim, js_error *err) {
     js_status st = js_sim_rebuild(sim, err);
     if (st != JS_OK) return st;
   }
-  js_sim_forces(sim);
-  kick(&sim->p, sim->dt);
+  forces(sim, true, true); /* and the second half kick, in the same parallel region */
   if (sim->stats.max_overlap > sim->cfg.numerics.max_overlap) {
     double ov = sim->stats.max_overlap;
     int i = sim->stats.max_overlap_grain;

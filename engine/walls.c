@@ -76,10 +76,13 @@ bool js_walls_need_history(const js_derived *d, const js_config *cfg) {
 js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_error *err) {
   for (int i = 0; i < walls->n; i++) {
     js_wall *w = &walls->w[i];
-    w->cand = js_alloc((size_t)n_grains * sizeof(int));
+    const size_t n = (size_t)(n_grains > 0 ? n_grains : 1);
+    w->cand = js_alloc(n * sizeof(int));
     w->cap_cand = n_grains;
-    w->hist = with_history ? js_alloc((size_t)n_grains * sizeof(js_pair_history)) : NULL;
-    if (!w->cand || (with_history && !w->hist)) {
+    w->hist = with_history ? js_alloc(n * sizeof(js_pair_history)) : NULL;
+    w->part = js_alloc(n * sizeof *w->part);
+    w->acts = js_alloc(n);
+    if (!w->cand || (with_history && !w->hist) || !w->part || !w->acts) {
       js_walls_free(walls);
       return js_error_set(err, JS_ERR_NOMEM, "out of memory for wall '%s'", w->name);
     }
@@ -91,8 +94,12 @@ void js_walls_free(js_walls *walls) {
   for (int i = 0; i < walls->n; i++) {
     free(walls->w[i].cand);
     free(walls->w[i].hist);
+    free(walls->w[i].part);
+    free(walls->w[i].acts);
     walls->w[i].cand = NULL;
     walls->w[i].hist = NULL;
+    walls->w[i].part = NULL;
+    walls->w[i].acts = NULL;
   }
 }
 
@@ -200,23 +207,20 @@ double js_walls_max_moved(const js_walls *walls) {
   return m;
 }
 
-/* One wall's contacts with the effects fixed at compile time. Grains of one wall's list are
- * distinct, so the loop writes each grain once; per-candidate force goes to fbuf for the
- * wall's total, summed in list order (deterministic). */
+/* One wall's contacts of the candidates c_lo .. c_hi-1, with the effects fixed at compile time.
+ * Grains of one wall's list are distinct, so the loop writes each grain once; each candidate's
+ * part of the wall's total goes to w->part, summed in list order by js_walls_totals. */
 static inline __attribute__((always_inline)) void wall_loop(const int tang, const int roll, const int coh,
-                                                            const bool poly, js_wall *w, js_particles *p,
-                                                            const js_contact_ctx *ctx,
-                                                            js_contact_stats *stats) {
+                                                            const bool poly, js_wall *w, int wall_index,
+                                                            js_particles *p, const js_contact_ctx *ctx,
+                                                            int c_lo, int c_hi, js_wall_stats *stats) {
   const bool correct = ctx->correct;
   static const double zero[3] = {0, 0, 0};
-  double fsum[3] = {0, 0, 0}, power = 0.0;
-  long n_contacts = 0;
-  double max_ov = stats->max_overlap;
-  int max_i = stats->max_overlap_grain;
-  for (int c = 0; c < w->n_cand; c++) {
+  for (int c = c_lo; c < c_hi; c++) {
     int i = w->cand[c];
     double gap;
     js_contact_geom g;
+    w->acts[c] = 0;
     bool near = js_wall_gap(w, p->x[i], p->radius[i], &gap, g.n);
     if (!near || gap >= 0.0) {
       if (w->hist) {
@@ -226,8 +230,10 @@ static inline __attribute__((always_inline)) void wall_loop(const int tang, cons
           double fc = js_separation_correction(h->delta_prev, -gap, h->fd_prev);
           for (int d = 0; d < 3; d++) {
             p->f[i][d] += fc * g.n[d];
-            fsum[d] -= fc * g.n[d];
+            w->part[c][d] = -(fc * g.n[d]);
           }
+          w->part[c][3] = 0.0;
+          w->acts[c] = 1; /* a force without work: only the separation's impulse */
         }
         memset(h, 0, sizeof *h);
       }
@@ -247,24 +253,20 @@ static inline __attribute__((always_inline)) void wall_loop(const int tang, cons
     for (int d = 0; d < 3; d++) {
       p->f[i][d] += out.f[d];
       p->t[i][d] += out.ti[d];
-      fsum[d] -= out.f[d];
+      w->part[c][d] = -out.f[d];
     }
-    power += js_dot(out.f, w->velocity);
-    n_contacts++;
+    w->part[c][3] = js_dot(out.f, w->velocity);
+    w->acts[c] = 2;
+    stats->n_contacts++;
     double ov = g.delta / g.ri;
-    if (ov > max_ov) max_ov = ov, max_i = i;
+    if (ov > stats->max_overlap) *stats = (js_wall_stats){stats->n_contacts, ov, wall_index, c, i};
   }
-  for (int d = 0; d < 3; d++) w->force[d] = fsum[d];
-  w->work += power * ctx->dt;
-  stats->n_contacts += n_contacts;
-  stats->max_overlap = max_ov;
-  stats->max_overlap_grain = max_i;
 }
 
 #define WALL_VARIANT(T, R, C, P)                                                                             \
-  static void wall_##T##R##C##P(js_wall *w, js_particles *p, const js_contact_ctx *ctx,                      \
-                                js_contact_stats *st) {                                                      \
-    wall_loop(T, R, C, P, w, p, ctx, st);                                                                    \
+  static void wall_##T##R##C##P(js_wall *w, int k, js_particles *p, const js_contact_ctx *ctx, int lo,       \
+                                int hi, js_wall_stats *st) {                                                 \
+    wall_loop(T, R, C, P, w, k, p, ctx, lo, hi, st);                                                         \
   }
 #define WALL_VARIANTS_C(T, R, P) WALL_VARIANT(T, R, 0, P) WALL_VARIANT(T, R, 1, P) WALL_VARIANT(T, R, 2, P)
 #define WALL_VARIANTS_R(T, P)    WALL_VARIANTS_C(T, 0, P) WALL_VARIANTS_C(T, 1, P)
@@ -273,7 +275,7 @@ WALL_VARIANTS_R(1, 0)
 WALL_VARIANTS_R(0, 1)
 WALL_VARIANTS_R(1, 1)
 
-typedef void (*wall_fn)(js_wall *, js_particles *, const js_contact_ctx *, js_contact_stats *);
+typedef void (*wall_fn)(js_wall *, int, js_particles *, const js_contact_ctx *, int, int, js_wall_stats *);
 /* indexed [poly][tang][roll][coh] */
 static const wall_fn WALL_KERNELS[2][2][2][3] = {
     {{{wall_0000, wall_0010, wall_0020}, {wall_0100, wall_0110, wall_0120}},
@@ -282,14 +284,54 @@ static const wall_fn WALL_KERNELS[2][2][2][3] = {
      {{wall_1001, wall_1011, wall_1021}, {wall_1101, wall_1111, wall_1121}}},
 };
 
-void js_walls_force(js_walls *walls, js_particles *p, const js_effects e[JS_N_WALL_LAWS],
-                    const js_contact_ctx ctx[JS_N_WALL_LAWS], js_contact_stats *stats) {
+/* The first candidate of w's list at or after grain index i (the list is in grain order). */
+static int first_candidate(const js_wall *w, int i) {
+  int lo = 0, hi = w->n_cand;
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (w->cand[mid] < i)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
+void js_walls_force_block(js_walls *walls, js_particles *p, const js_effects e[JS_N_WALL_LAWS],
+                          const js_contact_ctx ctx[JS_N_WALL_LAWS], int lo, int hi, js_wall_stats *stats) {
   wall_fn fn[JS_N_WALL_LAWS];
   for (int l = 0; l < JS_N_WALL_LAWS; l++)
     fn[l] = WALL_KERNELS[e[l].poly][e[l].tangential][e[l].rolling][e[l].cohesion];
   for (int k = 0; k < walls->n; k++) {
     js_wall *w = &walls->w[k];
     if (!w->active) continue;
-    fn[w->law](w, p, &ctx[w->law], stats);
+    fn[w->law](w, k, p, &ctx[w->law], first_candidate(w, lo), first_candidate(w, hi), stats);
   }
+}
+
+void js_walls_totals(js_walls *walls, const js_contact_ctx ctx[JS_N_WALL_LAWS]) {
+  for (int k = 0; k < walls->n; k++) {
+    js_wall *w = &walls->w[k];
+    if (!w->active) continue;
+    double fsum[3] = {0, 0, 0}, power = 0.0;
+    for (int c = 0; c < w->n_cand; c++) {
+      if (!w->acts[c]) continue;
+      for (int d = 0; d < 3; d++) fsum[d] += w->part[c][d];
+      if (w->acts[c] == 2) power += w->part[c][3];
+    }
+    for (int d = 0; d < 3; d++) w->force[d] = fsum[d];
+    w->work += power * ctx[w->law].dt;
+  }
+}
+
+void js_wall_stats_merge(js_contact_stats *stats, js_wall_stats *best, const js_wall_stats *block) {
+  stats->n_contacts += block->n_contacts;
+  if (block->wall >= 0 &&
+      (best->wall < 0 || block->max_overlap > best->max_overlap ||
+       (block->max_overlap == best->max_overlap &&
+        (block->wall < best->wall || (block->wall == best->wall && block->cand < best->cand)))))
+    best->max_overlap = block->max_overlap, best->wall = block->wall, best->cand = block->cand,
+    best->grain = block->grain;
+  if (best->wall >= 0 && best->max_overlap > stats->max_overlap)
+    stats->max_overlap = best->max_overlap, stats->max_overlap_grain = best->grain;
 }

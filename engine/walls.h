@@ -35,9 +35,14 @@ typedef struct {
   int n_cand, cap_cand;
   int *cand;
   js_pair_history *hist; /* per grain (storage order), or NULL without contact history */
-  double moved[3];       /* displacement since the last list build */
-  double force[3];       /* total force of the grains on the wall, this step */
-  double work;           /* J, work done by the wall on the grains so far */
+  /* per candidate, its part of the last evaluation's total (the force on the wall, then f . v for
+   * the work) and whether it acted: filled by the grains' threads, summed in list order after
+   * (js_walls_totals), so that the totals are the same bits for any thread count */
+  double (*part)[4];
+  unsigned char *acts;
+  double moved[3]; /* displacement since the last list build */
+  double force[3]; /* total force of the grains on the wall, this step */
+  double work;     /* J, work done by the wall on the grains so far */
 } js_wall;
 
 typedef struct {
@@ -86,12 +91,28 @@ typedef struct {
   int max_overlap_grain; /* storage index, -1 if none */
 } js_contact_stats;
 
-/* Adds every active wall's contact forces and torques to p->f and p->t (walls in order),
- * fills wall->force, adds to wall->work, and updates stats. e and ctx, indexed by js_wall_law:
- * each law's effects, chosen once at set-up (js_effects_of(&d->pw, cfg), of &d->pb), and its
- * law and the step. */
-void js_walls_force(js_walls *walls, js_particles *p, const js_effects e[JS_N_WALL_LAWS],
-                    const js_contact_ctx ctx[JS_N_WALL_LAWS], js_contact_stats *stats);
+/* What one block of grains found at the walls: its contacts and its deepest wall contact (of R),
+ * with the wall and candidate it is at (the first in wall and list order: -1 when none). */
+typedef struct {
+  long n_contacts;
+  double max_overlap;
+  int wall, cand, grain;
+} js_wall_stats;
+
+/* Adds the active walls' contact forces and torques on the grains lo .. hi-1 (a thread's block
+ * of them) to p->f and p->t, wall after wall, and leaves each candidate's part of its wall's total
+ * (js_walls_totals). e and ctx, indexed by js_wall_law: each law's effects, chosen once at set-up
+ * (js_effects_of(&d->pw, cfg), of &d->pb), and its law and the step. */
+void js_walls_force_block(js_walls *walls, js_particles *p, const js_effects e[JS_N_WALL_LAWS],
+                          const js_contact_ctx ctx[JS_N_WALL_LAWS], int lo, int hi, js_wall_stats *stats);
+
+/* Once every block is done: each wall's force and work from its candidates' parts, in list order. */
+void js_walls_totals(js_walls *walls, const js_contact_ctx ctx[JS_N_WALL_LAWS]);
+
+/* Merges a block's wall statistics into stats (the grain-grain contacts' so far): the walls' deepest
+ * contact replaces the pairs' only when deeper, and among blocks the first in wall and list order
+ * wins, as one pass over all grains would find it. */
+void js_wall_stats_merge(js_contact_stats *stats, js_wall_stats *best, const js_wall_stats *block);
 
 /* Whether contacts need a js_pair_history (tangential spring or impact correction). */
 bool js_walls_need_history(const js_derived *d, const js_config *cfg);
