@@ -304,6 +304,14 @@ static int cmd_run(args *a) {
   if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
   sqlite3 *db = NULL;
   long long sid;
+  /* the database's directory (results/ by default) is made if missing: a fresh checkout or an
+   * installed jetsweep run elsewhere has none */
+  char db_dir[PATH_MAX];
+  snprintf(db_dir, sizeof db_dir, "%s", a->db);
+  char *slash = strrchr(db_dir, '/');
+  if (slash && slash != db_dir) *slash = '\0';
+  if (slash && slash != db_dir && js_make_dirs(db_dir, &err) != JS_OK)
+    return sw_points_free(pts, n), sw_study_free(&study), fail(&err);
   if (sw_db_open(&db, a->db, &err) != JS_OK || sw_db_study(db, &study, &sid, &err) != JS_OK ||
       sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK ||
       sw_ledger_recover(db, sid, &recovered, &err) != JS_OK) {

@@ -498,6 +498,7 @@ Test(runner, a_bad_study_leaves_the_database_untouched) {
 Test(runner, a_failing_point_is_classified_and_the_rest_finishes, .timeout = 600) {
   char dir[] = "/tmp/jetsweep-fault-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
   sweep_dirs(dir, db, out, jetsweep);
+  snprintf(db, sizeof db, "%s/not/yet/made/r.db", dir); /* the database's directory is made if missing */
   char *argv[] = {jetsweep, "run", "studies/test-faults.study", "-j", "2", "--db", db, "--out", out, NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 3, "a failed run makes the sweep exit 3: %s", msg);
   cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 1);
