@@ -25,6 +25,7 @@
 
 static const char USAGE[] =
     "usage:\n"
+    "  jetsweep --help | --version\n"
     "  jetsweep plan STUDY [--db FILE]\n"
     "  jetsweep run STUDY [-j N] [--threads T] [--timeout S] [--retries N] [--db FILE] [--out DIR] [--jetsim "
     "PATH]\n"
@@ -612,6 +613,7 @@ int main(int argc, char **argv) {
   if (argc < 2) return fputs(USAGE, stderr), 2;
   const char *cmd = argv[1];
   if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) return fputs(USAGE, stdout), 0;
+  if (!strcmp(cmd, "--version")) return puts("jetsweep (jetsim " JS_VERSION ")"), 0;
   args a;
   int rc;
   if (!strcmp(cmd, "plan")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plan(&a);

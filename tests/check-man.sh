@@ -20,5 +20,13 @@ for prog in jetsim jetsweep; do
     fi
   done
 done
+# and each page is of the version the programs are
+version=$("$bin/jetsim" --version | awk '{print $2}')
+for prog in jetsim jetsweep; do
+  if ! head -1 "doc/$prog.1" | grep -q "\"jetsim $version\""; then
+    echo "check-man: doc/$prog.1 is not of jetsim $version (its .TH line: $(head -1 "doc/$prog.1"))" >&2
+    status=1
+  fi
+done
 [ $status -eq 0 ] && echo "check-man: ok"
 exit $status
