@@ -329,6 +329,23 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
   cr_expect(access(png, R_OK) == 0, "no %s", png);
   snprintf(png, sizeof png, "%s/test-sweep-vjet-grain.density.png", plots);
   cr_expect(access(png, R_OK) == 0, "no %s", png);
+  /* only the results table's page damaged: nothing is left to run, but the fit cannot read the
+   * results, and the command says so (it exited 0, printing the database error as "no fit") */
+  sqlite3 *h;
+  cr_assert_eq(sqlite3_open(db, &h), SQLITE_OK);
+  cr_assert_eq(sqlite3_exec(h, "PRAGMA wal_checkpoint(TRUNCATE)", NULL, NULL, NULL), SQLITE_OK);
+  sqlite3_close(h);
+  long long page = db_int(db, "PRAGMA page_size"),
+            root = db_int(db, "SELECT rootpage FROM sqlite_master WHERE name = 'results'");
+  int fd = open(db, O_WRONLY);
+  cr_assert(fd >= 0 && page > 0 && root > 1);
+  char junk[65536];
+  memset(junk, 0x5a, sizeof junk);
+  cr_assert_eq(pwrite(fd, junk, (size_t)page, (off_t)((root - 1) * page)), page);
+  close(fd);
+  int rc = th_spawn(argv, msg, sizeof msg);
+  cr_expect_eq(rc, 4, "a damaged results table: exit %d: %s", rc, msg);
+  cr_expect(strstr(msg, "malformed") != NULL && strstr(msg, "no fit") == NULL, "%s", msg);
 }
 
 /* Runs of database a whose results differ from database b's for the same run id (or that b
