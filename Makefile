@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -42,6 +42,7 @@ help:
 	@echo "make debug      jetsim and jetsweep with the JS_ASSERT invariant checks, in build-debug/bin"
 	@echo "make check-man  the man pages name every option of --help"
 	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
+	@echo "make check-vector    the batched contact law's AVX-512 and AVX2 clones hold packed vector instructions"
 	@echo "make install    PREFIX=DIR (default /usr/local): bin/ and the man pages"
 	@echo "make format     clang-format the sources"
 
@@ -139,6 +140,7 @@ test: deps
 	$(MAKE) check-keys
 	$(MAKE) check-man
 	$(MAKE) check-includes
+	$(MAKE) check-vector
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -183,6 +185,9 @@ check-keys: $(BIN)/jetsim
 	@bash tests/check-keys.sh $(BIN)/jetsim
 
 # no include cycle in engine/ or runner/; runner/ and engine/tools/ use the engine through jetsim.h
+check-vector: $(BUILD)/engine/batch.o
+	@bash tests/check-vector.sh $(BUILD)/engine/batch.o
+
 check-includes:
 	@bash tests/check-includes.sh
 
