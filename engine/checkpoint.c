@@ -138,6 +138,7 @@ js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_serie
   if (st == JS_OK) st = js_h5_attr_double(f, "t_base", sim->t_base, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "step_base", sim->step_base, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "damping_velocity", sim->damping, err);
+  if (st == JS_OK) st = js_h5_attr_double(f, "softness", sim->softness, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "n_grains", sim->p.n, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "rebuilds", sim->nb.rebuilds, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "energy0", sim->energy0, err);
@@ -362,7 +363,7 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   if (f < 0) return JS_ERR_IO;
   char *saved = NULL, *fp = js_config_text(cfg, must_match);
   long n = 0, step = 0, rebuilds = 0, n_snap = 0, step_base = 0, damping = 0;
-  double dt = 0.0, t_base = 0.0;
+  double dt = 0.0, t_base = 0.0, softness = 1.0;
   js_status st = fp ? js_h5_get_attr_string(f, fingerprint_name(must_match), &saved, err)
                     : js_error_set(err, JS_ERR_NOMEM, "out of memory");
   if (st == JS_OK && strcmp(saved, fp) != 0)
@@ -377,14 +378,20 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   if (st == JS_OK) st = js_h5_get_attr_double(f, "t_base", &t_base, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "step_base", &step_base, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "damping_velocity", &damping, err);
+  if (st == JS_OK) st = js_h5_get_attr_double(f, "softness", &softness, err);
   if (st == JS_OK && !(dt > 0 && isfinite(dt) && isfinite(t_base) && step_base >= 0 && step_base <= step &&
-                       (damping == JS_DAMPING_PREDICTED || damping == JS_DAMPING_HALF)))
-    st = js_error_set(err, JS_ERR_IO, "checkpoint: bad time step, time base or damping velocity");
+                       (damping == JS_DAMPING_PREDICTED || damping == JS_DAMPING_HALF) && softness >= 1 &&
+                       softness <= 1e6))
+    st = js_error_set(err, JS_ERR_IO, "checkpoint: bad time step, time base, damping velocity or softness");
   if (st == JS_OK) st = js_h5_get_attr_long(f, "rebuilds", &rebuilds, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "n_snapshots", &n_snap, err);
   if (st == JS_OK && (n_snap < 0 || n_snap > (long)(sizeof progress->snapshot_times / sizeof(double))))
     st = js_error_set(err, JS_ERR_IO, "checkpoint: bad snapshot count");
   if (st == JS_OK) st = js_sim_create_empty(sim, cfg, (int)n, err);
+  if (st == JS_OK && softness != 1.0) { /* a settle's softened contacts: their laws, not the scene's */
+    st = js_derive_softened(cfg, softness, &sim->d, err);
+    sim->softness = softness;
+  }
   if (st == JS_OK) {
     js_particles *p = &sim->p;
     p->n = (int)n;

@@ -103,7 +103,7 @@ static double preparation_step_bound(const js_derived *d, js_damping_velocity da
   return STABLE_SHARE * bound;
 }
 
-js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
+static js_status derive(const js_config *cfg, double softness, js_derived *out, js_error *err) {
   const js_grain_config *g = &cfg->grain;
   js_material wm = js_config_wall_material(cfg);
   double rho = g->density, v = g->char_velocity;
@@ -132,6 +132,10 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
                              .mu_s = wm.friction,
                              .mu_r = wm.rolling_friction,
                              .k_ced = wm.cohesion};
+  /* softened contacts: every stiffness (and the cohesion, whose force is a stiffness too) over
+   * softness; the damping follows k_n through zeta, so that e stays (exact for softness = 1) */
+  out->pp.kn_coef /= softness, out->pp.k_ced /= softness;
+  out->pw.kn_coef /= softness, out->pw.k_ced /= softness;
   js_material bm = js_config_ball_material(cfg);
   out->pb = out->pw;
   out->pb.mu_s = bm.friction;
@@ -170,4 +174,10 @@ js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
   st = check_finite(cfg, "the contact time", out->t_contact, false, err);
   if (st == JS_OK) st = check_finite(cfg, "the time step", out->dt, false, err);
   return st == JS_OK ? check_finite(cfg, "the preparation's time step", out->dt_preparation, false, err) : st;
+}
+
+js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) { return derive(cfg, 1.0, out, err); }
+
+js_status js_derive_softened(const js_config *cfg, double softness, js_derived *out, js_error *err) {
+  return derive(cfg, softness, out, err);
 }

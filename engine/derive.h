@@ -69,3 +69,8 @@ double js_cohesion_stiffness(const js_contact_law *law, double r_star, js_cohesi
 /* Derives everything from cfg. Fails (JS_ERR_INPUT) when cohesion would collapse a contact:
  * k_cohesion >= k_n, i.e. k_CED >= k_n / (4 pi R*) for SJKR2 grain-grain. */
 js_status js_derive(const js_config *cfg, js_derived *out, js_error *err);
+
+/* The same with every contact softness times softer (k_n, k_t and the cohesion over softness; the
+ * same restitution), and the contact times and steps that follow: the settle's softened contacts
+ * (settle.stiffness_scale, process.c). softness = 1 gives js_derive's bits. */
+js_status js_derive_softened(const js_config *cfg, double softness, js_derived *out, js_error *err);

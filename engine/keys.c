@@ -195,6 +195,11 @@ static const js_key KEYS[] = {
      "a settle ends when the kinetic energy per grain is below this x m g D"},
     {"settle.min_time", NULL, JS_KEY_DOUBLE, "s", "2e-3", 0, INF, 0, 1, NULL, OFF(process.settle_min_time),
      "shortest settle"},
+    {"settle.stiffness_scale", NULL, JS_KEY_DOUBLE, "1", "1", 1, 1000, 0, 0, NULL,
+     OFF(process.settle_stiffness_scale),
+     "a pile the run fills itself settles with contacts this many times softer (k_n, k_t and cohesion; the "
+     "same restitution, a step sqrt of it longer) until it first comes to rest, then with the scene's own "
+     "until at rest again (doc/time-to-result.md prices it); 1: the scene's contacts throughout"},
     {"settle.max_time", NULL, JS_KEY_DOUBLE, "s", "0.2", 0, INF, 1, 1, NULL, OFF(process.settle_max_time),
      "a settle still moving after this is an error (exit 3)"},
     {"settle.share_dir", NULL, JS_KEY_STRING, "-", "", 0, 0, 0, 0, NULL, OFF(process.share_dir),

@@ -400,6 +400,24 @@ static js_status start_at_release(js_runner *r, js_error *err) {
   return st;
 }
 
+/* The settle's contacts made softness times softer than the scene's (settle.stiffness_scale), or,
+ * with softness 1, the scene's own again once the softened pile has come to rest: the laws derived
+ * anew, the preparation's step of those laws, the forces of the state as it stands. */
+static js_status soften_settle(js_runner *r, double softness, js_error *err) {
+  js_sim *sim = &r->sim;
+  js_status st = js_sim_soften(sim, softness, err);
+  if (st != JS_OK) return st;
+  js_runner_set_step(r, (js_step_rule){sim->d.dt_preparation, sim->cfg.numerics.preparation_damping_velocity});
+  js_sim_forces_now(sim);
+  if (softness == 1.0) {
+    sim->proc.settle_soft_end_t = js_sim_time(sim);
+    if (!r->opt->quiet)
+      fprintf(stderr, "jetsim: the softened pile came to rest at t = %.6g s: the scene's contacts from here\n",
+              js_sim_time(sim));
+  }
+  return st;
+}
+
 /* Moves to the next stage at the current step; checkpoints the end of the last one. */
 static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
@@ -411,6 +429,8 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_stage done = (js_stage)ps->stage;
   double t = js_sim_time(sim), ke = kinetic_per_grain(sim) / mgd(&sim->cfg);
   ps->stage_time[done] = t - ps->stage_start;
+  ps->stage_steps[done] = (double)sim->step - ps->stage_step0;
+  ps->stage_step0 = (double)sim->step;
   js_wall *ball = find_wall(sim, "ball");
   if (done == JS_STAGE_SETTLE) {
     ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = packing_fraction(sim);
@@ -458,24 +478,12 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
   return st;
 }
 
-/* The step a stage takes: numerics.preparation_dt_fraction's before the release, the jet's after. */
-static double stage_dt(const js_derived *d, int stage) {
-  return stage == JS_STAGE_JET ? d->dt : d->dt_preparation;
-}
-
-/* The steps a stage took: its simulated time in its steps (every stage ends on a step). */
-static double stage_steps(const js_process_state *ps, int stage, const js_derived *d) {
-  return (double)lround(ps->stage_time[stage] / stage_dt(d, stage));
-}
-
 typedef struct {
   const js_process_state *ps;
-  const js_derived *d;
 } jet_summary;
 
 static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   const js_process_state *ps = ((const jet_summary *)ctx)->ps;
-  const js_derived *d = ((const jet_summary *)ctx)->d;
   struct {
     const char *name;
     double v;
@@ -507,6 +515,7 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
            {"settle_end_t", ps->settle_end_t},
            {"settle_end_ke", ps->settle_end_ke},
            {"settle_packing_fraction", ps->settle_packing},
+           {"settle_soft_end_t", ps->settle_soft_end_t},
            {"press_end_t", ps->press_end_t},
            {"press_end_z", ps->press_end_z},
            {"press_end_load", ps->press_end_load},
@@ -522,7 +531,7 @@ static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
     const char *stage = js_stage_name((js_stage)k);
     const char *what[3] = {"time", "steps", "wall_s"};
-    const double v[3] = {ps->stage_time[k], stage_steps(ps, k, d), ps->stage_wall[k]};
+    const double v[3] = {ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k]};
     for (int q = 0; st == JS_OK && q < 3; q++) {
       char name[48];
       snprintf(name, sizeof name, "cost_%s_%s", stage, what[q]);
@@ -545,7 +554,7 @@ static void print_stage_costs(const js_sim *sim, bool cached) {
   const js_process_state *ps = &sim->proc;
   double wall = ps->fill_wall, steps = 0, time = 0;
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    wall += ps->stage_wall[k], steps += stage_steps(ps, k, &sim->d), time += ps->stage_time[k];
+    wall += ps->stage_wall[k], steps += ps->stage_steps[k], time += ps->stage_time[k];
   fprintf(
       stderr,
       "jetsim: stage    simulated     steps    wall     share   (dt = %.4g s before the release, %.4g s in "
@@ -553,7 +562,7 @@ static void print_stage_costs(const js_sim *sim, bool cached) {
       sim->d.dt_preparation, sim->d.dt);
   cost_row("fill", 0.0, 0.0, ps->fill_wall, wall, cached);
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], stage_steps(ps, k, &sim->d), ps->stage_wall[k],
+    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k],
              wall, cached && k <= JS_STAGE_HOLD);
   fprintf(stderr, "jetsim: total  %8.3f ms %9.0f %7.1f s\n", 1e3 * time, steps, wall);
 }
@@ -667,6 +676,9 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
         fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n, mode,
                 ps->fill_wall);
     }
+    /* a pile the run fills itself first settles with softened contacts (settle.stiffness_scale) */
+    if (!pile[0] && cfg->process.start == JS_START_FILL && cfg->process.settle_stiffness_scale > 1.0)
+      st = soften_settle(&r, cfg->process.settle_stiffness_scale, err);
   }
   if (st == JS_OK && !opt->resume && cfg->process.start == JS_START_RELEASE) st = start_at_release(&r, err);
   if (st == JS_OK && cached) { /* this run spent no wall time on what the cache spared */
@@ -697,8 +709,18 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
       /* a pile that creeps under the servoed ball for good (strong damping, e = 0.1, on a smooth
        * ball) keeps its overlap but never comes to rest: after press.hold_max_time it is released
        * as it is, and marked (doc/press-and-jet.md) */
-      bool check = sim->step % CHECK_EVERY == 0 && kept && t_stage >= pc->settle_min_time;
+      /* after a softened settle, the scene's own contacts settle the pile again for at least
+       * settle.min_time */
+      const bool soft = stage == JS_STAGE_SETTLE && sim->softness > 1.0;
+      const double since = stage == JS_STAGE_SETTLE && !soft && !isnan(ps->settle_soft_end_t)
+                               ? js_sim_time(sim) - ps->settle_soft_end_t
+                               : t_stage;
+      bool check = sim->step % CHECK_EVERY == 0 && kept && since >= pc->settle_min_time;
       bool at_rest = check && kinetic_per_grain(sim) < pc->settle_ke * m_g_d;
+      if (at_rest && soft) {
+        st = soften_settle(&r, 1.0, err);
+        continue;
+      }
       bool held_long = check && stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP &&
                        t_stage >= pc->hold_max_time;
       if (at_rest || held_long) {
@@ -778,7 +800,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->t_v_jet_early = ps->early.t_max;
   summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
-  jet_summary js = {ps, &sim->d};
+  jet_summary js = {ps};
   const bool finish = st == JS_OK && !r.interrupted && !opt->pile_out;
   if (finish && !opt->quiet) print_stage_costs(sim, cached);
   if (finish) st = js_runner_finish(&r, write_summary, &js, err);

@@ -20,9 +20,11 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   sim->pair_kernel = js_pair_kernel_select(sim->eff);
   sim->dt = sim->d.dt;
   sim->damping = cfg->numerics.damping_velocity;
+  sim->softness = 1.0;
   sim->gravity = cfg->gravity;
   sim->proc.full_load_z = NAN;
   sim->proc.full_contact_z = NAN;
+  sim->proc.settle_soft_end_t = NAN;
   sim->skin = cfg->numerics.skin * 2 * sim->d.r_max;
   js_walls_from_config(&sim->walls, cfg);
   st = js_particles_alloc(&sim->p, n, err);
@@ -232,6 +234,19 @@ void js_sim_set_step(js_sim *sim, js_step_rule rule) {
   sim->t_base = js_sim_time(sim);
   sim->step_base = sim->step;
   sim->dt = rule.dt;
+}
+
+js_status js_sim_soften(js_sim *sim, double softness, js_error *err) {
+  if (softness == sim->softness) return JS_OK;
+  const double before = js_sim_energy(sim).total;
+  js_status st = js_derive_softened(&sim->cfg, softness, &sim->d, err);
+  if (st != JS_OK) return st;
+  sim->softness = softness;
+  const double after = js_sim_energy(sim).total;
+  /* as a change of gravity: the reference follows, and a gain is energy the scene supplied */
+  sim->energy0 += after - before;
+  if (after > before) sim->available += after - before;
+  return JS_OK;
 }
 
 js_status js_sim_check_start(const js_sim *sim, js_error *err) {

@@ -60,6 +60,10 @@ typedef struct {
    * (its steps follow from dt) and wall seconds of this run (0 wall for stages a cached
    * prepared state spared) */
   double stage_time[5], stage_wall[5];
+  double stage_steps[5]; /* the steps each stage took (stages may step with different dt) */
+  double stage_step0;    /* the step at which the current stage began */
+  double settle_soft_end_t; /* s, when the settle's softened contacts (settle.stiffness_scale) gave way
+                             * to the scene's; NaN without */
   double settle_packing; /* packing fraction of the settled pile away from floor and surface (process.c) */
   double fall_end_ke;    /* kinetic energy per grain / (m g D) at the end of the fall */
   double fill_wall;      /* wall seconds of the fill: making the grains, their lists, first forces */
@@ -84,6 +88,7 @@ typedef struct {
   js_walls walls;
   double dt;
   js_damping_velocity damping; /* the velocity the contact forces see in this step (js_sim_set_step) */
+  double softness;             /* 1: the scene's contacts; > 1: that many times softer (js_sim_soften) */
   long step;
   /* the time at step_base, where dt last changed (js_sim_set_dt): t = t_base + (step - step_base) dt,
    * which is step dt exactly for a run whose step never changed (t_base = step_base = 0) */
@@ -133,6 +138,11 @@ js_step_rule js_step_rule_jet(const js_sim *sim);
 /* Takes the following steps by rule; the time so far is kept. The time base moves only when dt
  * changes, so that a run whose step is the same throughout keeps t = step dt bit for bit. */
 void js_sim_set_step(js_sim *sim, js_step_rule rule);
+
+/* Makes every contact softness times softer than the scene's (1: the scene's own; d is derived
+ * again, js_derive_softened). The elastic energy changes with the springs: the energy guard's
+ * reference follows it, as a change of gravity's does. The step is the caller's to set anew. */
+js_status js_sim_soften(js_sim *sim, double softness, js_error *err);
 
 /* JS_ERR_INPUT when the first forces found an overlap beyond numerics.max_overlap: grains given
  * at one place (a file), which the first step would turn into NaN forces. */
