@@ -379,9 +379,9 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   if (st == JS_OK) st = js_h5_get_attr_long(f, "step_base", &step_base, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "damping_velocity", &damping, err);
   if (st == JS_OK) st = js_h5_get_attr_double(f, "softness", &softness, err);
-  if (st == JS_OK && !(dt > 0 && isfinite(dt) && isfinite(t_base) && step_base >= 0 && step_base <= step &&
-                       (damping == JS_DAMPING_PREDICTED || damping == JS_DAMPING_HALF) && softness >= 1 &&
-                       softness <= 1e6))
+  if (st == JS_OK &&
+      !(dt > 0 && isfinite(dt) && isfinite(t_base) && step_base >= 0 && step_base <= step &&
+        (damping == JS_DAMPING_PREDICTED || damping == JS_DAMPING_HALF) && softness >= 1 && softness <= 1e6))
     st = js_error_set(err, JS_ERR_IO, "checkpoint: bad time step, time base, damping velocity or softness");
   if (st == JS_OK) st = js_h5_get_attr_long(f, "rebuilds", &rebuilds, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "n_snapshots", &n_snap, err);

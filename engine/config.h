@@ -123,11 +123,11 @@ typedef struct {
 typedef struct {
   bool enabled;
   js_process_start start;
-  double height;          /* m, free-fall height H; V_0 = sqrt(2 g H) */
-  double settle_ke;       /* a settle ends when kinetic energy per grain < this * m g D */
-  double settle_min_time; /* s */
+  double height;                 /* m, free-fall height H; V_0 = sqrt(2 g H) */
+  double settle_ke;              /* a settle ends when kinetic energy per grain < this * m g D */
+  double settle_min_time;        /* s */
   double settle_stiffness_scale; /* the settle's contacts this many times softer until the pile first rests */
-  double settle_max_time; /* s, reaching it is an error */
+  double settle_max_time;        /* s, reaching it is an error */
   js_press_mode press_mode;
   double press_speed;     /* m/s */
   double press_speed_max; /* m/s, the ball's speed under load: press_speed sqrt(load / pile weight), at most

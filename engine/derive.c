@@ -176,7 +176,9 @@ static js_status derive(const js_config *cfg, double softness, js_derived *out, 
   return st == JS_OK ? check_finite(cfg, "the preparation's time step", out->dt_preparation, false, err) : st;
 }
 
-js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) { return derive(cfg, 1.0, out, err); }
+js_status js_derive(const js_config *cfg, js_derived *out, js_error *err) {
+  return derive(cfg, 1.0, out, err);
+}
 
 js_status js_derive_softened(const js_config *cfg, double softness, js_derived *out, js_error *err) {
   return derive(cfg, softness, out, err);

@@ -407,12 +407,14 @@ static js_status soften_settle(js_runner *r, double softness, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = js_sim_soften(sim, softness, err);
   if (st != JS_OK) return st;
-  js_runner_set_step(r, (js_step_rule){sim->d.dt_preparation, sim->cfg.numerics.preparation_damping_velocity});
+  js_runner_set_step(r,
+                     (js_step_rule){sim->d.dt_preparation, sim->cfg.numerics.preparation_damping_velocity});
   js_sim_forces_now(sim);
   if (softness == 1.0) {
     sim->proc.settle_soft_end_t = js_sim_time(sim);
     if (!r->opt->quiet)
-      fprintf(stderr, "jetsim: the softened pile came to rest at t = %.6g s: the scene's contacts from here\n",
+      fprintf(stderr,
+              "jetsim: the softened pile came to rest at t = %.6g s: the scene's contacts from here\n",
               js_sim_time(sim));
   }
   return st;
@@ -562,8 +564,8 @@ static void print_stage_costs(const js_sim *sim, bool cached) {
       sim->d.dt_preparation, sim->d.dt);
   cost_row("fill", 0.0, 0.0, ps->fill_wall, wall, cached);
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k],
-             wall, cached && k <= JS_STAGE_HOLD);
+    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k], wall,
+             cached && k <= JS_STAGE_HOLD);
   fprintf(stderr, "jetsim: total  %8.3f ms %9.0f %7.1f s\n", 1e3 * time, steps, wall);
 }
 

@@ -60,13 +60,13 @@ typedef struct {
    * (its steps follow from dt) and wall seconds of this run (0 wall for stages a cached
    * prepared state spared) */
   double stage_time[5], stage_wall[5];
-  double stage_steps[5]; /* the steps each stage took (stages may step with different dt) */
-  double stage_step0;    /* the step at which the current stage began */
+  double stage_steps[5];    /* the steps each stage took (stages may step with different dt) */
+  double stage_step0;       /* the step at which the current stage began */
   double settle_soft_end_t; /* s, when the settle's softened contacts (settle.stiffness_scale) gave way
                              * to the scene's; NaN without */
-  double settle_packing; /* packing fraction of the settled pile away from floor and surface (process.c) */
-  double fall_end_ke;    /* kinetic energy per grain / (m g D) at the end of the fall */
-  double fill_wall;      /* wall seconds of the fill: making the grains, their lists, first forces */
+  double settle_packing;    /* packing fraction of the settled pile away from floor and surface (process.c) */
+  double fall_end_ke;       /* kinetic energy per grain / (m g D) at the end of the fall */
+  double fill_wall;         /* wall seconds of the fill: making the grains, their lists, first forces */
   /* what ended the hold: 1 the pile at rest, 2 press.hold_max_time with the overlap kept, the
    * pile still creeping (overlap mode) */
   double hold_end_reason;

@@ -395,6 +395,58 @@ Test(process, kill_in_each_stage_and_resume_is_bit_identical) {
   free(a), free(aj);
 }
 
+/* A softened settle (settle.stiffness_scale): the pile first comes to rest with contacts ten times
+ * softer, then settles again with the scene's own for at least settle.min_time; the stages' steps
+ * still add up to the run's, and a run killed while its contacts are soft resumes bit for bit (the
+ * checkpoint carries the softness). */
+Test(process, a_softened_settle_rests_settles_again_and_resumes_bit_for_bit) {
+  js_h5_quiet();
+  const char *soft = "settle.stiffness_scale=10", *every = "output.checkpoint_interval=2e-4";
+  char ref[64], cut[64], msg[8192];
+  run(fresh_dir(ref), soft, every, msg, sizeof msg);
+  js_scene scene;
+  js_error err = {0};
+  cr_assert_eq(js_scene_open(&scene, SCENE, &soft, 1, &err), JS_OK, "%s", err.msg);
+  const double soft_end = th_run_attr(ref, "settle_soft_end_t"), end = th_run_attr(ref, "settle_end_t");
+  const double dt = th_run_attr(ref, "dt_preparation");
+  cr_expect(soft_end > scene.cfg.process.settle_min_time && soft_end < end,
+            "soft until %g s, settled at %g s", soft_end, end);
+  cr_expect(end - soft_end >= scene.cfg.process.settle_min_time - dt, "settled again for %g s",
+            end - soft_end);
+  cr_expect(th_run_attr(ref, "settle_end_ke") < scene.cfg.process.settle_ke,
+            "at rest with the scene's contacts");
+  double steps = 0;
+  const char *stage[] = {"settle", "press", "hold", "fall", "jet"};
+  for (int k = 0; k < 5; k++) {
+    char name[64];
+    snprintf(name, sizeof name, "cost_%s_steps", stage[k]);
+    steps += th_run_attr(ref, name);
+  }
+  cr_expect_eq(steps, th_run_attr(ref, "steps"), "stage steps add up to %g, the run took %g", steps,
+               th_run_attr(ref, "steps"));
+  js_scene_free(&scene);
+  /* killed at its first checkpoint, 0.2 ms into the softened settle, and resumed */
+  fresh_dir(cut);
+  const char *jetsim = th_jetsim();
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl(jetsim, jetsim, "run", SCENE, "--out", cut, "--quiet", "--set", soft, "--set", every, (char *)NULL);
+    _exit(127);
+  }
+  for (int i = 0; i < 120000 && newest_stage(cut) < 0; i++) usleep(500);
+  kill(pid, SIGKILL);
+  waitpid(pid, NULL, 0);
+  cr_assert_eq(newest_stage(cut), JS_STAGE_SETTLE, "killed in the settle");
+  char *argv[] = {(char *)jetsim, "run",        (char *)SCENE, "--resume",    cut, "--quiet",
+                  "--set",        (char *)soft, "--set",       (char *)every, NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "resume: %s", msg);
+  long n, n2;
+  double *a = column(ref, "final/position", &n, 3), *b = column(cut, "final/position", &n2, 3);
+  cr_expect(n == n2 && memcmp(a, b, (size_t)n * 3 * sizeof(double)) == 0, "the resumed run differs");
+  cr_expect_eq(th_run_attr(cut, "settle_soft_end_t"), soft_end);
+  free(a), free(b);
+}
+
 Test(process, prepared_state_from_the_cache_gives_the_same_jet) {
   char cache[64], one[64], two[64], msg[8192], set[160];
   fresh_dir(cache);
