@@ -242,5 +242,8 @@ fuzz: fuzz-build fuzz-seeds
 clean:
 	rm -rf build build-asan build-debug build-fuzz bin
 
+# every object's header dependencies, the bench's too (without them a changed struct in engine/
+# leaves a stale object linked against the new library)
 -include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(VALIDATE_OBJ:.o=.d) $(BUILD)/engine/main.d $(RUNNER_OBJ:.o=.d) \
-  $(BUILD)/tests/slurm/test_slurm.d $(BUILD)/tests/stress/test_stress.d
+  $(BUILD)/tests/slurm/test_slurm.d $(BUILD)/tests/stress/test_stress.d \
+  $(BUILD)/tests/bench/bench.d $(BUILD)/tests/bench/whole_run.d

@@ -107,6 +107,7 @@ typedef struct {
   js_damping_velocity preparation_damping_velocity; /* the same in the process's preparation */
   bool impact_correction; /* sub-step impulse of the dashpot at contact onset/separation */
   bool batch;             /* grain-grain contacts evaluated in vector batches (same bits) */
+  double batch_min_share; /* ... in a step whose previous one had at least this share of pairs in touch */
   int preset;             /* js_preset (preset.h): named accuracy/cost settings */
 } js_numerics_config;
 

@@ -173,6 +173,10 @@ static const js_key KEYS[] = {
      "evaluate the grain-grain contacts in batches with vector instructions where the law allows (equal "
      "grains, impact correction on, no force limit): the same results bit for bit, faster where most listed "
      "pairs touch; off: one at a time"},
+    {"numerics.batch_min_share", NULL, JS_KEY_DOUBLE, "1", "0", 0, 1, 0, 0, NULL, OFF(numerics.batch_min_share),
+     "with numerics.batch on, a step evaluates its contacts in batches only when the step before had at "
+     "least this share of its listed pairs in touch, one at a time otherwise; 0: batches in every step "
+     "(measured fastest on the half scene, doc/time-to-result.md). The same results bit for bit"},
     {"numerics.impact_correction", NULL, JS_KEY_BOOL, "-", "on", 0, 0, 0, 0, NULL,
      OFF(numerics.impact_correction),
      "give the dashpot its sub-step impulse when a contact begins or ends within a step (off: LIGGGHTS)"},
@@ -447,8 +451,8 @@ static bool has_prefix(const char *s, const char *prefix) { return strncmp(s, pr
 bool js_key_in(const js_key *key, js_keys_filter filter) {
   const char *n = key->name;
   if (filter == JS_KEYS_ALL) return true;
-  /* numerics.batch changes how the contacts are evaluated, not one bit of a result */
-  if (has_prefix(n, "output.") || !strcmp(n, "run.time") || !strcmp(n, "numerics.batch")) return false;
+  /* numerics.batch and its share change how the contacts are evaluated, not one bit of a result */
+  if (has_prefix(n, "output.") || !strcmp(n, "run.time") || has_prefix(n, "numerics.batch")) return false;
   if (filter == JS_KEYS_PHYSICS) return true;
   /* numerics.dt_fraction and numerics.damping_velocity are the jet's step: the preparation takes
    * numerics.preparation_* */

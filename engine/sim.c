@@ -134,8 +134,9 @@ static void forces(js_sim *sim, bool advance, bool kick) {
   js_contact_stats stats = {.n_contacts = 0, .max_overlap = 0.0, .max_overlap_grain = -1};
   const bool limit_force = sim->cfg.contact.limit_force, correct = sim->cfg.numerics.impact_correction;
   const double dt_history = advance ? sim->dt : 0.0;
-  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean,        limit_force, correct, sim->dt,
-                                dt_history, sim->cfg.numerics.batch};
+  /* the batch pays where most listed pairs touch and costs where most are apart (doc/engine.md) */
+  const bool batch = sim->cfg.numerics.batch && sim->pair_touch_share >= sim->cfg.numerics.batch_min_share;
+  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct, sim->dt, dt_history, batch};
   const js_contact_ctx walls[JS_N_WALL_LAWS] = {
       [JS_LAW_WALL] = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false},
       [JS_LAW_BALL] = {&sim->d.pb, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false}};
@@ -145,6 +146,7 @@ static void forces(js_sim *sim, bool advance, bool kick) {
   block_tail tail_ctx = {sim, walls, kick, per_block};
   const js_block_tail tail = {block_tail_fn, &tail_ctx};
   sim->pair_kernel(&sim->nb, &sim->p, &pairs, sim->gravity, &stats, &tail);
+  sim->pair_touch_share = sim->nb.n_pairs > 0 ? (double)stats.n_contacts / sim->nb.n_pairs : 0.0;
   js_walls_totals(&sim->walls, walls);
   js_wall_stats best = {0, 0.0, -1, -1, -1};
   for (int b = 0; b < blocks; b++) js_wall_stats_merge(&stats, &best, &per_block[b]);

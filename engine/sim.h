@@ -99,6 +99,9 @@ typedef struct {
   double skin;            /* m */
   int *old_of_new;        /* scratch for rebuilds */
   js_contact_stats stats; /* of the last force evaluation */
+  /* the share of the listed grain pairs in touch at the last force evaluation: the next one batches
+   * its contacts from numerics.batch_min_share on (either way the same bits) */
+  double pair_touch_share;
   /* energy bookkeeping for the guard */
   double energy0;   /* total energy at the start */
   double available; /* energy the scene can release: kinetic, elastic, potential above the floor */

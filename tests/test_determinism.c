@@ -45,15 +45,25 @@ static double *state_by_id(const js_sim *sim) {
   return s;
 }
 
-static double *run_steps(const js_config *cfg, long steps, int threads) {
+/* batched_steps (or NULL): how many of the steps evaluated their contacts in batches */
+static double *run_steps_counting(const js_config *cfg, long steps, int threads, long *batched_steps) {
   omp_set_num_threads(threads);
   js_sim sim;
   js_error err = {0};
   cr_assert_eq(js_sim_create(&sim, cfg, &err), JS_OK, "%s", err.msg);
-  for (long s = 0; s < steps; s++) cr_assert_eq(js_sim_step(&sim, &err), JS_OK, "%s", err.msg);
+  for (long s = 0; s < steps; s++) {
+    /* the rule of forces() in engine/sim.c */
+    if (batched_steps && cfg->numerics.batch && sim.pair_touch_share >= cfg->numerics.batch_min_share)
+      (*batched_steps)++;
+    cr_assert_eq(js_sim_step(&sim, &err), JS_OK, "%s", err.msg);
+  }
   double *state = state_by_id(&sim);
   js_sim_free(&sim);
   return state;
+}
+
+static double *run_steps(const js_config *cfg, long steps, int threads) {
+  return run_steps_counting(cfg, steps, threads, NULL);
 }
 
 TestSuite(determinism, .timeout = 300);
@@ -72,9 +82,34 @@ Test(determinism, one_two_and_three_threads_are_bit_identical) {
   js_scene_free(&scene);
 }
 
+/* The median over the steps of the share of listed pairs in touch before each step. */
+static int compare_doubles(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double touch_share_median(const js_config *cfg, long steps) {
+  js_sim sim;
+  js_error err = {0};
+  cr_assert_eq(js_sim_create(&sim, cfg, &err), JS_OK, "%s", err.msg);
+  double *share = malloc((size_t)steps * sizeof *share);
+  cr_assert(share);
+  for (long s = 0; s < steps; s++) {
+    share[s] = sim.pair_touch_share;
+    cr_assert_eq(js_sim_step(&sim, &err), JS_OK, "%s", err.msg);
+  }
+  js_sim_free(&sim);
+  qsort(share, (size_t)steps, sizeof *share, compare_doubles);
+  const double median = share[steps / 2];
+  free(share);
+  return median;
+}
+
 /* The batched contacts (numerics.batch, engine/batch.h) give the bits of the contacts one at a
  * time, on 1, 2 and 3 threads: equal grains (the batch's case), with the scene's tangential
- * springs, rolling friction, cohesion, ball and tube, and without rolling and cohesion. */
+ * springs, rolling friction, cohesion, ball and tube, and without rolling and cohesion; batched in
+ * every step (numerics.batch_min_share = 0) and in the steps whose share of pairs in touch reaches
+ * the median share of the run (the path changing as the lattice collapses). */
 Test(determinism, batched_contacts_are_bit_identical_to_one_at_a_time) {
   static const char *const with_all[] = {"grain.radius_spread=0"};
   static const char *const plain[] = {"grain.radius_spread=0", "grain.rolling_friction=0",
@@ -89,13 +124,24 @@ Test(determinism, batched_contacts_are_bit_identical_to_one_at_a_time) {
     scene.cfg.numerics.batch = false;
     double *one = run_steps(&scene.cfg, 1500, 1);
     scene.cfg.numerics.batch = true;
+    scene.cfg.numerics.batch_min_share = 0.0;
     size_t bytes = (size_t)scene.cfg.init.n_grains * 9 * sizeof(double);
     for (int threads = 1; threads <= 3; threads++) {
-      double *batched = run_steps(&scene.cfg, 1500, threads);
+      long batched_steps = 0;
+      double *batched = run_steps_counting(&scene.cfg, 1500, threads, &batched_steps);
+      cr_expect_eq(batched_steps, 1500);
       cr_expect(memcmp(one, batched, bytes) == 0, "case %d: batched on %d threads differs from one at a time",
                 c, threads);
       free(batched);
     }
+    scene.cfg.numerics.batch_min_share = touch_share_median(&scene.cfg, 1500);
+    long batched_steps = 0;
+    double *mixed = run_steps_counting(&scene.cfg, 1500, 2, &batched_steps);
+    cr_expect(batched_steps > 0 && batched_steps < 1500, "case %d: %ld of 1500 steps batched at a share of %g", c,
+              batched_steps, scene.cfg.numerics.batch_min_share);
+    cr_expect(memcmp(one, mixed, bytes) == 0, "case %d: batched from a share of %g differs from one at a time", c,
+              scene.cfg.numerics.batch_min_share);
+    free(mixed);
     free(one);
     js_scene_free(&scene);
   }
