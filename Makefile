@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -43,6 +43,7 @@ help:
 	@echo "make check-man  the man pages name every option of --help"
 	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
 	@echo "make check-vector    the batched contact law's AVX-512 and AVX2 clones hold packed vector instructions"
+	@echo "make check-sql-docs  every SQL block of results/README.md runs against results/schema.sql"
 	@echo "make install    PREFIX=DIR (default /usr/local): bin/ and the man pages"
 	@echo "make format     clang-format the sources"
 
@@ -141,6 +142,7 @@ test: deps
 	$(MAKE) check-man
 	$(MAKE) check-includes
 	$(MAKE) check-vector
+	$(MAKE) check-sql-docs
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -183,6 +185,10 @@ check-makefile:
 
 check-keys: $(BIN)/jetsim
 	@bash tests/check-keys.sh $(BIN)/jetsim
+
+# every documented query runs against the schema, and every code fence is closed
+check-sql-docs:
+	@python3 tests/check_sql_docs.py results/schema.sql results/README.md
 
 # no include cycle in engine/ or runner/; runner/ and engine/tools/ use the engine through jetsim.h
 check-vector: $(BUILD)/engine/batch.o
