@@ -367,10 +367,11 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   js_status st = fp ? js_h5_get_attr_string(f, fingerprint_name(must_match), &saved, err)
                     : js_error_set(err, JS_ERR_NOMEM, "out of memory");
   if (st == JS_OK && strcmp(saved, fp) != 0)
-    st = js_error_set(err, JS_ERR_INPUT, "%s was written for other scene keys than these (%s)", path,
-                      must_match == JS_KEYS_PREPARATION
-                          ? "a prepared state is reused only under the same preparation keys"
-                          : "only run.time, output.*, numerics.batch and numerics.batch_min_share may change on --resume");
+    st = js_error_set(
+        err, JS_ERR_INPUT, "%s was written for other scene keys than these (%s)", path,
+        must_match == JS_KEYS_PREPARATION
+            ? "a prepared state is reused only under the same preparation keys"
+            : "only run.time, output.*, numerics.batch and numerics.batch_min_share may change on --resume");
   free(saved), free(fp);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "n_grains", &n, err);
   if (st == JS_OK) st = js_h5_get_attr_long(f, "step", &step, err);

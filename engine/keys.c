@@ -173,7 +173,8 @@ static const js_key KEYS[] = {
      "evaluate the grain-grain contacts in batches with vector instructions where the law allows (equal "
      "grains, impact correction on, no force limit): the same results bit for bit, faster where most listed "
      "pairs touch; off: one at a time"},
-    {"numerics.batch_min_share", NULL, JS_KEY_DOUBLE, "1", "0", 0, 1, 0, 0, NULL, OFF(numerics.batch_min_share),
+    {"numerics.batch_min_share", NULL, JS_KEY_DOUBLE, "1", "0", 0, 1, 0, 0, NULL,
+     OFF(numerics.batch_min_share),
      "with numerics.batch on, a step evaluates its contacts in batches only when the step before had at "
      "least this share of its listed pairs in touch, one at a time otherwise; 0: batches in every step "
      "(measured fastest on the half scene, doc/time-to-result.md). The same results bit for bit"},

@@ -136,7 +136,8 @@ static void forces(js_sim *sim, bool advance, bool kick) {
   const double dt_history = advance ? sim->dt : 0.0;
   /* the batch pays where most listed pairs touch and costs where most are apart (doc/engine.md) */
   const bool batch = sim->cfg.numerics.batch && sim->pair_touch_share >= sim->cfg.numerics.batch_min_share;
-  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct, sim->dt, dt_history, batch};
+  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct,
+                                sim->dt,    dt_history,      batch};
   const js_contact_ctx walls[JS_N_WALL_LAWS] = {
       [JS_LAW_WALL] = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false},
       [JS_LAW_BALL] = {&sim->d.pb, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false}};

@@ -16,6 +16,7 @@
 #include "figure.h"
 #include "fit.h"
 #include "jetsim.h"
+#include "options.h"
 #include "replicates.h"
 #include "report.h"
 #include "sched.h"
@@ -100,88 +101,6 @@ static int fail(const js_error *err) {
   return err->status == JS_ERR_INPUT ? 2 : 4;
 }
 
-static int usage_error(const char *msg, const char *arg) {
-  fprintf(stderr, "jetsweep: error: %s%s%s (see jetsweep --help)\n", msg, arg ? ": " : "", arg ? arg : "");
-  return 2;
-}
-
-typedef struct {
-  const char *study, *db, *out, *jetsim, *csv_file, *plots;
-  int jobs, threads, retries, csv;
-  double timeout;
-  const char *partition, *time_limit;
-  int slurm, detach, max_parallel;
-  double poll;
-} args;
-
-/* need_study: the first positional argument is the study; csv_file: --csv takes a FILE
- * (export), else it is a flag (results). */
-static int parse_args(int argc, char **argv, args *a, int need_study, int csv_file) {
-  *a = (args){.db = "results/results.db", .out = "results", .jobs = 1, .threads = 1, .retries = 2};
-  for (int i = 0; i < argc; i++) {
-    const char *s = argv[i];
-    int next = i + 1 < argc;
-    char *end;
-    if (!strcmp(s, "--db") && next)
-      a->db = argv[++i];
-    else if (!strcmp(s, "--out") && next)
-      a->out = argv[++i];
-    else if (!strcmp(s, "--jetsim") && next)
-      a->jetsim = argv[++i];
-    else if (!strcmp(s, "--csv") && csv_file && next) /* export --csv FILE */
-      a->csv = 1, a->csv_file = argv[++i];
-    else if (!strcmp(s, "--csv") && !csv_file) /* results --csv: a flag, never a file */
-      a->csv = 1;
-    else if (!strcmp(s, "--plots") && next)
-      a->plots = argv[++i];
-    else if ((!strcmp(s, "-j") || !strcmp(s, "--jobs")) && next) {
-      a->jobs = (int)strtol(argv[++i], &end, 10);
-      if (*end || a->jobs < 1 || a->jobs > 64) return usage_error("-j must be 1..64", argv[i]);
-    } else if (!strcmp(s, "--threads") && next) {
-      a->threads = (int)strtol(argv[++i], &end, 10);
-      if (*end || a->threads < 1 || a->threads > 1024)
-        return usage_error("--threads must be 1..1024", argv[i]);
-    } else if (!strcmp(s, "--retries") && next) {
-      a->retries = (int)strtol(argv[++i], &end, 10);
-      if (*end || a->retries < 0 || a->retries > 100) return usage_error("--retries must be 0..100", argv[i]);
-    } else if (!strcmp(s, "--timeout") && next) {
-      a->timeout = strtod(argv[++i], &end);
-      if (*end || !(a->timeout >= 0)) return usage_error("--timeout must be seconds >= 0", argv[i]);
-    } else if (!strcmp(s, "--backend") && next) {
-      const char *b = argv[++i];
-      if (strcmp(b, "local") && strcmp(b, "slurm")) return usage_error("--backend must be local or slurm", b);
-      a->slurm = !strcmp(b, "slurm");
-    } else if (!strcmp(s, "--partition") && next)
-      a->partition = argv[++i];
-    else if (!strcmp(s, "--time") && next)
-      a->time_limit = argv[++i];
-    else if (!strcmp(s, "--detach"))
-      a->detach = 1;
-    else if (!strcmp(s, "--cpus-per-run") && next) {
-      a->threads = (int)strtol(argv[++i], &end, 10);
-      if (*end || a->threads < 1 || a->threads > 1024)
-        return usage_error("--cpus-per-run must be 1..1024", argv[i]);
-    } else if (!strcmp(s, "--max-parallel") && next) {
-      a->max_parallel = (int)strtol(argv[++i], &end, 10);
-      if (*end || a->max_parallel < 1) return usage_error("--max-parallel must be >= 1", argv[i]);
-    } else if (!strcmp(s, "--poll") && next) {
-      a->poll = strtod(argv[++i], &end);
-      if (*end || !(a->poll > 0)) return usage_error("--poll must be seconds > 0", argv[i]);
-    } else if (s[0] == '-')
-      return usage_error("unknown option (or missing value)", s);
-    else if (!a->study)
-      a->study = s;
-    else
-      return usage_error("unexpected argument", s);
-  }
-  if (need_study && !a->study) return usage_error("missing STUDY", NULL);
-  return 0;
-}
-
-static int parse(int argc, char **argv, args *a, int need_study) {
-  return parse_args(argc, argv, a, need_study, 0);
-}
-
 /* This executable's path (/proc/self/exe), or "" */
 static void self_path(char *buf, size_t len) {
   ssize_t n = readlink("/proc/self/exe", buf, len - 1);
@@ -220,7 +139,7 @@ static void print_if_not_in_file(void *user, const char *id, const char *point) 
   printf("%s  --   %-9s %s\n", id, "not in file (kept)", line);
 }
 
-static int cmd_plan(args *a) {
+static int cmd_plan(sw_args *a) {
   sw_study study;
   js_error err = {0};
   sw_point *pts;
@@ -288,14 +207,15 @@ static js_status print_points(sqlite3 *db, const char *study, js_error *err) {
 }
 
 /* run and sync: sync is a detached Slurm run (ingest, resubmit, return) */
-static int cmd_run(args *a) {
+static int cmd_run(sw_args *a) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   if (!a->slurm && (a->detach || a->partition || a->time_limit || a->max_parallel || a->poll))
-    return usage_error("--detach, --partition, --time, --max-parallel and --poll need --backend slurm", NULL);
+    return sw_usage_error("--detach, --partition, --time, --max-parallel and --poll need --backend slurm",
+                          NULL);
   if (!a->slurm && (long)a->jobs * a->threads > cores) {
     char msg[96];
     snprintf(msg, sizeof msg, "-j %d x --threads %d exceeds the %ld cores", a->jobs, a->threads, cores);
-    return usage_error(msg, NULL);
+    return sw_usage_error(msg, NULL);
   }
   sw_study study;
   js_error err = {0};
@@ -394,7 +314,7 @@ static int cmd_run(args *a) {
 }
 
 /* The existing database: for queries alone (query: read-only, never upgraded) or to write. */
-static int open_existing(args *a, bool query, sqlite3 **db, js_error *err) {
+static int open_existing(sw_args *a, bool query, sqlite3 **db, js_error *err) {
   if (access(a->db, R_OK) != 0) {
     js_error_set(err, JS_ERR_IO, "%s: no database yet (run a study first)", a->db);
     return 0;
@@ -404,7 +324,7 @@ static int open_existing(args *a, bool query, sqlite3 **db, js_error *err) {
 
 /* The existing database and, when a->study is given, that study in it: an unknown study is
  * an input error (exit 2), never an empty answer. */
-static int open_named(args *a, sqlite3 **db, long long *sid, js_error *err) {
+static int open_named(sw_args *a, sqlite3 **db, long long *sid, js_error *err) {
   if (!open_existing(a, true, db, err)) return 0;
   *sid = -1;
   if (a->study && sw_db_study_id(*db, a->study, sid, err) != JS_OK) return sw_db_close(*db), 0;
@@ -420,7 +340,7 @@ static void print_status(void *user, const sw_status_counts *c) {
          c->interrupted, c->total);
 }
 
-static int cmd_status(args *a) {
+static int cmd_status(sw_args *a) {
   sqlite3 *db;
   long long sid;
   js_error err = {0};
@@ -455,7 +375,7 @@ static void print_result(void *user, const sw_result_row *r) {
            r->failure);
 }
 
-static int cmd_results(args *a) {
+static int cmd_results(sw_args *a) {
   sqlite3 *db;
   long long sid;
   js_error err = {0};
@@ -473,8 +393,8 @@ static int cmd_results(args *a) {
   return st == JS_OK ? 0 : fail(&err);
 }
 
-static int cmd_export(args *a) {
-  if (!a->csv_file) return usage_error("export needs --csv FILE", NULL);
+static int cmd_export(sw_args *a) {
+  if (!a->csv_file) return sw_usage_error("export needs --csv FILE", NULL);
   sqlite3 *db;
   long long sid;
   js_error err = {0};
@@ -484,7 +404,7 @@ static int cmd_export(args *a) {
   return rc;
 }
 
-static int cmd_plot(args *a) {
+static int cmd_plot(sw_args *a) {
   sqlite3 *db;
   long long sid;
   js_error err = {0};
@@ -496,35 +416,14 @@ static int cmd_plot(args *a) {
   return rc;
 }
 
-/* The arguments of a command over several studies: --db FILE and names, the first of them into
- * *first when first is not NULL (figure's PNG). Returns 0, or the usage error's status. */
-static int parse_names(int argc, char **argv, args *a, const char **first, const char **names, int max,
-                       int *n, const char *too_many) {
-  *a = (args){.db = "results/results.db"};
-  *n = 0;
-  for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "--db") && i + 1 < argc)
-      a->db = argv[++i];
-    else if (argv[i][0] == '-')
-      return usage_error("unknown option (or missing value)", argv[i]);
-    else if (first && !*first)
-      *first = argv[i];
-    else if (*n < max)
-      names[(*n)++] = argv[i];
-    else
-      return usage_error(too_many, argv[i]);
-  }
-  return 0;
-}
-
 /* jetsweep fit STUDY... [--db FILE]: one study's fits are recomputed and stored; several studies
  * are fitted together (their runs pooled) and nothing is stored. */
 static int cmd_fit(int argc, char **argv) {
-  args a;
+  sw_args a;
   const char *studies[64];
-  int n, rc = parse_names(argc, argv, &a, NULL, studies, 64, &n, "a fit pools at most 64 studies");
+  int n, rc = sw_parse_names(argc, argv, &a, NULL, studies, 64, &n, "a fit pools at most 64 studies");
   if (rc) return rc;
-  if (n == 0) return usage_error("usage: jetsweep fit STUDY... [--db FILE]", NULL);
+  if (n == 0) return sw_usage_error("usage: jetsweep fit STUDY... [--db FILE]", NULL);
   sqlite3 *db;
   js_error err = {0};
   if (!open_existing(&a, n > 1, &db, &err)) return fail(&err);
@@ -547,11 +446,11 @@ static int cmd_fit(int argc, char **argv) {
 
 /* jetsweep figure PNG STUDY... [--db FILE] */
 static int cmd_figure(int argc, char **argv) {
-  args a;
+  sw_args a;
   const char *png = NULL, *studies[13]; /* one more than a figure draws: sw_figure_write says so */
-  int n, rc = parse_names(argc, argv, &a, &png, studies, 13, &n, "a figure draws at most 12 studies");
+  int n, rc = sw_parse_names(argc, argv, &a, &png, studies, 13, &n, "a figure draws at most 12 studies");
   if (rc) return rc;
-  if (!png || n == 0) return usage_error("usage: jetsweep figure PNG STUDY... [--db FILE]", NULL);
+  if (!png || n == 0) return sw_usage_error("usage: jetsweep figure PNG STUDY... [--db FILE]", NULL);
   sqlite3 *db;
   js_error err = {0};
   if (!open_existing(&a, true, &db, &err)) return fail(&err);
@@ -563,7 +462,7 @@ static int cmd_figure(int argc, char **argv) {
 
 /* The study file and the existing database (report, cancel); *sid is -1 when the study is
  * not in it. Returns 0, or the exit status of a failure (nothing left to free). */
-static int open_study(args *a, bool query, sw_study *study, sqlite3 **db, long long *sid) {
+static int open_study(sw_args *a, bool query, sw_study *study, sqlite3 **db, long long *sid) {
   js_error err = {0};
   if (sw_study_load(study, a->study, &err) != JS_OK) return fail(&err);
   if (!open_existing(a, query, db, &err)) return sw_study_free(study), fail(&err);
@@ -572,7 +471,7 @@ static int open_study(args *a, bool query, sw_study *study, sqlite3 **db, long l
   return 0;
 }
 
-static int cmd_report(args *a) {
+static int cmd_report(sw_args *a) {
   sw_study study;
   js_error err = {0};
   sqlite3 *db;
@@ -588,7 +487,7 @@ static int cmd_report(args *a) {
   return rc;
 }
 
-static int cmd_cancel(args *a) {
+static int cmd_cancel(sw_args *a) {
   sw_study study;
   js_error err = {0};
   sqlite3 *db;
@@ -614,28 +513,32 @@ int main(int argc, char **argv) {
   const char *cmd = argv[1];
   if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) return fputs(USAGE, stdout), 0;
   if (!strcmp(cmd, "--version")) return puts("jetsweep (jetsim " JS_VERSION ")"), 0;
-  args a;
+  sw_args a;
   int rc;
-  if (!strcmp(cmd, "plan")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plan(&a);
-  if (!strcmp(cmd, "run")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_run(&a);
+  if (!strcmp(cmd, "plan")) return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0)) ? rc : cmd_plan(&a);
+  if (!strcmp(cmd, "run")) return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0)) ? rc : cmd_run(&a);
   if (!strcmp(cmd, "sync")) {
-    if ((rc = parse(argc - 2, argv + 2, &a, 1))) return rc;
+    if ((rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0))) return rc;
     a.slurm = a.detach = 1;
     return cmd_run(&a);
   }
   if (!strcmp(cmd, "report")) {
     if (argc < 3 || strcmp(argv[2], "accuracy") != 0)
-      return usage_error("usage: jetsweep report accuracy STUDY", NULL);
-    return (rc = parse(argc - 3, argv + 3, &a, 1)) ? rc : cmd_report(&a);
+      return sw_usage_error("usage: jetsweep report accuracy STUDY", NULL);
+    return (rc = sw_parse_options(argc - 2, argv + 2, &a, 1, 0)) ? rc : cmd_report(&a);
   }
-  if (!strcmp(cmd, "cancel")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_cancel(&a);
+  if (!strcmp(cmd, "cancel"))
+    return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0)) ? rc : cmd_cancel(&a);
   if (!strcmp(cmd, "task"))
-    return argc == 3 ? sw_task_main(argv[2]) : usage_error("usage: jetsweep task MANIFEST", NULL);
-  if (!strcmp(cmd, "status")) return (rc = parse(argc - 2, argv + 2, &a, 0)) ? rc : cmd_status(&a);
-  if (!strcmp(cmd, "results")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_results(&a);
-  if (!strcmp(cmd, "fit")) return cmd_fit(argc - 2, argv + 2);
-  if (!strcmp(cmd, "export")) return (rc = parse_args(argc - 2, argv + 2, &a, 1, 1)) ? rc : cmd_export(&a);
-  if (!strcmp(cmd, "plot")) return (rc = parse(argc - 2, argv + 2, &a, 1)) ? rc : cmd_plot(&a);
-  if (!strcmp(cmd, "figure")) return cmd_figure(argc - 2, argv + 2);
-  return usage_error("unknown command", cmd);
+    return argc == 3 ? sw_task_main(argv[2]) : sw_usage_error("usage: jetsweep task MANIFEST", NULL);
+  if (!strcmp(cmd, "status"))
+    return (rc = sw_parse_options(argc - 1, argv + 1, &a, 0, 0)) ? rc : cmd_status(&a);
+  if (!strcmp(cmd, "results"))
+    return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0)) ? rc : cmd_results(&a);
+  if (!strcmp(cmd, "fit")) return cmd_fit(argc - 1, argv + 1);
+  if (!strcmp(cmd, "export"))
+    return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 1)) ? rc : cmd_export(&a);
+  if (!strcmp(cmd, "plot")) return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0)) ? rc : cmd_plot(&a);
+  if (!strcmp(cmd, "figure")) return cmd_figure(argc - 1, argv + 1);
+  return sw_usage_error("unknown command", cmd);
 }

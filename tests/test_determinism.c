@@ -137,9 +137,11 @@ Test(determinism, batched_contacts_are_bit_identical_to_one_at_a_time) {
     scene.cfg.numerics.batch_min_share = touch_share_median(&scene.cfg, 1500);
     long batched_steps = 0;
     double *mixed = run_steps_counting(&scene.cfg, 1500, 2, &batched_steps);
-    cr_expect(batched_steps > 0 && batched_steps < 1500, "case %d: %ld of 1500 steps batched at a share of %g", c,
-              batched_steps, scene.cfg.numerics.batch_min_share);
-    cr_expect(memcmp(one, mixed, bytes) == 0, "case %d: batched from a share of %g differs from one at a time", c,
+    cr_expect(batched_steps > 0 && batched_steps < 1500,
+              "case %d: %ld of 1500 steps batched at a share of %g", c, batched_steps,
+              scene.cfg.numerics.batch_min_share);
+    cr_expect(memcmp(one, mixed, bytes) == 0,
+              "case %d: batched from a share of %g differs from one at a time", c,
               scene.cfg.numerics.batch_min_share);
     free(mixed);
     free(one);

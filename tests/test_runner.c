@@ -171,6 +171,38 @@ Test(runner, study_files_that_cannot_be_right_exit_2) {
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
 
+/* Options in either form (`--db FILE`, `--db=FILE`, `-j 2`, `-j2`) and numbers out of range,
+ * which a cast before the range check used to read as something else (4294967297 as 1). */
+Test(runner, options_in_either_form_and_numbers_out_of_range) {
+  char jetsweep[1024], msg[4096], db[1100], dbopt[1200], dir[64];
+  strcpy(dir, "/tmp/jetsweep-opts-XXXXXX");
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(db, sizeof db, "%s/r.db", dir);
+  snprintf(dbopt, sizeof dbopt, "--db=%s", db);
+  char *bin = (char *)th_bin("jetsweep", jetsweep, sizeof jetsweep);
+  char *joined[] = {bin, "plan", dbopt, "studies/test-sweep.study", NULL};
+  cr_expect_eq(th_spawn(joined, msg, sizeof msg), 0, "%s", msg);
+  char *apart[] = {bin, "plan", "studies/test-sweep.study", "--db", db, NULL};
+  cr_expect_eq(th_spawn(apart, msg, sizeof msg), 0, "%s", msg);
+  const char *bad[][2] = {{"-j4294967297", "-j must be 1..64"},
+                          {"--threads=4294967297", "--threads must be"},
+                          {"--retries=-4294967296", "--retries must be"},
+                          {"-j0", "-j must be 1..64"},
+                          {"--timeout=1x", "--timeout must be"},
+                          {"--bogus", "unknown option: --bogus"},
+                          {"--db", "missing value: --db"}};
+  for (int k = 0; k < 7; k++) {
+    char *argv[] = {bin, "run", "studies/test-sweep.study", (char *)bad[k][0], NULL};
+    cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s: %s", bad[k][0], msg);
+    cr_expect(strstr(msg, bad[k][1]) != NULL, "%s: %s", bad[k][0], msg);
+  }
+  char *two[] = {bin, "plan", "studies/test-sweep.study", "studies/quick.study", NULL};
+  cr_expect_eq(th_spawn(two, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "unexpected argument: studies/quick.study") != NULL, "%s", msg);
+  remove(db);
+  rmdir(dir);
+}
+
 /* Every study this repository ships plans: its keys are the engine's, its values in range and its
  * scene found (a study a user is told to run must not fail at its first line). */
 Test(runner, every_shipped_study_plans) {
