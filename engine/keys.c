@@ -1,5 +1,7 @@
 #include "keys.h"
 
+#include <ctype.h>
+#include <stdint.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -306,6 +308,41 @@ const js_key *js_key_find(const char *name) {
     if (KEYS[i].alias && strcmp(KEYS[i].alias, name) == 0) return &KEYS[i];
   }
   return NULL;
+}
+
+/* Levenshtein distance between a and b, ignoring case; names longer than 63 count as far. */
+static size_t edit_distance(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b);
+  if (la > 63 || lb > 63) return SIZE_MAX;
+  size_t row[64];
+  for (size_t j = 0; j <= lb; j++) row[j] = j;
+  for (size_t i = 1; i <= la; i++) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= lb; j++) {
+      size_t above = row[j];
+      size_t change = diagonal + (tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]));
+      size_t best = above + 1 < row[j - 1] + 1 ? above + 1 : row[j - 1] + 1;
+      row[j] = change < best ? change : best;
+      diagonal = above;
+    }
+  }
+  return row[lb];
+}
+
+void js_key_suggest(const char *name, char *buf, size_t len) {
+  size_t limit = strlen(name) / 4 > 1 ? strlen(name) / 4 : 1, best = SIZE_MAX;
+  const char *found = NULL;
+  for (size_t i = 0; i < sizeof KEYS / sizeof KEYS[0]; i++) {
+    const char *last = strrchr(KEYS[i].name, '.');
+    const char *forms[] = {KEYS[i].name, KEYS[i].alias, last ? last + 1 : NULL};
+    for (int f = 0; f < 3; f++) {
+      if (!forms[f]) continue;
+      size_t d = edit_distance(name, forms[f]);
+      if (d <= limit && d < best) best = d, found = KEYS[i].name;
+    }
+  }
+  snprintf(buf, len, "%s%s%s", found ? "; did you mean " : "", found ? found : "", found ? "?" : "");
 }
 
 static js_status range_error(const js_key *key, const char *text, js_error *err) {

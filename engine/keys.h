@@ -37,6 +37,12 @@ const js_key *js_keys(size_t *n_keys);
 /* Finds a key by "section.key" or alias; NULL if unknown. */
 const js_key *js_key_find(const char *name);
 
+/* For a name that is no key: the key it most likely misspells, as text for a message
+ * ("; did you mean grain.friction?"), or "" when none is close. Close: an edit distance of at
+ * most a quarter of the name (at least 1) to a key's name or alias, or to the last part of a
+ * key's name ("friction" for grain.friction). */
+void js_key_suggest(const char *name, char *buf, size_t len);
+
 /* Parses text into the key's field of cfg, checking type and range. On failure fills err
  * with a message naming the key and the value (no file/line: the caller adds them). */
 js_status js_key_set(js_config *cfg, const js_key *key, const char *text, js_error *err);

@@ -41,8 +41,11 @@ static int on_key(void *user, const char *section, const char *name, const char 
   int line = ctx->reader->line;
   const js_key *key = lookup(section, name);
   if (!key) {
-    js_error_set(ctx->err, JS_ERR_INPUT, "%s:%d: unknown key '%s%s%s' (see `jetsim keys`)", file, line,
-                 section, section[0] ? "." : "", name);
+    char full[300], hint[300];
+    snprintf(full, sizeof full, "%s%s%s", section, section[0] ? "." : "", name);
+    js_key_suggest(full, hint, sizeof hint);
+    js_error_set(ctx->err, JS_ERR_INPUT, "%s:%d: unknown key '%s'%s (see `jetsim keys`)", file, line, full,
+                 hint);
     ctx->failed = 1;
     return 1;
   }
@@ -122,9 +125,12 @@ js_status js_scene_set(js_scene *scene, const char *assignment, js_error *err) {
   memcpy(name, assignment, nlen);
   name[nlen] = '\0';
   const js_key *key = js_key_find(name);
-  if (!key)
-    return js_error_set(err, JS_ERR_INPUT, "--set '%s': unknown key '%s' (see `jetsim keys`)", assignment,
-                        name);
+  if (!key) {
+    char hint[300];
+    js_key_suggest(name, hint, sizeof hint);
+    return js_error_set(err, JS_ERR_INPUT, "--set '%s': unknown key '%s'%s (see `jetsim keys`)", assignment,
+                        name, hint);
+  }
   /* an override given twice is a mistake, whichever was meant (alias and full name alike) */
   for (const char *o = scene->overrides; *o; o = strchr(o, '\n') + 1) {
     size_t len = strlen(key->name);

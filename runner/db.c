@@ -370,6 +370,28 @@ js_status sw_db_study_id(sqlite3 *db, const char *name, long long *study_id, js_
   return st;
 }
 
+js_status sw_db_unknown_study(sqlite3 *db, const char *name, const char *path, js_error *err) {
+  char names[600] = "";
+  size_t used = 0;
+  int n = 0;
+  sqlite3_stmt *s;
+  js_status st = sw_db_prepare(db, "SELECT name FROM studies ORDER BY name", &s, err);
+  bool row = true;
+  while (st == JS_OK && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
+    const char *study = (const char *)sqlite3_column_text(s, 0);
+    size_t len = strlen(study ? study : "");
+    if (used + len + 8 < sizeof names) /* the names that fit, then "..." */
+      used += (size_t)snprintf(names + used, sizeof names - used, "%s%s", n ? ", " : "", study ? study : "");
+    else if (used + 5 < sizeof names && !strstr(names, ", ..."))
+      used += (size_t)snprintf(names + used, sizeof names - used, ", ...");
+    n++;
+  }
+  sqlite3_finalize(s);
+  if (st != JS_OK) return st;
+  return js_error_set(err, JS_ERR_INPUT, "study '%s' is not in %s (%s%s)", name, path,
+                      n ? "it has: " : "it has no studies yet", names);
+}
+
 js_status sw_db_run_exists(sqlite3 *db, const char *run_id, bool *exists, js_error *err) {
   sqlite3_stmt *s;
   *exists = false;

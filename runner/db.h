@@ -64,6 +64,11 @@ bool sw_grow_rows(void **rows, int n, int *cap, size_t elem);
 /* The row id of the study called name, or -1 when it is not in the database. */
 js_status sw_db_study_id(sqlite3 *db, const char *name, long long *study_id, js_error *err);
 
+/* The input error for a study that is not in the database at path: "study 'NAME' is not in PATH
+ * (it has: A, B, ...)" or "(it has no studies yet)". Returns JS_ERR_INPUT, or the database's
+ * error when the names cannot be read. */
+js_status sw_db_unknown_study(sqlite3 *db, const char *name, const char *path, js_error *err);
+
 /* Whether a run with this id is in the database (of any study). */
 js_status sw_db_run_exists(sqlite3 *db, const char *run_id, bool *exists, js_error *err);
 

@@ -103,7 +103,7 @@ js_status sw_figure_write(sqlite3 *db, const char *const *studies, int n_studies
     long long sid;
     js_status st = sw_db_study_id(db, studies[k], &sid, err);
     if (st != JS_OK) return st;
-    if (sid < 0) return js_error_set(err, JS_ERR_INPUT, "study '%s' is not in the database", studies[k]);
+    if (sid < 0) return sw_db_unknown_study(db, studies[k], "the database", err);
     if (!quotable(studies[k]))
       return js_error_set(err, JS_ERR_INPUT, "study '%s': no quotes in a name", studies[k]);
   }

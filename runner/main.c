@@ -329,7 +329,7 @@ static int open_named(sw_args *a, sqlite3 **db, long long *sid, js_error *err) {
   *sid = -1;
   if (a->study && sw_db_study_id(*db, a->study, sid, err) != JS_OK) return sw_db_close(*db), 0;
   if (!a->study || *sid >= 0) return 1;
-  js_error_set(err, JS_ERR_INPUT, "study '%s' is not in %s", a->study, a->db);
+  sw_db_unknown_study(*db, a->study, a->db, err);
   sw_db_close(*db);
   return 0;
 }
@@ -431,8 +431,7 @@ static int cmd_fit(int argc, char **argv) {
   js_status st = JS_OK;
   for (int k = 0; k < n && st == JS_OK; k++) {
     st = sw_db_study_id(db, studies[k], &ids[k], &err);
-    if (st == JS_OK && ids[k] < 0)
-      st = js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", studies[k], a.db);
+    if (st == JS_OK && ids[k] < 0) st = sw_db_unknown_study(db, studies[k], a.db, &err);
     for (int j = 0; j < k && st == JS_OK; j++) /* its runs would count twice */
       if (ids[j] == ids[k]) st = js_error_set(&err, JS_ERR_INPUT, "study '%s' is named twice", studies[k]);
   }
@@ -479,7 +478,7 @@ static int cmd_report(sw_args *a) {
   int rc = open_study(a, true, &study, &db, &sid);
   if (rc) return rc;
   if (sid < 0)
-    rc = (js_error_set(&err, JS_ERR_INPUT, "study '%s' is not in %s", study.name, a->db), fail(&err));
+    rc = (sw_db_unknown_study(db, study.name, a->db, &err), fail(&err));
   else if (sw_report_accuracy(db, &study, sid, a->plots ? a->plots : "results/plots", stdout, &err) != JS_OK)
     rc = fail(&err);
   sw_db_close(db);

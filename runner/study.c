@@ -126,7 +126,11 @@ static js_status check_distinct(const sw_study *s, js_error *err) {
 /* Resolves a scene key or alias; checks every value with the engine's own table. */
 static int scene_key(ctx *c, const char *name, char full[128]) {
   const js_key *k = js_key_find(name);
-  if (!k) return fail(c, "unknown scene key '%s' (see `jetsim keys`)%s", name, "");
+  if (!k) {
+    char hint[300];
+    js_key_suggest(name, hint, sizeof hint);
+    return fail(c, "unknown scene key '%s'%s (see `jetsim keys`)", name, hint);
+  }
   snprintf(full, 128, "%s", k->name);
   return 0;
 }

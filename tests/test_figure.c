@@ -121,7 +121,7 @@ Test(figure, refuses_what_it_cannot_draw) {
   cr_expect(strstr(err.msg, "'x' sweeps 2 keys"), "%s", err.msg);
   const char *unknown[] = {"d", "nope"};
   cr_expect_eq(sw_figure_write(db, unknown, 2, png, &err), JS_ERR_INPUT);
-  cr_expect(strstr(err.msg, "'nope' is not in the database"), "%s", err.msg);
+  cr_expect(strstr(err.msg, "'nope' is not in the database (it has: "), "%s", err.msg);
   const char *d[] = {"d"};
   char not_png[1200];
   snprintf(not_png, sizeof not_png, "%s/f.jpg", dir);

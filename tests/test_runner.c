@@ -876,6 +876,7 @@ Test(runner, a_run_without_a_jet_is_flagged_shown_and_left_out_of_the_fit, .time
     if (strcmp(cmds[k], "export") != 0) unknown[5] = NULL;
     cr_expect_eq(th_spawn(unknown, msg, sizeof msg), 2, "%s of an unknown study: %s", cmds[k], msg);
     cr_expect(strstr(msg, "'no-such-study' is not in") != NULL, "%s", msg);
+    cr_expect(strstr(msg, "(it has: test-nojet)") != NULL, "the studies there are named: %s", msg);
   }
   char *fit[] = {jetsweep, "fit", "test-nojet", "--db", db, NULL};
   cr_assert_eq(th_spawn(fit, msg, sizeof msg), 0, "%s", msg);

@@ -18,6 +18,7 @@ typedef struct {
 
 static const bad_case CASES[] = {
     {"unknown key", "[grain]\ndensity = 2500\nyoung = 1e8\n", "scene.scene:3", "grain.young"},
+    {"misspelt key", "[grain]\nfricton = 0.3\n", "scene.scene:2", "did you mean grain.friction?"},
     {"unknown section", "[grains]\ndensity = 2500\n", "scene.scene:2", "grains.density"},
     {"not a number", "[grain]\n\ndensity = heavy\n", "scene.scene:3", "grain.density"},
     {"trailing garbage", "[grain]\ndensity = 2500kg\n", "scene.scene:2", "grain.density"},
@@ -138,6 +139,25 @@ Test(scene, bad_overrides_exit_2) {
                   "grain.density=2000", NULL};
   cr_expect_eq(th_spawn(argv, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "grain.density is set twice") != NULL, "%s", msg);
+}
+
+/* A misspelt key gets the key it most likely meant, and a name close to none gets no guess. */
+Test(scene, a_misspelt_key_names_the_key_it_likely_meant) {
+  static const char *const cases[][2] = {
+      {"grain.frction", "grain.friction"},  {"friction", "grain.friction"},
+      {"process.heigth", "process.height"}, {"numerics.dt_fractoin", "numerics.dt_fraction"},
+      {"Grain.Density", "grain.density"},   {"rho2", "grain.density"}};
+  char hint[300], want[300];
+  for (int i = 0; i < 6; i++) {
+    js_key_suggest(cases[i][0], hint, sizeof hint);
+    snprintf(want, sizeof want, "; did you mean %s?", cases[i][1]);
+    cr_expect_str_eq(hint, want, "%s", cases[i][0]);
+  }
+  static const char *const far[] = {"zzz", "grain.nope", "output.everything_at_once"};
+  for (int i = 0; i < 3; i++) {
+    js_key_suggest(far[i], hint, sizeof hint);
+    cr_expect_str_eq(hint, "", "%s: %s", far[i], hint);
+  }
 }
 
 Test(scene, missing_file_is_an_io_error) {
