@@ -22,7 +22,7 @@ typedef enum { JS_START_FILL = 0, JS_START_RELEASE = 1 } js_process_start;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
 /* Material of one body; for walls a NaN field means "same as the grain" (resolved by
- * js_config_resolve_wall_material). */
+ * js_config_wall_material, keys.h). */
 typedef struct {
   double youngs_modulus;   /* Pa */
   double poisson_ratio;    /* 1 */
@@ -103,7 +103,7 @@ typedef struct {
   int sort_every;                       /* spatial re-sort every this many rebuilds */
   double max_overlap;                   /* guard: delta / R above this stops the run */
   double energy_guard;                  /* guard: energy gain beyond this fraction of what is available */
-  js_damping_velocity damping_velocity; /* velocity the contact forces see (see integrate) */
+  js_damping_velocity damping_velocity; /* velocity the contact forces see (doc/engine.md, "Integration") */
   js_damping_velocity preparation_damping_velocity; /* the same in the process's preparation */
   bool impact_correction; /* sub-step impulse of the dashpot at contact onset/separation */
   bool batch;             /* grain-grain contacts evaluated in vector batches (same bits) */

@@ -64,9 +64,6 @@ js_status js_h5_write_doubles(hid_t loc, const char *name, const double *data, l
 js_status js_h5_write_ints(hid_t loc, const char *name, const int *data, long rows, int cols, js_error *err) {
   return write_any(loc, name, H5T_NATIVE_INT, data, rows, cols, err);
 }
-js_status js_h5_write_longs(hid_t loc, const char *name, const long *data, long rows, js_error *err) {
-  return write_any(loc, name, H5T_NATIVE_LONG, data, rows, 1, err);
-}
 
 long js_h5_rows(hid_t loc, const char *name) {
   if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) return -1;
@@ -105,9 +102,6 @@ js_status js_h5_read_doubles(hid_t loc, const char *name, double *data, long row
 }
 js_status js_h5_read_ints(hid_t loc, const char *name, int *data, long rows, int cols, js_error *err) {
   return read_any(loc, name, H5T_NATIVE_INT, data, rows, cols, err);
-}
-js_status js_h5_read_longs(hid_t loc, const char *name, long *data, long rows, js_error *err) {
-  return read_any(loc, name, H5T_NATIVE_LONG, data, rows, 1, err);
 }
 
 static js_status attr_any(hid_t loc, const char *name, hid_t type, const void *v, js_error *err) {

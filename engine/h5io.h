@@ -27,12 +27,10 @@ hid_t js_h5_open_sealed(const char *path, js_error *err);     /* read-only, afte
 js_status js_h5_write_doubles(hid_t loc, const char *name, const double *data, long rows, int cols,
                               js_error *err);
 js_status js_h5_write_ints(hid_t loc, const char *name, const int *data, long rows, int cols, js_error *err);
-js_status js_h5_write_longs(hid_t loc, const char *name, const long *data, long rows, js_error *err);
 
 /* Reads exactly rows x cols values; fails when the dataset's shape differs. */
 js_status js_h5_read_doubles(hid_t loc, const char *name, double *data, long rows, int cols, js_error *err);
 js_status js_h5_read_ints(hid_t loc, const char *name, int *data, long rows, int cols, js_error *err);
-js_status js_h5_read_longs(hid_t loc, const char *name, long *data, long rows, js_error *err);
 /* Number of rows of a dataset, or -1. */
 long js_h5_rows(hid_t loc, const char *name);
 
