@@ -22,7 +22,7 @@ typedef enum { JS_START_FILL = 0, JS_START_RELEASE = 1 } js_process_start;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
 
 /* Material of one body; for walls a NaN field means "same as the grain" (resolved by
- * js_config_wall_material, keys.h). */
+ * js_config_wall_material, below). */
 typedef struct {
   double youngs_modulus;   /* Pa */
   double poisson_ratio;    /* 1 */
