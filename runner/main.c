@@ -207,6 +207,12 @@ static js_status print_points(sqlite3 *db, const char *study, js_error *err) {
 }
 
 /* run and sync: sync is a detached Slurm run (ingest, resubmit, return) */
+static void keep_counts(void *user, const sw_status_counts *c) {
+  sw_status_counts *kept = user;
+  *kept = *c;
+  kept->study = NULL; /* the callback's text lives only for the call */
+}
+
 static int cmd_run(sw_args *a) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   if (!a->slurm && (a->detach || a->partition || a->time_limit || a->max_parallel || a->poll))
@@ -241,8 +247,17 @@ static int cmd_run(sw_args *a) {
     sw_study_free(&study);
     return fail(&err);
   }
+  /* the runs to resume: those a runner left behind just now (recovered) and those a runner
+   * stopped by Ctrl-C already marked interrupted */
+  sw_status_counts before = {0};
+  if (sw_db_each_status(db, study.name, keep_counts, &before, &err) != JS_OK) {
+    sw_db_close(db);
+    sw_points_free(pts, n);
+    sw_study_free(&study);
+    return fail(&err);
+  }
   fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study.name, n,
-          added, recovered);
+          added, before.interrupted);
   char jetsim[PATH_MAX];
   if (a->jetsim)
     snprintf(jetsim, sizeof jetsim, "%s", a->jetsim);

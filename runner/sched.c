@@ -59,7 +59,14 @@ js_status sw_sched_run(const sw_sweep *s, sw_backend *b, js_error *err) {
       usleep(50000);
     }
   }
-  if (!opt->quiet) progress(s->counts, active, 0, total, t0);
+  int left = 0;
+  js_error ignored;
+  if (sw_ledger_runnable(s->db, s->study_id, opt->retries, &left, &ignored) != JS_OK) left = 0;
+  if (!opt->quiet && opt->stop && *opt->stop && left > 0)
+    fprintf(stderr, "jetsweep: stopped: %d/%d done, %d failed, %d to resume (run the same command again)\n",
+            s->counts->done, total, s->counts->failed, left);
+  else if (!opt->quiet)
+    progress(s->counts, active, left, total, t0);
   b->ops->destroy(b->self);
   return st;
 }

@@ -313,6 +313,43 @@ static sqlite3 *fresh_db(char *dir, char path[1100]) {
   return db;
 }
 
+/* Ctrl-C (SIGINT) stops a sweep as the README says: the engines checkpoint, their runs are marked
+ * interrupted, the runner says how many are left (not "ETA 0 s") and exits 130; the same command
+ * counts them as interrupted runs to resume and finishes them. */
+Test(runner, ctrl_c_stops_a_sweep_that_the_same_command_resumes, .timeout = 600) {
+  char dir[] = "/tmp/jetsweep-ctrlc-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024], log[1200];
+  sweep_dirs(dir, db, out, jetsweep);
+  snprintf(log, sizeof log, "%s/runner.log", dir);
+  pid_t pid = fork();
+  if (pid == 0) {
+    FILE *f = freopen(log, "w", stderr);
+    if (!f) _exit(127);
+    execl(jetsweep, jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", db, "--out", out,
+          (char *)NULL);
+    _exit(127);
+  }
+  for (int i = 0; i < 400 && db_int(db, "SELECT count(*) FROM runs WHERE status = 'running'") < 2; i++)
+    usleep(25000);
+  usleep(1000000);
+  kill(pid, SIGINT);
+  int status;
+  cr_assert_eq(waitpid(pid, &status, 0), pid);
+  char said[8192] = "";
+  FILE *f = fopen(log, "r");
+  cr_assert_not_null(f);
+  size_t got = fread(said, 1, sizeof said - 1, f);
+  said[got] = '\0';
+  fclose(f);
+  cr_expect(WIFEXITED(status) && WEXITSTATUS(status) == 130, "Ctrl-C exits 130: %s", said);
+  cr_expect(strstr(said, "stopped: 0/2 done, 0 failed, 2 to resume") != NULL, "%s", said);
+  cr_expect(strstr(said, "ETA 0 s") == NULL, "no ETA of 0 s with runs left: %s", said);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'interrupted'"), 2, "%s", said);
+  char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", db, "--out", out, NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "2 interrupted runs to resume") != NULL, "%s", msg);
+  cr_expect_eq(db_int(db, "SELECT count(*) FROM runs WHERE status = 'done'"), 2, "%s", msg);
+}
+
 Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) {
   char dir[] = "/tmp/jetsweep-test-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
   sweep_dirs(dir, db, out, jetsweep);
