@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -44,6 +44,7 @@ help:
 	@echo "make check-includes  no include cycle; the runner and tools use the engine through engine/jetsim.h"
 	@echo "make check-vector    the batched contact law's AVX-512 and AVX2 clones hold packed vector instructions"
 	@echo "make check-sql-docs  every SQL block of results/README.md runs against results/schema.sql"
+	@echo "make check-python-docs  the Python example of doc/jetsweep.md runs on an export"
 	@echo "make install    PREFIX=DIR (default /usr/local): bin/ and the man pages"
 	@echo "make format     clang-format the sources"
 
@@ -143,6 +144,7 @@ test: deps
 	$(MAKE) check-includes
 	$(MAKE) check-vector
 	$(MAKE) check-sql-docs
+	$(MAKE) check-python-docs
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -189,6 +191,10 @@ check-keys: $(BIN)/jetsim
 # every documented query runs against the schema, and every code fence is closed
 check-sql-docs:
 	@python3 tests/check_sql_docs.py results/schema.sql results/README.md
+
+# the Python example of doc/jetsweep.md runs on an export of the jetsweep just built
+check-python-docs: $(BIN)/jetsweep
+	@python3 tests/check_python_docs.py $(BIN)/jetsweep results/schema.sql doc/jetsweep.md
 
 # no include cycle in engine/ or runner/; runner/ and engine/tools/ use the engine through jetsim.h
 check-vector: $(BUILD)/engine/batch.o

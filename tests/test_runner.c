@@ -1136,10 +1136,13 @@ Test(runner, csv_quotes_by_rfc4180_and_numbers_round_trip) {
   cr_assert_not_null(fgets(line[0], sizeof line[0], f));
   cr_assert_not_null(fgets(line[1], sizeof line[1], f));
   fclose(f);
-  /* the V_jet field: after the quoted overrides */
-  const char *field = strstr(line[1], "c.csv\",");
+  /* wide: a column per key of the points, then whether a jet formed and V_jet with its unit */
+  cr_expect(!strncmp(line[0], "run,replicate,status,attempts,init.file,jet_formed,v_jet_early (m/s),", 69),
+            "%s", line[0]);
+  const char *before = ",\"a \"\"b\"\", c.csv\",1,", *field = strstr(line[1], before);
   cr_assert_not_null(field, "%s", line[1]);
-  cr_expect(strtod(field + 7, NULL) == v, "export must give back the stored double: %s", line[1]);
+  cr_expect(strtod(field + strlen(before), NULL) == v, "export must give back the stored double: %s",
+            line[1]);
 }
 
 /* A damaged database answers with an error naming it (exit 4), never with an empty table and
