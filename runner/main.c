@@ -175,11 +175,14 @@ static void print_fit(const sw_fit *f) {
   if (f->no_jet > 0)
     fprintf(stderr, "jetsweep: warning: %d done run%s formed no jet and %s left out of the fit\n", f->no_jet,
             f->no_jet > 1 ? "s" : "", f->no_jet > 1 ? "are" : "is");
-  printf("fit V_jet = beta sqrt(k_n/m*): beta = %.6g +- %.3g m (95 %% CI %.4g .. %.4g m; R^2 = %.4f, n = %d "
-         "runs)\n",
-         f->beta, f->beta_se, f->beta - f->beta_ci95, f->beta + f->beta_ci95, f->r2_origin, f->n);
-  printf("fit V_jet = a + b sqrt(k_n/m*): a = %.4g +- %.3g m/s, b = %.6g +- %.3g m (R^2 = %.4f)\n", f->a,
-         f->a_se, f->b, f->b_se, f->r2_linear);
+  printf(
+      "fit V_jet = beta sqrt(k_n/m*): beta = %.6g m, 95 %% CI %.4g .. %.4g m (standard error %.3g m; R^2 = "
+      "%.4f, n = %d runs)\n",
+      f->beta, f->beta - f->beta_ci95, f->beta + f->beta_ci95, f->beta_se, f->r2_origin, f->n);
+  printf(
+      "fit V_jet = a + b sqrt(k_n/m*): a = %.4g m/s, b = %.6g m (standard errors %.3g m/s and %.3g m; R^2 = "
+      "%.4f)\n",
+      f->a, f->b, f->a_se, f->b_se, f->r2_linear);
 }
 
 /* The seeds of each point grouped: n, mean early V_jet with its 95 % CI, runs without a jet. */
@@ -381,12 +384,12 @@ static void print_result(void *user, const sw_result_row *r) {
     snprintf(line + used, sizeof line - used, " [fall ended at fall.max_time]");
   if (!isnan(r->release_ball_load)) snprintf(load, sizeof load, "%.3g", r->release_ball_load);
   if (!isnan(r->v_jet_early))
-    printf("%-16s %-11s %12.5g %12.4g %14.6g %10s  %s\n", r->run, r->status, r->v_jet_early,
+    printf("%-16s %-11s %12.5g %12.4g %14.6g %11s  %s\n", r->run, r->status, r->v_jet_early,
            1e3 * r->t_v_jet_early, r->omega_n, load, line);
   else if (r->jet_formed == 0)
-    printf("%-16s %-11s %12s %12s %14.6g %10s  %s\n", r->run, "done", "no jet", "-", r->omega_n, load, line);
+    printf("%-16s %-11s %12s %12s %14.6g %11s  %s\n", r->run, "done", "no jet", "-", r->omega_n, load, line);
   else
-    printf("%-16s %-11s %12s %12s %14s %10s  %s %s\n", r->run, r->status, "-", "-", "-", load, line,
+    printf("%-16s %-11s %12s %12s %14s %11s  %s %s\n", r->run, r->status, "-", "-", "-", load, line,
            r->failure);
 }
 
@@ -399,8 +402,9 @@ static int cmd_results(sw_args *a) {
   if (a->csv) {
     st = sw_report_csv(db, a->study, stdout, &err);
   } else {
-    printf("%-16s %-11s %12s %12s %14s %10s  %s\n", "run", "status", "V_jet (m/s)", "t_max (ms)",
-           "sqrt(kn/m*)", "load (W)", "overrides");
+    printf("%-16s %-11s %12s %12s %14s %11s  %s\n", "run", "status", "V_jet (m/s)", "t_V_jet (ms)",
+           "sqrt(kn/m*)", "load/weight", "overrides");
+    printf("%-16s %-11s %12s %13s %13s %11s\n", "", "", "", "after release", "(1/s)", "of the pile");
     st = sw_db_each_result(db, a->study, print_result, NULL, &err);
     if (st == JS_OK) st = print_points(db, a->study, &err);
   }
