@@ -3,6 +3,7 @@
 #include "csv.h"
 #include "db.h"
 #include "jetsim.h"
+#include "label.h"
 
 #include <stdbool.h>
 #include <stdlib.h>
@@ -104,11 +105,8 @@ static void write_column(FILE *out, sqlite3_stmt *s, int col) {
 static void write_header(FILE *out, const key_set *k) {
   fputs("run,replicate,status,attempts", out);
   for (int i = 0; i < k->n; i++) {
-    const js_key *key = js_key_find(k->keys[i]);
     char head[256];
-    bool has_unit = key && key->unit && strcmp(key->unit, "1") && strcmp(key->unit, "-");
-    snprintf(head, sizeof head, "%s%s%s%s", k->keys[i], has_unit ? " (" : "", has_unit ? key->unit : "",
-             has_unit ? ")" : "");
+    sw_key_label(k->keys[i], head, sizeof head);
     fputc(',', out);
     sw_csv_text(out, head);
   }

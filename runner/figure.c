@@ -2,6 +2,7 @@
 
 #include "db.h"
 #include "fit.h"
+#include "label.h"
 #include "replicates.h"
 
 #include <math.h>
@@ -128,9 +129,13 @@ js_status sw_figure_write(sqlite3 *db, const char *const *studies, int n_studies
     fprintf(gp, "set title \"(%c) %s\\n%d points, %d runs done, %d without a jet", 'a' + k, studies[k],
             p[k].points, p[k].done, p[k].no_jet);
     if (p[k].not_done) fprintf(gp, ", %d not done", p[k].not_done);
-    fprintf(gp, "\" noenhanced\nset xlabel '%s' noenhanced\n%s\nset xrange [*:*]\n", p[k].key,
+    char label[256];
+    sw_key_label(p[k].key, label, sizeof label);
+    fprintf(gp, "\" noenhanced\nset xlabel '%s' noenhanced\n%s\nset xrange [*:*]\n", label,
             p[k].log_x ? "set logscale x" : "unset logscale x");
-    fprintf(gp, "plot '%s' using 1:2:3 with yerrorlines pt 7 title 'mean, 95%% CI of the seeds'\n", data[k]);
+    /* a study keeps its colour and symbol in its panel and in the last one */
+    fprintf(gp, "plot '%s' using 1:2:3 with yerrorbars lc %d pt %d title 'mean, 95%% CI of the seeds'\n",
+            data[k], k + 1, 5 + 2 * (k % 4));
   }
   /* the last panel, Fig. 3(d): every study's points against sqrt(k_n/m*), and the beta lines */
   fprintf(gp,
@@ -141,12 +146,12 @@ js_status sw_figure_write(sqlite3 *db, const char *const *studies, int n_studies
           "left top Left reverse\nplot ",
           'a' + n_studies);
   for (int k = 0; k < n_studies; k++)
-    fprintf(gp, "%s'%s' using 4:2:3 with yerrorbars pt %d title '%s'", k ? ", " : "", data[k],
+    fprintf(gp, "%s'%s' using 4:2:3 with yerrorbars lc %d pt %d title '%s'", k ? ", " : "", data[k], k + 1,
             5 + 2 * (k % 4), studies[k]);
   for (int k = 0; k < n_studies; k++)
     if (p[k].omega_varies && p[k].fit.have)
-      fprintf(gp, ", %.9g*x title '%s: beta = %.2f ± %.2f µm, R² = %.3f'", p[k].fit.beta, studies[k],
-              1e6 * p[k].fit.beta, 1e6 * p[k].fit.ci95, p[k].fit.r2);
+      fprintf(gp, ", %.9g*x lc %d title '%s: beta = %.2f ± %.2f µm, R² = %.3f'", p[k].fit.beta, k + 1,
+              studies[k], 1e6 * p[k].fit.beta, 1e6 * p[k].fit.ci95, p[k].fit.r2);
   fprintf(gp, "\nunset multiplot\n");
   if (fclose(gp) != 0) return js_error_set(err, JS_ERR_IO, "%s: cannot write", script);
   char *argv[] = {"gnuplot", script, NULL};

@@ -6,6 +6,7 @@
 #include "fit.h"
 #include "replicates.h"
 #include "jetsim.h"
+#include "label.h"
 
 #include <errno.h>
 #include <math.h>
@@ -71,7 +72,9 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
   snprintf(script, sizeof script, "%s/%s-plots.gp", dir, study);
   FILE *gp = fopen(script, "w");
   if (!gp) return js_error_set(err, JS_ERR_IO, "%s: cannot write", script);
-  fprintf(gp, "set terminal pngcairo size 900,600\nset grid\nset ylabel 'early V_{jet} (m/s)'\n");
+  /* the legend below the plot, where it covers no data */
+  fprintf(gp,
+          "set terminal pngcairo size 900,600\nset grid\nset ylabel 'early V_{jet} (m/s)'\nset key below\n");
   char **keys;
   int n_keys;
   js_status st = sw_swept_keys(db, study, &keys, &n_keys, err);
@@ -96,10 +99,14 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
         fprintf(d, "%.*s %.9g %.9g\n", (int)len, v, g[k].v_mean, isnan(g[k].v_ci95) ? 0.0 : g[k].v_ci95);
     }
     fclose(d);
+    char label[256];
+    sw_key_label(key, label, sizeof label);
+    /* points with their bars, not joined; the offsets keep the end points' bars off the frame */
     fprintf(gp,
-            "set output '%s/%s-vjet-%s.png'\nset xlabel '%s'\nplot '%s' using 1:2:3 with yerrorlines pt 7 "
-            "title '%s (mean, 95%% CI of the seeds)'\n",
-            dir, study, key, key, data, study);
+            "set output '%s/%s-vjet-%s.png'\nset xlabel '%s' noenhanced\nset offsets graph 0.05, graph 0.05, "
+            "0, 0\n"
+            "plot '%s' using 1:2:3 with yerrorbars pt 7 title '%s (mean, 95%% CI of the seeds)' noenhanced\n",
+            dir, study, key, label, data, study);
     plots++;
   }
   sw_swept_keys_free(keys, n_keys);
@@ -120,15 +127,15 @@ js_status sw_report_plot(sqlite3 *db, const char *study, const char *dir, js_err
     return st;
   }
   if (n > 0) {
-    fprintf(
-        gp,
-        "set output '%s/%s-beta.png'\nset xlabel 'sqrt(k_n/m*) (1/s)'\nset xrange [0:*]\nset yrange [0:*]\n",
-        dir, study);
+    fprintf(gp,
+            "set output '%s/%s-beta.png'\nset xlabel 'sqrt(k_n/m*) (1/s)' noenhanced\nset xrange [0:*]\n"
+            "set yrange [0:*]\nset offsets 0, graph 0.05, 0, 0\n",
+            dir, study);
     if (!isnan(beta))
       fprintf(gp,
-              "plot '%s' using 1:2:3 with yerrorbars pt 7 title '%s (mean, 95%% CI)', %.9g*x title 'beta = "
-              "%.4g m'\n",
-              data, study, beta, beta);
+              "plot '%s' using 1:2:3 with yerrorbars pt 7 title '%s (mean, 95%% CI)' noenhanced, %.9g*x "
+              "title 'beta = %.3g m, 95%% CI +-%.2g m, R^2 = %.3f' noenhanced\n",
+              data, study, beta, beta, fit.ci95, fit.r2);
     else
       fprintf(gp, "plot '%s' using 1:2:3 with yerrorbars pt 7 title '%s (mean, 95%% CI)'\n", data, study);
     plots++;

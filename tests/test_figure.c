@@ -100,7 +100,12 @@ Test(figure, a_panel_per_study_in_the_order_of_its_values_and_the_beta_line_wher
   const char *gp = read_all((snprintf(path, sizeof path, "%s/fig3.gp", dir), path));
   cr_expect(strstr(gp, "set multiplot layout 2,3"), "three studies and the beta panel: %s", gp);
   cr_expect(strstr(gp, "(b) d\\n3 points, 6 runs done, 1 without a jet"), "%s", gp);
-  cr_expect(strstr(gp, "set xlabel 'grain.friction'") && strstr(gp, "set xlabel 'grain.density'"), "%s", gp);
+  cr_expect(strstr(gp, "set xlabel 'grain.friction'") && strstr(gp, "set xlabel 'grain.density (kg/m^3)'"),
+            "%s", gp);
+  /* a study's colour is its own in its panel and in the last */
+  cr_expect(strstr(gp, "fig3-b.dat' using 1:2:3 with yerrorbars lc 2 ") &&
+                strstr(gp, "fig3-b.dat' using 4:2:3 with yerrorbars lc 2 "),
+            "%s", gp);
   /* the density spans 17x: a linear axis; Young's modulus 20x: a log axis, for its panel only */
   const char *c = strstr(gp, "(c) e"), *log = strstr(gp, "\nset logscale x");
   cr_expect(c && log > c && !strstr(log + 1, "\nset logscale x"), "%s", gp);

@@ -398,6 +398,17 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
   cr_expect(access(png, R_OK) == 0, "no %s", png);
   snprintf(png, sizeof png, "%s/test-sweep-vjet-grain.density.png", plots);
   cr_expect(access(png, R_OK) == 0, "no %s", png);
+  /* what a reader needs: units on the axis, bars off the frame, points not joined, the fit's CI
+   * and R^2 in its legend */
+  char gp_path[1300], gp[8192] = "";
+  snprintf(gp_path, sizeof gp_path, "%s/test-sweep-plots.gp", plots);
+  FILE *g = fopen(gp_path, "r");
+  cr_assert_not_null(g, "no %s", gp_path);
+  gp[fread(gp, 1, sizeof gp - 1, g)] = '\0';
+  fclose(g);
+  cr_expect(strstr(gp, "set xlabel 'grain.density (kg/m^3)'") && strstr(gp, "set offsets graph 0.05") &&
+                !strstr(gp, "yerrorlines") && strstr(gp, "95% CI +-") && strstr(gp, "R^2 = "),
+            "%s", gp);
   /* only the results table's page damaged: nothing is left to run, but the fit cannot read the
    * results, and the command says so (it exited 0, printing the database error as "no fit") */
   sqlite3 *h;
