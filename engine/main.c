@@ -1,6 +1,7 @@
 /* jetsim: the DEM engine's command line. Every error ends as one line on stderr and the
  * exit status of its class (0 ok, 2 bad input, 3 numerical failure, 4 I/O failure). */
 
+#include <getopt.h>
 #include <gsl/gsl_errno.h>
 #include <omp.h>
 #include <signal.h>
@@ -39,7 +40,7 @@ static const char USAGE[] =
     "  info   print the derived quantities (k_n, m*, t_c, dt, ...) as `key = value` lines\n"
     "  keys   print every scene key with its alias, unit, default, range and meaning\n"
     "\n"
-    "options:\n"
+    "options (before or after SCENE; a value as the next word or joined: --threads=2):\n"
     "  --set KEY=VALUE  override a scene key: section.key, or an alias of a grain key\n"
     "                   (E, nu, rho, mu_s, mu_r, e, k_CED, V, D); may repeat\n"
     "  --out DIR        output directory (created if missing)\n"
@@ -75,40 +76,53 @@ typedef struct {
   int n_sets, threads, quiet;
 } cli_args;
 
-/* Parses the arguments after the command word; returns 0 or an exit status. */
+/* Parses the command's arguments (argv[0] is the command word) with getopt_long: options before
+ * or after SCENE, a value as the next word or joined (--set=KEY=VALUE, --threads=2); returns 0
+ * or an exit status. */
 static int parse_args(int argc, char **argv, cli_args *a, int allow_run_opts) {
   memset(a, 0, sizeof *a);
   a->threads = 1;
-  for (int i = 0; i < argc; i++) {
-    const char *s = argv[i];
-    int has_next = i + 1 < argc;
-    if (!strcmp(s, "--set")) {
-      if (!has_next) return usage_error("--set needs KEY=VALUE", NULL);
+  enum { OPT_SET = 256, OPT_OUT, OPT_RESUME, OPT_THREADS, OPT_QUIET };
+  const struct option run_options[] = {
+      {"set", required_argument, NULL, OPT_SET},       {"out", required_argument, NULL, OPT_OUT},
+      {"resume", required_argument, NULL, OPT_RESUME}, {"threads", required_argument, NULL, OPT_THREADS},
+      {"quiet", no_argument, NULL, OPT_QUIET},         {NULL, 0, NULL, 0}};
+  const struct option info_options[] = {{"set", required_argument, NULL, OPT_SET}, {NULL, 0, NULL, 0}};
+  optind = 0; /* GNU: start afresh */
+  opterr = 0; /* the messages are ours */
+  int c;
+  /* "-" first: SCENE comes back as option 1, in its place */
+  while ((c = getopt_long(argc, argv, "-:", allow_run_opts ? run_options : info_options, NULL)) != -1) {
+    const char *v = optarg;
+    char *end;
+    long n;
+    switch (c) {
+    case 1:
+      if (a->scene) return usage_error("unexpected argument", v);
+      a->scene = v;
+      break;
+    case OPT_SET:
       if (a->n_sets == MAX_SETS) return usage_error("too many --set options", NULL);
-      a->sets[a->n_sets++] = argv[++i];
-    } else if (!strncmp(s, "--set=", 6)) {
-      if (a->n_sets == MAX_SETS) return usage_error("too many --set options", NULL);
-      a->sets[a->n_sets++] = s + 6;
-    } else if (allow_run_opts && !strcmp(s, "--out")) {
-      if (!has_next) return usage_error("--out needs a directory", NULL);
-      a->out = argv[++i];
-    } else if (allow_run_opts && !strcmp(s, "--resume")) {
-      if (!has_next) return usage_error("--resume needs a directory", NULL);
-      a->resume = argv[++i];
-    } else if (allow_run_opts && !strcmp(s, "--threads")) {
-      char *end;
-      if (!has_next) return usage_error("--threads needs a number", NULL);
-      long n = strtol(argv[++i], &end, 10);
-      if (*end || n < 1 || n > 1024) return usage_error("--threads must be 1..1024", argv[i]);
+      a->sets[a->n_sets++] = v;
+      break;
+    case OPT_OUT:
+      a->out = v;
+      break;
+    case OPT_RESUME:
+      a->resume = v;
+      break;
+    case OPT_THREADS:
+      n = strtol(v, &end, 10);
+      if (end == v || *end || n < 1 || n > 1024) return usage_error("--threads must be 1..1024", v);
       a->threads = (int)n;
-    } else if (allow_run_opts && !strcmp(s, "--quiet")) {
+      break;
+    case OPT_QUIET:
       a->quiet = 1;
-    } else if (s[0] == '-' && s[1] == '-') {
-      return usage_error("unknown option", s);
-    } else if (!a->scene) {
-      a->scene = s;
-    } else {
-      return usage_error("unexpected argument", s);
+      break;
+    case ':':
+      return usage_error("missing value", argv[optind - 1]);
+    default:
+      return usage_error("unknown option", argv[optind - 1]);
     }
   }
   if (!a->scene) return usage_error("missing SCENE", NULL);
@@ -154,7 +168,7 @@ static int cmd_info(int argc, char **argv) {
 /* argv is the whole command line (jetsim run ...): the exec for the wait policy needs it. */
 static int cmd_run(int argc, char **argv) {
   cli_args a;
-  int rc = parse_args(argc - 2, argv + 2, &a, 1);
+  int rc = parse_args(argc - 1, argv + 1, &a, 1);
   if (rc) return rc;
   if (a.out && a.resume && strcmp(a.out, a.resume) != 0)
     return usage_error("--out and --resume name different directories", NULL);
@@ -222,7 +236,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "keys")) return cmd_keys();
-  if (!strcmp(cmd, "info")) return cmd_info(argc - 2, argv + 2);
+  if (!strcmp(cmd, "info")) return cmd_info(argc - 1, argv + 1);
   if (!strcmp(cmd, "run")) return cmd_run(argc, argv);
   return usage_error("unknown command", cmd);
 }

@@ -160,6 +160,31 @@ Test(scene, a_misspelt_key_names_the_key_it_likely_meant) {
   }
 }
 
+/* jetsim's options in either form, before or after SCENE; numbers out of range are refused. */
+Test(scene, options_in_either_form_before_or_after_the_scene) {
+  char path[1024], msg[4096];
+  th_write_file(path, sizeof path, "ok.scene", "[grain]\ndensity = 2500\n[tube]\nenabled = on\n");
+  char *jetsim = (char *)th_jetsim();
+  char joined_out[4096], plain_out[4096];
+  char *joined[] = {jetsim, "info", "--set=rho=1000", path, NULL};
+  cr_expect_eq(th_spawn(joined, joined_out, sizeof joined_out), 0, "%s", joined_out);
+  char *apart[] = {jetsim, "info", path, "--set", "rho=1000", NULL};
+  cr_expect_eq(th_spawn(apart, msg, sizeof msg), 0, "%s", msg);
+  char *plain[] = {jetsim, "info", path, NULL};
+  cr_expect_eq(th_spawn(plain, plain_out, sizeof plain_out), 0, "%s", plain_out);
+  cr_expect_str_eq(joined_out, msg, "--set=rho=1000 before SCENE is --set rho=1000 after it");
+  cr_expect_str_neq(joined_out, plain_out, "the override took effect");
+  char *threads[] = {jetsim, "run", path, "--out", "/nonexistent/never", "--threads=4294967297", NULL};
+  cr_expect_eq(th_spawn(threads, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "--threads must be 1..1024: 4294967297") != NULL, "%s", msg);
+  char *missing[] = {jetsim, "info", path, "--set", NULL};
+  cr_expect_eq(th_spawn(missing, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "missing value: --set") != NULL, "%s", msg);
+  char *run_only[] = {jetsim, "info", path, "--out", "x", NULL};
+  cr_expect_eq(th_spawn(run_only, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "unknown option: --out") != NULL, "%s", msg);
+}
+
 Test(scene, missing_file_is_an_io_error) {
   char msg[4096];
   cr_expect_eq(run_info("/nonexistent/x.scene", NULL, msg, sizeof msg), 4, "%s", msg);
