@@ -599,6 +599,9 @@ static js_status shared_pile(const js_scene *scene, const js_run_options *opt, c
   st = js_process_run(&base, &o, &sum, err);
   js_scene_free(&base);
   js_checkpoint_remove_all(dir);
+  char log[sizeof dir + 16];
+  snprintf(log, sizeof log, "%s/progress.log", dir); /* the pile's run log goes with its directory */
+  remove(log);
   rmdir(dir);
   *interrupted = st == JS_OK && sum.interrupted;
   if (st != JS_OK) js_error_prefix(err, "settle.share_dir, settling the shared pile %s", path);

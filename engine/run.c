@@ -59,6 +59,22 @@ static js_status resume_newest_intact(js_runner *r, js_error *err) {
   }
 }
 
+/* One line into DIR/progress.log (appended, so that a resumed run's log goes on), the wall
+ * seconds since the run's start first. A log that cannot be written costs the run nothing: a
+ * warning once, then no log. */
+static void log_progress(js_runner *r, double now, const char *line) {
+  if (r->log_failed) return;
+  char path[JS_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/progress.log", r->opt->out_dir);
+  FILE *f = fopen(path, "a");
+  bool ok = f && fprintf(f, "%.1f s: %s\n", now - r->t0, line) > 0;
+  if (f && fclose(f) != 0) ok = false;
+  if (!ok) {
+    fprintf(stderr, "jetsim: warning: cannot write %s: no progress log for this run\n", path);
+    r->log_failed = true;
+  }
+}
+
 js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_options *opt, const char *from,
                          js_error *err) {
   memset(r, 0, sizeof *r);
@@ -92,6 +108,10 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   output_intervals(r);
   r->last_ckpt = r->last_progress = js_clock_s();
   r->start_step = r->last_progress_step = r->sim.step;
+  char line[160];
+  snprintf(line, sizeof line, "%s at step %ld, t = %.5g s", opt->resume ? "resumed" : "started", r->sim.step,
+           js_sim_time(&r->sim));
+  log_progress(r, r->last_progress, line);
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
     r->progress->snapshot_times[0] = 0.0;
     st = js_output_snapshot(opt->out_dir, &r->sim, 0, r->progress->snapshot_times, err);
@@ -127,19 +147,22 @@ js_status js_runner_step(js_runner *r, js_error *err) {
       (wall_every > 0 && t - r->last_ckpt >= wall_every) || stop)
     st = js_runner_checkpoint(r, err);
   if (st == JS_OK && stop) r->interrupted = true;
-  if (!r->opt->quiet && t - r->last_progress >= 2.0) {
+  /* a line every 2 s on a terminal, every 10 s into the run's progress.log alone (--quiet) */
+  if (t - r->last_progress >= (r->opt->quiet ? 10.0 : 2.0)) {
     /* the rate since the last line: a mean since the start would hide that a dense pile runs
      * several times slower than a dilute one */
     double rate = (double)(sim->step - r->last_progress_step) / (t - r->last_progress);
-    char where[160] = "";
+    char where[160] = "", line[320];
     if (r->note)
       r->note(r, rate, where, sizeof where);
     else
       snprintf(where, sizeof where, "%.0f %% of run.time, ETA %.0f s",
                100.0 * js_sim_time(sim) / r->scene->cfg.run_time,
                (r->scene->cfg.run_time - js_sim_time(sim)) / sim->dt / fmax(rate, 1e-9));
-    fprintf(stderr, "jetsim: t = %.5g s, step %ld, %.3g steps/s; %s\n", js_sim_time(sim), sim->step, rate,
-            where);
+    snprintf(line, sizeof line, "t = %.5g s, step %ld, %.3g steps/s; %s", js_sim_time(sim), sim->step, rate,
+             where);
+    if (!r->opt->quiet) fprintf(stderr, "jetsim: %s\n", line);
+    log_progress(r, t, line);
     r->last_progress = t, r->last_progress_step = sim->step;
   }
   return st;
@@ -153,7 +176,13 @@ js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx,
         r->all, r->jet.n > 0 ? 2 : 1, r->progress->n_snapshots, js_clock_s() - r->t0, extra, ctx};
     st = js_output_run(r->opt->out_dir, r->scene, &r->sim, &contents, err);
   }
-  if (st == JS_OK) js_checkpoint_remove_all(r->opt->out_dir);
+  if (st == JS_OK) {
+    js_checkpoint_remove_all(r->opt->out_dir);
+    char line[160];
+    snprintf(line, sizeof line, "done at step %ld, t = %.5g s: run.h5 written", r->sim.step,
+             js_sim_time(&r->sim));
+    log_progress(r, js_clock_s(), line);
+  }
   return st;
 }
 

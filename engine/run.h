@@ -53,6 +53,7 @@ struct js_runner {
   long start_step, last_progress_step;
   js_progress_note note; /* NULL: a plain run, whose line gives the share of run.time and an ETA */
   bool interrupted;
+  bool log_failed; /* DIR/progress.log could not be written: the run goes on without it */
 };
 
 /* Creates the sim (or restores it from the newest checkpoint with opt->resume, or from

@@ -296,6 +296,17 @@ Test(determinism, kill_and_resume_is_bit_identical) {
   cr_expect(memcmp(a, b, (size_t)(9 * n1) * sizeof(double)) == 0, "final states differ");
   cr_expect(memcmp(a + 9 * n1, b + 9 * n1, (size_t)r1 * sizeof(double)) == 0, "time series differ");
   free(a), free(b);
+  /* the run's own log, written under --quiet too: its start, the resume where the kill left it,
+   * its end, in that order */
+  char log_path[1100], log[8192] = "";
+  snprintf(log_path, sizeof log_path, "%s/progress.log", cut);
+  FILE *f = fopen(log_path, "r");
+  cr_assert_not_null(f, "no %s", log_path);
+  log[fread(log, 1, sizeof log - 1, f)] = '\0';
+  fclose(f);
+  const char *started = strstr(log, "started at step 0"), *resumed = strstr(log, "resumed at step "),
+             *done = strstr(log, "done at step ");
+  cr_expect(started && resumed && done && started < resumed && resumed < done, "%s", log);
 }
 
 Test(determinism, resume_refuses_other_keys) {
