@@ -1,5 +1,7 @@
 #include "output.h"
 
+#include "dump.h"
+
 #include <errno.h>
 #include <math.h>
 #include <omp.h>
@@ -219,6 +221,9 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
   if (st == JS_OK) st = finish_atomic(tmp, path, err);
   if (st == JS_OK) st = write_xdmf(dir, sim, index + 1, times, err);
+  /* the same frame for OVITO (dump.h): one file per frame, which a resume rewrites like the rest */
+  snprintf(path, sizeof path, "%s/snap_%06d.dump", sdir, index);
+  if (st == JS_OK) st = js_dump_write(path, sim, err);
   return st;
 }
 

@@ -488,6 +488,59 @@ static void run_quick(char dir[64], const char *const *sets, const char *threads
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
 
+/* Each snapshot has a LAMMPS dump frame beside it (OVITO reads those; it has no XDMF reader): the
+ * same grains, in id order from 1, at the snapshot's step and positions. */
+Test(process, each_snapshot_has_a_lammps_dump_frame_of_the_same_grains) {
+  char dir[64], msg[8192], path[1100];
+  run(fresh_dir(dir), "jet.snapshot_interval=1e-3", NULL, msg, sizeof msg);
+  snprintf(path, sizeof path, "%s/snapshots/snap_000002.h5", dir);
+  js_error err = {0};
+  hid_t h = js_h5_open(path, &err);
+  cr_assert(h >= 0, "%s", err.msg);
+  long n = js_h5_rows(h, "position"), step = -1;
+  cr_assert(n > 0);
+  double *x = malloc((size_t)n * 3 * sizeof *x);
+  cr_assert_not_null(x);
+  cr_assert_eq(js_h5_read_doubles(h, "position", x, n, 3, &err), JS_OK, "%s", err.msg);
+  cr_assert_eq(js_h5_get_attr_long(h, "step", &step, &err), JS_OK, "%s", err.msg);
+  H5Fclose(h);
+  snprintf(path, sizeof path, "%s/snapshots/snap_000002.dump", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert_not_null(f, "no %s", path);
+  char line[1024];
+  long dump_step = -2, atoms = -1, rows = 0;
+  cr_assert(fgets(line, sizeof line, f) && !strcmp(line, "ITEM: TIMESTEP\n"), "%s", line);
+  cr_assert(fgets(line, sizeof line, f) && sscanf(line, "%ld", &dump_step) == 1);
+  cr_expect_eq(dump_step, step);
+  while (fgets(line, sizeof line, f) && strcmp(line, "ITEM: NUMBER OF ATOMS\n")) continue;
+  cr_assert(fgets(line, sizeof line, f) && sscanf(line, "%ld", &atoms) == 1);
+  cr_expect_eq(atoms, n);
+  while (fgets(line, sizeof line, f) && strncmp(line, "ITEM: ATOMS id type x y z ", 26)) continue;
+  double worst = 0;
+  for (int id, type; fgets(line, sizeof line, f); rows++) {
+    double p[3];
+    cr_assert_eq(sscanf(line, "%d %d %lf %lf %lf", &id, &type, &p[0], &p[1], &p[2]), 5, "%s", line);
+    cr_assert(id == rows + 1 && type == 1, "%s", line);
+    for (int d = 0; d < 3; d++)
+      worst = fmax(worst, fabs(p[d] - x[3 * rows + d]) / fmax(fabs(x[3 * rows + d]), 1e-6));
+  }
+  fclose(f);
+  free(x);
+  cr_expect_eq(rows, n, "%ld atom lines for %ld grains", rows, n);
+  cr_expect(worst < 1e-8, "positions differ from the snapshot's by %g (relative)", worst);
+  /* and LAMMPS reads it (read_dump into an empty box of the same kind) */
+  char script[1200], text[2048], want[64];
+  snprintf(text, sizeof text,
+           "units si\natom_style sphere\nregion box block -1 1 -1 1 -1 1\ncreate_box 1 box\n"
+           "read_dump %s %ld x y z vx vy vz box yes add yes\n",
+           path, step);
+  th_write_file(script, sizeof script, "read_dump.lmp", text);
+  char *lmp[] = {"/usr/bin/lmp", "-in", script, "-log", "none", NULL}; /* Debian lammps (.ci/install-deps) */
+  cr_expect_eq(th_spawn(lmp, msg, sizeof msg), 0, "%s", msg);
+  snprintf(want, sizeof want, "%ld atoms after read", n);
+  cr_expect(strstr(msg, want) != NULL, "%s", msg);
+}
+
 Test(process, quick_scene_forms_a_jet) {
   char dir[64], msg[8192];
   run_quick(dir, (const char *[]){"jet.snapshot_interval=1e-3", NULL}, "2");
