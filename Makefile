@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs check-install install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -45,7 +45,8 @@ help:
 	@echo "make check-vector    the batched contact law's AVX-512 and AVX2 clones hold packed vector instructions"
 	@echo "make check-sql-docs  every SQL block of results/README.md runs against results/schema.sql"
 	@echo "make check-python-docs  the Python example of doc/jetsweep.md runs on an export"
-	@echo "make install    PREFIX=DIR (default /usr/local): bin/ and the man pages"
+	@echo "make check-install  make install into a scratch PREFIX; the installed programs run an installed study"
+	@echo "make install    PREFIX=DIR (default /usr/local): bin/, the man pages, PREFIX/share/jetsim/studies"
 	@echo "make format     clang-format the sources"
 
 deps:
@@ -145,6 +146,7 @@ test: deps
 	$(MAKE) check-vector
 	$(MAKE) check-sql-docs
 	$(MAKE) check-python-docs
+	$(MAKE) check-install
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -209,10 +211,19 @@ check-man: $(BIN)/jetsim $(BIN)/jetsweep
 
 # make install PREFIX=DIR: the three programs in DIR/bin, the man pages in DIR/share/man/man1
 PREFIX ?= /usr/local
+# the programs, their man pages, and the studies with their scenes (a study names its scene
+# relative to itself, so the two directories keep their layout)
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 \
+	  $(DESTDIR)$(PREFIX)/share/jetsim/studies/scenes
 	install -m 755 $(BIN)/jetsim $(BIN)/jetsweep $(BIN)/jetplot $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 doc/jetsim.1 doc/jetsweep.1 $(DESTDIR)$(PREFIX)/share/man/man1/
+	install -m 644 studies/*.study $(DESTDIR)$(PREFIX)/share/jetsim/studies/
+	install -m 644 studies/scenes/*.scene $(DESTDIR)$(PREFIX)/share/jetsim/studies/scenes/
+
+# an installed jetsweep plans an installed study from another directory, and jetsim reads its scene
+check-install: all
+	@bash tests/check-install.sh
 
 format:
 	clang-format -i engine/*.c engine/*.h engine/tools/*.c runner/*.c runner/*.h tests/*.c tests/*.h tests/*/*.c
