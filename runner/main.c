@@ -16,6 +16,7 @@
 #include "figure.h"
 #include "fit.h"
 #include "jetsim.h"
+#include "joblog.h"
 #include "options.h"
 #include "replicates.h"
 #include "report.h"
@@ -39,6 +40,7 @@ static const char USAGE[] =
     "  jetsweep results STUDY [--csv] [--db FILE]\n"
     "  jetsweep fit STUDY... [--db FILE]\n"
     "  jetsweep export STUDY --csv FILE [--db FILE]\n"
+    "  jetsweep log STUDY [--db FILE]\n"
     "  jetsweep plot STUDY [--plots DIR] [--db FILE]\n"
     "  jetsweep figure PNG STUDY... [--db FILE]\n"
     "\n"
@@ -70,7 +72,10 @@ static const char USAGE[] =
     "  fit      recompute and print the beta fits (every run with a jet; runs that formed no jet\n"
     "           are left out, with a warning), beta with its 95 % CI; with several studies, one\n"
     "           fit over all their runs together, printed and not stored\n"
-    "  export   write the results table as CSV to FILE\n"
+    "  export   write the study's runs as CSV to FILE: a column per swept key (its unit in the\n"
+    "           header), jet formed, V_jet, stored compression, k_n, m*, wall and CPU seconds\n"
+    "  log      the runs as a job log, tab-separated, in the order they started: host, start and\n"
+    "           end (UTC), wall and CPU seconds, exit status, status, attempts, failure, overrides\n"
     "  plot     PNG plots (gnuplot) in DIR (default results/plots): V_jet against each swept key,\n"
     "           and V_jet against sqrt(k_n/m*) with the beta line (the paper's Fig. 3); one point\n"
     "           per point of the study, its seeds' mean with the 95 % CI as error bar\n"
@@ -423,6 +428,16 @@ static int cmd_export(sw_args *a) {
   return rc;
 }
 
+static int cmd_log(sw_args *a) {
+  sqlite3 *db;
+  long long sid;
+  js_error err = {0};
+  if (!open_named(a, &db, &sid, &err)) return fail(&err);
+  int rc = sw_joblog(db, a->study, stdout, &err) == JS_OK ? 0 : fail(&err);
+  sw_db_close(db);
+  return rc;
+}
+
 static int cmd_plot(sw_args *a) {
   sqlite3 *db;
   long long sid;
@@ -556,6 +571,7 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "fit")) return cmd_fit(argc - 1, argv + 1);
   if (!strcmp(cmd, "export"))
     return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 1)) ? rc : cmd_export(&a);
+  if (!strcmp(cmd, "log")) return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0)) ? rc : cmd_log(&a);
   if (!strcmp(cmd, "plot")) return (rc = sw_parse_options(argc - 1, argv + 1, &a, 1, 0)) ? rc : cmd_plot(&a);
   if (!strcmp(cmd, "figure")) return cmd_figure(argc - 1, argv + 1);
   return sw_usage_error("unknown command", cmd);

@@ -398,6 +398,15 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
   cr_expect(access(png, R_OK) == 0, "no %s", png);
   snprintf(png, sizeof png, "%s/test-sweep-vjet-grain.density.png", plots);
   cr_expect(access(png, R_OK) == 0, "no %s", png);
+  /* the job log: a header and a line per run, each done with exit status 0 and its times */
+  char *joblog[] = {jetsweep, "log", "test-sweep", "--db", db, NULL};
+  cr_assert_eq(th_spawn(joblog, msg, sizeof msg), 0, "%s", msg);
+  int log_lines = 0, log_done = 0;
+  for (const char *l = msg; l && *l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : NULL) {
+    log_lines++;
+    log_done += strstr(l, "\t0\tdone\t") != NULL && strstr(l, "\t0\tdone\t") < strchr(l, '\n');
+  }
+  cr_expect(log_lines == 3 && log_done == 2 && !strncmp(msg, "run\thost\tstart\tend\t", 19), "%s", msg);
   /* what a reader needs: units on the axis, bars off the frame, points not joined, the fit's CI
    * and R^2 in its legend */
   char gp_path[1300], gp[8192] = "";
