@@ -572,6 +572,138 @@ static void print_stage_costs(const js_sim *sim, bool cached) {
 /* The shared pile this run starts from (share.h), made now by a settle-only run of the base
  * scene when no run has made it yet. That run writes through a file of this process's own: two
  * runs may make the same pile at once, and each renames a whole file of the same bytes. */
+/* What the stages' work needs besides the runner, computed once per run. */
+typedef struct {
+  js_runner *r;
+  const char *cache; /* where the prepared state goes after the hold (process.cache_dir), or "" */
+  double m_g_d;      /* the energy scale of the rest criterion */
+  long every_jet, every_jet_snap; /* the jet's sampling and snapshot intervals, in jet steps */
+} stage_loop;
+
+/* A stage's work before each of its steps: what ends it (next_stage, which also begins the next
+ * one), and what it does to the walls. *moved: it ended, or changed how the pile steps, and the
+ * loop looks again before stepping. A stage that goes wrong returns an error. */
+typedef js_status (*stage_work)(stage_loop *l, double t_stage, bool *moved, js_error *err);
+
+/* settle and hold: at rest (kinetic energy per grain under settle.ke_per_grain x m g D, checked
+ * every CHECK_EVERY steps after settle.min_time); the hold keeps the stored overlap by its servo */
+static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
+  js_runner *r = l->r;
+  js_sim *sim = &r->sim;
+  js_process_state *ps = &sim->proc;
+  const js_process_config *pc = &sim->cfg.process;
+  const js_stage stage = (js_stage)ps->stage;
+  /* the stored overlap, in overlap mode; after a press ended by the overlap limit (a grain
+   * caught at the ball) the ball only follows the pile down (hold_overlap) */
+  bool kept = stage != JS_STAGE_HOLD || servo_step(sim);
+  /* a pile that creeps under the servoed ball for good (strong damping, e = 0.1, on a smooth
+   * ball) keeps its overlap but never comes to rest: after press.hold_max_time it is released
+   * as it is, and marked (doc/press-and-jet.md) */
+  /* after a softened settle, the scene's own contacts settle the pile again for at least
+   * settle.min_time */
+  const bool soft = stage == JS_STAGE_SETTLE && sim->softness > 1.0;
+  const double since = stage == JS_STAGE_SETTLE && !soft && !isnan(ps->settle_soft_end_t)
+                           ? js_sim_time(sim) - ps->settle_soft_end_t
+                           : t_stage;
+  bool check = sim->step % CHECK_EVERY == 0 && kept && since >= pc->settle_min_time;
+  bool at_rest = check && kinetic_per_grain(sim) < pc->settle_ke * l->m_g_d;
+  if (at_rest && soft) return *moved = true, soften_settle(r, 1.0, err);
+  bool held_long =
+      check && stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && t_stage >= pc->hold_max_time;
+  if (at_rest || held_long) {
+    *moved = true;
+    if (stage == JS_STAGE_HOLD) ps->hold_end_reason = at_rest ? 1 : 2;
+    if (!at_rest && !r->opt->quiet)
+      fprintf(stderr,
+              "jetsim: warning: the hold ended at press.hold_max_time = %g s with the overlap kept and the "
+              "pile still creeping (kinetic energy per grain %.3g x m g D, at rest below %g)\n",
+              pc->hold_max_time, kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+    js_status st = next_stage(r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
+    if (st == JS_OK && stage == JS_STAGE_HOLD && l->cache[0]) st = js_make_dirs(pc->cache_dir, err);
+    if (st == JS_OK && stage == JS_STAGE_HOLD && l->cache[0])
+      st = js_checkpoint_write_path(l->cache, sim, r->all, 1, r->progress, err);
+    return st;
+  }
+  if (t_stage > pc->settle_max_time)
+    return js_error_set(
+        err, JS_ERR_NUMERIC,
+        "%s did not come to rest within settle.max_time = %g s (kinetic energy per grain %.3g "
+        "x m g D, threshold %g)",
+        js_stage_name(stage), pc->settle_max_time, kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+  return JS_OK;
+}
+
+/* press: the ball comes down at press.speed (faster under load with press.speed_max) until
+ * press.mode's target or press.overlap_limit (press_done) */
+static js_status press_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
+  js_sim *sim = &l->r->sim;
+  const js_process_config *pc = &sim->cfg.process;
+  if (pc->press_speed_max > pc->press_speed && sim->step % CHECK_EVERY == 0) press_speed_under_load(sim);
+  if (press_done(sim)) return *moved = true, next_stage(l->r, JS_STAGE_HOLD, err);
+  if (t_stage > pc->press_max_time)
+    return js_error_set(err, JS_ERR_NUMERIC,
+                        "press not done within press.max_time = %g s (ball load %.3g pile weights)",
+                        pc->press_max_time, find_wall(sim, "ball")->force[2] / sim->proc.pile_weight);
+  return JS_OK;
+}
+
+/* fall: without gravity, the ball and tube falling with the pile, the overlap hold going on,
+ * until the pile rests (fall.end = rest, at most fall.max_time) or the whole fall from H */
+static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
+  js_runner *r = l->r;
+  js_sim *sim = &r->sim;
+  const js_process_config *pc = &sim->cfg.process;
+  /* the overlap hold goes on through the fall: without gravity the pile, a strongly damped one
+   * above all, creeps away from a fixed ball (e = 0.1 on the half scene kept a quarter of the
+   * overlap the hold had kept; doc/press-and-jet.md) */
+  servo_step(sim);
+  /* a pile still moving after fall.max_time creeps under the servoed ball (e = 0.1 on the
+   * half scene): its weight, what the fall relaxes, is well under 1 % of the press's load,
+   * and the rest of the fall only squeezed a grain at the ball until press.overlap_limit
+   * stopped the servo, and the pile lost a sixth of its overlap (doc/press-and-jet.md) */
+  const bool rest = pc->fall_end == JS_FALL_END_REST;
+  const double full = fall_duration(&sim->cfg);
+  const int reason = t_stage >= full - 0.5 * sim->dt                        ? 3
+                     : rest && fall_at_rest(sim)                            ? 1
+                     : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? 2
+                                                                            : 0;
+  if (!reason) return JS_OK;
+  *moved = true;
+  sim->proc.fall_end_reason = full > 0.0 ? reason : 0;
+  if (reason == 2 && !r->opt->quiet)
+    fprintf(stderr,
+            "jetsim: warning: the fall ended at fall.max_time = %g s with the pile still moving "
+            "(kinetic energy per grain %.3g x m g D, at rest below %g)\n",
+            pc->fall_max_time, kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+  return next_stage(r, JS_STAGE_JET, err);
+}
+
+/* jet: jet.time after the release, the tip sampled every jet.interval */
+static js_status jet_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
+  js_runner *r = l->r;
+  js_sim *sim = &r->sim;
+  long since = lround(t_stage / sim->dt);
+  js_status st = JS_OK;
+  if (since > 0 && since % l->every_jet == 0) st = jet_sample(r, err);
+  if (st == JS_OK && l->every_jet_snap > 0 && since % l->every_jet_snap == 0) st = jet_snapshot(r, err);
+  if (st == JS_OK && t_stage >= sim->cfg.process.jet_time - 0.5 * sim->dt)
+    return *moved = true, next_stage(r, JS_STAGE_DONE, err);
+  return st;
+}
+
+/* The process's stages in their order: how each begins is next_stage's, what it does before each
+ * step and what ends it is its work here, what its progress line says is progress_note's. */
+static const struct {
+  js_stage stage;
+  stage_work before_step;
+} STAGES[] = {{JS_STAGE_SETTLE, rest_stage},
+              {JS_STAGE_PRESS, press_stage},
+              {JS_STAGE_HOLD, rest_stage},
+              {JS_STAGE_FALL, fall_stage},
+              {JS_STAGE_JET, jet_stage}};
+_Static_assert(sizeof STAGES / sizeof STAGES[0] == JS_STAGE_DONE,
+               "a row per stage, in the order of js_stage");
+
 static js_status shared_pile(const js_scene *scene, const js_run_options *opt, char *path, size_t len,
                              bool *interrupted, js_error *err) {
   *interrupted = false;
@@ -701,98 +833,16 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   long every_jet = st == JS_OK ? (long)fmax(1.0, round(pc->jet_interval / dt_jet)) : 1;
   long every_jet_snap =
       st == JS_OK && pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / dt_jet)) : 0;
+  stage_loop loop = {&r, cache, m_g_d, every_jet, every_jet_snap};
   while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r.interrupted) {
     js_stage stage = (js_stage)ps->stage;
     double now = js_clock_s(); /* charged every step, so that a checkpoint holds it up to date */
     ps->stage_wall[stage] += now - wall_mark;
     wall_mark = now;
-    double t_stage = js_sim_time(sim) - ps->stage_start;
-    if (stage == JS_STAGE_SETTLE || stage == JS_STAGE_HOLD) {
-      /* the stored overlap, in overlap mode; after a press ended by the overlap limit (a grain
-       * caught at the ball) the ball only follows the pile down (hold_overlap) */
-      bool kept = stage != JS_STAGE_HOLD || servo_step(sim);
-      /* a pile that creeps under the servoed ball for good (strong damping, e = 0.1, on a smooth
-       * ball) keeps its overlap but never comes to rest: after press.hold_max_time it is released
-       * as it is, and marked (doc/press-and-jet.md) */
-      /* after a softened settle, the scene's own contacts settle the pile again for at least
-       * settle.min_time */
-      const bool soft = stage == JS_STAGE_SETTLE && sim->softness > 1.0;
-      const double since = stage == JS_STAGE_SETTLE && !soft && !isnan(ps->settle_soft_end_t)
-                               ? js_sim_time(sim) - ps->settle_soft_end_t
-                               : t_stage;
-      bool check = sim->step % CHECK_EVERY == 0 && kept && since >= pc->settle_min_time;
-      bool at_rest = check && kinetic_per_grain(sim) < pc->settle_ke * m_g_d;
-      if (at_rest && soft) {
-        st = soften_settle(&r, 1.0, err);
-        continue;
-      }
-      bool held_long = check && stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP &&
-                       t_stage >= pc->hold_max_time;
-      if (at_rest || held_long) {
-        if (stage == JS_STAGE_HOLD) ps->hold_end_reason = at_rest ? 1 : 2;
-        if (!at_rest && !r.opt->quiet)
-          fprintf(
-              stderr,
-              "jetsim: warning: the hold ended at press.hold_max_time = %g s with the overlap kept and the "
-              "pile still creeping (kinetic energy per grain %.3g x m g D, at rest below %g)\n",
-              pc->hold_max_time, kinetic_per_grain(sim) / m_g_d, pc->settle_ke);
-        st = next_stage(&r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
-        if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0]) st = js_make_dirs(pc->cache_dir, err);
-        if (st == JS_OK && stage == JS_STAGE_HOLD && cache[0])
-          st = js_checkpoint_write_path(cache, sim, r.all, 1, r.progress, err);
-        continue;
-      }
-      if (t_stage > pc->settle_max_time)
-        st = js_error_set(
-            err, JS_ERR_NUMERIC,
-            "%s did not come to rest within settle.max_time = %g s (kinetic energy per grain %.3g "
-            "x m g D, threshold %g)",
-            js_stage_name(stage), pc->settle_max_time, kinetic_per_grain(sim) / m_g_d, pc->settle_ke);
-    } else if (stage == JS_STAGE_PRESS) {
-      if (pc->press_speed_max > pc->press_speed && sim->step % CHECK_EVERY == 0) press_speed_under_load(sim);
-      if (press_done(sim)) {
-        st = next_stage(&r, JS_STAGE_HOLD, err);
-        continue;
-      }
-      if (t_stage > pc->press_max_time)
-        st = js_error_set(err, JS_ERR_NUMERIC,
-                          "press not done within press.max_time = %g s (ball load %.3g pile weights)",
-                          pc->press_max_time, find_wall(sim, "ball")->force[2] / ps->pile_weight);
-    } else if (stage == JS_STAGE_FALL) {
-      /* the overlap hold goes on through the fall: without gravity the pile, a strongly damped one
-       * above all, creeps away from a fixed ball (e = 0.1 on the half scene kept a quarter of the
-       * overlap the hold had kept; doc/press-and-jet.md) */
-      servo_step(sim);
-      /* a pile still moving after fall.max_time creeps under the servoed ball (e = 0.1 on the
-       * half scene): its weight, what the fall relaxes, is well under 1 % of the press's load,
-       * and the rest of the fall only squeezed a grain at the ball until press.overlap_limit
-       * stopped the servo, and the pile lost a sixth of its overlap (doc/press-and-jet.md) */
-      const bool rest = pc->fall_end == JS_FALL_END_REST;
-      const double full = fall_duration(cfg);
-      const int reason = t_stage >= full - 0.5 * sim->dt                        ? 3
-                         : rest && fall_at_rest(sim)                            ? 1
-                         : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? 2
-                                                                                : 0;
-      if (reason) {
-        ps->fall_end_reason = full > 0.0 ? reason : 0;
-        if (reason == 2 && !r.opt->quiet)
-          fprintf(stderr,
-                  "jetsim: warning: the fall ended at fall.max_time = %g s with the pile still moving "
-                  "(kinetic energy per grain %.3g x m g D, at rest below %g)\n",
-                  pc->fall_max_time, kinetic_per_grain(sim) / m_g_d, pc->settle_ke);
-        st = next_stage(&r, JS_STAGE_JET, err);
-        continue;
-      }
-    } else if (stage == JS_STAGE_JET) {
-      long since = lround(t_stage / sim->dt);
-      if (since > 0 && since % every_jet == 0) st = jet_sample(&r, err);
-      if (st == JS_OK && every_jet_snap > 0 && since % every_jet_snap == 0) st = jet_snapshot(&r, err);
-      if (st == JS_OK && t_stage >= pc->jet_time - 0.5 * sim->dt) {
-        st = next_stage(&r, JS_STAGE_DONE, err);
-        continue;
-      }
-    }
-    if (st == JS_OK) st = js_runner_step(&r, err);
+    bool moved = false; /* the stage ended, or changed how it steps: look again before stepping */
+    st = STAGES[stage].before_step(&loop, js_sim_time(sim) - ps->stage_start, &moved, err);
+    if (st != JS_OK || moved) continue;
+    st = js_runner_step(&r, err);
     if (st == JS_OK) ps->overlap_max_run = fmax(ps->overlap_max_run, sim->stats.max_overlap);
     if (st == JS_OK && stage == JS_STAGE_JET)
       ps->overlap_max_jet = fmax(ps->overlap_max_jet, sim->stats.max_overlap);
