@@ -10,37 +10,15 @@
 #include "export.h"
 #include "jet.h"
 #include "keys.h"
+#include "pile.h"
+#include "press.h"
 #include "output.h"
 #include "share.h"
 #include "version.h"
 
-/* Stage end conditions on kinetic energy are checked every this many steps. */
-enum { CHECK_EVERY = 10 };
-
 const char *js_stage_name(js_stage stage) {
   static const char *names[] = {"settle", "press", "hold", "fall", "jet", "done"};
   return stage >= JS_STAGE_SETTLE && stage <= JS_STAGE_DONE ? names[stage] : "?";
-}
-
-static js_wall *find_wall(js_sim *sim, const char *name) {
-  for (int k = 0; k < sim->walls.n; k++)
-    if (!strcmp(sim->walls.w[k].name, name)) return &sim->walls.w[k];
-  return NULL;
-}
-
-static double kinetic_per_grain(const js_sim *sim) {
-  double e = 0.0;
-  for (int i = 0; i < sim->p.n; i++) e += 0.5 * sim->p.mass[i] * js_dot(sim->p.v[i], sim->p.v[i]);
-  return e / (sim->p.n > 0 ? sim->p.n : 1);
-}
-
-/* Highest grain centre within radius of the axis, or -inf. */
-static double top_near_axis(const js_sim *sim, double radius) {
-  double top = -HUGE_VAL, r2 = radius * radius;
-  for (int i = 0; i < sim->p.n; i++)
-    if (sim->p.x[i][0] * sim->p.x[i][0] + sim->p.x[i][1] * sim->p.x[i][1] <= r2)
-      top = fmax(top, sim->p.x[i][2]);
-  return top;
 }
 
 /* Gravity or a velocity kick changes the total energy by design: the guard's reference
@@ -57,46 +35,12 @@ static void set_gravity(js_sim *sim, double g) {
   rebase_energy(sim, before);
 }
 
-/* Mean and largest normal overlap of the grain-grain contacts, in grain diameters (0 without
- * contacts). */
-static void grain_overlaps(const js_sim *sim, double *mean, double *max) {
-  const js_particles *p = &sim->p;
-  double sum = 0, top = 0;
-  long n = 0;
-  for (int i = 0; i < p->n; i++)
-    for (int k = sim->nb.row_start[i]; k < sim->nb.row_start[i + 1]; k++) {
-      int j = sim->nb.partner[k];
-      double delta = js_pair_overlap(p, i, j);
-      if (delta > 0) sum += delta, top = fmax(top, delta), n++;
-    }
-  *mean = n ? sum / n / sim->cfg.grain.diameter : 0.0;
-  *max = top / sim->cfg.grain.diameter;
-}
-
-static double mean_overlap(const js_sim *sim) {
-  double mean, max;
-  grain_overlaps(sim, &mean, &max);
-  return mean;
-}
-
-/* The compression the pile stores now: overlaps of the grain-grain contacts in grain
- * diameters, the contacts' elastic energy per grain, the ball's load in pile weights. */
-static js_compression compression_now(const js_sim *sim, const js_wall *ball) {
-  const js_particles *p = &sim->p;
-  const js_process_state *ps = &sim->proc;
-  js_compression c;
-  grain_overlaps(sim, &c.overlap_mean, &c.overlap_max);
-  c.elastic_per_grain = js_sim_energy(sim).elastic / (p->n > 0 ? p->n : 1);
-  c.ball_load = ball && ps->pile_weight > 0 ? ball->force[2] / ps->pile_weight : 0.0;
-  return c;
-}
-
 void js_process_release(js_sim *sim) {
   js_process_state *ps = &sim->proc;
-  js_wall *ball = find_wall(sim, "ball");
+  js_wall *ball = js_pile_wall(sim, "ball");
   const js_config *cfg = &sim->cfg;
   ps->ball_load_release = ball ? ball->force[2] : 0.0;
-  ps->release = compression_now(sim, ball);
+  ps->release = js_pile_compression(sim, ball);
   if (ball) {
     ball->active = false;
     ball->n_cand = 0;
@@ -143,7 +87,7 @@ static js_status jet_sample(js_runner *r, js_error *err) {
   double v_jet = t > 0 ? L / t : 0.0;
   js_jet_rule rule = {cfg->process.jet_window, cfg->process.jet_clear * D, cfg->process.jet_min_grains};
   js_jet_early_add(&ps->early, &rule, t, L, tip.jet_grains);
-  double e_kin = kinetic_per_grain(sim) * sim->p.n;
+  double e_kin = js_pile_kinetic_per_grain(sim) * sim->p.n;
   if (e_kin > ps->e_kin_peak) ps->e_kin_peak = e_kin, ps->t_e_kin_peak = t;
   double row[JS_JET_COLS] = {
       t, tip.tip_z, L, v_jet, e_kin, (double)sim->stats.n_contacts, (double)tip.jet_grains};
@@ -161,143 +105,10 @@ static js_status jet_snapshot(js_runner *r, js_error *err) {
   return st;
 }
 
-/* The free surface on the axis: the top of the highest grain near it. */
-static double surface_on_axis(const js_sim *sim) {
-  const js_config *cfg = &sim->cfg;
-  return top_near_axis(sim, cfg->process.axis_radius * 0.5 * cfg->tube.diameter) + 0.5 * cfg->grain.diameter;
-}
-
-/* The packing fraction of the pile between 2 D above the tube's bottom and 2 D below the
- * surface on the axis: the grain volume whose centres lie in that slab over the slab's volume
- * (the slab holds many layers, so cutting grains at its faces averages out). NaN for a pile
- * too low to have such a slab. */
-static double packing_fraction(const js_sim *sim) {
-  const js_config *cfg = &sim->cfg;
-  double D = cfg->grain.diameter, lo = cfg->tube.bottom_z + 2 * D, hi = surface_on_axis(sim) - 2 * D;
-  if (!(hi - lo > 2 * D)) return NAN;
-  double volume = 0, rt = 0.5 * cfg->tube.diameter;
-  for (int i = 0; i < sim->p.n; i++)
-    if (sim->p.x[i][2] >= lo && sim->p.x[i][2] < hi) volume += 4.0 / 3.0 * M_PI * pow(sim->p.radius[i], 3);
-  return volume / (M_PI * rt * rt * (hi - lo));
-}
-
-double js_process_ball_start_z(const js_particles *p, double radius, double clear, double z_min) {
-  double z = z_min;
-  for (int i = 0; i < p->n; i++) {
-    double reach = radius + p->radius[i] + clear, d2 = p->x[i][0] * p->x[i][0] + p->x[i][1] * p->x[i][1];
-    if (d2 < reach * reach) z = fmax(z, p->x[i][2] + sqrt(reach * reach - d2));
-  }
-  return z;
-}
-
-/* Starts the press: the ball press.gap D above the settled surface on the axis and clear of
- * every grain under it by as much (the surface is not flat: near the wall a grain can stand
- * higher than the top on the axis), coming down. */
-static js_status start_press(js_runner *r, js_error *err) {
-  js_sim *sim = &r->sim;
-  const js_config *cfg = &sim->cfg;
-  js_process_state *ps = &sim->proc;
-  double D = cfg->grain.diameter;
-  ps->z_surface = surface_on_axis(sim);
-  ps->pile_weight = 0;
-  for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * cfg->gravity;
-  js_wall *ball = find_wall(sim, "ball");
-  ball->origin[0] = ball->origin[1] = 0.0;
-  double clear = cfg->process.press_gap * D;
-  ball->origin[2] =
-      js_process_ball_start_z(&sim->p, ball->radius, clear, ps->z_surface + clear + ball->radius);
-  ball->velocity[2] = -cfg->process.press_speed;
-  ball->active = true;
-  return js_sim_rebuild(sim, err); /* the ball appeared: new wall lists */
-}
-
-/* The press's speed under load (press.speed_max): press.speed while the ball bears at most the
- * pile's weight, then press.speed sqrt(load / pile weight), at most press.speed_max. The inertial
- * number of the shear the ball drives, I = gamma' D sqrt(rho / P), grows with the speed and falls
- * with sqrt of the pressure under the ball: this speed keeps it at its value at the first full load. */
-static void press_speed_under_load(js_sim *sim) {
-  const js_process_config *pc = &sim->cfg.process;
-  js_wall *ball = find_wall(sim, "ball");
-  double ratio = sim->proc.pile_weight > 0 ? ball->force[2] / sim->proc.pile_weight : 0.0;
-  double speed = pc->press_speed * sqrt(fmax(ratio, 1.0));
-  ball->velocity[2] = -fmax(pc->press_speed, fmin(speed, pc->press_speed_max));
-}
-
-static bool press_done(js_sim *sim) {
-  const js_config *cfg = &sim->cfg;
-  js_process_state *ps = &sim->proc;
-  js_wall *ball = find_wall(sim, "ball");
-  double load = ball->force[2];
-  if (isnan(ps->full_load_z) && load >= ps->pile_weight) ps->full_load_z = ball->origin[2];
-  if (cfg->process.press_mode == JS_PRESS_FORCE) return load >= cfg->process.press_force * ps->pile_weight;
-  if (cfg->process.press_mode == JS_PRESS_OVERLAP) {
-    /* stats.max_overlap is delta / R of the grain: half of it is in its diameters */
-    if (0.5 * sim->stats.max_overlap >= cfg->process.press_overlap_limit)
-      return ps->press_end_reason = 2, true;
-    return sim->step % CHECK_EVERY == 0 && mean_overlap(sim) >= cfg->process.press_overlap &&
-           (ps->press_end_reason = 1, true);
-  }
-  double beyond = cfg->process.press_beyond * cfg->grain.diameter;
-  if (cfg->process.press_mode == JS_PRESS_DEPTH)
-    return ball->origin[2] - ball->radius <= ps->z_surface - cfg->process.press_depth * ball->radius - beyond;
-  /* contact: the first time the ball touches a grain of the outer ring (at the tube wall), the grains
-   * fill its lower hemisphere out to the wall; then press.beyond further */
-  if (isnan(ps->full_contact_z)) {
-    double r_wall = 0.5 * cfg->tube.diameter - 0.75 * cfg->grain.diameter; /* the outer ring */
-    for (int c = 0; c < ball->n_cand; c++) {
-      int i = ball->cand[c];
-      double gap, n[3], r2 = sim->p.x[i][0] * sim->p.x[i][0] + sim->p.x[i][1] * sim->p.x[i][1];
-      if (r2 >= r_wall * r_wall && js_wall_gap(ball, sim->p.x[i], sim->p.radius[i], &gap, n) && gap < 0) {
-        ps->full_contact_z = ball->origin[2];
-        break;
-      }
-    }
-  }
-  return !isnan(ps->full_contact_z) && ball->origin[2] <= ps->full_contact_z - beyond;
-}
-
-/* Overlap mode, the hold: the ball moves to keep the stored overlap at its target (the pile
- * creeps and would otherwise relax away from a fixed ball). The ball moves at a speed
- * proportional to the error, a quarter of press.speed at the edge of the tolerance band, at
- * most press.speed (a stiffer servo hunts: the pile's answer lags the ball), and so comes to
- * rest with the pile. No dead band: a ball that stood still inside the band and started at a
- * quarter of press.speed at its edge kicked the pile at every crossing, and a creeping pile
- * (e = 0.1) never came to rest (doc/press-and-jet.md). Returns whether the overlap is within
- * the tolerance. Called every CHECK_EVERY steps.
- * follow_only (a press ended by press.overlap_limit, a grain caught at the ball): the ball only
- * follows the pile down, to the overlap the press reached, and never backs off, so it cannot
- * hunt around a caught grain; a pile above its target counts as kept. A fixed ball instead let
- * such piles lose nearly all their compression in the hold (doc/press-and-jet.md). */
-static bool hold_overlap(js_sim *sim, bool follow_only) {
-  const js_process_config *pc = &sim->cfg.process;
-  double error = 1.0 - mean_overlap(sim) / sim->proc.hold_overlap; /* > 0: too little */
-  double u = error / pc->press_tolerance;
-  bool inside = fabs(u) <= 1.0 || (follow_only && u < 0);
-  bool blocked = 0.5 * sim->stats.max_overlap >= pc->press_overlap_limit && u > 0;
-  if (blocked || (follow_only && u < 0)) u = 0.0; /* never squeeze a caught grain further */
-  find_wall(sim, "ball")->velocity[2] = -pc->press_speed * fmax(-1.0, fmin(1.0, 0.25 * u));
-  return inside || blocked;
-}
-
-/* The servo of the hold and the fall (overlap mode, every CHECK_EVERY steps, once the press has
- * ended). Returns whether the overlap is kept; true where no servo acts this step. */
-static bool servo_step(js_sim *sim) {
-  const js_process_state *ps = &sim->proc;
-  if (sim->cfg.process.press_mode != JS_PRESS_OVERLAP || ps->press_end_reason < 1 || sim->step % CHECK_EVERY)
-    return true;
-  return hold_overlap(sim, ps->press_end_reason == 2);
-}
-
 static double fall_duration(const js_config *cfg) {
   if (cfg->process.fall_mode == JS_FALL_SKIP || cfg->process.height <= 0) return 0.0;
   double full = sqrt(2.0 * cfg->process.height / cfg->gravity);
   return cfg->process.fall_mode == JS_FALL_SHORT ? cfg->process.fall_fraction * full : full;
-}
-
-/* m g D of a grain of the mean diameter: the unit of the settle threshold. */
-static double mgd(const js_config *cfg) {
-  double r = 0.5 * cfg->grain.diameter;
-  return cfg->gravity * cfg->grain.diameter * 4.0 / 3.0 * M_PI * r * r * r * cfg->grain.density;
 }
 
 /* fall.end = rest: the pile is at rest in the falling frame by the settle's own measure (at
@@ -307,8 +118,8 @@ static double mgd(const js_config *cfg) {
  * measures the difference). */
 static bool fall_at_rest(const js_sim *sim) {
   const js_process_config *pc = &sim->cfg.process;
-  return sim->step % CHECK_EVERY == 0 && js_sim_time(sim) - sim->proc.stage_start >= pc->settle_min_time &&
-         kinetic_per_grain(sim) < pc->settle_ke * mgd(&sim->cfg);
+  return sim->step % JS_CHECK_EVERY == 0 && js_sim_time(sim) - sim->proc.stage_start >= pc->settle_min_time &&
+         js_pile_kinetic_per_grain(sim) < pc->settle_ke * js_pile_mgd(&sim->cfg);
 }
 
 /* The progress line's account of the stage: which of the five, and how far from its end
@@ -323,26 +134,26 @@ static void progress_note(const js_runner *r, double steps_per_s, char *buf, siz
   if (n < 0 || (size_t)n >= len) return;
   buf += n, len -= (size_t)n;
   if (stage == JS_STAGE_PRESS && pc->press_mode == JS_PRESS_OVERLAP)
-    snprintf(buf, len, "mean overlap %.3g of %.3g D", mean_overlap(sim), pc->press_overlap);
+    snprintf(buf, len, "mean overlap %.3g of %.3g D", js_pile_mean_overlap(sim), pc->press_overlap);
   else if (stage == JS_STAGE_PRESS && pc->press_mode == JS_PRESS_FORCE)
     snprintf(buf, len, "ball load %.3g of %.3g pile weights",
-             find_wall((js_sim *)sim, "ball")->force[2] / ps->pile_weight, pc->press_force);
+             js_pile_wall((js_sim *)sim, "ball")->force[2] / ps->pile_weight, pc->press_force);
   else if (stage == JS_STAGE_PRESS)
     snprintf(buf, len, "ball bottom %.3g D below the surface",
-             (ps->z_surface - (find_wall((js_sim *)sim, "ball")->origin[2] - sim->cfg.ball.radius)) /
+             (ps->z_surface - (js_pile_wall((js_sim *)sim, "ball")->origin[2] - sim->cfg.ball.radius)) /
                  sim->cfg.grain.diameter);
   else if (stage == JS_STAGE_JET)
     left = pc->jet_time - t_stage;
   else if (stage == JS_STAGE_FALL && pc->fall_end == JS_FALL_END_TIME)
     left = fall_duration(&sim->cfg) - t_stage;
   else { /* settle, hold, a fall that ends at rest */
-    int k = snprintf(buf, len, "kinetic energy %.3g of %.3g m g D", kinetic_per_grain(sim) / mgd(&sim->cfg),
-                     pc->settle_ke);
+    int k = snprintf(buf, len, "kinetic energy %.3g of %.3g m g D",
+                     js_pile_kinetic_per_grain(sim) / js_pile_mgd(&sim->cfg), pc->settle_ke);
     if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && k > 0 && (size_t)k < len)
       snprintf(buf + k, len - (size_t)k,
-               ", mean overlap %.3g D (%.3g +- %.0f %%), ball %.3g D below the press end", mean_overlap(sim),
-               ps->hold_overlap, 100 * pc->press_tolerance,
-               (ps->press_end_z - find_wall((js_sim *)sim, "ball")->origin[2]) / sim->cfg.grain.diameter);
+               ", mean overlap %.3g D (%.3g +- %.0f %%), ball %.3g D below the press end",
+               js_pile_mean_overlap(sim), ps->hold_overlap, 100 * pc->press_tolerance,
+               (ps->press_end_z - js_pile_wall((js_sim *)sim, "ball")->origin[2]) / sim->cfg.grain.diameter);
   }
   if (left >= 0)
     snprintf(buf, len, "%.3g of %.3g ms, ETA %.0f s", 1e3 * t_stage, 1e3 * (t_stage + left),
@@ -392,7 +203,7 @@ static js_status start_jet(js_runner *r, js_error *err) {
 static js_status start_at_release(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_process_state *ps = &sim->proc;
-  ps->z_surface = surface_on_axis(sim);
+  ps->z_surface = js_pile_surface(sim);
   ps->pile_weight = 0;
   for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * sim->cfg.gravity;
   js_status st = start_jet(r, err);
@@ -429,13 +240,13 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
     fprintf(stderr, "jetsim: %s ended at t = %.6g s (step %ld)\n", js_stage_name((js_stage)ps->stage),
             js_sim_time(sim), sim->step);
   js_stage done = (js_stage)ps->stage;
-  double t = js_sim_time(sim), ke = kinetic_per_grain(sim) / mgd(&sim->cfg);
+  double t = js_sim_time(sim), ke = js_pile_kinetic_per_grain(sim) / js_pile_mgd(&sim->cfg);
   ps->stage_time[done] = t - ps->stage_start;
   ps->stage_steps[done] = (double)sim->step - ps->stage_step0;
   ps->stage_step0 = (double)sim->step;
-  js_wall *ball = find_wall(sim, "ball");
+  js_wall *ball = js_pile_wall(sim, "ball");
   if (done == JS_STAGE_SETTLE) {
-    ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = packing_fraction(sim);
+    ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = js_pile_packing_fraction(sim);
     if (!r->opt->quiet) fprintf(stderr, "jetsim: settled packing fraction %.4f\n", ps->settle_packing);
     if (r->opt->pile_out) { /* a shared pile (share.h), with its contact histories: its run ends here */
       ps->stage = JS_STAGE_DONE;
@@ -444,7 +255,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   }
   if (done == JS_STAGE_PRESS) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
-    ps->press_end = compression_now(sim, ball);
+    ps->press_end = js_pile_compression(sim, ball);
     if (ps->press_end_reason == 0) ps->press_end_reason = 1;
     /* the hold keeps the target (the press reached it), or after the limit what it reached */
     ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
@@ -461,8 +272,8 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   }
   ps->stage = next;
   ps->stage_start = t;
-  if (next == JS_STAGE_PRESS) st = start_press(r, err);
-  if (next == JS_STAGE_HOLD) find_wall(sim, "ball")->velocity[2] = 0.0;
+  if (next == JS_STAGE_PRESS) st = js_press_start(&r->sim, err);
+  if (next == JS_STAGE_HOLD) js_pile_wall(sim, "ball")->velocity[2] = 0.0;
   if (next == JS_STAGE_FALL) set_gravity(sim, 0.0);
   if (next == JS_STAGE_JET) st = start_jet(r, err);
   if (st == JS_OK && next != JS_STAGE_DONE) st = js_runner_checkpoint(r, err);
@@ -586,7 +397,7 @@ typedef struct {
 typedef js_status (*stage_work)(stage_loop *l, double t_stage, bool *moved, js_error *err);
 
 /* settle and hold: at rest (kinetic energy per grain under settle.ke_per_grain x m g D, checked
- * every CHECK_EVERY steps after settle.min_time); the hold keeps the stored overlap by its servo */
+ * every JS_CHECK_EVERY steps after settle.min_time); the hold keeps the stored overlap by its servo */
 static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
   js_runner *r = l->r;
   js_sim *sim = &r->sim;
@@ -595,7 +406,7 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
   const js_stage stage = (js_stage)ps->stage;
   /* the stored overlap, in overlap mode; after a press ended by the overlap limit (a grain
    * caught at the ball) the ball only follows the pile down (hold_overlap) */
-  bool kept = stage != JS_STAGE_HOLD || servo_step(sim);
+  bool kept = stage != JS_STAGE_HOLD || js_press_servo_step(sim);
   /* a pile that creeps under the servoed ball for good (strong damping, e = 0.1, on a smooth
    * ball) keeps its overlap but never comes to rest: after press.hold_max_time it is released
    * as it is, and marked (doc/press-and-jet.md) */
@@ -605,8 +416,8 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
   const double since = stage == JS_STAGE_SETTLE && !soft && !isnan(ps->settle_soft_end_t)
                            ? js_sim_time(sim) - ps->settle_soft_end_t
                            : t_stage;
-  bool check = sim->step % CHECK_EVERY == 0 && kept && since >= pc->settle_min_time;
-  bool at_rest = check && kinetic_per_grain(sim) < pc->settle_ke * l->m_g_d;
+  bool check = sim->step % JS_CHECK_EVERY == 0 && kept && since >= pc->settle_min_time;
+  bool at_rest = check && js_pile_kinetic_per_grain(sim) < pc->settle_ke * l->m_g_d;
   if (at_rest && soft) return *moved = true, soften_settle(r, 1.0, err);
   bool held_long =
       check && stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && t_stage >= pc->hold_max_time;
@@ -617,7 +428,7 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
       fprintf(stderr,
               "jetsim: warning: the hold ended at press.hold_max_time = %g s with the overlap kept and the "
               "pile still creeping (kinetic energy per grain %.3g x m g D, at rest below %g)\n",
-              pc->hold_max_time, kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+              pc->hold_max_time, js_pile_kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
     js_status st = next_stage(r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
     if (st == JS_OK && stage == JS_STAGE_HOLD && l->cache[0]) st = js_make_dirs(pc->cache_dir, err);
     if (st == JS_OK && stage == JS_STAGE_HOLD && l->cache[0])
@@ -629,21 +440,22 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
         err, JS_ERR_NUMERIC,
         "%s did not come to rest within settle.max_time = %g s (kinetic energy per grain %.3g "
         "x m g D, threshold %g)",
-        js_stage_name(stage), pc->settle_max_time, kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+        js_stage_name(stage), pc->settle_max_time, js_pile_kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
   return JS_OK;
 }
 
 /* press: the ball comes down at press.speed (faster under load with press.speed_max) until
- * press.mode's target or press.overlap_limit (press_done) */
+ * press.mode's target or press.overlap_limit (js_press_done) */
 static js_status press_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
   js_sim *sim = &l->r->sim;
   const js_process_config *pc = &sim->cfg.process;
-  if (pc->press_speed_max > pc->press_speed && sim->step % CHECK_EVERY == 0) press_speed_under_load(sim);
-  if (press_done(sim)) return *moved = true, next_stage(l->r, JS_STAGE_HOLD, err);
+  if (pc->press_speed_max > pc->press_speed && sim->step % JS_CHECK_EVERY == 0)
+    js_press_speed_under_load(sim);
+  if (js_press_done(sim)) return *moved = true, next_stage(l->r, JS_STAGE_HOLD, err);
   if (t_stage > pc->press_max_time)
     return js_error_set(err, JS_ERR_NUMERIC,
                         "press not done within press.max_time = %g s (ball load %.3g pile weights)",
-                        pc->press_max_time, find_wall(sim, "ball")->force[2] / sim->proc.pile_weight);
+                        pc->press_max_time, js_pile_wall(sim, "ball")->force[2] / sim->proc.pile_weight);
   return JS_OK;
 }
 
@@ -656,7 +468,7 @@ static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error
   /* the overlap hold goes on through the fall: without gravity the pile, a strongly damped one
    * above all, creeps away from a fixed ball (e = 0.1 on the half scene kept a quarter of the
    * overlap the hold had kept; doc/press-and-jet.md) */
-  servo_step(sim);
+  js_press_servo_step(sim);
   /* a pile still moving after fall.max_time creeps under the servoed ball (e = 0.1 on the
    * half scene): its weight, what the fall relaxes, is well under 1 % of the press's load,
    * and the rest of the fall only squeezed a grain at the ball until press.overlap_limit
@@ -674,7 +486,7 @@ static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error
     fprintf(stderr,
             "jetsim: warning: the fall ended at fall.max_time = %g s with the pile still moving "
             "(kinetic energy per grain %.3g x m g D, at rest below %g)\n",
-            pc->fall_max_time, kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+            pc->fall_max_time, js_pile_kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
   return next_stage(r, JS_STAGE_JET, err);
 }
 
@@ -827,7 +639,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   r.note = progress_note;
   const js_process_config *pc = &cfg->process;
   double wall_mark = js_clock_s();
-  double m_g_d = mgd(cfg);
+  double m_g_d = js_pile_mgd(cfg);
   /* after a failed open there is no time step (dt = 0): nothing below runs, but no (long)inf either */
   const double dt_jet = sim->d.dt; /* the jet's step (the preparation may take another) */
   long every_jet = st == JS_OK ? (long)fmax(1.0, round(pc->jet_interval / dt_jet)) : 1;

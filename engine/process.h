@@ -33,10 +33,6 @@ typedef enum {
 
 const char *js_stage_name(js_stage stage);
 
-/* The lowest centre height, at least z_min, at which a ball of the given radius on the axis
- * stands `clear` away from every grain of p. Exposed for tests. */
-double js_process_ball_start_z(const js_particles *p, double radius, double clear, double z_min);
-
 /* The release: ball removed, -V_0 along z for every grain, gravity back. Exposed for tests. */
 void js_process_release(js_sim *sim);
 

@@ -2,7 +2,7 @@
 
 #include "csv.h"
 #include "db.h"
-#include "export.h"
+#include "runs_csv.h"
 #include "fit.h"
 #include "replicates.h"
 #include "jetsim.h"
@@ -52,7 +52,7 @@ js_status sw_report_export(sqlite3 *db, const char *study, const char *path, js_
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
-  js_status st = sw_export_wide(db, study, f, err);
+  js_status st = sw_runs_csv(db, study, f, err);
   if (fclose(f) != 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: write failed", tmp);
   if (st == JS_OK && rename(tmp, path) != 0)
     st = js_error_set(err, JS_ERR_IO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));

@@ -13,7 +13,7 @@ void sw_report_one_line(const char *point, char *out, size_t len);
  * quoting, numbers as the database holds them (csv.h). The one CSV writer of jetsweep. */
 js_status sw_report_csv(sqlite3 *db, const char *study, FILE *out, js_error *err);
 
-/* The wide CSV of export.h into path, atomically (path.tmp, then rename). */
+/* The wide CSV of runs_csv.h into path, atomically (path.tmp, then rename). */
 js_status sw_report_export(sqlite3 *db, const char *study, const char *path, js_error *err);
 
 /* dir/<study>-vjet-<key>.png (V_jet against each swept key) and dir/<study>-beta.png (V_jet

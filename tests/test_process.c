@@ -18,6 +18,7 @@
 #include "checkpoint.h"
 #include "h5io.h"
 #include "helpers.h"
+#include "press.h"
 #include "process.h"
 #include "scene.h"
 

@@ -12,4 +12,4 @@
  * its time, the ball's load and the mean overlap and elastic energy per grain at release, k_n,
  * m*, sqrt(k_n/m*), grains, steps, wall and CPU seconds, the failure class and the run's run.h5.
  * An empty field is a value the run does not have (no jet, not done). RFC 4180 (csv.h). */
-js_status sw_export_wide(sqlite3 *db, const char *study, FILE *out, js_error *err);
+js_status sw_runs_csv(sqlite3 *db, const char *study, FILE *out, js_error *err);

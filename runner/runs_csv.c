@@ -1,4 +1,4 @@
-#include "export.h"
+#include "runs_csv.h"
 
 #include "csv.h"
 #include "db.h"
@@ -114,7 +114,7 @@ static void write_header(FILE *out, const key_set *k) {
   fputc('\n', out);
 }
 
-js_status sw_export_wide(sqlite3 *db, const char *study, FILE *out, js_error *err) {
+js_status sw_runs_csv(sqlite3 *db, const char *study, FILE *out, js_error *err) {
   key_set keys = {0};
   sqlite3_stmt *s;
   bool row = true;
