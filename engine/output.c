@@ -30,6 +30,18 @@ js_status js_make_dirs(const char *path, js_error *err) {
   return JS_OK;
 }
 
+js_status js_output_attr_with_unit(hid_t file, const char *name, double value, const char *unit,
+                                   js_error *err) {
+  js_status st = js_h5_attr_double(file, name, value, err);
+  if (st != JS_OK) return st;
+  hid_t g = H5Lexists(file, "units", H5P_DEFAULT) > 0 ? H5Gopen2(file, "units", H5P_DEFAULT)
+                                                      : js_h5_group_create(file, "units", err);
+  if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot open the group units");
+  st = js_h5_attr_string(g, name, unit, err);
+  H5Gclose(g);
+  return st;
+}
+
 typedef struct {
   const char *name, *unit;
   double value;
@@ -107,7 +119,8 @@ js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, j
   H5Gclose(g);
   derived_row rows[64];
   int n = derived_rows(sim, rows);
-  for (int i = 0; st == JS_OK && i < n; i++) st = js_h5_attr_double(file, rows[i].name, rows[i].value, err);
+  for (int i = 0; st == JS_OK && i < n; i++)
+    st = js_output_attr_with_unit(file, rows[i].name, rows[i].value, rows[i].unit, err);
   if (st == JS_OK) st = js_h5_attr_string(file, "scene_file", scene->path, err);
   if (st == JS_OK) st = js_h5_attr_string(file, "scene_text", scene->text ? scene->text : "", err);
   if (st == JS_OK) st = js_h5_attr_string(file, "overrides", scene->overrides ? scene->overrides : "", err);
@@ -244,10 +257,10 @@ js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *si
     if (g >= 0) H5Gclose(g);
   }
   if (st == JS_OK) st = js_h5_attr_long(f, "steps", sim->step, err);
-  if (st == JS_OK) st = js_h5_attr_double(f, "t_end", js_sim_time(sim), err);
+  if (st == JS_OK) st = js_output_attr_with_unit(f, "t_end", js_sim_time(sim), "s", err);
   if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", contents->n_snapshots, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "list_rebuilds", sim->nb.rebuilds, err);
-  if (st == JS_OK) st = js_h5_attr_double(f, "wall_seconds", contents->wall_s, err);
+  if (st == JS_OK) st = js_output_attr_with_unit(f, "wall_seconds", contents->wall_s, "s", err);
   /* how the run shared the machine: what its wall time depends on (doc/benchmarks.md) */
   if (st == JS_OK) st = js_h5_attr_long(f, "threads", omp_get_max_threads(), err);
   const char *policy = getenv("OMP_WAIT_POLICY");

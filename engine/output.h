@@ -26,6 +26,11 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
 
 /* What run.h5 holds besides the keys and the final state. */
 typedef js_status (*js_output_extra)(hid_t file, const void *ctx, js_error *err);
+
+/* A root attribute of run.h5 with its unit: the value as the attribute, the unit as the string
+ * attribute of the same name in the group /units (made at the first call). */
+js_status js_output_attr_with_unit(hid_t file, const char *name, double value, const char *unit,
+                                   js_error *err);
 typedef struct {
   js_series *const *series; /* the run's series ... */
   int n_series;             /* ... and their number */

@@ -297,58 +297,70 @@ typedef struct {
 
 static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
   const js_process_state *ps = ((const jet_summary *)ctx)->ps;
+  /* every value with its unit (/units); D: grain diameters; W: the pile's weight; m g D: the
+   * rest criterion's unit; R: the grain's radius (stats.max_overlap is delta / R) */
   struct {
     const char *name;
     double v;
-  } a[] = {{"v_jet_early", ps->early.v_max},
-           {"t_v_jet_early", ps->early.t_max},
-           {"jet_formed", js_jet_formed(&ps->early) ? 1.0 : 0.0},
-           {"t_jet_clear", ps->early.t_clear},
-           {"v0", ps->v0},
-           {"z_surface", ps->z_surface},
-           {"z_meniscus", ps->z_meniscus},
-           {"pile_weight", ps->pile_weight},
-           {"ball_load_release", ps->ball_load_release},
-           {"press_end_overlap_mean", ps->press_end.overlap_mean},
-           {"press_end_overlap_max", ps->press_end.overlap_max},
-           {"press_end_elastic_per_grain", ps->press_end.elastic_per_grain},
-           {"press_end_ball_load", ps->press_end.ball_load},
-           {"press_end_reason", ps->press_end_reason},
-           {"release_overlap_mean", ps->release.overlap_mean},
-           {"release_overlap_max", ps->release.overlap_max},
-           {"release_elastic_per_grain", ps->release.elastic_per_grain},
-           {"release_ball_load", ps->release.ball_load},
-           {"e_kin_peak", ps->e_kin_peak},
-           {"t_e_kin_peak", ps->t_e_kin_peak},
-           {"overlap_max_run", ps->overlap_max_run},
-           {"overlap_max_jet", ps->overlap_max_jet},
-           {"release_time", ps->release_time},
-           {"press_full_load_z", ps->full_load_z},
-           {"press_full_contact_z", ps->full_contact_z},
-           {"settle_end_t", ps->settle_end_t},
-           {"settle_end_ke", ps->settle_end_ke},
-           {"settle_packing_fraction", ps->settle_packing},
-           {"settle_soft_end_t", ps->settle_soft_end_t},
-           {"press_end_t", ps->press_end_t},
-           {"press_end_z", ps->press_end_z},
-           {"press_end_load", ps->press_end_load},
-           {"hold_end_t", ps->hold_end_t},
-           {"hold_end_ke", ps->hold_end_ke},
-           {"hold_end_reason", ps->hold_end_reason},
-           {"fall_end_ke", ps->fall_end_ke},
-           {"fall_end_reason", ps->fall_end_reason}};
+    const char *unit;
+  } a[] = {{"v_jet_early", ps->early.v_max, "m/s"},
+           {"t_v_jet_early", ps->early.t_max, "s after release"},
+           {"jet_formed", js_jet_formed(&ps->early) ? 1.0 : 0.0, "1: a jet formed, 0: none"},
+           {"t_jet_clear", ps->early.t_clear, "s after release"},
+           {"v0", ps->v0, "m/s"},
+           {"z_surface", ps->z_surface, "m"},
+           {"z_meniscus", ps->z_meniscus, "m"},
+           {"pile_weight", ps->pile_weight, "N"},
+           {"ball_load_release", ps->ball_load_release, "N"},
+           {"press_end_overlap_mean", ps->press_end.overlap_mean, "D"},
+           {"press_end_overlap_max", ps->press_end.overlap_max, "D"},
+           {"press_end_elastic_per_grain", ps->press_end.elastic_per_grain, "J"},
+           {"press_end_ball_load", ps->press_end.ball_load, "W (pile weights)"},
+           {"press_end_reason", ps->press_end_reason, "1: its target, 2: press.overlap_limit"},
+           {"release_overlap_mean", ps->release.overlap_mean, "D"},
+           {"release_overlap_max", ps->release.overlap_max, "D"},
+           {"release_elastic_per_grain", ps->release.elastic_per_grain, "J"},
+           {"release_ball_load", ps->release.ball_load, "W (pile weights)"},
+           {"e_kin_peak", ps->e_kin_peak, "J"},
+           {"t_e_kin_peak", ps->t_e_kin_peak, "s after release"},
+           {"overlap_max_run", ps->overlap_max_run, "R (the grain's radius)"},
+           {"overlap_max_jet", ps->overlap_max_jet, "R (the grain's radius)"},
+           {"release_time", ps->release_time, "s"},
+           {"press_full_load_z", ps->full_load_z, "m"},
+           {"press_full_contact_z", ps->full_contact_z, "m"},
+           {"settle_end_t", ps->settle_end_t, "s"},
+           {"settle_end_ke", ps->settle_end_ke, "m g D per grain"},
+           {"settle_packing_fraction", ps->settle_packing, "1"},
+           {"settle_soft_end_t", ps->settle_soft_end_t, "s"},
+           {"press_end_t", ps->press_end_t, "s"},
+           {"press_end_z", ps->press_end_z, "m"},
+           {"press_end_load", ps->press_end_load, "N"},
+           {"hold_end_t", ps->hold_end_t, "s"},
+           {"hold_end_ke", ps->hold_end_ke, "m g D per grain"},
+           {"hold_end_reason", ps->hold_end_reason, "1: the pile at rest, 2: press.hold_max_time"},
+           {"fall_end_ke", ps->fall_end_ke, "m g D per grain"},
+           {"fall_end_reason", ps->fall_end_reason,
+            "0: no fall, 1: the pile at rest, 2: fall.max_time, 3: the whole fall"}};
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
-    st = js_h5_attr_double(f, a[k].name, a[k].v, err);
-  if (st == JS_OK) st = js_h5_attr_double(f, "cost_fill_wall_s", ps->fill_wall, err);
+    st = js_output_attr_with_unit(f, a[k].name, a[k].v, a[k].unit, err);
+  /* the reasons as words too */
+  static const char *const press_end[] = {"none", "target", "overlap_limit"},
+                           *const hold_end[] = {"none", "at_rest", "hold_max_time"},
+                           *const fall_end[] = {"no_fall", "at_rest", "fall_max_time", "whole_fall"};
+  const int pr = (int)ps->press_end_reason, hr = (int)ps->hold_end_reason, fr = (int)ps->fall_end_reason;
+  if (st == JS_OK) st = js_h5_attr_string(f, "press_end", pr >= 0 && pr <= 2 ? press_end[pr] : "?", err);
+  if (st == JS_OK) st = js_h5_attr_string(f, "hold_end", hr >= 0 && hr <= 2 ? hold_end[hr] : "?", err);
+  if (st == JS_OK) st = js_h5_attr_string(f, "fall_end", fr >= 0 && fr <= 3 ? fall_end[fr] : "?", err);
+  if (st == JS_OK) st = js_output_attr_with_unit(f, "cost_fill_wall_s", ps->fill_wall, "s", err);
   for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
     const char *stage = js_stage_name((js_stage)k);
-    const char *what[3] = {"time", "steps", "wall_s"};
+    const char *what[3] = {"time", "steps", "wall_s"}, *unit[3] = {"s (simulated)", "steps", "s (wall)"};
     const double v[3] = {ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k]};
     for (int q = 0; st == JS_OK && q < 3; q++) {
       char name[48];
       snprintf(name, sizeof name, "cost_%s_%s", stage, what[q]);
-      st = js_h5_attr_double(f, name, v[q], err);
+      st = js_output_attr_with_unit(f, name, v[q], unit[q], err);
     }
   }
   return st;

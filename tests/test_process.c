@@ -490,8 +490,9 @@ static void run_quick(char dir[64], const char *const *sets, const char *threads
 }
 
 /* Each snapshot has a LAMMPS dump frame beside it (OVITO reads those; it has no XDMF reader): the
- * same grains, in id order from 1, at the snapshot's step and positions. */
-Test(process, each_snapshot_has_a_lammps_dump_frame_of_the_same_grains) {
+ * same grains, in id order from 1, at the snapshot's step and positions; and run.h5 names the
+ * units of its values (/units) and the reasons a stage ended in words. */
+Test(process, each_snapshot_has_a_lammps_dump_frame_and_run_h5_its_units) {
   char dir[64], msg[8192], path[1100];
   run(fresh_dir(dir), "jet.snapshot_interval=1e-3", NULL, msg, sizeof msg);
   snprintf(path, sizeof path, "%s/snapshots/snap_000002.h5", dir);
@@ -529,6 +530,29 @@ Test(process, each_snapshot_has_a_lammps_dump_frame_of_the_same_grains) {
   free(x);
   cr_expect_eq(rows, n, "%ld atom lines for %ld grains", rows, n);
   cr_expect(worst < 1e-8, "positions differ from the snapshot's by %g (relative)", worst);
+  /* run.h5 gives each summary value its unit, and the reasons as words */
+  char run_path[1100];
+  snprintf(run_path, sizeof run_path, "%s/run.h5", dir);
+  hid_t run_h5 = js_h5_open(run_path, &err);
+  cr_assert(run_h5 >= 0, "%s", err.msg);
+  hid_t units = H5Gopen2(run_h5, "units", H5P_DEFAULT);
+  cr_assert(units >= 0, "no /units in %s", run_path);
+  static const char *const unit_of[][2] = {{"v_jet_early", "m/s"},
+                                           {"release_ball_load", "W (pile weights)"},
+                                           {"kn_pp", "N/m"},
+                                           {"cost_jet_wall_s", "s (wall)"}};
+  for (int k = 0; k < 4; k++) {
+    char *unit = NULL;
+    cr_expect_eq(js_h5_get_attr_string(units, unit_of[k][0], &unit, &err), JS_OK, "%s", err.msg);
+    cr_expect(unit && !strcmp(unit, unit_of[k][1]), "%s: %s", unit_of[k][0], unit ? unit : "-");
+    free(unit);
+  }
+  H5Gclose(units);
+  char *press_end = NULL;
+  cr_expect_eq(js_h5_get_attr_string(run_h5, "press_end", &press_end, &err), JS_OK, "%s", err.msg);
+  cr_expect(press_end && !strcmp(press_end, "target"), "%s", press_end ? press_end : "-");
+  free(press_end);
+  H5Fclose(run_h5);
   /* and LAMMPS reads it (read_dump into an empty box of the same kind) */
   char script[1200], text[2048], want[64];
   snprintf(text, sizeof text,
