@@ -167,7 +167,7 @@ static js_status fill_lattice(const js_config *cfg, js_particles *p, gsl_rng *rn
           double rc = 0.5 * cfg->tube.diameter;
           if (sqrt(x[0] * x[0] + x[1] * x[1]) + r_max + shift * sqrt(2.0) > rc) continue;
         }
-        if (!js_walls_clear(&walls, x, r_max, shift)) continue;
+        if (!js_walls_sphere_is_clear(&walls, x, r_max, shift)) continue;
         for (int d = 0; d < 3; d++) x[d] += shift * (2 * gsl_rng_uniform(rng) - 1);
         double s = cfg->grain.radius_spread;
         double r = r_mean * (1 + s * (2 * gsl_rng_uniform(rng) - 1));

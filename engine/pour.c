@@ -104,7 +104,7 @@ js_status js_pour_fill(const js_config *cfg, js_particles *p, gsl_rng *rng, js_e
       x[0] = lo[0] + r + (hi[0] - lo[0] - 2 * r) * gsl_rng_uniform(rng);
       x[1] = lo[1] + r + (hi[1] - lo[1] - 2 * r) * gsl_rng_uniform(rng);
       if (tube && x[0] * x[0] + x[1] * x[1] > (rc - r) * (rc - r)) continue;
-      if (!overlaps(&c, p, x, r) && js_walls_clear(&walls, x, r, 0.0)) break;
+      if (!overlaps(&c, p, x, r) && js_walls_sphere_is_clear(&walls, x, r, 0.0)) break;
     }
     if (tries == TRIES) {
       st = js_error_set(err, JS_ERR_INPUT,

@@ -113,7 +113,7 @@ void js_walls_region(const js_config *cfg, double lo[3], double hi[3]) {
   }
 }
 
-bool js_walls_clear(const js_walls *walls, const double x[3], double r, double shift) {
+bool js_walls_sphere_is_clear(const js_walls *walls, const double x[3], double r, double shift) {
   for (int k = 0; k < walls->n; k++) {
     const js_wall *w = &walls->w[k];
     double gap, n[3], reach = w->kind == JS_WALL_SPHERE ? shift * sqrt(3.0) : shift;

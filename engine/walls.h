@@ -61,7 +61,7 @@ void js_walls_region(const js_config *cfg, double lo[3], double hi[3]);
  * every wall active at t = 0 (e.g. a ball inside the tube). Along a plane's or the tube's
  * axis-aligned normal the shift moves a grain by at most shift; towards a sphere by up to
  * shift*sqrt(3). */
-bool js_walls_clear(const js_walls *walls, const double x[3], double r, double shift);
+bool js_walls_sphere_is_clear(const js_walls *walls, const double x[3], double r, double shift);
 
 /* Allocates candidate lists and (with_history) contact histories for n_grains. */
 js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_error *err);
