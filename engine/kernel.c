@@ -298,7 +298,7 @@ pair_loop(const int tang, const int roll, const int coh, const bool poly, js_nei
   stats->n_contacts += n_contacts;
   if (max_ov > stats->max_overlap) {
     stats->max_overlap = max_ov;
-    stats->max_overlap_grain = -2; /* a grain-grain contact: located on demand */
+    stats->max_overlap_grain = JS_GRAIN_OF_A_PAIR; /* located on demand */
   }
 }
 

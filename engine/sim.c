@@ -256,7 +256,7 @@ js_status js_sim_check_start(const js_sim *sim, js_error *err) {
   if (!(sim->stats.max_overlap > sim->cfg.numerics.max_overlap)) return JS_OK;
   double ov = sim->stats.max_overlap;
   int i = sim->stats.max_overlap_grain;
-  if (i == -2) i = deepest_pair_grain(sim, &ov);
+  if (i == JS_GRAIN_OF_A_PAIR) i = deepest_pair_grain(sim, &ov);
   return js_error_set(
       err, JS_ERR_INPUT,
       "at the start, grain %d overlaps by %.3g of its radius, beyond numerics.max_overlap = %g "
@@ -277,7 +277,7 @@ js_status js_sim_step(js_sim *sim, js_error *err) {
   if (sim->stats.max_overlap > sim->cfg.numerics.max_overlap) {
     double ov = sim->stats.max_overlap;
     int i = sim->stats.max_overlap_grain;
-    if (i == -2) i = deepest_pair_grain(sim, &ov);
+    if (i == JS_GRAIN_OF_A_PAIR) i = deepest_pair_grain(sim, &ov);
     return js_error_set(err, JS_ERR_NUMERIC,
                         "step %ld (t = %.6g s): grain %d overlaps by %.3g of its radius, beyond "
                         "numerics.max_overlap = %g (time step too large for this stiffness?)",

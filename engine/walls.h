@@ -84,11 +84,15 @@ void js_walls_advance(js_walls *walls, double t, double dt);
 /* Largest displacement of any active wall since the last build. */
 double js_walls_max_moved(const js_walls *walls);
 
+/* max_overlap_grain when the deepest contact is between two grains: the pair kernel does not
+ * track which, and js_sim finds it on demand (only for an error message). */
+enum { JS_GRAIN_OF_A_PAIR = -2 };
+
 /* Contact statistics of one force evaluation. */
 typedef struct {
   long n_contacts;
   double max_overlap;    /* delta / R */
-  int max_overlap_grain; /* storage index, -1 if none */
+  int max_overlap_grain; /* storage index, -1 if none, JS_GRAIN_OF_A_PAIR */
 } js_contact_stats;
 
 /* What one block of grains found at the walls: its contacts and its deepest wall contact (of R),
