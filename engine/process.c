@@ -532,11 +532,6 @@ static js_status shared_pile(const js_scene *scene, const js_run_options *opt, c
                              bool *interrupted, js_error *err) {
   *interrupted = false;
   const js_config *cfg = &scene->cfg;
-  if (cfg->init.mode == JS_INIT_FILE || cfg->process.start != JS_START_FILL)
-    return js_error_set(err, JS_ERR_INPUT,
-                        "%s: settle.share_dir needs a pile the run makes itself (init.mode lattice, deposit "
-                        "or pour, and process.start = fill)",
-                        scene->path);
   js_scene base;
   js_status st = js_share_open_base(scene, &base, err);
   if (st != JS_OK) return js_error_prefix(err, "settle.share_dir, the shared pile's scene"), st;
@@ -575,16 +570,9 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
                          js_error *err) {
   memset(summary, 0, sizeof *summary);
   const js_config *cfg = &scene->cfg;
-  if (!cfg->tube.enabled || !cfg->ball.enabled)
-    return js_error_set(err, JS_ERR_INPUT, "%s: process.enabled needs tube.enabled and ball.enabled",
-                        scene->path);
   char cache[2 * JS_PATH_MAX] = "";
   bool cached = false;
   js_status st = JS_OK;
-  if (cfg->process.start == JS_START_RELEASE && cfg->init.mode != JS_INIT_FILE)
-    return js_error_set(err, JS_ERR_INPUT,
-                        "%s: process.start = release needs init.mode = file (the pile at release)",
-                        scene->path);
   if (cfg->process.cache_dir[0] && !opt->resume && cfg->process.start == JS_START_FILL) {
     st = cache_path(cfg, cache, sizeof cache, err);
     cached = st == JS_OK && access(cache, R_OK) == 0;

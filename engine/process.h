@@ -36,5 +36,7 @@ const char *js_stage_name(js_stage stage);
 /* The release: ball removed, -V_0 along z for every grain, gravity back. Exposed for tests. */
 void js_process_release(js_sim *sim);
 
+/* The whole process of a scene validated by js_scene_open (js_scene_validate checks what the
+ * process needs of its keys). */
 js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
                          js_error *err);

@@ -188,6 +188,18 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
   } else if (c->init.file[0] == '\0') {
     return js_error_set(err, JS_ERR_INPUT, "%s: init.mode = file needs init.file", p);
   }
+  /* the process's needs, here so that `jetsim info` and `jetsweep plan` refuse what `run` would */
+  if (c->process.enabled && (!c->tube.enabled || !c->ball.enabled))
+    return js_error_set(err, JS_ERR_INPUT, "%s: process.enabled needs tube.enabled and ball.enabled", p);
+  if (c->process.enabled && c->process.start == JS_START_RELEASE && c->init.mode != JS_INIT_FILE)
+    return js_error_set(err, JS_ERR_INPUT,
+                        "%s: process.start = release needs init.mode = file (the pile at release)", p);
+  if (c->process.enabled && c->process.share_dir[0] &&
+      (c->init.mode == JS_INIT_FILE || c->process.start != JS_START_FILL))
+    return js_error_set(err, JS_ERR_INPUT,
+                        "%s: settle.share_dir needs a pile the run makes itself (init.mode lattice, deposit "
+                        "or pour, and process.start = fill)",
+                        p);
   /* run.time is the plain run's length; the process ends by its stages instead */
   if (!c->process.enabled && !(c->output.series_interval <= c->run_time))
     return js_error_set(err, JS_ERR_INPUT, "%s: output.series_interval (%g s) is longer than run.time (%g s)",

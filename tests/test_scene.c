@@ -19,6 +19,14 @@ typedef struct {
 static const bad_case CASES[] = {
     {"unknown key", "[grain]\ndensity = 2500\nyoung = 1e8\n", "scene.scene:3", "grain.young"},
     {"misspelt key", "[grain]\nfricton = 0.3\n", "scene.scene:2", "did you mean grain.friction?"},
+    /* what the process needs, refused by info (and so by jetsweep plan) as by run */
+    {"process without a ball", "[process]\nenabled = on\n", "scene.scene", "ball.enabled"},
+    {"release without a pile", "[process]\nenabled = on\nstart = release\n[ball]\nenabled = on\n",
+     "scene.scene", "init.mode = file"},
+    {"shared settle of a file",
+     "[process]\nenabled = on\n[settle]\nshare_dir = p\n[ball]\nenabled = on\n[init]\nmode = file\nfile = "
+     "g.csv\n",
+     "scene.scene", "settle.share_dir needs a pile the run makes itself"},
     {"unknown section", "[grains]\ndensity = 2500\n", "scene.scene:2", "grains.density"},
     {"not a number", "[grain]\n\ndensity = heavy\n", "scene.scene:3", "grain.density"},
     {"trailing garbage", "[grain]\ndensity = 2500kg\n", "scene.scene:2", "grain.density"},
