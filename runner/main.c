@@ -151,6 +151,8 @@ static int cmd_plan(sw_args *a) {
   int n;
   if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
   if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
+  if (sw_study_check_points(&study, pts, n, &err) != JS_OK)
+    return sw_points_free(pts, n), sw_study_free(&study), fail(&err);
   sqlite3 *db = NULL;
   long long sid = -1;
   js_status st = JS_OK;
@@ -237,6 +239,8 @@ static int cmd_run(sw_args *a) {
   int n, added, recovered;
   if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
   if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
+  if (sw_study_check_points(&study, pts, n, &err) != JS_OK)
+    return sw_points_free(pts, n), sw_study_free(&study), fail(&err);
   sqlite3 *db = NULL;
   long long sid;
   /* the database's directory (results/ by default) is made if missing: a fresh checkout or an

@@ -59,6 +59,11 @@ typedef struct {
  * migration from schema 4 rewrites older ids (the point's hash alone) with it. */
 void sw_run_id(const char *point_hash, const char *study, char id[17]);
 
+/* Opens the study's scene with each point's overrides as the engine will (js_scene_open: every
+ * key, then the checks across keys), so that a point `jetsim run` would refuse is refused before
+ * any runs. The error names the point. */
+js_status sw_study_check_points(const sw_study *s, const sw_point *points, int n, js_error *err);
+
 /* Expands the study into points (grid of axes and zip groups, times replicates), in a
  * deterministic order. *points is malloc'd; free with sw_points_free. */
 js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_points, js_error *err);

@@ -153,10 +153,12 @@ Test(runner, study_files_that_cannot_be_right_exit_2) {
     snprintf(big + strlen(big), sizeof big - strlen(big), "%s = linspace(%s, 1024)\n", keys[k], ranges[k]);
   const char *bodies[] = {"[fixed]\nmu_s = 0.3\ngrain.friction = 0.4\n[sweep]\nrho = 1000, 2000\n",
                           "[sweep]\nrho = 1000, 1e3\n", big,
-                          "[zip.case]\nrho = 1000, 1e3, 1000\ninit.seed = 1, 2, 1\n"};
+                          "[zip.case]\nrho = 1000, 1e3, 1000\ninit.seed = 1, 2, 1\n",
+                          /* each key fine, the point not: the engine's checks across keys */
+                          "[fixed]\nball.enabled = off\n[sweep]\nrho = 1000, 2000\n"};
   const char *says[] = {"fixed twice", "listed twice", "more than 100,000 points",
-                        "listed twice in [zip.case]"};
-  for (int b = 0; b < 4; b++) {
+                        "listed twice in [zip.case]", "(ball.enabled=off grain.density=1000): "};
+  for (int b = 0; b < 5; b++) {
     char text[9000];
     snprintf(text, sizeof text, "[study]\nname = bad%d\nscene = %s\n%s", b, scene, bodies[b]);
     th_write_file(path, sizeof path, "bad.study", text);
@@ -203,8 +205,9 @@ Test(runner, options_in_either_form_and_numbers_out_of_range) {
   rmdir(dir);
 }
 
-/* Every study this repository ships plans: its keys are the engine's, its values in range and its
- * scene found (a study a user is told to run must not fail at its first line). */
+/* Every study this repository ships plans: its keys are the engine's, its values in range, its
+ * scene found and every point a scene the engine accepts (a study a user is told to run must not
+ * fail at its first line). */
 Test(runner, every_shipped_study_plans) {
   DIR *d = opendir("studies");
   cr_assert(d, "studies/ not found from the working directory");
