@@ -426,15 +426,17 @@ js_status sw_study_check_points(const sw_study *s, const sw_point *points, int n
   for (int k = 0; k < n; k++) {
     if (k > 0 && points[k].replicate != 0) continue; /* a replicate has its point's keys */
     const char *sets[SW_MAX_AXES * 2 + 8];
-    char text[4096];
-    snprintf(text, sizeof text, "%s", points[k].canonical);
+    char *text = strdup(points[k].canonical);
+    if (!text) return js_error_set(err, JS_ERR_NOMEM, "out of memory checking the points of %s", s->path);
     int n_sets = 0;
     for (char *line = strtok(text, "\n"); line && n_sets < (int)(sizeof sets / sizeof sets[0]);
          line = strtok(NULL, "\n"))
       sets[n_sets++] = line;
     js_scene scene;
     js_error e = {0};
-    if (js_scene_open(&scene, s->scene, sets, n_sets, &e) != JS_OK) {
+    js_status opened = js_scene_open(&scene, s->scene, sets, n_sets, &e);
+    free(text);
+    if (opened != JS_OK) {
       char one_line[2048];
       snprintf(one_line, sizeof one_line, "%s", points[k].canonical);
       for (char *p = one_line; *p; p++)
