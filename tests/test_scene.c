@@ -352,8 +352,9 @@ Test(scene, keys_that_give_no_contact_law_are_named) {
  * leaves run.time unused, takes a series interval longer than it. */
 Test(scene, series_interval_is_checked_against_run_time_only_in_plain_runs) {
   char path[1024], msg[4096];
-  th_write_file(path, sizeof path, "s.scene",
-                "[run]\ntime = 1e-4\n[output]\nseries_interval = 1e-3\n[tube]\nenabled = on\n");
+  th_write_file(
+      path, sizeof path, "s.scene",
+      "[run]\ntime = 1e-4\n[output]\nseries_interval = 1e-3\n[tube]\nenabled = on\n[ball]\nenabled = on\n");
   cr_expect_eq(run_info(path, NULL, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "output.series_interval") != NULL, "%s", msg);
   cr_expect_eq(run_info(path, "process.enabled=on", msg, sizeof msg), 0, "%s", msg);
