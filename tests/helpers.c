@@ -149,3 +149,11 @@ js_particles th_fill(const char *scene_path, const char *const *sets, int n_sets
   js_scene_free(&scene);
   return p;
 }
+
+char *th_read_text(const char *path, char *buf, size_t len) {
+  FILE *f = fopen(path, "r");
+  cr_assert_not_null(f, "no %s", path);
+  buf[fread(buf, 1, len - 1, f)] = '\0';
+  fclose(f);
+  return buf;
+}

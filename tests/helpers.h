@@ -48,5 +48,9 @@ const char *th_bin(const char *name, char *buf, size_t len);
  * per call site is not needed: the caller gives buf). */
 const char *th_write_file(char *buf, int len, const char *name, const char *text);
 
+/* Reads the text file path into buf (at most len - 1 bytes, then a NUL); fails the test when the
+ * file cannot be opened. Returns buf. */
+char *th_read_text(const char *path, char *buf, size_t len);
+
 /* Enables floating-point traps for invalid operations, division by zero and overflow. */
 void th_fp_traps(void);

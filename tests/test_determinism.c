@@ -300,10 +300,7 @@ Test(determinism, kill_and_resume_is_bit_identical) {
    * its end, in that order */
   char log_path[1100], log[8192] = "";
   snprintf(log_path, sizeof log_path, "%s/progress.log", cut);
-  FILE *f = fopen(log_path, "r");
-  cr_assert_not_null(f, "no %s", log_path);
-  log[fread(log, 1, sizeof log - 1, f)] = '\0';
-  fclose(f);
+  th_read_text(log_path, log, sizeof log);
   const char *started = strstr(log, "started at step 0"), *resumed = strstr(log, "resumed at step "),
              *done = strstr(log, "done at step ");
   cr_expect(started && resumed && done && started < resumed && resumed < done, "%s", log);

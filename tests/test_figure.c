@@ -62,16 +62,6 @@ static sqlite3 *figure_db(char *dir, char db_path[1100]) {
   return db;
 }
 
-static char *read_all(const char *path) {
-  FILE *f = fopen(path, "r");
-  cr_assert_not_null(f, "no %s", path);
-  static char buf[16384];
-  size_t n = fread(buf, 1, sizeof buf - 1, f);
-  buf[n] = '\0';
-  fclose(f);
-  return buf;
-}
-
 Test(figure, a_panel_per_study_in_the_order_of_its_values_and_the_beta_line_where_it_means_something) {
   char dir[] = "/tmp/jetsweep-figure-XXXXXX", db_path[1100], png[1200], path[1300];
   sqlite3 *db = figure_db(dir, db_path);
@@ -97,7 +87,9 @@ Test(figure, a_panel_per_study_in_the_order_of_its_values_and_the_beta_line_wher
   cr_expect_float_eq(v[2], 0.8, 1e-12);
   cr_expect(ci[0] > 0.0 && ci[2] == 0.0, "two seeds: an interval; one: none (%g, %g)", ci[0], ci[2]);
   cr_expect_float_eq(w[0], 6e5, 1e-6);
-  const char *gp = read_all((snprintf(path, sizeof path, "%s/fig3.gp", dir), path));
+  static char gp[16384];
+  snprintf(path, sizeof path, "%s/fig3.gp", dir);
+  th_read_text(path, gp, sizeof gp);
   cr_expect(strstr(gp, "set multiplot layout 2,3"), "three studies and the beta panel: %s", gp);
   cr_expect(strstr(gp, "(b) d\\n3 points, 6 runs done, 1 without a jet"), "%s", gp);
   cr_expect(strstr(gp, "set xlabel 'grain.friction'") && strstr(gp, "set xlabel 'grain.density (kg/m^3)'"),

@@ -337,12 +337,8 @@ Test(runner, ctrl_c_stops_a_sweep_that_the_same_command_resumes, .timeout = 600)
   kill(pid, SIGINT);
   int status;
   cr_assert_eq(waitpid(pid, &status, 0), pid);
-  char said[8192] = "";
-  FILE *f = fopen(log, "r");
-  cr_assert_not_null(f);
-  size_t got = fread(said, 1, sizeof said - 1, f);
-  said[got] = '\0';
-  fclose(f);
+  char said[8192];
+  th_read_text(log, said, sizeof said);
   cr_expect(WIFEXITED(status) && WEXITSTATUS(status) == 130, "Ctrl-C exits 130: %s", said);
   cr_expect(strstr(said, "stopped: 0/2 done, 0 failed, 2 to resume") != NULL, "%s", said);
   cr_expect(strstr(said, "ETA 0 s") == NULL, "no ETA of 0 s with runs left: %s", said);
@@ -414,10 +410,7 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
    * and R^2 in its legend */
   char gp_path[1300], gp[8192] = "";
   snprintf(gp_path, sizeof gp_path, "%s/test-sweep-plots.gp", plots);
-  FILE *g = fopen(gp_path, "r");
-  cr_assert_not_null(g, "no %s", gp_path);
-  gp[fread(gp, 1, sizeof gp - 1, g)] = '\0';
-  fclose(g);
+  th_read_text(gp_path, gp, sizeof gp);
   cr_expect(strstr(gp, "set xlabel 'grain.density (kg/m^3)'") && strstr(gp, "set offsets graph 0.05") &&
                 !strstr(gp, "yerrorlines") && strstr(gp, "95% CI +-") && strstr(gp, "R^2 = "),
             "%s", gp);
