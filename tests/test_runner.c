@@ -333,7 +333,7 @@ Test(runner, ctrl_c_stops_a_sweep_that_the_same_command_resumes, .timeout = 600)
   }
   for (int i = 0; i < 400 && db_int(db, "SELECT count(*) FROM runs WHERE status = 'running'") < 2; i++)
     usleep(25000);
-  usleep(1000000);
+  usleep(200000); /* the engines started; a run takes about 1.5 s alone */
   kill(pid, SIGINT);
   int status;
   cr_assert_eq(waitpid(pid, &status, 0), pid);
@@ -359,9 +359,11 @@ Test(runner, sweep_records_results_once_and_resumes_after_kill, .timeout = 600) 
           (char *)NULL);
     _exit(127);
   }
-  for (int i = 0; i < 400 && db_int(db, "SELECT count(*) FROM runs WHERE status = 'running'") < 1; i++)
+  /* both engines running, then the kill at once: a run of the test scene takes about 1.5 s alone
+   * since the preparation's step is t_c/10, and a longer wait let both finish first */
+  for (int i = 0; i < 400 && db_int(db, "SELECT count(*) FROM runs WHERE status = 'running'") < 2; i++)
     usleep(25000);
-  usleep(1500000);
+  usleep(200000);
   kill(pid, SIGKILL);
   waitpid(pid, NULL, 0);
   char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", db, "--out", out, NULL};
