@@ -1,4 +1,4 @@
--- jetsweep's results database (results/results.db), schema version 7 (PRAGMA user_version;
+-- jetsweep's results database (results/results.db), schema version 8 (PRAGMA user_version;
 -- runner/db.c migrates older files).
 -- Written only by jetsweep (one writer, WAL); engines never open it.
 
@@ -53,12 +53,15 @@ CREATE TABLE results (
   press_overlap_mean REAL, press_overlap_max REAL, press_elastic_per_grain REAL, press_ball_load REAL,
   release_overlap_mean REAL, release_overlap_max REAL, release_elastic_per_grain REAL, release_ball_load REAL,
   press_end_reason INTEGER, hold_end_reason INTEGER,
-  fall_end_reason INTEGER, settle_packing_fraction REAL
+  fall_end_reason INTEGER, settle_packing_fraction REAL,
+  press_end TEXT, hold_end TEXT, fall_end TEXT
 );
 -- press_end_reason: what ended the press, 1 its target, 2 press.overlap_limit (a grain caught at
 -- the ball); hold_end_reason: what ended the hold, 1 the pile at rest, 2 press.hold_max_time with
 -- the overlap kept and the pile creeping; fall_end_reason: what ended the fall, 1 the pile at rest,
 -- 2 fall.max_time with the pile still moving, 3 its full duration, 0 no fall;
+-- press_end, hold_end, fall_end: the same reasons as words (target, overlap_limit; at_rest,
+-- hold_max_time; no_fall, at_rest, fall_max_time, whole_fall); NULL where the number has no word;
 -- settle_packing_fraction: the settled pile's solid fraction between 2 D above the floor and 2 D
 -- below the surface. (Not inside the CREATE: SQLite's DROP COLUMN, which the
 -- tests use to make older files, leaves a comment between two columns broken.)

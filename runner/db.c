@@ -12,7 +12,7 @@
 #include "order.h"
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
-enum { SCHEMA_VERSION = 7 };
+enum { SCHEMA_VERSION = 8 };
 
 js_status sw_db_exec(sqlite3 *db, const char *sql, js_error *err) {
   char *msg = NULL;
@@ -82,6 +82,15 @@ static const char *const MIGRATIONS[SCHEMA_VERSION] = {
           "ALTER TABLE results ADD COLUMN hold_end_reason INTEGER;",
     [6] = "ALTER TABLE results ADD COLUMN fall_end_reason INTEGER;"
           "ALTER TABLE results ADD COLUMN settle_packing_fraction REAL;",
+    /* the reasons as words, read back from the numbers for the runs already recorded */
+    [7] = "ALTER TABLE results ADD COLUMN press_end TEXT;"
+          "ALTER TABLE results ADD COLUMN hold_end TEXT;"
+          "ALTER TABLE results ADD COLUMN fall_end TEXT;"
+          "UPDATE results SET"
+          "  press_end = CASE press_end_reason WHEN 1 THEN 'target' WHEN 2 THEN 'overlap_limit' END,"
+          "  hold_end = CASE hold_end_reason WHEN 1 THEN 'at_rest' WHEN 2 THEN 'hold_max_time' END,"
+          "  fall_end = CASE fall_end_reason WHEN 0 THEN 'no_fall' WHEN 1 THEN 'at_rest' WHEN 2 THEN "
+          "'fall_max_time' WHEN 3 THEN 'whole_fall' END;",
 };
 
 /* Schema 4 -> 5: a run's id was its point's hash alone, so that a second study sharing a point

@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "artifact.h"
 #include "db.h"
 #include "jetsim.h"
 
@@ -193,59 +194,6 @@ static void log_tail(const char *dir, char *out, size_t len) {
   fclose(f);
 }
 
-/* The optional attributes of run.h5 that the results table keeps, in its column order after
- * t_e_kin_peak; a plain run (no process) has none of them, and they stay NULL. */
-static const char *const PROCESS_ATTRS[] = {"jet_formed",
-                                            "press_end_overlap_mean",
-                                            "press_end_overlap_max",
-                                            "press_end_elastic_per_grain",
-                                            "press_end_ball_load",
-                                            "release_overlap_mean",
-                                            "release_overlap_max",
-                                            "release_elastic_per_grain",
-                                            "release_ball_load",
-                                            "press_end_reason",
-                                            "hold_end_reason",
-                                            "fall_end_reason",
-                                            "settle_packing_fraction"};
-enum { N_PROCESS_ATTRS = sizeof PROCESS_ATTRS / sizeof PROCESS_ATTRS[0] };
-
-typedef struct {
-  double v_jet, t_v_jet, kn, m_star, omega, grains, steps, ek_peak, t_ek_peak;
-  double process[N_PROCESS_ATTRS];
-  char version[64];
-} artifact;
-
-/* Reads a complete run.h5's summary; false if missing, incomplete or unreadable. */
-static bool read_artifact(const char *dir, artifact *a) {
-  char path[2100];
-  snprintf(path, sizeof path, "%s/run.h5", dir);
-  js_error err;
-  hid_t f = js_h5_open(path, &err);
-  if (f < 0) return false;
-  char *status = NULL, *version = NULL;
-  long steps = 0;
-  bool ok = js_h5_get_attr_string(f, "status", &status, &err) == JS_OK && !strcmp(status, "complete") &&
-            js_h5_get_attr_double(f, "kn_pp", &a->kn, &err) == JS_OK &&
-            js_h5_get_attr_double(f, "m_star_pp", &a->m_star, &err) == JS_OK &&
-            js_h5_get_attr_double(f, "omega_n", &a->omega, &err) == JS_OK &&
-            js_h5_get_attr_double(f, "n_grains", &a->grains, &err) == JS_OK &&
-            js_h5_get_attr_long(f, "steps", &steps, &err) == JS_OK;
-  a->steps = (double)steps;
-  /* plain runs have no jet: their V_jet stays NULL */
-  if (ok && js_h5_get_attr_double(f, "v_jet_early", &a->v_jet, &err) != JS_OK) a->v_jet = NAN;
-  if (ok && js_h5_get_attr_double(f, "t_v_jet_early", &a->t_v_jet, &err) != JS_OK) a->t_v_jet = NAN;
-  if (ok && js_h5_get_attr_double(f, "e_kin_peak", &a->ek_peak, &err) != JS_OK) a->ek_peak = NAN;
-  if (ok && js_h5_get_attr_double(f, "t_e_kin_peak", &a->t_ek_peak, &err) != JS_OK) a->t_ek_peak = NAN;
-  for (int k = 0; ok && k < N_PROCESS_ATTRS; k++)
-    if (js_h5_get_attr_double(f, PROCESS_ATTRS[k], &a->process[k], &err) != JS_OK) a->process[k] = NAN;
-  snprintf(a->version, sizeof a->version, "%s",
-           js_h5_get_attr_string(f, "jetsim_version", &version, &err) == JS_OK ? version : "?");
-  free(status), free(version);
-  H5Fclose(f);
-  return ok;
-}
-
 static void bind_or_null(sqlite3_stmt *s, int i, double v) {
   if (isnan(v))
     sqlite3_bind_null(s, i);
@@ -277,49 +225,25 @@ static void fault_point(const char *moment) {
 js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o,
                            sw_run_counts *counts, js_error *err) {
   fault_point("before-ingest");
-  artifact a;
+  sw_artifact a = {0};
+  char why[600] = "";
   const char *failure = o->failure;
-  if (!failure && o->code == 0 && !read_artifact(dir, &a))
+  if (!failure && o->code == 0 && !sw_artifact_read(dir, &a, why, sizeof why))
     failure = "artifact";
   else if (!failure && o->code != 0)
     failure = classify(o->code);
-  js_status st = JS_OK;
-  if (sw_db_begin(db, err) != JS_OK) return JS_ERR_IO;
-  sqlite3_stmt *s;
-  if (!failure && (st = sw_db_prepare(
-                       db,
-                       "INSERT OR REPLACE INTO results(run_id, v_jet_early, t_v_jet_early, kn, m_star, "
-                       "omega_n, n_grains, steps, e_kin_peak, t_e_kin_peak, jet_formed, press_overlap_mean, "
-                       "press_overlap_max, press_elastic_per_grain, press_ball_load, release_overlap_mean, "
-                       "release_overlap_max, release_elastic_per_grain, release_ball_load, press_end_reason, "
-                       "hold_end_reason, fall_end_reason, settle_packing_fraction) "
-                       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
-                       "?18, ?19, ?20, ?21, ?22, ?23)",
-                       &s, err)) != JS_OK)
-    sqlite3_finalize(s);
-  else if (!failure) {
-    sqlite3_bind_text(s, 1, id, -1, SQLITE_STATIC);
-    bind_or_null(s, 2, a.v_jet);
-    bind_or_null(s, 3, a.t_v_jet);
-    sqlite3_bind_double(s, 4, a.kn);
-    sqlite3_bind_double(s, 5, a.m_star);
-    sqlite3_bind_double(s, 6, a.omega);
-    sqlite3_bind_int64(s, 7, (long long)a.grains);
-    sqlite3_bind_int64(s, 8, (long long)a.steps);
-    bind_or_null(s, 9, a.ek_peak);
-    bind_or_null(s, 10, a.t_ek_peak);
-    for (int k = 0; k < N_PROCESS_ATTRS; k++) bind_or_null(s, 11 + k, a.process[k]);
-    st = sw_db_write(db, s, err);
-    sqlite3_finalize(s);
-    fault_point("during-ingest"); /* the results row written, the transaction still open */
-  }
+  if (sw_db_begin(db, err) != JS_OK) return sw_artifact_free(&a), JS_ERR_IO;
+  js_status st = failure ? JS_OK : sw_artifact_record(db, id, &a, err);
+  if (!failure) fault_point("during-ingest"); /* the results row written, the transaction still open */
   char tail[2048] = "", artifact_path[2100];
+  sqlite3_stmt *s = NULL;
   if (st == JS_OK) {
     if (failure) {
       log_tail(dir, tail, 600);
-      if (o->note) {
+      const char *note = o->note ? o->note : why[0] ? why : NULL; /* what the runner saw */
+      if (note) {
         size_t used = strlen(tail);
-        snprintf(tail + used, sizeof tail - used, "%s%s", used ? "\n" : "", o->note);
+        snprintf(tail + used, sizeof tail - used, "%s%s", used ? "\n" : "", note);
       }
     }
     snprintf(artifact_path, sizeof artifact_path, "%s/run.h5", dir);
@@ -345,6 +269,7 @@ js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const s
     st = sw_db_write(db, s, err);
     sqlite3_finalize(s);
   }
+  sw_artifact_free(&a);
   st = sw_db_end(db, st, err);
   fault_point("after-ingest");
   if (st == JS_OK && !failure)
@@ -384,6 +309,28 @@ js_status sw_ledger_runnable(sqlite3 *db, long long study_id, int retries, int *
     st = sw_db_step(db, s, &row, err);
   }
   if (st == JS_OK && row) *n = sqlite3_column_int(s, 0);
+  sqlite3_finalize(s);
+  return st;
+}
+
+js_status sw_ledger_newest_artifact(sqlite3 *db, long long study_id, char *path, size_t len, js_error *err) {
+  sqlite3_stmt *s;
+  bool row = true;
+  path[0] = '\0';
+  js_status st =
+      sw_db_prepare(db,
+                    "SELECT artifact FROM runs WHERE study_id = ?1 AND status = 'done' AND artifact IS "
+                    "NOT NULL ORDER BY finished DESC LIMIT 8",
+                    &s, err);
+  if (st == JS_OK) sqlite3_bind_int64(s, 1, study_id);
+  while (st == JS_OK && !path[0] && (st = sw_db_step(db, s, &row, err)) == JS_OK && row) {
+    const char *artifact = (const char *)sqlite3_column_text(s, 0);
+    js_error ignored; /* a file HDF5 cannot open would make the engine refuse its arguments */
+    hid_t f = artifact && strlen(artifact) < len && access(artifact, R_OK) == 0
+                  ? js_h5_open(artifact, &ignored)
+                  : H5I_INVALID_HID;
+    if (f >= 0) snprintf(path, len, "%s", artifact), H5Fclose(f);
+  }
   sqlite3_finalize(s);
   return st;
 }
