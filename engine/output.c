@@ -12,6 +12,9 @@
 #include <unistd.h>
 
 #include "keys.h"
+#include "result_table.h"
+#include "stage.h"
+#include "wall_mesh.h"
 #include "version.h"
 
 js_status js_make_dirs(const char *path, js_error *err) {
@@ -30,16 +33,48 @@ js_status js_make_dirs(const char *path, js_error *err) {
   return JS_OK;
 }
 
-js_status js_output_attr_with_unit(hid_t file, const char *name, double value, const char *unit,
-                                   js_error *err) {
-  js_status st = js_h5_attr_double(file, name, value, err);
-  if (st != JS_OK) return st;
+/* The unit of a result the database keeps, or an error naming it when it is not in the table
+ * (a bug: every name here is the engine's own). */
+static const js_result_field *result_field(const char *attr, js_result_type type, js_error *err) {
+  const js_result_field *rf = js_result_field_find(attr);
+  if (!rf || (rf->type == JS_RESULT_TEXT) != (type == JS_RESULT_TEXT)) {
+    js_error_set(err, JS_ERR_IO, "run.h5: %s is not a %s result of the result table (engine/result_table.c)",
+                 attr, type == JS_RESULT_TEXT ? "text" : "numeric");
+    return NULL;
+  }
+  return rf;
+}
+
+static js_status write_unit(hid_t file, const char *name, const char *unit, js_error *err) {
   hid_t g = H5Lexists(file, "units", H5P_DEFAULT) > 0 ? H5Gopen2(file, "units", H5P_DEFAULT)
                                                       : js_h5_group_create(file, "units", err);
   if (g < 0) return js_error_set(err, JS_ERR_IO, "HDF5: cannot open the group units");
-  st = js_h5_attr_string(g, name, unit, err);
+  js_status st = js_h5_attr_string(g, name, unit, err);
   H5Gclose(g);
   return st;
+}
+
+js_status js_output_attr_with_unit(hid_t file, const char *name, double value, const char *unit,
+                                   js_error *err) {
+  js_status st = js_h5_attr_double(file, name, value, err);
+  return st == JS_OK ? write_unit(file, name, unit, err) : st;
+}
+
+js_status js_output_result(hid_t file, const char *attr, double value, js_error *err) {
+  const js_result_field *rf = result_field(attr, JS_RESULT_REAL, err);
+  if (!rf) return JS_ERR_IO;
+  /* an integer that has no value in this run stays a NaN double (NULL in the database) */
+  js_status st = rf->type == JS_RESULT_INTEGER && isfinite(value)
+                     ? js_h5_attr_long(file, attr, lround(value), err)
+                     : js_h5_attr_double(file, attr, value, err);
+  return st == JS_OK ? write_unit(file, attr, rf->unit, err) : st;
+}
+
+js_status js_output_result_text(hid_t file, const char *attr, const char *value, js_error *err) {
+  const js_result_field *rf = result_field(attr, JS_RESULT_TEXT, err);
+  if (!rf) return JS_ERR_IO;
+  js_status st = js_h5_attr_string(file, attr, value, err);
+  return st == JS_OK ? write_unit(file, attr, rf->unit, err) : st;
 }
 
 typedef struct {
@@ -119,8 +154,10 @@ js_status js_output_keys(hid_t file, const js_scene *scene, const js_sim *sim, j
   H5Gclose(g);
   derived_row rows[64];
   int n = derived_rows(sim, rows);
-  for (int i = 0; st == JS_OK && i < n; i++)
-    st = js_output_attr_with_unit(file, rows[i].name, rows[i].value, rows[i].unit, err);
+  for (int i = 0; st == JS_OK && i < n; i++) /* those the database keeps with the result table's unit */
+    st = js_result_field_find(rows[i].name)
+             ? js_output_result(file, rows[i].name, rows[i].value, err)
+             : js_output_attr_with_unit(file, rows[i].name, rows[i].value, rows[i].unit, err);
   if (st == JS_OK) st = js_h5_attr_string(file, "scene_file", scene->path, err);
   if (st == JS_OK) st = js_h5_attr_string(file, "scene_text", scene->text ? scene->text : "", err);
   if (st == JS_OK) st = js_h5_attr_string(file, "overrides", scene->overrides ? scene->overrides : "", err);
@@ -178,6 +215,64 @@ static js_status finish_atomic(const char *tmp, const char *path, js_error *err)
   return JS_OK;
 }
 
+/* The active tube and ball as surface meshes in the group walls/<name> (points, quads) of a
+ * snapshot file: what run.xdmf draws beside the grains at that time. */
+static js_status write_wall_meshes(hid_t f, const js_sim *sim, js_error *err) {
+  hid_t g = H5I_INVALID_HID;
+  js_status st = JS_OK;
+  double points[JS_MESH_MAX_POINTS][3];
+  int quads[JS_MESH_MAX_QUADS][4];
+  for (int k = 0; st == JS_OK && k < sim->walls.n; k++) {
+    const js_wall *w = &sim->walls.w[k];
+    int n_points, n_quads;
+    if (!w->active || !js_wall_mesh(w, points, &n_points, quads, &n_quads)) continue;
+    if (g < 0 && (g = js_h5_group_create(f, "walls", err)) < 0) return JS_ERR_IO;
+    hid_t m = js_h5_group_create(g, w->name, err);
+    if (m < 0) st = JS_ERR_IO;
+    if (st == JS_OK) st = js_h5_write_doubles(m, "points", &points[0][0], n_points, 3, err);
+    if (st == JS_OK) st = js_h5_write_ints(m, "quads", &quads[0][0], n_quads, 4, err);
+    if (m >= 0) H5Gclose(m);
+  }
+  if (g >= 0) H5Gclose(g);
+  return st;
+}
+
+/* The times run.xdmf gives its frames: after the release in a process run that has released
+ * (frames before it are then negative), the run's own otherwise. */
+static double xdmf_time_origin(const js_sim *sim) {
+  const bool released = sim->cfg.process.enabled && sim->proc.stage >= JS_STAGE_JET;
+  return released && isfinite(sim->proc.release_time) ? sim->proc.release_time : 0.0;
+}
+
+/* One frame's walls (those its snapshot file holds) as grids of quads. */
+static void xdmf_walls(FILE *f, const char *dir, const char *h5, const js_sim *sim) {
+  char path[3 * JS_PATH_MAX];
+  snprintf(path, sizeof path, "%s/%s", dir, h5);
+  js_error ignored;
+  hid_t file = js_h5_open(path, &ignored);
+  if (file < 0) return;
+  for (int k = 0; k < sim->walls.n; k++) {
+    char link[64];
+    snprintf(link, sizeof link, "walls/%s", sim->walls.w[k].name);
+    if (H5Lexists(file, "walls", H5P_DEFAULT) <= 0 || H5Lexists(file, link, H5P_DEFAULT) <= 0) continue;
+    char points[80], quads[80];
+    snprintf(points, sizeof points, "%s/points", link);
+    snprintf(quads, sizeof quads, "%s/quads", link);
+    const long np = js_h5_rows(file, points), nq = js_h5_rows(file, quads);
+    if (np <= 0 || nq <= 0) continue;
+    fprintf(f,
+            "    <Grid Name=\"%s\" GridType=\"Uniform\">\n"
+            "     <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"%ld\"><DataItem "
+            "Dimensions=\"%ld 4\" "
+            "NumberType=\"Int\" Format=\"HDF\">%s:/%s</DataItem></Topology>\n"
+            "     <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%ld 3\" NumberType=\"Float\" "
+            "Precision=\"8\" "
+            "Format=\"HDF\">%s:/%s</DataItem></Geometry>\n    </Grid>\n",
+            sim->walls.w[k].name, nq, nq, h5, quads, np, h5, points);
+  }
+  H5Fclose(file);
+}
+
 static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const double *times,
                             js_error *err) {
   char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
@@ -186,12 +281,20 @@ static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const
   FILE *f = fopen(tmp, "w");
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot write", tmp);
   int n = sim->p.n;
-  fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-             "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+  const double origin = xdmf_time_origin(sim);
+  fprintf(f,
+          "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+          "  <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
+          "   <Information Name=\"time\" Value=\"%s\"/>\n",
+          origin != 0.0 ? "s after the release" : "s since the run's start");
   for (int k = 0; k < count; k++) {
     char h5[64];
     snprintf(h5, sizeof h5, "snapshots/snap_%06d.h5", k);
-    fprintf(f, "   <Grid Name=\"t%d\" GridType=\"Uniform\">\n    <Time Value=\"%.9g\"/>\n", k, times[k]);
+    fprintf(f,
+            "   <Grid Name=\"t%d\" GridType=\"Collection\" CollectionType=\"Spatial\">\n    <Time "
+            "Value=\"%.9g\"/>\n",
+            k, times[k] - origin);
+    fprintf(f, "    <Grid Name=\"grains\" GridType=\"Uniform\">\n");
     fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%d\"/>\n", n);
     fprintf(f,
             "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%d 3\" NumberType=\"Float\" "
@@ -213,6 +316,8 @@ static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const
             "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem "
             "Dimensions=\"%d\" NumberType=\"Int\" Format=\"HDF\">%s:/id</DataItem></Attribute>\n",
             n, h5);
+    fprintf(f, "    </Grid>\n");
+    xdmf_walls(f, dir, h5, sim);
     fprintf(f, "   </Grid>\n");
   }
   fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
@@ -231,6 +336,7 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
   hid_t f = js_h5_create(tmp, err);
   if (f < 0) return JS_ERR_IO;
   js_status st = js_output_state(f, sim, err);
+  if (st == JS_OK) st = write_wall_meshes(f, sim, err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
   if (st == JS_OK) st = finish_atomic(tmp, path, err);
   if (st == JS_OK) st = write_xdmf(dir, sim, index + 1, times, err);
@@ -256,13 +362,16 @@ js_status js_output_run(const char *dir, const js_scene *scene, const js_sim *si
     st = g < 0 ? JS_ERR_IO : js_output_state(g, sim, err);
     if (g >= 0) H5Gclose(g);
   }
-  if (st == JS_OK) st = js_h5_attr_long(f, "steps", sim->step, err);
+  if (st == JS_OK) st = js_output_result(f, "steps", (double)sim->step, err);
   if (st == JS_OK) st = js_output_attr_with_unit(f, "t_end", js_sim_time(sim), "s", err);
   if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", contents->n_snapshots, err);
+  if (st == JS_OK) st = write_unit(f, "n_snapshots", "snapshots", err);
   if (st == JS_OK) st = js_h5_attr_long(f, "list_rebuilds", sim->nb.rebuilds, err);
+  if (st == JS_OK) st = write_unit(f, "list_rebuilds", "neighbour list builds", err);
   if (st == JS_OK) st = js_output_attr_with_unit(f, "wall_seconds", contents->wall_s, "s", err);
   /* how the run shared the machine: what its wall time depends on (doc/benchmarks.md) */
   if (st == JS_OK) st = js_h5_attr_long(f, "threads", omp_get_max_threads(), err);
+  if (st == JS_OK) st = write_unit(f, "threads", "OpenMP threads", err);
   const char *policy = getenv("OMP_WAIT_POLICY");
   if (st == JS_OK) st = js_h5_attr_string(f, "omp_wait_policy", policy ? policy : "unset", err);
   if (st == JS_OK) st = js_h5_attr_string(f, "status", "complete", err);

@@ -31,6 +31,11 @@ typedef js_status (*js_output_extra)(hid_t file, const void *ctx, js_error *err)
  * attribute of the same name in the group /units (made at the first call). */
 js_status js_output_attr_with_unit(hid_t file, const char *name, double value, const char *unit,
                                    js_error *err);
+/* A result the database keeps (engine/result_table.h): written with the table's type and unit;
+ * a name the table lacks is an error. */
+js_status js_output_result(hid_t file, const char *attr, double value, js_error *err);
+js_status js_output_result_text(hid_t file, const char *attr, const char *value, js_error *err);
+
 typedef struct {
   js_series *const *series; /* the run's series ... */
   int n_series;             /* ... and their number */
