@@ -117,6 +117,7 @@ typedef struct {
   double checkpoint_interval; /* s of simulated time, 0 = off */
   double checkpoint_wall;     /* s of wall time, 0 = off */
   int keep_checkpoints;
+  int log_steps;      /* steps between two rows of DIR/thermo.log, 0 = none */
   bool release_state; /* write release.csv and release.data at the release */
 } js_output_config;
 

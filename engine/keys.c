@@ -295,6 +295,10 @@ static const js_key KEYS[] = {
      "release.data (LAMMPS/LIGGGHTS read_data) in the output directory"},
     {"output.keep_checkpoints", NULL, JS_KEY_INT, "1", "2", 1, 1000, 0, 0, NULL, OFF(output.keep_checkpoints),
      "how many of the newest checkpoints are kept"},
+    {"output.log_steps", NULL, JS_KEY_INT, "steps", "1000", 0, 1e9, 0, 0, NULL, OFF(output.log_steps),
+     "steps between two rows of DIR/thermo.log (step, time, stage, kinetic energy, contacts, largest "
+     "overlap, "
+     "ball load); 0 = no such log"},
 };
 
 const js_key *js_keys(size_t *n_keys) {
