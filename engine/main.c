@@ -26,8 +26,8 @@ enum { MAX_SETS = 256 };
 
 static const char USAGE[] =
     "usage:\n"
-    "  jetsim run SCENE [--set KEY=VALUE]... --out DIR [--threads N] [--quiet]\n"
-    "  jetsim run SCENE [--set KEY=VALUE]... --resume DIR [--threads N] [--quiet]\n"
+    "  jetsim run SCENE [--set KEY=VALUE]... --out DIR [--threads N] [--quiet] [--eta-from RUN_H5]\n"
+    "  jetsim run SCENE [--set KEY=VALUE]... --resume DIR [--threads N] [--quiet] [--eta-from RUN_H5]\n"
     "  jetsim info SCENE [--set KEY=VALUE]...\n"
     "  jetsim keys\n"
     "  jetsim --help | --version\n"
@@ -46,7 +46,9 @@ static const char USAGE[] =
     "  --out DIR        output directory (created if missing)\n"
     "  --resume DIR     continue the run in DIR from its newest checkpoint\n"
     "  --threads N      OpenMP threads (default 1); results are bit-identical for any N\n"
-    "  --quiet          no progress lines on stderr\n"
+    "  --quiet          no progress lines on stderr (DIR/progress.log has them every 10 s)\n"
+    "  --eta-from RUN_H5  an earlier run's run.h5 (of a similar scene): the progress lines' ETA\n"
+    "                   of the stages to come takes their steps from it (jetsweep passes one)\n"
     "\n"
     "SIGINT/SIGTERM: write a checkpoint and exit with 128 + the signal number.\n"
     "exit status: 0 success, 2 bad input, 3 numerical failure (a guard stopped the run),\n"
@@ -71,7 +73,7 @@ static int usage_error(const char *msg, const char *arg) {
 }
 
 typedef struct {
-  const char *scene, *out, *resume;
+  const char *scene, *out, *resume, *eta_from;
   const char *sets[MAX_SETS];
   int n_sets, threads, quiet;
 } cli_args;
@@ -82,11 +84,14 @@ typedef struct {
 static int parse_args(int argc, char **argv, cli_args *a, int allow_run_opts) {
   memset(a, 0, sizeof *a);
   a->threads = 1;
-  enum { OPT_SET = 256, OPT_OUT, OPT_RESUME, OPT_THREADS, OPT_QUIET };
-  const struct option run_options[] = {
-      {"set", required_argument, NULL, OPT_SET},       {"out", required_argument, NULL, OPT_OUT},
-      {"resume", required_argument, NULL, OPT_RESUME}, {"threads", required_argument, NULL, OPT_THREADS},
-      {"quiet", no_argument, NULL, OPT_QUIET},         {NULL, 0, NULL, 0}};
+  enum { OPT_SET = 256, OPT_OUT, OPT_RESUME, OPT_THREADS, OPT_QUIET, OPT_ETA_FROM };
+  const struct option run_options[] = {{"set", required_argument, NULL, OPT_SET},
+                                       {"out", required_argument, NULL, OPT_OUT},
+                                       {"resume", required_argument, NULL, OPT_RESUME},
+                                       {"threads", required_argument, NULL, OPT_THREADS},
+                                       {"quiet", no_argument, NULL, OPT_QUIET},
+                                       {"eta-from", required_argument, NULL, OPT_ETA_FROM},
+                                       {NULL, 0, NULL, 0}};
   const struct option info_options[] = {{"set", required_argument, NULL, OPT_SET}, {NULL, 0, NULL, 0}};
   optind = 0; /* GNU: start afresh */
   opterr = 0; /* the messages are ours */
@@ -118,6 +123,9 @@ static int parse_args(int argc, char **argv, cli_args *a, int allow_run_opts) {
       break;
     case OPT_QUIET:
       a->quiet = 1;
+      break;
+    case OPT_ETA_FROM:
+      a->eta_from = v;
       break;
     case ':':
       return usage_error("missing value", argv[optind - 1]);
@@ -186,8 +194,11 @@ static int cmd_run(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
-  js_run_options opt = {
-      .out_dir = dir, .resume = a.resume != NULL, .quiet = a.quiet, .stop = &stop_requested};
+  js_run_options opt = {.out_dir = dir,
+                        .resume = a.resume != NULL,
+                        .quiet = a.quiet,
+                        .stop = &stop_requested,
+                        .eta_from = a.eta_from};
   js_run_summary sum;
   js_status st =
       scene.cfg.process.enabled ? js_process_run(&scene, &opt, &sum, &err) : js_run(&scene, &opt, &sum, &err);

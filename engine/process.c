@@ -12,14 +12,11 @@
 #include "keys.h"
 #include "pile.h"
 #include "press.h"
+#include "process_report.h"
 #include "output.h"
 #include "share.h"
+#include "stage_note.h"
 #include "version.h"
-
-const char *js_stage_name(js_stage stage) {
-  static const char *names[] = {"settle", "press", "hold", "fall", "jet", "done"};
-  return stage >= JS_STAGE_SETTLE && stage <= JS_STAGE_DONE ? names[stage] : "?";
-}
 
 /* Gravity or a velocity kick changes the total energy by design: the guard's reference
  * follows, and a gain counts as energy the scene supplied. */
@@ -105,12 +102,6 @@ static js_status jet_snapshot(js_runner *r, js_error *err) {
   return st;
 }
 
-static double fall_duration(const js_config *cfg) {
-  if (cfg->process.fall_mode == JS_FALL_SKIP || cfg->process.height <= 0) return 0.0;
-  double full = sqrt(2.0 * cfg->process.height / cfg->gravity);
-  return cfg->process.fall_mode == JS_FALL_SHORT ? cfg->process.fall_fraction * full : full;
-}
-
 /* fall.end = rest: the pile is at rest in the falling frame by the settle's own measure (at
  * least settle.min_time into the fall, kinetic energy per grain below settle.ke_per_grain x
  * m g D). Without gravity and with the ball and tube falling with it, nothing drives it after
@@ -122,42 +113,11 @@ static bool fall_at_rest(const js_sim *sim) {
          js_pile_kinetic_per_grain(sim) < pc->settle_ke * js_pile_mgd(&sim->cfg);
 }
 
-/* The progress line's account of the stage: which of the five, and how far from its end
- * condition (or, where the end is a time, an ETA at the current rate). */
+static const char *stage_label(const js_runner *r) { return js_stage_name((js_stage)r->sim.proc.stage); }
+
+/* The progress line's account of the stage (stage_note.h), with the ETA's memory in note_ctx. */
 static void progress_note(const js_runner *r, double steps_per_s, char *buf, size_t len) {
-  const js_sim *sim = &r->sim;
-  const js_process_state *ps = &sim->proc;
-  const js_process_config *pc = &sim->cfg.process;
-  js_stage stage = (js_stage)ps->stage;
-  double t_stage = js_sim_time(sim) - ps->stage_start, left = -1; /* s of simulated time to go */
-  int n = snprintf(buf, len, "stage %d/5 %s: ", (int)stage + 1, js_stage_name(stage));
-  if (n < 0 || (size_t)n >= len) return;
-  buf += n, len -= (size_t)n;
-  if (stage == JS_STAGE_PRESS && pc->press_mode == JS_PRESS_OVERLAP)
-    snprintf(buf, len, "mean overlap %.3g of %.3g D", js_pile_mean_overlap(sim), pc->press_overlap);
-  else if (stage == JS_STAGE_PRESS && pc->press_mode == JS_PRESS_FORCE)
-    snprintf(buf, len, "ball load %.3g of %.3g pile weights",
-             js_pile_wall((js_sim *)sim, "ball")->force[2] / ps->pile_weight, pc->press_force);
-  else if (stage == JS_STAGE_PRESS)
-    snprintf(buf, len, "ball bottom %.3g D below the surface",
-             (ps->z_surface - (js_pile_wall((js_sim *)sim, "ball")->origin[2] - sim->cfg.ball.radius)) /
-                 sim->cfg.grain.diameter);
-  else if (stage == JS_STAGE_JET)
-    left = pc->jet_time - t_stage;
-  else if (stage == JS_STAGE_FALL && pc->fall_end == JS_FALL_END_TIME)
-    left = fall_duration(&sim->cfg) - t_stage;
-  else { /* settle, hold, a fall that ends at rest */
-    int k = snprintf(buf, len, "kinetic energy %.3g of %.3g m g D",
-                     js_pile_kinetic_per_grain(sim) / js_pile_mgd(&sim->cfg), pc->settle_ke);
-    if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && k > 0 && (size_t)k < len)
-      snprintf(buf + k, len - (size_t)k,
-               ", mean overlap %.3g D (%.3g +- %.0f %%), ball %.3g D below the press end",
-               js_pile_mean_overlap(sim), ps->hold_overlap, 100 * pc->press_tolerance,
-               (ps->press_end_z - js_pile_wall((js_sim *)sim, "ball")->origin[2]) / sim->cfg.grain.diameter);
-  }
-  if (left >= 0)
-    snprintf(buf, len, "%.3g of %.3g ms, ETA %.0f s", 1e3 * t_stage, 1e3 * (t_stage + left),
-             left / sim->dt / fmax(steps_per_s, 1e-9));
+  js_stage_note(&r->sim, r->note_ctx, steps_per_s, buf, len);
 }
 
 /* output.release_state: the pile as the release finds it, before -V0 (the ball is not a grain and
@@ -291,110 +251,6 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
   return st;
 }
 
-typedef struct {
-  const js_process_state *ps;
-} jet_summary;
-
-static js_status write_summary(hid_t f, const void *ctx, js_error *err) {
-  const js_process_state *ps = ((const jet_summary *)ctx)->ps;
-  /* every value with its unit (/units); D: grain diameters; W: the pile's weight; m g D: the
-   * rest criterion's unit; R: the grain's radius (stats.max_overlap is delta / R) */
-  struct {
-    const char *name;
-    double v;
-    const char *unit;
-  } a[] = {{"v_jet_early", ps->early.v_max, "m/s"},
-           {"t_v_jet_early", ps->early.t_max, "s after release"},
-           {"jet_formed", js_jet_formed(&ps->early) ? 1.0 : 0.0, "1: a jet formed, 0: none"},
-           {"t_jet_clear", ps->early.t_clear, "s after release"},
-           {"v0", ps->v0, "m/s"},
-           {"z_surface", ps->z_surface, "m"},
-           {"z_meniscus", ps->z_meniscus, "m"},
-           {"pile_weight", ps->pile_weight, "N"},
-           {"ball_load_release", ps->ball_load_release, "N"},
-           {"press_end_overlap_mean", ps->press_end.overlap_mean, "D"},
-           {"press_end_overlap_max", ps->press_end.overlap_max, "D"},
-           {"press_end_elastic_per_grain", ps->press_end.elastic_per_grain, "J"},
-           {"press_end_ball_load", ps->press_end.ball_load, "W (pile weights)"},
-           {"press_end_reason", ps->press_end_reason, "1: its target, 2: press.overlap_limit"},
-           {"release_overlap_mean", ps->release.overlap_mean, "D"},
-           {"release_overlap_max", ps->release.overlap_max, "D"},
-           {"release_elastic_per_grain", ps->release.elastic_per_grain, "J"},
-           {"release_ball_load", ps->release.ball_load, "W (pile weights)"},
-           {"e_kin_peak", ps->e_kin_peak, "J"},
-           {"t_e_kin_peak", ps->t_e_kin_peak, "s after release"},
-           {"overlap_max_run", ps->overlap_max_run, "R (the grain's radius)"},
-           {"overlap_max_jet", ps->overlap_max_jet, "R (the grain's radius)"},
-           {"release_time", ps->release_time, "s"},
-           {"press_full_load_z", ps->full_load_z, "m"},
-           {"press_full_contact_z", ps->full_contact_z, "m"},
-           {"settle_end_t", ps->settle_end_t, "s"},
-           {"settle_end_ke", ps->settle_end_ke, "m g D per grain"},
-           {"settle_packing_fraction", ps->settle_packing, "1"},
-           {"settle_soft_end_t", ps->settle_soft_end_t, "s"},
-           {"press_end_t", ps->press_end_t, "s"},
-           {"press_end_z", ps->press_end_z, "m"},
-           {"press_end_load", ps->press_end_load, "N"},
-           {"hold_end_t", ps->hold_end_t, "s"},
-           {"hold_end_ke", ps->hold_end_ke, "m g D per grain"},
-           {"hold_end_reason", ps->hold_end_reason, "1: the pile at rest, 2: press.hold_max_time"},
-           {"fall_end_ke", ps->fall_end_ke, "m g D per grain"},
-           {"fall_end_reason", ps->fall_end_reason,
-            "0: no fall, 1: the pile at rest, 2: fall.max_time, 3: the whole fall"}};
-  js_status st = JS_OK;
-  for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
-    st = js_output_attr_with_unit(f, a[k].name, a[k].v, a[k].unit, err);
-  /* the reasons as words too */
-  static const char *const press_end[] = {"none", "target", "overlap_limit"},
-                           *const hold_end[] = {"none", "at_rest", "hold_max_time"},
-                           *const fall_end[] = {"no_fall", "at_rest", "fall_max_time", "whole_fall"};
-  const int pr = (int)ps->press_end_reason, hr = (int)ps->hold_end_reason, fr = (int)ps->fall_end_reason;
-  if (st == JS_OK) st = js_h5_attr_string(f, "press_end", pr >= 0 && pr <= 2 ? press_end[pr] : "?", err);
-  if (st == JS_OK) st = js_h5_attr_string(f, "hold_end", hr >= 0 && hr <= 2 ? hold_end[hr] : "?", err);
-  if (st == JS_OK) st = js_h5_attr_string(f, "fall_end", fr >= 0 && fr <= 3 ? fall_end[fr] : "?", err);
-  if (st == JS_OK) st = js_output_attr_with_unit(f, "cost_fill_wall_s", ps->fill_wall, "s", err);
-  for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
-    const char *stage = js_stage_name((js_stage)k);
-    const char *what[3] = {"time", "steps", "wall_s"}, *unit[3] = {"s (simulated)", "steps", "s (wall)"};
-    const double v[3] = {ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k]};
-    for (int q = 0; st == JS_OK && q < 3; q++) {
-      char name[48];
-      snprintf(name, sizeof name, "cost_%s_%s", stage, what[q]);
-      st = js_output_attr_with_unit(f, name, v[q], unit[q], err);
-    }
-  }
-  return st;
-}
-
-/* One row of the stage table. */
-static void cost_row(const char *name, double time, double steps, double wall, double total_wall,
-                     bool cached) {
-  fprintf(stderr, "jetsim: %-6s %8.3f ms %9.0f %7.1f s %6.1f %%%s\n", name, 1e3 * time, steps, wall,
-          total_wall > 0 ? 100.0 * wall / total_wall : 0.0,
-          cached ? "  (prepared state from process.cache_dir)" : "");
-}
-
-/* The table a user reads at the end of a run: what each stage simulated and cost. */
-static void print_stage_costs(const js_sim *sim, bool cached) {
-  const js_process_state *ps = &sim->proc;
-  double wall = ps->fill_wall, steps = 0, time = 0;
-  for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    wall += ps->stage_wall[k], steps += ps->stage_steps[k], time += ps->stage_time[k];
-  fprintf(
-      stderr,
-      "jetsim: stage    simulated     steps    wall     share   (dt = %.4g s before the release, %.4g s in "
-      "the jet: numerics.preparation_dt_fraction and numerics.dt_fraction of the shortest contact time)\n",
-      sim->d.dt_preparation, sim->d.dt);
-  cost_row("fill", 0.0, 0.0, ps->fill_wall, wall, cached);
-  for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
-    cost_row(js_stage_name((js_stage)k), ps->stage_time[k], ps->stage_steps[k], ps->stage_wall[k], wall,
-             cached && k <= JS_STAGE_HOLD);
-  fprintf(stderr, "jetsim: total  %8.3f ms %9.0f %7.1f s\n", 1e3 * time, steps, wall);
-}
-
-/* The shared pile this run starts from (share.h), made now by a settle-only run of the base
- * scene when no run has made it yet. That run writes through a file of this process's own: two
- * runs may make the same pile at once, and each renames a whole file of the same bytes. */
 /* What the stages' work needs besides the runner, computed once per run. */
 typedef struct {
   js_runner *r;
@@ -486,7 +342,7 @@ static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error
    * and the rest of the fall only squeezed a grain at the ball until press.overlap_limit
    * stopped the servo, and the pile lost a sixth of its overlap (doc/press-and-jet.md) */
   const bool rest = pc->fall_end == JS_FALL_END_REST;
-  const double full = fall_duration(&sim->cfg);
+  const double full = js_fall_duration(&sim->cfg);
   const int reason = t_stage >= full - 0.5 * sim->dt                        ? 3
                      : rest && fall_at_rest(sim)                            ? 1
                      : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? 2
@@ -509,7 +365,9 @@ static js_status jet_stage(stage_loop *l, double t_stage, bool *moved, js_error 
   long since = lround(t_stage / sim->dt);
   js_status st = JS_OK;
   if (since > 0 && since % l->every_jet == 0) st = jet_sample(r, err);
-  if (st == JS_OK && l->every_jet_snap > 0 && since % l->every_jet_snap == 0) st = jet_snapshot(r, err);
+  /* the release's own frame is start_jet's: one frame per time */
+  if (st == JS_OK && l->every_jet_snap > 0 && since > 0 && since % l->every_jet_snap == 0)
+    st = jet_snapshot(r, err);
   if (st == JS_OK && t_stage >= sim->cfg.process.jet_time - 0.5 * sim->dt)
     return *moved = true, next_stage(r, JS_STAGE_DONE, err);
   return st;
@@ -528,6 +386,9 @@ static const struct {
 _Static_assert(sizeof STAGES / sizeof STAGES[0] == JS_STAGE_DONE,
                "a row per stage, in the order of js_stage");
 
+/* The shared pile this run starts from (share.h), made now by a settle-only run of the base
+ * scene when no run has made it yet. That run writes through a file of this process's own: two
+ * runs may make the same pile at once, and each renames a whole file of the same bytes. */
 static js_status shared_pile(const js_scene *scene, const js_run_options *opt, char *path, size_t len,
                              bool *interrupted, js_error *err) {
   *interrupted = false;
@@ -551,7 +412,9 @@ static js_status shared_pile(const js_scene *scene, const js_run_options *opt, c
   js_scene_free(&base);
   js_checkpoint_remove_all(dir);
   char log[sizeof dir + 16];
-  snprintf(log, sizeof log, "%s/progress.log", dir); /* the pile's run log goes with its directory */
+  snprintf(log, sizeof log, "%s/progress.log", dir); /* the pile's run logs go with its directory */
+  remove(log);
+  snprintf(log, sizeof log, "%s/thermo.log", dir);
   remove(log);
   rmdir(dir);
   *interrupted = st == JS_OK && sum.interrupted;
@@ -566,111 +429,153 @@ static js_status shared_pile(const js_scene *scene, const js_run_options *opt, c
   return JS_OK;
 }
 
-js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
-                         js_error *err) {
-  memset(summary, 0, sizeof *summary);
+/* Where a run starts: a prepared state from process.cache_dir, a shared pile, or its own fill. */
+typedef struct {
+  char cache[2 * JS_PATH_MAX]; /* the prepared state's path (process.cache_dir), or "" */
+  bool cached;                 /* ... and it is there: the run starts after the hold */
+  char pile[2 * JS_PATH_MAX];  /* the shared pile it starts from (settle.share_dir), or "" */
+  double t_begin, pile_wall;   /* when the run began; spent making the shared pile (0: another run made it) */
+  js_step_rule preparation;    /* the preparation's step (numerics.preparation_dt_fraction) */
+} run_start;
+
+/* Finds where the run starts (making the shared pile when none is there yet) and the options it
+ * opens with (own: opt with the pile and the preparation's step); *stopped: interrupted while
+ * making the pile, with nothing of this run yet. */
+static js_status find_start(const js_scene *scene, const js_run_options *opt, run_start *s,
+                            js_run_options *own, bool *stopped, js_error *err) {
   const js_config *cfg = &scene->cfg;
-  char cache[2 * JS_PATH_MAX] = "";
-  bool cached = false;
+  memset(s, 0, sizeof *s);
+  *own = *opt, *stopped = false;
   js_status st = JS_OK;
   if (cfg->process.cache_dir[0] && !opt->resume && cfg->process.start == JS_START_FILL) {
-    st = cache_path(cfg, cache, sizeof cache, err);
-    cached = st == JS_OK && access(cache, R_OK) == 0;
-    if (cached && !js_checkpoint_intact(cache)) { /* prepared anew, and written again after the hold */
-      js_checkpoint_set_aside(cache, "the prepared state in process.cache_dir is damaged (its bytes do not "
-                                     "match its seal): preparing the pile anew");
-      cached = false;
+    st = cache_path(cfg, s->cache, sizeof s->cache, err);
+    s->cached = st == JS_OK && access(s->cache, R_OK) == 0;
+    if (s->cached && !js_checkpoint_intact(s->cache)) { /* prepared anew, and written again after the hold */
+      js_checkpoint_set_aside(s->cache,
+                              "the prepared state in process.cache_dir is damaged (its bytes do not "
+                              "match its seal): preparing the pile anew");
+      s->cached = false;
     }
   }
-  const double t_begin = js_clock_s();
-  double pile_wall = 0.0; /* spent here making the shared pile (0 when another run made it) */
-  char pile[2 * JS_PATH_MAX] = "";
-  js_run_options own = *opt; /* with the shared pile to start from */
-  if (st == JS_OK && cfg->process.share_dir[0] && !opt->resume && !cached) {
-    bool stopped = false;
-    st = shared_pile(scene, opt, pile, sizeof pile, &stopped, err);
-    if (st == JS_OK && stopped) return summary->interrupted = true, JS_OK; /* nothing of this run yet */
-    own.pile = pile;
-    pile_wall = js_clock_s() - t_begin;
+  s->t_begin = js_clock_s();
+  if (st == JS_OK && cfg->process.share_dir[0] && !opt->resume && !s->cached) {
+    st = shared_pile(scene, opt, s->pile, sizeof s->pile, stopped, err);
+    own->pile = s->pile;
+    s->pile_wall = js_clock_s() - s->t_begin;
   }
-  if (st != JS_OK) return st;
-  /* the preparation's step (numerics.preparation_dt_fraction) until the release; a run that starts
-   * at the release takes the jet's from the start */
-  js_step_rule preparation;
-  if (cfg->process.start == JS_START_FILL) {
+  /* the preparation's step until the release; a run that starts at the release takes the jet's
+   * from the start */
+  if (st == JS_OK && cfg->process.start == JS_START_FILL) {
     js_derived d;
     st = js_derive(cfg, &d, err);
-    if (st != JS_OK) return st;
-    preparation = (js_step_rule){d.dt_preparation, cfg->numerics.preparation_damping_velocity};
-    own.first_step = &preparation;
+    s->preparation = (js_step_rule){d.dt_preparation, cfg->numerics.preparation_damping_velocity};
+    own->first_step = &s->preparation;
   }
-  opt = &own;
-  js_runner r;
-  st = js_runner_open(&r, scene, opt, cached ? cache : NULL, err);
-  js_sim *sim = &r.sim;
+  return st;
+}
+
+/* A run's first moments after its fill (not after a resume): the settle begins, softened
+ * (settle.stiffness_scale) when the run filled its own pile; or the jet at once (process.start =
+ * release). A run from the prepared state begins at the fall and spent nothing on what it spared. */
+static js_status begin(js_runner *r, const run_start *s, js_error *err) {
+  js_sim *sim = &r->sim;
   js_process_state *ps = &sim->proc;
-  if (st == JS_OK && !opt->resume && !cached) {
+  const js_config *cfg = &r->scene->cfg;
+  js_status st = JS_OK;
+  if (!r->opt->resume && !s->cached) {
     ps->stage = JS_STAGE_SETTLE;
-    if (pile[0]) r.t0 = t_begin; /* the run waited for the shared pile: its fill and wall time hold it */
-    ps->fill_wall = js_clock_s() - r.t0; /* from the run's own start, as its wall_seconds */
-    if (!opt->quiet) {
+    if (s->pile[0])
+      r->t0 = s->t_begin; /* the run waited for the shared pile: its fill and wall time hold it */
+    ps->fill_wall = js_clock_s() - r->t0; /* from the run's own start, as its wall_seconds */
+    if (!r->opt->quiet) {
       char mode[32]; /* as the scene writes it: the key table names every choice */
       js_key_format(cfg, js_key_find("init.mode"), mode, sizeof mode);
-      if (pile[0])
+      if (s->pile[0])
         fprintf(stderr,
                 "jetsim: fill ended: %d grains of the shared pile (init.mode = %s) in %.1f s, %.1f s of "
                 "it making the pile\n",
-                sim->p.n, mode, ps->fill_wall, pile_wall);
+                sim->p.n, mode, ps->fill_wall, s->pile_wall);
       else
         fprintf(stderr, "jetsim: fill ended: %d grains (init.mode = %s) in %.1f s\n", sim->p.n, mode,
                 ps->fill_wall);
     }
-    /* a pile the run fills itself first settles with softened contacts (settle.stiffness_scale) */
-    if (!pile[0] && cfg->process.start == JS_START_FILL && cfg->process.settle_stiffness_scale > 1.0)
-      st = soften_settle(&r, cfg->process.settle_stiffness_scale, err);
+    if (!s->pile[0] && cfg->process.start == JS_START_FILL && cfg->process.settle_stiffness_scale > 1.0)
+      st = soften_settle(r, cfg->process.settle_stiffness_scale, err);
   }
-  if (st == JS_OK && !opt->resume && cfg->process.start == JS_START_RELEASE) st = start_at_release(&r, err);
-  if (st == JS_OK && cached) { /* this run spent no wall time on what the cache spared */
+  if (st == JS_OK && !r->opt->resume && cfg->process.start == JS_START_RELEASE) st = start_at_release(r, err);
+  if (st == JS_OK && s->cached) {
     ps->fill_wall = 0.0;
     for (int k = JS_STAGE_SETTLE; k <= JS_STAGE_HOLD; k++) ps->stage_wall[k] = 0.0;
   }
   if (st == JS_OK)
     ps->overlap_max_run = fmax(ps->overlap_max_run, sim->stats.max_overlap); /* the first forces */
-  r.note = progress_note;
-  const js_process_config *pc = &cfg->process;
+  return st;
+}
+
+/* The stages, one step at a time, until the jet is done or a stop is asked for: each stage's
+ * work before each step (STAGES), its wall time charged every step (so that a checkpoint holds
+ * it up to date), the largest overlaps of the run and of the jet. */
+static js_status run_stages(js_runner *r, const char *cache, js_error *err) {
+  js_sim *sim = &r->sim;
+  js_process_state *ps = &sim->proc;
+  const js_process_config *pc = &r->scene->cfg.process;
+  js_stage_eta eta; /* the progress lines' ETA */
+  js_stage_eta_init(&eta);
+  js_status st = JS_OK;
+  if (r->opt->eta_from) {
+    const char *names[JS_STAGE_DONE];
+    for (int k = 0; k < JS_STAGE_DONE; k++) names[k] = js_stage_name((js_stage)k);
+    st = js_stage_eta_read(&eta, r->opt->eta_from, names, JS_STAGE_DONE, err);
+  }
+  r->note = progress_note;
+  r->note_ctx = &eta;
+  r->stage = stage_label;
+  const double dt_jet = sim->d.dt; /* the jet's step (the preparation takes another) */
+  stage_loop loop = {r, cache, js_pile_mgd(&r->scene->cfg), (long)fmax(1.0, round(pc->jet_interval / dt_jet)),
+                     pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / dt_jet)) : 0};
   double wall_mark = js_clock_s();
-  double m_g_d = js_pile_mgd(cfg);
-  /* after a failed open there is no time step (dt = 0): nothing below runs, but no (long)inf either */
-  const double dt_jet = sim->d.dt; /* the jet's step (the preparation may take another) */
-  long every_jet = st == JS_OK ? (long)fmax(1.0, round(pc->jet_interval / dt_jet)) : 1;
-  long every_jet_snap =
-      st == JS_OK && pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / dt_jet)) : 0;
-  stage_loop loop = {&r, cache, m_g_d, every_jet, every_jet_snap};
-  while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r.interrupted) {
+  while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r->interrupted) {
     js_stage stage = (js_stage)ps->stage;
-    double now = js_clock_s(); /* charged every step, so that a checkpoint holds it up to date */
+    double now = js_clock_s();
     ps->stage_wall[stage] += now - wall_mark;
     wall_mark = now;
     bool moved = false; /* the stage ended, or changed how it steps: look again before stepping */
     st = STAGES[stage].before_step(&loop, js_sim_time(sim) - ps->stage_start, &moved, err);
     if (st != JS_OK || moved) continue;
-    st = js_runner_step(&r, err);
+    st = js_runner_step(r, err);
     if (st == JS_OK) ps->overlap_max_run = fmax(ps->overlap_max_run, sim->stats.max_overlap);
     if (st == JS_OK && stage == JS_STAGE_JET)
       ps->overlap_max_jet = fmax(ps->overlap_max_jet, sim->stats.max_overlap);
   }
+  r->note_ctx = NULL; /* eta ends here */
+  return st;
+}
+
+js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary,
+                         js_error *err) {
+  memset(summary, 0, sizeof *summary);
+  run_start start;
+  js_run_options own;
+  bool stopped;
+  js_status st = find_start(scene, opt, &start, &own, &stopped, err);
+  if (st != JS_OK) return st;
+  if (stopped) return summary->interrupted = true, JS_OK; /* nothing of this run yet */
+  js_runner r;
+  st = js_runner_open(&r, scene, &own, start.cached ? start.cache : NULL, err);
+  if (st == JS_OK) st = begin(&r, &start, err);
+  if (st == JS_OK) st = run_stages(&r, start.cache, err);
+  const js_sim *sim = &r.sim;
   summary->steps = sim->step;
   summary->t_end = js_sim_time(sim);
   summary->n_grains = sim->p.n;
   summary->interrupted = r.interrupted;
-  summary->v_jet_early = ps->early.v_max;
-  summary->t_v_jet_early = ps->early.t_max;
+  summary->v_jet_early = sim->proc.early.v_max;
+  summary->t_v_jet_early = sim->proc.early.t_max;
   summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
-  jet_summary js = {ps};
-  const bool finish = st == JS_OK && !r.interrupted && !opt->pile_out;
-  if (finish && !opt->quiet) print_stage_costs(sim, cached);
-  if (finish) st = js_runner_finish(&r, write_summary, &js, err);
+  const bool finish = st == JS_OK && !r.interrupted && !own.pile_out;
+  if (finish && !own.quiet) js_process_print_costs(sim, start.cached);
+  if (finish) st = js_runner_finish(&r, js_process_write_summary, &sim->proc, err);
   js_runner_close(&r);
   return st;
 }

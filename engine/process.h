@@ -21,17 +21,7 @@
 #include "error.h"
 #include "run.h"
 #include "series.h"
-
-typedef enum {
-  JS_STAGE_SETTLE = 0,
-  JS_STAGE_PRESS = 1,
-  JS_STAGE_HOLD = 2,
-  JS_STAGE_FALL = 3,
-  JS_STAGE_JET = 4,
-  JS_STAGE_DONE = 5,
-} js_stage;
-
-const char *js_stage_name(js_stage stage);
+#include "stage.h"
 
 /* The release: ball removed, -V_0 along z for every grain, gravity back. Exposed for tests. */
 void js_process_release(js_sim *sim);

@@ -34,6 +34,17 @@ void js_runner_set_step(js_runner *r, js_step_rule rule) {
   output_intervals(r);
 }
 
+/* A row of DIR/thermo.log every output.log_steps steps (of every step size: a step is a step). */
+static void thermo_row(js_runner *r) {
+  const int every = r->scene->cfg.output.log_steps;
+  if (every <= 0 || r->thermo_failed || r->sim.step % every != 0) return;
+  if (!js_thermo_row(r->opt->out_dir, &r->sim, r->stage ? r->stage(r) : "run")) {
+    fprintf(stderr, "jetsim: warning: cannot write %s/thermo.log: no thermo log for this run\n",
+            r->opt->out_dir);
+    r->thermo_failed = true;
+  }
+}
+
 static js_status sample(js_runner *r, js_error *err) {
   js_energy e = js_sim_energy(&r->sim);
   js_status st = js_series_sample(&r->main, &r->sim, &e, err);
@@ -108,9 +119,11 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   output_intervals(r);
   r->last_ckpt = r->last_progress = js_clock_s();
   r->start_step = r->last_progress_step = r->sim.step;
-  char line[160];
-  snprintf(line, sizeof line, "%s at step %ld, t = %.5g s", opt->resume ? "resumed" : "started", r->sim.step,
-           js_sim_time(&r->sim));
+  char line[JS_PATH_MAX + 160];
+  snprintf(line, sizeof line, "%s at step %ld, t = %.5g s%s%s", opt->resume ? "resumed" : "started",
+           r->sim.step, js_sim_time(&r->sim),
+           opt->eta_from ? "; the ETA of stages to come from the steps of " : "",
+           opt->eta_from ? opt->eta_from : "");
   log_progress(r, r->last_progress, line);
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
     r->progress->snapshot_times[0] = 0.0;
@@ -130,6 +143,7 @@ js_status js_runner_step(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = js_sim_step(sim, err);
   if (st != JS_OK) return st;
+  thermo_row(r);
   const long steps = js_sim_steps_at_dt(sim); /* the intervals count steps of the current dt */
   if (steps % r->every_sample == 0) st = sample(r, err);
   if (st == JS_OK && r->every_snap > 0 && steps % r->every_snap == 0) {

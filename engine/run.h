@@ -12,6 +12,7 @@
 #include "scene.h"
 #include "series.h"
 #include "sim.h"
+#include "thermo.h"
 
 typedef struct {
   const char *out_dir;
@@ -23,6 +24,8 @@ typedef struct {
   const char *pile_out;              /* NULL, or a process ends with its settle and writes it here as a
                                       * checkpoint, with no run.h5 (share.h) */
   const js_step_rule *first_step;    /* how a new run steps from its start; NULL: js_step_rule_jet */
+  const char *eta_from;              /* NULL, or an earlier run's run.h5: the steps its stages took
+                                      * (cost_<stage>_steps) give the ETA of the stages to come */
 } js_run_options;
 
 typedef struct {
@@ -40,6 +43,9 @@ typedef struct js_runner js_runner;
  * current rate in steps per second. */
 typedef void (*js_progress_note)(const js_runner *r, double steps_per_s, char *buf, size_t len);
 
+/* The name of the stage a run is in, for its thermo log ("run" for a plain run). */
+typedef const char *(*js_stage_label)(const js_runner *r);
+
 /* The state of a run in progress, shared by the plain run and the process. */
 struct js_runner {
   const js_scene *scene;
@@ -52,8 +58,11 @@ struct js_runner {
   double t0, last_ckpt, last_progress;
   long start_step, last_progress_step;
   js_progress_note note; /* NULL: a plain run, whose line gives the share of run.time and an ETA */
+  js_stage_label stage;  /* NULL: a plain run */
+  void *note_ctx;        /* what note keeps between two lines (the process's ETA) */
   bool interrupted;
-  bool log_failed; /* DIR/progress.log could not be written: the run goes on without it */
+  bool log_failed;    /* DIR/progress.log could not be written: the run goes on without it */
+  bool thermo_failed; /* DIR/thermo.log could not be written: the run goes on without it */
 };
 
 /* Creates the sim (or restores it from the newest checkpoint with opt->resume, or from

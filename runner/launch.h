@@ -23,8 +23,9 @@ bool sw_has_checkpoint(const char *dir);
  * be computed again. *wall_s: the run's wall time from the file (NaN when absent). */
 bool sw_run_complete(const char *dir, double *wall_s);
 
-/* Fills argv[0..] with the engine's arguments up to (not including) --out/--resume; returns
- * their count, or -1 when out of memory. The --set values point into *storage (malloc'd; the
+/* Fills argv[0..] with the engine's arguments up to (not including) --out/--resume (argv has
+ * room for eight more: the caller may add --eta-from FILE); returns their count, or -1 when out
+ * of memory. The --set values point into *storage (malloc'd; the
  * caller frees it). */
 int sw_engine_args(const char *jetsim, const char *scene, const char *point, int threads, char **argv,
                    char **storage);

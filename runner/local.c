@@ -38,6 +38,10 @@ static js_status launch(const sw_sweep *s, const char *point, job *j, js_error *
   char *argv[SW_MAX_ARGS], *storage;
   int n = sw_engine_args(s->opt->jetsim, s->study->scene, point, s->opt->threads, argv, &storage);
   if (n < 0) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  char earlier[2200]; /* the ETA in the run's progress.log from the study's last run */
+  st = sw_ledger_newest_artifact(s->db, s->study_id, earlier, sizeof earlier, err);
+  if (st != JS_OK) return free(storage), st;
+  if (earlier[0]) argv[n++] = "--eta-from", argv[n++] = earlier;
   pid_t pid;
   /* a runner that dies takes its engines down cleanly (they checkpoint on SIGTERM) */
   st = sw_engine_start(argv, n, j->dir, true, &pid, err);
