@@ -3,7 +3,7 @@
  *                            grain a disc of its size coloured by speed, the tube walls and
  *                            the surface at release marked, for every snapshot after release
  *                            (jet.snapshot_interval), like Fig. 2(a)
- *   DIR/plots/v_jet.png      V_jet(t) = L/t after release (Fig. 2d)
+ *   DIR/plots/v_jet.png      V_jet(t) = L/t after release (Fig. 2d), the early V_jet marked
  *   DIR/plots/e_kin.png      E_k(t) after release (Fig. 2c)
  * Usage: jetplot DIR. gnuplot runs as a child process with a script file (no shell). */
 
@@ -77,9 +77,11 @@ static int frame(FILE *gp, const char *dir, const char *plots, int k, double t_a
           "unset arrow\nset arrow from %g, graph 0 to %g, graph 1 nohead lw 2 lc rgb 'black'\n"
           "set arrow from %g, graph 0 to %g, graph 1 nohead lw 2 lc rgb 'black'\n"
           "set arrow from %g, %g to %g, %g nohead front dt 2 lw 2 lc rgb 'black'\n"
+          "unset label\nset label 'L = 0: the surface at release' at %g, %g font ',9' front\n"
           "set xrange [%g:%g]\n"
           "plot '%s' using 1:2:3:4 with circles fs solid 0.9 noborder lc palette notitle\n",
-          plots, k, 1e3 * t_after, 1e3 * geo->slab, -w, -w, w, w, -w, zs, w, zs, -1.15 * w, 1.15 * w, data);
+          plots, k, 1e3 * t_after, 1e3 * geo->slab, -w, -w, w, w, -w, zs, w, zs, -0.95 * w, zs + 0.06 * w,
+          -1.15 * w, 1.15 * w, data);
   return 0;
 }
 
@@ -108,6 +110,9 @@ int main(int argc, char **argv) {
   js_h5_get_attr_double(keys, "grain.diameter", &grain_d, &err);
   H5Gclose(keys);
   js_h5_get_attr_double(f, "z_meniscus", &z_surface, &err);
+  double v_early = NAN, t_early = NAN; /* the early V_jet (jet.window) and its time after release */
+  if (js_h5_get_attr_double(f, "v_jet_early", &v_early, &err) != JS_OK) v_early = NAN;
+  if (js_h5_get_attr_double(f, "t_v_jet_early", &t_early, &err) != JS_OK) t_early = NAN;
   frame_geometry geo = {0.5 * tube_d, z_surface, 2 * grain_d};
   long n_snap = 0;
   js_h5_get_attr_long(f, "n_snapshots", &n_snap, &err);
@@ -128,10 +133,17 @@ int main(int argc, char **argv) {
   FILE *gp = fopen(script, "w");
   if (!gp) return fail("%s: cannot write", script);
   fprintf(gp, "set terminal pngcairo size 900,600\nset grid\nset xlabel 't after release (ms)'\n");
+  /* the early V_jet, the result the database keeps, marked on its curve */
+  char early[256] = "";
+  if (isfinite(v_early) && isfinite(t_early))
+    snprintf(early, sizeof early,
+             ", '+' using (%.9g):(%.9g) every ::0::0 with points pt 7 ps 1.8 lc rgb 'red' "
+             "title 'early V_{jet} = %.3g m/s at %.3g ms (jet.window)'",
+             1e3 * t_early, v_early, v_early, 1e3 * t_early);
   fprintf(gp,
-          "set output '%s/v_jet.png'\nset ylabel 'V_{jet} = L/t (m/s)'\n"
-          "plot '%s' using 1:2 with lines lw 2 title 'V_{jet}(t)'\n",
-          plots, path);
+          "set output '%s/v_jet.png'\nset ylabel 'V_{jet} = L/t (m/s)'\nset key below\n"
+          "plot '%s' using 1:2 with lines lw 2 title 'V_{jet}(t) = L/t'%s\n",
+          plots, path, early);
   fprintf(gp,
           "set output '%s/e_kin.png'\nset ylabel 'E_k (J)'\n"
           "plot '%s' using 1:3 with lines lw 2 title 'E_k(t)'\n",
