@@ -18,8 +18,9 @@ echo "== jetsweep plot quick --db $db --plots results/demo-plots (V_jet against 
 "$bin/jetsweep" plot quick --db "$db" --plots results/demo-plots
 echo "== pictures of the rho = 2500, seed 1 jet (its snapshots, drawn by jetplot)"
 # the run directory is results/quick/<run id>; the id of that point comes from the database
-# (RFC 4180: the overrides field has no comma or quote, so it is not quoted)
-id=$("$bin/jetsweep" results quick --db "$db" --csv | awk -F, '$3 == "grain.density=2500 init.seed=1 jet.snapshot_interval=0.0005" { print $1 }')
+# (RFC 4180: the overrides field has no comma or quote, so it is not quoted; its keys are sorted)
+id=$("$bin/jetsweep" results quick --db "$db" --csv |
+  awk -F, '$3 ~ /(^| )grain[.]density=2500( |$)/ && $3 ~ /(^| )init[.]seed=1( |$)/ { print $1 }')
 [ -n "$id" ] || { echo "demo: no run of rho = 2500, seed 1 in $db" >&2; exit 1; }
 rm -rf results/demo
 cp -r "results/quick/$id" results/demo
