@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs check-install install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs check-install check-demo check-sizes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -27,7 +27,7 @@ help:
 	@echo "                ASan+UBSan build of them, 30 s of fuzzing, the LIGGGHTS cross-checks, the hard"
 	@echo "                cases, the Slurm backend, and the checks of the docs and the format"
 	@echo "make demo       install missing packages, build, run studies/quick.study with jetsweep"
-	@echo "                (3 densities x 3 seeds, the beta fit, pictures of one jet; ~3 min)"
+	@echo "                (3 densities x 3 seeds at H = 0, the beta fit, pictures of one jet; ~1 min)"
 	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
 	@echo "make check-keys doc/keys.md is what jetsim keys prints (tests/check-keys.sh --update)"
 	@echo "make fuzz       the scene, study, grain-file and checkpoint readers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
@@ -45,6 +45,8 @@ help:
 	@echo "make check-vector    the batched contact law's AVX-512 and AVX2 clones hold packed vector instructions"
 	@echo "make check-sql-docs  every SQL block of results/README.md runs against results/schema.sql"
 	@echo "make check-python-docs  the Python example of doc/jetsweep.md runs on an export"
+	@echo "make check-sizes    no function in engine/ or runner/ over 80 lines, no file over 600"
+	@echo "make check-demo     make demo's study: every run with a jet, beta through the origin with R^2 >= 0.9"
 	@echo "make check-install  make install into a scratch PREFIX; the installed programs run an installed study"
 	@echo "make install    PREFIX=DIR (default /usr/local): bin/, the man pages, PREFIX/share/jetsim/studies"
 	@echo "make format     clang-format the sources"
@@ -143,10 +145,12 @@ test: deps
 	$(MAKE) check-keys
 	$(MAKE) check-man
 	$(MAKE) check-includes
+	$(MAKE) check-sizes
 	$(MAKE) check-vector
 	$(MAKE) check-sql-docs
 	$(MAKE) check-python-docs
 	$(MAKE) check-install
+	$(MAKE) check-demo
 	$(MAKE) format-check
 	$(MAKE) test-unit
 	$(MAKE) asan
@@ -181,6 +185,14 @@ accuracy-half: deps
 demo: deps
 	$(MAKE) all
 	bash tests/demo.sh $(BIN)
+
+# no function in engine/ or runner/ longer than 80 lines, no file longer than 600
+check-sizes:
+	@python3 tests/check_sizes.py
+
+# make demo's study runs whole with a jet in every run and a fit through the origin of R^2 >= 0.9
+check-demo: $(BIN)/jetsim $(BIN)/jetsweep $(BIN)/jetplot
+	@bash tests/check-demo.sh $(BIN)
 
 # The first `make demo` on a machine without the packages must work: nothing may read the
 # libraries' flags before deps has installed them.

@@ -147,6 +147,61 @@ static void plot(const sw_study *study, const table *t, const char *dir) {
   if (js_run_program(argv) == 0) fprintf(stderr, "jetsweep: plot %s/%s-accuracy.png\n", dir, study->name);
 }
 
+/* Convergence: the last refinement of each axis, from the next cheaper value to the reference. */
+static void print_convergence(FILE *out, const sw_study *study, const table *t) {
+  for (int v = 0; v < t->n; v++) {
+    const sw_axis *ax = &study->axes[t->axis[v]];
+    const cell *ref = &t->cells[v][ax->reference];
+    int prev = -1;
+    for (int k = 0; k < ax->n; k++) {
+      const cell *c = &t->cells[v][k];
+      if (k == ax->reference || c->n == 0 || ref->n == 0 || mean(c->cpu, c->n) > mean(ref->cpu, ref->n))
+        continue;
+      if (prev < 0 || mean(c->cpu, c->n) > mean(t->cells[v][prev].cpu, t->cells[v][prev].n)) prev = k;
+    }
+    if (prev < 0) continue;
+    const cell *c = &t->cells[v][prev];
+    bool sig;
+    double e = rel_error(c->v, c->v2, c->n, ref->v, ref->v2, ref->n, &sig);
+    fprintf(
+        out,
+        "converged? %s: %s -> %s (reference) changes V_jet by %+.2f %%, %s the seed scatter (sd %.2f %%)\n",
+        ax->key, ax->values[prev], ax->values[ax->reference], 100 * e, sig ? "BEYOND" : "within",
+        100 * sdev(ref->v, ref->v2, ref->n) / mean(ref->v, ref->n));
+  }
+}
+
+/* The cheapest value of each axis whose error band stays within 1, 2 and 5 % of the reference. */
+static void print_cheapest(FILE *out, const sw_study *study, const table *t) {
+  static const double tolerances[] = {0.01, 0.02, 0.05};
+  static const char *const quantity[] = {"V_jet", "E_k peak"};
+  for (int q = 0; q < 2; q++)
+    for (int tol = 0; tol < 3; tol++) {
+      fprintf(out, "cheapest within %.0f %% of the reference %s (error + 2 SE):", 100 * tolerances[tol],
+              quantity[q]);
+      for (int v = 0; v < t->n; v++) {
+        const sw_axis *ax = &study->axes[t->axis[v]];
+        const cell *ref = &t->cells[v][ax->reference];
+        int best = -1;
+        double band_ref = NAN;
+        for (int k = 0; k < ax->n; k++) {
+          const cell *c = &t->cells[v][k];
+          if (c->n == 0 || ref->n == 0) continue;
+          double band = error_band(c, ref, q);
+          if (k == ax->reference) band_ref = band;
+          if (!(band <= tolerances[tol])) continue;
+          if (best < 0 || mean(c->cpu, c->n) < mean(t->cells[v][best].cpu, t->cells[v][best].n)) best = k;
+        }
+        if (best >= 0 && (best != ax->reference || band_ref <= tolerances[tol]))
+          fprintf(out, " %s=%s (%.2fx)", ax->key, ax->values[best],
+                  mean(t->cells[v][best].cpu, t->cells[v][best].n) / mean(ref->cpu, ref->n));
+        else
+          fprintf(out, " %s unresolved (scatter +-%.1f %%)", ax->key, 100 * band_ref);
+      }
+      fprintf(out, "\n");
+    }
+}
+
 js_status sw_report_accuracy(sqlite3 *db, const sw_study *study, long long study_id, const char *dir,
                              FILE *out, js_error *err) {
   table t;
@@ -187,54 +242,8 @@ js_status sw_report_accuracy(sqlite3 *db, const sw_study *study, long long study
   }
   fprintf(out,
           "(~: within twice the standard error of the seed scatter; cost: CPU time / the reference's)\n");
-  /* convergence: the last refinement, from the next cheaper value to the reference */
-  for (int v = 0; v < t.n; v++) {
-    const sw_axis *ax = &study->axes[t.axis[v]];
-    const cell *ref = &t.cells[v][ax->reference];
-    int prev = -1;
-    for (int k = 0; k < ax->n; k++) {
-      const cell *c = &t.cells[v][k];
-      if (k == ax->reference || c->n == 0 || ref->n == 0 || mean(c->cpu, c->n) > mean(ref->cpu, ref->n))
-        continue;
-      if (prev < 0 || mean(c->cpu, c->n) > mean(t.cells[v][prev].cpu, t.cells[v][prev].n)) prev = k;
-    }
-    if (prev < 0) continue;
-    const cell *c = &t.cells[v][prev];
-    bool sig;
-    double e = rel_error(c->v, c->v2, c->n, ref->v, ref->v2, ref->n, &sig);
-    fprintf(
-        out,
-        "converged? %s: %s -> %s (reference) changes V_jet by %+.2f %%, %s the seed scatter (sd %.2f %%)\n",
-        ax->key, ax->values[prev], ax->values[ax->reference], 100 * e, sig ? "BEYOND" : "within",
-        100 * sdev(ref->v, ref->v2, ref->n) / mean(ref->v, ref->n));
-  }
-  static const double tolerances[] = {0.01, 0.02, 0.05};
-  static const char *const quantity[] = {"V_jet", "E_k peak"};
-  for (int q = 0; q < 2; q++)
-    for (int tol = 0; tol < 3; tol++) {
-      fprintf(out, "cheapest within %.0f %% of the reference %s (error + 2 SE):", 100 * tolerances[tol],
-              quantity[q]);
-      for (int v = 0; v < t.n; v++) {
-        const sw_axis *ax = &study->axes[t.axis[v]];
-        const cell *ref = &t.cells[v][ax->reference];
-        int best = -1;
-        double band_ref = NAN;
-        for (int k = 0; k < ax->n; k++) {
-          const cell *c = &t.cells[v][k];
-          if (c->n == 0 || ref->n == 0) continue;
-          double band = error_band(c, ref, q);
-          if (k == ax->reference) band_ref = band;
-          if (!(band <= tolerances[tol])) continue;
-          if (best < 0 || mean(c->cpu, c->n) < mean(t.cells[v][best].cpu, t.cells[v][best].n)) best = k;
-        }
-        if (best >= 0 && (best != ax->reference || band_ref <= tolerances[tol]))
-          fprintf(out, " %s=%s (%.2fx)", ax->key, ax->values[best],
-                  mean(t.cells[v][best].cpu, t.cells[v][best].n) / mean(ref->cpu, ref->n));
-        else
-          fprintf(out, " %s unresolved (scatter +-%.1f %%)", ax->key, 100 * band_ref);
-      }
-      fprintf(out, "\n");
-    }
+  print_convergence(out, study, &t);
+  print_cheapest(out, study, &t);
   if (dir) plot(study, &t, dir);
   for (int v = 0; v < t.n; v++) free(t.cells[v]);
   return JS_OK;

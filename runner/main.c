@@ -223,7 +223,8 @@ static void keep_counts(void *user, const sw_status_counts *c) {
   kept->study = NULL; /* the callback's text lives only for the call */
 }
 
-static int cmd_run(sw_args *a) {
+/* The checks of run's options that need no file: 0, or the exit status of a usage error. */
+static int check_run_args(const sw_args *a) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   if (!a->slurm && (a->detach || a->partition || a->time_limit || a->max_parallel || a->poll))
     return sw_usage_error("--detach, --partition, --time, --max-parallel and --poll need --backend slurm",
@@ -233,43 +234,51 @@ static int cmd_run(sw_args *a) {
     snprintf(msg, sizeof msg, "-j %d x --threads %d exceeds the %ld cores", a->jobs, a->threads, cores);
     return sw_usage_error(msg, NULL);
   }
-  sw_study study;
-  js_error err = {0};
+  return 0;
+}
+
+/* The study and its database, ready to run: the study loaded and its points checked, the
+ * database (and its directory, results/ by default: a fresh checkout or an installed jetsweep
+ * run elsewhere has none) opened with the study's points in it and the runs a dead runner left
+ * taken back. Prints what there is to do. On failure nothing is left open. */
+static js_status open_study_to_run(const sw_args *a, sw_study *study, sqlite3 **db, long long *sid,
+                                   js_error *err) {
   sw_point *pts;
   int n, added, recovered;
-  if (sw_study_load(&study, a->study, &err) != JS_OK) return fail(&err);
-  if (sw_study_expand(&study, &pts, &n, &err) != JS_OK) return sw_study_free(&study), fail(&err);
-  if (sw_study_check_points(&study, pts, n, &err) != JS_OK)
-    return sw_points_free(pts, n), sw_study_free(&study), fail(&err);
-  sqlite3 *db = NULL;
-  long long sid;
-  /* the database's directory (results/ by default) is made if missing: a fresh checkout or an
-   * installed jetsweep run elsewhere has none */
+  *db = NULL;
+  js_status st = sw_study_load(study, a->study, err);
+  if (st != JS_OK) return st;
+  st = sw_study_expand(study, &pts, &n, err);
+  if (st != JS_OK) return sw_study_free(study), st;
+  st = sw_study_check_points(study, pts, n, err);
   char db_dir[PATH_MAX];
   snprintf(db_dir, sizeof db_dir, "%s", a->db);
   char *slash = strrchr(db_dir, '/');
   if (slash && slash != db_dir) *slash = '\0';
-  if (slash && slash != db_dir && js_make_dirs(db_dir, &err) != JS_OK)
-    return sw_points_free(pts, n), sw_study_free(&study), fail(&err);
-  if (sw_db_open(&db, a->db, &err) != JS_OK || sw_db_study(db, &study, &sid, &err) != JS_OK ||
-      sw_db_add_points(db, sid, pts, n, &added, &err) != JS_OK ||
-      sw_ledger_recover(db, sid, &recovered, &err) != JS_OK) {
-    if (db) sw_db_close(db);
-    sw_points_free(pts, n);
-    sw_study_free(&study);
-    return fail(&err);
-  }
+  if (st == JS_OK && slash && slash != db_dir) st = js_make_dirs(db_dir, err);
+  if (st == JS_OK) st = sw_db_open(db, a->db, err);
+  if (st == JS_OK) st = sw_db_study(*db, study, sid, err);
+  if (st == JS_OK) st = sw_db_add_points(*db, *sid, pts, n, &added, err);
+  if (st == JS_OK) st = sw_ledger_recover(*db, *sid, &recovered, err);
   /* the runs to resume: those a runner left behind just now (recovered) and those a runner
    * stopped by Ctrl-C already marked interrupted */
   sw_status_counts before = {0};
-  if (sw_db_each_status(db, study.name, keep_counts, &before, &err) != JS_OK) {
-    sw_db_close(db);
-    sw_points_free(pts, n);
-    sw_study_free(&study);
-    return fail(&err);
+  if (st == JS_OK) st = sw_db_each_status(*db, study->name, keep_counts, &before, err);
+  sw_points_free(pts, n);
+  if (st != JS_OK) {
+    if (*db) sw_db_close(*db);
+    *db = NULL;
+    return sw_study_free(study), st;
   }
-  fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study.name, n,
+  fprintf(stderr, "jetsweep: study %s: %d points, %d new, %d interrupted runs to resume\n", study->name, n,
           added, before.interrupted);
+  return JS_OK;
+}
+
+/* The sweep itself on the chosen backend; on failure, the claims this runner still holds are
+ * given back (best effort: the database may be what failed). */
+static js_status sweep(const sw_args *a, sqlite3 *db, const sw_study *study, long long sid, sw_run_counts *c,
+                       js_error *err) {
   char jetsim[PATH_MAX];
   if (a->jetsim)
     snprintf(jetsim, sizeof jetsim, "%s", a->jetsim);
@@ -294,21 +303,31 @@ static int cmd_run(sw_args *a) {
                         .max_parallel = a->max_parallel,
                         .poll_s = a->poll,
                         .jetsweep = self};
-  sw_run_counts c = {0};
-  sw_sweep sweep = {db, &study, sid, &opt, &c};
+  sw_sweep sw = {db, study, sid, &opt, c};
   sw_backend backend;
-  js_status st =
-      a->slurm ? sw_slurm_backend(&backend, &sweep, &err) : sw_local_backend(&backend, &sweep, &err);
-  if (st == JS_OK) st = sw_sched_run(&sweep, &backend, &err);
-  int rc = st == JS_OK ? 0 : fail(&err);
-  if (st != JS_OK) { /* the claims this runner still holds, given back (best effort: the database may be what
-                        failed) */
+  js_status st = a->slurm ? sw_slurm_backend(&backend, &sw, err) : sw_local_backend(&backend, &sw, err);
+  if (st == JS_OK) st = sw_sched_run(&sw, &backend, err);
+  if (st != JS_OK) {
     int released = 0;
     js_error ignored;
     if (sw_ledger_release(db, sid, &released, &ignored) == JS_OK && released > 0)
       fprintf(stderr, "jetsweep: %d run%s marked interrupted: the same command resumes %s\n", released,
               released == 1 ? "" : "s", released == 1 ? "it" : "them");
   }
+  return st;
+}
+
+static int cmd_run(sw_args *a) {
+  int rc = check_run_args(a);
+  if (rc) return rc;
+  sw_study study;
+  js_error err = {0};
+  sqlite3 *db;
+  long long sid;
+  if (open_study_to_run(a, &study, &db, &sid, &err) != JS_OK) return fail(&err);
+  sw_run_counts c = {0};
+  js_status st = sweep(a, db, &study, sid, &c, &err);
+  rc = st == JS_OK ? 0 : fail(&err);
   if (st == JS_OK && study.fit_beta && !stop_requested && !a->detach) {
     sw_fit f;
     js_error ferr = {0};
@@ -335,7 +354,6 @@ static int cmd_run(sw_args *a) {
           study.name, c.ran, c.done, c.failed, c.interrupted, failed_for_good,
           failed_for_good == 1 ? "" : "s");
   sw_db_close(db);
-  sw_points_free(pts, n);
   sw_study_free(&study);
   return rc;
 }

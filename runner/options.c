@@ -53,6 +53,73 @@ static const char *offending(char **argv, int argc) {
   return optind - 1 < argc && optind >= 1 ? argv[optind - 1] : "?";
 }
 
+/* Takes option c with its value v (getopt_long's) into a: 0, or the exit status of a usage error. */
+static int take_option(int c, const char *v, sw_args *a, int csv_file, int argc, char **argv) {
+  switch (c) {
+  case 1:
+    if (a->study) return sw_usage_error("unexpected argument", v);
+    a->study = v;
+    break;
+  case OPT_DB:
+    a->db = v;
+    break;
+  case OPT_OUT:
+    a->out = v;
+    break;
+  case OPT_JETSIM:
+    a->jetsim = v;
+    break;
+  case OPT_CSV:
+    a->csv = 1;
+    if (csv_file) a->csv_file = v;
+    break;
+  case OPT_PLOTS:
+    a->plots = v;
+    break;
+  case 'j':
+    if (!parse_int(v, 1, 64, &a->jobs)) return sw_usage_error("-j must be 1..64", v);
+    break;
+  case OPT_THREADS:
+    if (!parse_int(v, 1, 1024, &a->threads)) return sw_usage_error("--threads must be 1..1024", v);
+    break;
+  case OPT_RETRIES:
+    if (!parse_int(v, 0, 100, &a->retries)) return sw_usage_error("--retries must be 0..100", v);
+    break;
+  case OPT_TIMEOUT:
+    if (!parse_seconds(v, &a->timeout) || !(a->timeout >= 0))
+      return sw_usage_error("--timeout must be seconds >= 0", v);
+    break;
+  case OPT_BACKEND:
+    if (strcmp(v, "local") && strcmp(v, "slurm"))
+      return sw_usage_error("--backend must be local or slurm", v);
+    a->slurm = !strcmp(v, "slurm");
+    break;
+  case OPT_PARTITION:
+    a->partition = v;
+    break;
+  case OPT_TIME:
+    a->time_limit = v;
+    break;
+  case OPT_DETACH:
+    a->detach = 1;
+    break;
+  case OPT_CPUS:
+    if (!parse_int(v, 1, 1024, &a->threads)) return sw_usage_error("--cpus-per-run must be 1..1024", v);
+    break;
+  case OPT_MAX_PARALLEL:
+    if (!parse_int(v, 1, INT_MAX, &a->max_parallel)) return sw_usage_error("--max-parallel must be >= 1", v);
+    break;
+  case OPT_POLL:
+    if (!parse_seconds(v, &a->poll) || !(a->poll > 0)) return sw_usage_error("--poll must be seconds > 0", v);
+    break;
+  case ':':
+    return sw_usage_error("missing value", offending(argv, argc));
+  default:
+    return sw_usage_error("unknown option", offending(argv, argc));
+  }
+  return 0;
+}
+
 int sw_parse_options(int argc, char **argv, sw_args *a, int need_study, int csv_file) {
   *a = (sw_args){.db = "results/results.db", .out = "results", .jobs = 1, .threads = 1, .retries = 2};
   const struct option options[] = {{"db", required_argument, NULL, OPT_DB},
@@ -74,75 +141,11 @@ int sw_parse_options(int argc, char **argv, sw_args *a, int need_study, int csv_
                                    {NULL, 0, NULL, 0}};
   optind = 0; /* GNU: start afresh (the tests parse several command lines in one process) */
   opterr = 0; /* the messages are ours */
-  int c;
+  int c, rc = 0;
   /* "-" first: a positional argument comes back as option 1, in its place */
-  while ((c = getopt_long(argc, argv, "-:j:", options, NULL)) != -1) {
-    const char *v = optarg;
-    switch (c) {
-    case 1:
-      if (a->study) return sw_usage_error("unexpected argument", v);
-      a->study = v;
-      break;
-    case OPT_DB:
-      a->db = v;
-      break;
-    case OPT_OUT:
-      a->out = v;
-      break;
-    case OPT_JETSIM:
-      a->jetsim = v;
-      break;
-    case OPT_CSV:
-      a->csv = 1;
-      if (csv_file) a->csv_file = v;
-      break;
-    case OPT_PLOTS:
-      a->plots = v;
-      break;
-    case 'j':
-      if (!parse_int(v, 1, 64, &a->jobs)) return sw_usage_error("-j must be 1..64", v);
-      break;
-    case OPT_THREADS:
-      if (!parse_int(v, 1, 1024, &a->threads)) return sw_usage_error("--threads must be 1..1024", v);
-      break;
-    case OPT_RETRIES:
-      if (!parse_int(v, 0, 100, &a->retries)) return sw_usage_error("--retries must be 0..100", v);
-      break;
-    case OPT_TIMEOUT:
-      if (!parse_seconds(v, &a->timeout) || !(a->timeout >= 0))
-        return sw_usage_error("--timeout must be seconds >= 0", v);
-      break;
-    case OPT_BACKEND:
-      if (strcmp(v, "local") && strcmp(v, "slurm"))
-        return sw_usage_error("--backend must be local or slurm", v);
-      a->slurm = !strcmp(v, "slurm");
-      break;
-    case OPT_PARTITION:
-      a->partition = v;
-      break;
-    case OPT_TIME:
-      a->time_limit = v;
-      break;
-    case OPT_DETACH:
-      a->detach = 1;
-      break;
-    case OPT_CPUS:
-      if (!parse_int(v, 1, 1024, &a->threads)) return sw_usage_error("--cpus-per-run must be 1..1024", v);
-      break;
-    case OPT_MAX_PARALLEL:
-      if (!parse_int(v, 1, INT_MAX, &a->max_parallel))
-        return sw_usage_error("--max-parallel must be >= 1", v);
-      break;
-    case OPT_POLL:
-      if (!parse_seconds(v, &a->poll) || !(a->poll > 0))
-        return sw_usage_error("--poll must be seconds > 0", v);
-      break;
-    case ':':
-      return sw_usage_error("missing value", offending(argv, argc));
-    default:
-      return sw_usage_error("unknown option", offending(argv, argc));
-    }
-  }
+  while (rc == 0 && (c = getopt_long(argc, argv, "-:j:", options, NULL)) != -1)
+    rc = take_option(c, optarg, a, csv_file, argc, argv);
+  if (rc) return rc;
   if (need_study && !a->study) return sw_usage_error("missing STUDY", NULL);
   return 0;
 }

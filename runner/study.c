@@ -304,25 +304,102 @@ static js_status read_all(const char *path, char **out, long *len, js_error *err
   return JS_OK;
 }
 
-js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_points, js_error *err) {
-  /* dimensions: each grid axis, and each zip group once (its first axis stands for it) */
-  int dim_axis[SW_MAX_AXES], n_dims = 0, n_vary = 0;
+/* The study's dimensions: each grid axis, and each zip group once (its first axis stands for
+ * it); the [vary] keys are one more, the base point and then each other value alone. */
+typedef struct {
+  int axis[SW_MAX_AXES], n; /* the axis standing for each dimension */
+  int n_vary;               /* the [vary] values beyond the base ones */
+  bool has_vary;
+} dimensions;
+
+static dimensions dimensions_of(const sw_study *study) {
+  dimensions dims = {.n = 0};
   for (int a = 0; a < study->n_axes; a++) {
     if (study->axes[a].vary) {
-      n_vary += study->axes[a].n - 1;
+      dims.n_vary += study->axes[a].n - 1;
+      dims.has_vary = true;
       continue;
     }
     int first = 1;
     for (int b = 0; b < a && study->axes[a].group[0]; b++)
       if (!strcmp(study->axes[a].group, study->axes[b].group)) first = 0;
-    if (first) dim_axis[n_dims++] = a;
+    if (first) dims.axis[dims.n++] = a;
   }
-  /* the [vary] keys are one more dimension: the base point, then each other value alone */
-  bool has_vary = false;
-  for (int a = 0; a < study->n_axes; a++) has_vary |= study->axes[a].vary;
+  return dims;
+}
+
+/* The key = value items of point p (the fixed keys, each axis at its index, the replicate's seed
+ * into seed), into items; returns their count. *replicate: the point's. */
+static int point_items(const sw_study *study, const dimensions *dims, long p, kv *items, char seed[32],
+                       int *replicate) {
+  /* mixed-radix counter over the dimensions, replicates last (fastest) */
+  long rest = p;
+  int index[SW_MAX_AXES] = {0};
+  *replicate = (int)(rest % study->replicates);
+  rest /= study->replicates;
+  int vary_entry = dims->has_vary ? (int)(rest % (1 + dims->n_vary)) : 0; /* 0: the base */
+  if (dims->has_vary) rest /= 1 + dims->n_vary;
+  for (int d = dims->n - 1; d >= 0; d--) {
+    int n = study->axes[dims->axis[d]].n;
+    index[d] = (int)(rest % n);
+    rest /= n;
+  }
+  int k = 0;
+  for (int f = 0; f < study->n_fixed; f++) {
+    snprintf(items[k].key, 128, "%s", study->fixed[f][0]);
+    items[k++].value = study->fixed[f][1];
+  }
+  for (int a = 0, seen = 0; a < study->n_axes; a++) {
+    if (study->axes[a].vary) {
+      int n = study->axes[a].n - 1,
+          value = vary_entry > seen && vary_entry <= seen + n ? vary_entry - seen : 0;
+      seen += n;
+      snprintf(items[k].key, 128, "%s", study->axes[a].key);
+      items[k++].value = study->axes[a].values[value];
+      continue;
+    }
+    int d = 0;
+    for (; d < dims->n; d++)
+      if (dims->axis[d] == a ||
+          (study->axes[a].group[0] && !strcmp(study->axes[dims->axis[d]].group, study->axes[a].group)))
+        break;
+    snprintf(items[k].key, 128, "%s", study->axes[a].key);
+    items[k++].value = study->axes[a].values[index[d]];
+  }
+  /* replicates: a seed derived from the point, unless the study sets init.seed itself */
+  bool has_seed = false;
+  for (int i = 0; i < k; i++) has_seed |= !strcmp(items[i].key, "init.seed");
+  if (study->replicates > 1 && !has_seed) {
+    unsigned long long h = JS_FNV_START;
+    for (int i = 0; i < k; i++) {
+      h = js_fnv1a(h, items[i].key, (unsigned long)strlen(items[i].key));
+      h = js_fnv1a(h, items[i].value, (unsigned long)strlen(items[i].value));
+    }
+    snprintf(seed, 32, "%llu", (h + (unsigned long long)*replicate) % 4294967296ULL);
+    snprintf(items[k].key, 128, "init.seed");
+    items[k++].value = seed;
+  }
+  return k;
+}
+
+/* The point's canonical text ("key=value" lines, keys sorted; malloc'd), or NULL when out of
+ * memory. Sorts items. */
+static char *canonical_text(kv *items, int k) {
+  qsort(items, (size_t)k, sizeof items[0], cmp_kv);
+  size_t cap = 64;
+  for (int i = 0; i < k; i++) cap += strlen(items[i].key) + strlen(items[i].value) + 2;
+  char *text = malloc(cap), *w = text;
+  if (!text) return NULL;
+  *w = '\0';
+  for (int i = 0; i < k; i++) w += sprintf(w, "%s=%s\n", items[i].key, items[i].value);
+  return text;
+}
+
+js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_points, js_error *err) {
+  const dimensions dims = dimensions_of(study);
   enum { MAX_POINTS = 100000 };
-  long total = study->replicates * (has_vary ? 1 + n_vary : 1);
-  for (int d = 0; d < n_dims && total <= MAX_POINTS; d++) total *= study->axes[dim_axis[d]].n;
+  long total = study->replicates * (dims.has_vary ? 1 + dims.n_vary : 1);
+  for (int d = 0; d < dims.n && total <= MAX_POINTS; d++) total *= study->axes[dims.axis[d]].n;
   /* stops multiplying past the bound: 7 axes of 1,024 values would overflow a long */
   if (total > MAX_POINTS) return js_error_set(err, JS_ERR_INPUT, "%s: more than 100,000 points", study->path);
   char *scene_text = NULL;
@@ -336,66 +413,16 @@ js_status sw_study_expand(const sw_study *study, sw_point **points, int *n_point
   free(scene_text);
   sw_point *pts = calloc((size_t)total, sizeof *pts);
   if (!pts) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
-  int index[SW_MAX_AXES] = {0};
   for (long p = 0; p < total; p++) {
-    /* mixed-radix counter over the dimensions, replicates last (fastest) */
-    long rest = p;
-    int replicate = (int)(rest % study->replicates);
-    rest /= study->replicates;
-    int vary_entry = has_vary ? (int)(rest % (1 + n_vary)) : 0; /* 0: the base */
-    if (has_vary) rest /= 1 + n_vary;
-    for (int d = n_dims - 1; d >= 0; d--) {
-      int n = study->axes[dim_axis[d]].n;
-      index[d] = (int)(rest % n);
-      rest /= n;
-    }
     kv items[2 * SW_MAX_AXES];
-    int k = 0;
-    for (int f = 0; f < study->n_fixed; f++) {
-      snprintf(items[k].key, 128, "%s", study->fixed[f][0]);
-      items[k++].value = study->fixed[f][1];
-    }
-    for (int a = 0, seen = 0; a < study->n_axes; a++) {
-      if (study->axes[a].vary) {
-        int n = study->axes[a].n - 1,
-            value = vary_entry > seen && vary_entry <= seen + n ? vary_entry - seen : 0;
-        seen += n;
-        snprintf(items[k].key, 128, "%s", study->axes[a].key);
-        items[k++].value = study->axes[a].values[value];
-        continue;
-      }
-      int d = 0;
-      for (; d < n_dims; d++)
-        if (dim_axis[d] == a ||
-            (study->axes[a].group[0] && !strcmp(study->axes[dim_axis[d]].group, study->axes[a].group)))
-          break;
-      snprintf(items[k].key, 128, "%s", study->axes[a].key);
-      items[k++].value = study->axes[a].values[index[d]];
-    }
-    /* replicates: a seed derived from the point, unless the study sets init.seed itself */
     char seed[32];
-    bool has_seed = false;
-    for (int i = 0; i < k; i++) has_seed |= !strcmp(items[i].key, "init.seed");
-    if (study->replicates > 1 && !has_seed) {
-      unsigned long long h = JS_FNV_START;
-      for (int i = 0; i < k; i++) {
-        h = js_fnv1a(h, items[i].key, (unsigned long)strlen(items[i].key));
-        h = js_fnv1a(h, items[i].value, (unsigned long)strlen(items[i].value));
-      }
-      snprintf(seed, sizeof seed, "%llu", (h + (unsigned long long)replicate) % 4294967296ULL);
-      snprintf(items[k].key, 128, "init.seed");
-      items[k++].value = seed;
-    }
-    qsort(items, (size_t)k, sizeof items[0], cmp_kv);
-    size_t cap = 64;
-    for (int i = 0; i < k; i++) cap += strlen(items[i].key) + strlen(items[i].value) + 2;
-    char *text = malloc(cap), *w = text;
+    int replicate;
+    int k = point_items(study, &dims, p, items, seed, &replicate);
+    char *text = canonical_text(items, k);
     if (!text) {
       sw_points_free(pts, (int)p);
       return js_error_set(err, JS_ERR_NOMEM, "out of memory");
     }
-    *w = '\0';
-    for (int i = 0; i < k; i++) w += sprintf(w, "%s=%s\n", items[i].key, items[i].value);
     pts[p].canonical = text;
     pts[p].replicate = replicate;
     unsigned long long h = js_fnv1a(JS_FNV_START, text, (unsigned long)strlen(text));
