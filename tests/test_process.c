@@ -8,6 +8,7 @@
 #include <criterion/criterion.h>
 #include <math.h>
 #include <signal.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,7 +21,9 @@
 #include "helpers.h"
 #include "press.h"
 #include "process.h"
+#include "result_table.h"
 #include "scene.h"
+#include "stage_eta.h"
 
 static const char *SCENE = "studies/scenes/test-process.scene";
 
@@ -55,6 +58,46 @@ static char *fresh_dir(char *buf) {
 }
 
 TestSuite(process, .timeout = 600);
+
+/* The progress lines' estimates: a quantity moving at a steady rate, or decaying or growing
+ * exponentially, is extrapolated to its target exactly; one that moves away has no estimate; a
+ * new stage forgets the last one's rate; an earlier run's stage steps are read from its run.h5. */
+Test(process, the_stage_eta_extrapolates_each_kind_of_end_criterion) {
+  js_stage_eta e;
+  js_stage_eta_init(&e);
+  cr_expect(isnan(js_stage_eta_linear(&e, 1, 0.0, 0.0, 1.0)), "no rate at the first line");
+  cr_expect_float_eq(js_stage_eta_linear(&e, 1, 1.0, 0.25, 1.0), 3.0, 1e-12);
+  cr_expect(isnan(js_stage_eta_linear(&e, 2, 2.0, 0.5, 1.0)), "another stage: no rate yet");
+  js_stage_eta_init(&e);
+  js_stage_eta_exponential(&e, 0, 0.0, 1.0, 1e-3); /* a decay by e every 0.5 s */
+  cr_expect_float_eq(js_stage_eta_exponential(&e, 0, 0.5, exp(-1.0), 1e-3), 0.5 * (log(1e3) - 1.0), 1e-12);
+  cr_expect(isnan(js_stage_eta_exponential(&e, 0, 1.0, 1.0, 1e-3)), "rising: no estimate");
+  js_stage_eta_init(&e);
+  js_stage_eta_exponential(&e, 1, 0.0, 1e-5, 3e-3); /* growth by e every 0.1 s */
+  cr_expect_float_eq(js_stage_eta_exponential(&e, 1, 0.1, 1e-5 * exp(1.0), 3e-3), 0.1 * (log(300.0) - 1.0),
+                     1e-12);
+  char dir[64], path[1100], msg[8192];
+  run(fresh_dir(dir), NULL, NULL, msg, sizeof msg);
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  const char *names[JS_STAGE_DONE];
+  for (int k = 0; k < JS_STAGE_DONE; k++) names[k] = js_stage_name((js_stage)k);
+  js_error err = {0};
+  cr_assert_eq(js_stage_eta_read(&e, path, names, JS_STAGE_DONE, &err), JS_OK, "%s", err.msg);
+  hid_t f = js_h5_open(path, &err);
+  for (int k = 0; k < JS_STAGE_DONE; k++) {
+    char name[64];
+    double v = -1;
+    snprintf(name, sizeof name, "cost_%s_steps", names[k]);
+    cr_assert_eq(js_h5_get_attr_double(f, name, &v, &err), JS_OK, "%s", err.msg);
+    cr_expect_eq(e.expect_steps[k], v, "%s", name);
+  }
+  H5Fclose(f);
+  /* a file that is not a run.h5 is bad input, named */
+  js_h5_quiet();
+  snprintf(path, sizeof path, "%s/thermo.log", dir);
+  cr_expect_eq(js_stage_eta_read(&e, path, names, JS_STAGE_DONE, &err), JS_ERR_INPUT);
+  cr_expect(strstr(err.msg, "--eta-from") && strstr(err.msg, path), "%s", err.msg);
+}
 
 Test(process, stage_end_conditions) {
   char dir[64], msg[8192];
@@ -489,6 +532,114 @@ static void run_quick(char dir[64], const char *const *sets, const char *threads
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
 }
 
+/* DIR/thermo.log, written under --quiet too: its header names the columns, a row every
+ * output.log_steps steps, and the stages in the process's order, each one block of rows. */
+Test(process, the_thermo_log_has_a_row_every_log_steps_through_the_stages) {
+  char dir[64], msg[8192], path[1100];
+  run(fresh_dir(dir), "output.log_steps=500", NULL, msg, sizeof msg);
+  snprintf(path, sizeof path, "%s/thermo.log", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert_not_null(f, "no %s", path);
+  char line[512], seen[8][16] = {{0}};
+  int n_seen = 0;
+  long rows = 0, last = 0;
+  cr_assert(fgets(line, sizeof line, f) && line[0] == '#', "%s", line);
+  cr_assert(fgets(line, sizeof line, f) && strstr(line, "step") && strstr(line, "stage") &&
+                strstr(line, "e_kin") && strstr(line, "contacts") && strstr(line, "max_overlap") &&
+                strstr(line, "ball_load"),
+            "%s", line);
+  cr_assert(fgets(line, sizeof line, f) && strstr(line, "#") && strstr(line, " J "), "the units: %s", line);
+  while (fgets(line, sizeof line, f)) {
+    long step, contacts;
+    double t, ek, overlap, load;
+    char stage[16];
+    cr_assert_eq(
+        sscanf(line, "%ld %lf %15s %lf %ld %lf %lf", &step, &t, stage, &ek, &contacts, &overlap, &load), 7,
+        "%s", line);
+    cr_expect_eq(step, last + 500, "%s", line);
+    cr_expect(isfinite(ek) && ek >= 0 && t > 0, "%s", line);
+    last = step, rows++;
+    if (n_seen == 0 || strcmp(seen[n_seen - 1], stage)) {
+      for (int k = 0; k < n_seen; k++) cr_expect(strcmp(seen[k], stage), "%s comes back: %s", stage, line);
+      cr_assert(n_seen < 8);
+      snprintf(seen[n_seen++], sizeof seen[0], "%s", stage);
+    }
+  }
+  fclose(f);
+  long steps = 0;
+  js_error err = {0};
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  hid_t h = js_h5_open(path, &err);
+  cr_assert(h >= 0, "%s", err.msg);
+  cr_assert_eq(js_h5_get_attr_long(h, "steps", &steps, &err), JS_OK, "%s", err.msg);
+  H5Fclose(h);
+  cr_expect_eq(rows, steps / 500, "%ld rows for %ld steps", rows, steps);
+  cr_expect(n_seen >= 4 && !strcmp(seen[0], "settle") && !strcmp(seen[1], "press") &&
+                !strcmp(seen[2], "hold") && !strcmp(seen[n_seen - 1], "jet"),
+            "stages %s %s %s ... %s", seen[0], seen[1], seen[2], seen[n_seen - 1]);
+}
+
+/* run.xdmf: one frame per time, in order, timed after the release (the release's own frame at 0,
+ * the preparation's frames before it negative); each frame draws the tube, and the ball while it
+ * is there, from the snapshot's walls/<name> meshes. */
+Test(process, the_xdmf_has_one_frame_per_time_after_the_release_with_tube_and_ball) {
+  char dir[64], msg[8192], path[1100], xdmf[65536] = "";
+  run(fresh_dir(dir), "jet.snapshot_interval=1e-3", "output.snapshot_interval=0.02", msg, sizeof msg);
+  snprintf(path, sizeof path, "%s/run.xdmf", dir);
+  th_read_text(path, xdmf, sizeof xdmf);
+  cr_assert(strstr(xdmf, "s after the release"), "%s", xdmf);
+  double last = -INFINITY;
+  int frames = 0, with_ball = 0, at_zero = -1, last_ball = -1;
+  for (const char *p = strstr(xdmf, "<Time Value=\""); p; p = strstr(p + 1, "<Time Value=\"")) {
+    const double t = strtod(p + strlen("<Time Value=\""), NULL);
+    cr_expect_gt(t, last, "frame %d at %g after one at %g", frames, t, last);
+    last = t;
+    const char *next = strstr(p + 1, "<Time Value=\""), *end = next ? next : xdmf + strlen(xdmf);
+    const char *tube = strstr(p, "<Grid Name=\"tube\""), *ball = strstr(p, "<Grid Name=\"ball\"");
+    cr_expect(tube && tube < end, "frame %d (t = %g) has no tube", frames, t);
+    if (ball && ball < end) with_ball++, last_ball = frames;
+    if (t == 0.0) at_zero = frames;
+    frames++;
+  }
+  cr_expect_geq(frames, 5, "%d frames", frames);
+  cr_expect_geq(at_zero, 1, "the release's frame at t = 0 after the preparation's");
+  cr_expect(with_ball >= 1 && last_ball < at_zero, "the ball in %d frames, the last %d; the release %d",
+            with_ball, last_ball, at_zero);
+  /* the tube's mesh: a ring of points at its radius at each end */
+  snprintf(path, sizeof path, "%s/snapshots/snap_%06d.h5", dir, at_zero);
+  js_error err = {0};
+  hid_t h = js_h5_open(path, &err);
+  cr_assert(h >= 0, "%s", err.msg);
+  long n = js_h5_rows(h, "walls/tube/points");
+  cr_assert_gt(n, 0);
+  double(*pts)[3] = malloc((size_t)n * sizeof *pts);
+  cr_assert_eq(js_h5_read_doubles(h, "walls/tube/points", &pts[0][0], n, 3, &err), JS_OK, "%s", err.msg);
+  cr_expect_lt(H5Lexists(h, "walls/ball", H5P_DEFAULT), 1, "no ball after the release");
+  H5Fclose(h);
+  js_scene scene;
+  cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
+  for (long k = 0; k < n; k++)
+    cr_expect_float_eq(hypot(pts[k][0], pts[k][1]), 0.5 * scene.cfg.tube.diameter, 1e-12, "point %ld", k);
+  js_scene_free(&scene);
+  free(pts);
+}
+
+/* H5Aiterate2's callback: appends the name of a numeric root attribute that /units does not
+ * name to the string op_data. */
+static herr_t number_without_unit(hid_t loc, const char *name, const H5A_info_t *info, void *op_data) {
+  (void)info;
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT), t = a >= 0 ? H5Aget_type(a) : -1;
+  const bool number = t >= 0 && (H5Tget_class(t) == H5T_INTEGER || H5Tget_class(t) == H5T_FLOAT);
+  if (t >= 0) H5Tclose(t);
+  if (a >= 0) H5Aclose(a);
+  if (number && H5Aexists_by_name(loc, "units", name, H5P_DEFAULT) <= 0) {
+    char *missing = op_data;
+    size_t used = strlen(missing);
+    snprintf(missing + used, 2048 - used, " %s", name);
+  }
+  return 0;
+}
+
 /* Each snapshot has a LAMMPS dump frame beside it (OVITO reads those; it has no XDMF reader): the
  * same grains, in id order from 1, at the snapshot's step and positions; and run.h5 names the
  * units of its values (/units) and the reasons a stage ended in words. */
@@ -547,6 +698,20 @@ Test(process, each_snapshot_has_a_lammps_dump_frame_and_run_h5_its_units) {
     cr_expect(unit && !strcmp(unit, unit_of[k][1]), "%s: %s", unit_of[k][0], unit ? unit : "-");
     free(unit);
   }
+  /* every row of the result table (what the database keeps) with the table's unit */
+  size_t n_fields;
+  const js_result_field *fields = js_result_fields(&n_fields);
+  for (size_t k = 0; k < n_fields; k++) {
+    char *unit = NULL;
+    cr_expect(H5Aexists(run_h5, fields[k].attr) > 0, "run.h5 lacks the result %s", fields[k].attr);
+    cr_expect_eq(js_h5_get_attr_string(units, fields[k].attr, &unit, &err), JS_OK, "%s", err.msg);
+    cr_expect(unit && !strcmp(unit, fields[k].unit), "%s: %s", fields[k].attr, unit ? unit : "-");
+    free(unit);
+  }
+  /* and every number at the root has a unit */
+  char missing[2048] = "";
+  H5Aiterate2(run_h5, H5_INDEX_NAME, H5_ITER_INC, NULL, number_without_unit, missing);
+  cr_expect_str_eq(missing, "", "numbers without a unit in /units:%s", missing);
   H5Gclose(units);
   char *press_end = NULL;
   cr_expect_eq(js_h5_get_attr_string(run_h5, "press_end", &press_end, &err), JS_OK, "%s", err.msg);
@@ -580,6 +745,11 @@ Test(process, quick_scene_forms_a_jet) {
     snprintf(png, sizeof png, "%s/plots/%s", dir, pngs[k]);
     cr_expect(access(png, R_OK) == 0, "jetplot did not write %s", png);
   }
+  /* v_jet.png marks the early V_jet the database keeps; the frames say what the dashed line is */
+  char gp_path[1100], gp[65536] = "";
+  snprintf(gp_path, sizeof gp_path, "%s/plots/plots.gp", dir);
+  th_read_text(gp_path, gp, sizeof gp);
+  cr_expect(strstr(gp, "early V_{jet} = ") && strstr(gp, "L = 0: the surface at release"), "%s", gp);
   long n;
   double v = th_run_attr(dir, "v_jet_early"), *grains = column(dir, "jet/jet_grains", &n, 1);
   double most = 0;

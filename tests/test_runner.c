@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "artifact.h"
 #include "db.h"
 #include "fit.h"
 #include "launch.h"
@@ -316,6 +317,26 @@ static sqlite3 *fresh_db(char *dir, char path[1100]) {
   return db;
 }
 
+/* The results table's columns are the engine's result table's (engine/result_table.c), in its
+ * order after run_id: what the runner records is what the schema holds. */
+static void expect_results_columns_are_the_result_table(const char *db_path) {
+  char want[4096] = "run_id";
+  size_t n, used = strlen(want);
+  const js_result_field *fields = js_result_fields(&n);
+  for (size_t k = 0; k < n; k++)
+    used += (size_t)snprintf(want + used, sizeof want - used, ",%s", fields[k].column);
+  sqlite3 *db;
+  cr_assert_eq(sqlite3_open(db_path, &db), SQLITE_OK);
+  sqlite3_stmt *s;
+  cr_assert_eq(sqlite3_prepare_v2(db, "SELECT group_concat(name, ',') FROM pragma_table_info('results')", -1,
+                                  &s, NULL),
+               SQLITE_OK);
+  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
+  cr_expect_str_eq((const char *)sqlite3_column_text(s, 0), want, "%s: the results table's columns", db_path);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+}
+
 /* Ctrl-C (SIGINT) stops a sweep as the README says: the engines checkpoint, their runs are marked
  * interrupted, the runner says how many are left (not "ETA 0 s") and exits 130; the same command
  * counts them as interrupted runs to resume and finishes them. */
@@ -474,11 +495,47 @@ static int complete_runs(const char *out, char path[][1600], struct timespec *mt
   return n;
 }
 
+/* A run the study starts after another one ended gets that run's run.h5 for the ETA of its stages
+ * (jetsim run --eta-from): its progress.log says so; the study's first run has none to take. */
+Test(runner, a_run_takes_its_eta_from_the_studys_last_run) {
+  char dir[] = "/tmp/jetsweep-eta-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
+  sweep_dirs(dir, db, out, jetsweep);
+  char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "1", "--db", db, "--out", out, NULL};
+  cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "%s", msg);
+  char h5[8][1600];
+  struct timespec written[8];
+  int n = complete_runs(out, h5, written, 8), with_eta = 0;
+  cr_assert_eq(n, 2);
+  for (int k = 0; k < n; k++) {
+    char log_path[1700], text[4096] = "";
+    snprintf(log_path, sizeof log_path, "%.*s/progress.log", (int)(strlen(h5[k]) - strlen("/run.h5")), h5[k]);
+    th_read_text(log_path, text, sizeof text);
+    const char *from = strstr(text, "the ETA of stages to come from the steps of ");
+    if (from) {
+      with_eta++;
+      cr_expect(strstr(from, "/run.h5") && !strstr(from, h5[k]), "another run's run.h5: %s", text);
+    }
+  }
+  cr_expect_eq(with_eta, 1, "the second run takes the first's ETA, the first none");
+}
+
 Test(runner, a_runner_killed_before_during_or_after_ingesting_loses_and_repeats_nothing, .timeout = 900) {
   char dir[] = "/tmp/jetsweep-ingest-XXXXXX", db[1100], out[1100], msg[8192], jetsweep[1024];
   sweep_dirs(dir, db, out, jetsweep);
   char *ref[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", db, "--out", out, NULL};
   cr_assert_eq(th_spawn(ref, msg, sizeof msg), 0, "uninterrupted sweep: %s", msg);
+  { /* each run's directory keeps its engine's thermo log (the engine runs --quiet under jetsweep) */
+    char h5[8][1600];
+    struct timespec written[8];
+    int n_h5 = complete_runs(out, h5, written, 8);
+    cr_expect_eq(n_h5, 2);
+    for (int k = 0; k < n_h5; k++) {
+      char thermo[1700], text[4096] = "";
+      snprintf(thermo, sizeof thermo, "%.*s/thermo.log", (int)(strlen(h5[k]) - strlen("/run.h5")), h5[k]);
+      th_read_text(thermo, text, sizeof text);
+      cr_expect(strstr(text, "stage") && strstr(text, " settle "), "%s: %s", thermo, text);
+    }
+  }
   static const char *moments[] = {"before-ingest", "during-ingest", "after-ingest"};
   for (int m = 0; m < 3; m++) {
     char mdir[] = "/tmp/jetsweep-ingest-XXXXXX", mdb[1100], mout[1100];
@@ -672,6 +729,8 @@ Test(runner, a_version_1_database_is_migrated) {
           "hold_end_reason; "
           "ALTER TABLE results DROP COLUMN fall_end_reason; ALTER TABLE results DROP COLUMN "
           "settle_packing_fraction; "
+          "ALTER TABLE results DROP COLUMN press_end; ALTER TABLE results DROP COLUMN hold_end; "
+          "ALTER TABLE results DROP COLUMN fall_end; "
           "DROP VIEW fit_view; ALTER TABLE fits DROP COLUMN beta_ci95; ALTER TABLE fits DROP COLUMN no_jet; "
           "CREATE VIEW fit_view AS SELECT s.name AS study, f.kind, f.beta, f.beta_se, f.intercept, "
           "f.intercept_se, f.r2, f.n, f.fitted FROM fits f JOIN studies s ON s.id = f.study_id; "
@@ -687,7 +746,7 @@ Test(runner, a_version_1_database_is_migrated) {
   sw_db_close(db);
   cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 7);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 8);
   /* version 5: the run's id has its study's name in it */
   char id[17], sql[256];
   sw_run_id("r", "s", id);
@@ -710,6 +769,97 @@ Test(runner, a_version_1_database_is_migrated) {
       sqlite3_exec(check, "SELECT fall_end_reason, settle_packing_fraction FROM results", NULL, NULL, NULL),
       SQLITE_OK, "version 7: the results say what ended the fall and how dense the pile settled");
   sqlite3_close(check);
+  expect_results_columns_are_the_result_table(path);
+}
+
+/* A run.h5 with every result the table lists but one (drop), as a process run or a plain one. */
+static void write_fake_run_h5(const char *dir, bool process, const char *drop) {
+  char path[1100];
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  js_error err = {0};
+  hid_t f = js_h5_create(path, &err);
+  cr_assert(f >= 0, "%s", err.msg);
+  hid_t keys = js_h5_group_create(f, "keys", &err);
+  cr_assert(keys >= 0, "%s", err.msg);
+  cr_assert_eq(js_h5_attr_string(keys, "process.enabled", process ? "on" : "off", &err), JS_OK);
+  H5Gclose(keys);
+  size_t n;
+  const js_result_field *fields = js_result_fields(&n);
+  for (size_t k = 0; k < n; k++) {
+    if ((drop && !strcmp(fields[k].attr, drop)) || (!process && fields[k].process_only)) continue;
+    if (fields[k].type == JS_RESULT_TEXT)
+      cr_assert_eq(js_h5_attr_string(f, fields[k].attr, "at_rest", &err), JS_OK);
+    else
+      cr_assert_eq(js_h5_attr_double(f, fields[k].attr, (double)(k + 1), &err), JS_OK);
+  }
+  cr_assert_eq(js_h5_attr_string(f, "status", "complete", &err), JS_OK);
+  H5Fclose(f);
+}
+
+/* The runner reads run.h5 by the result table: a process run's file that lacks one of its results
+ * is refused with the result's name (it used to become NULL unseen); a plain run has none of the
+ * process's results, and they are NULL; a whole file is recorded value for value. */
+Test(runner, a_run_h5_lacking_a_result_is_refused_by_name) {
+  char dir[] = "/tmp/jetsweep-artifact-XXXXXX", path[1100], why[600] = "";
+  sqlite3 *db = fresh_db(dir, path);
+  sw_artifact a;
+  write_fake_run_h5(dir, true, "settle_packing_fraction");
+  cr_expect_not(sw_artifact_read(dir, &a, why, sizeof why));
+  cr_expect(strstr(why, "lacks the result settle_packing_fraction"), "%s", why);
+  sw_artifact_free(&a);
+  write_fake_run_h5(dir, false, NULL);
+  cr_expect(sw_artifact_read(dir, &a, why, sizeof why), "a plain run: %s", why);
+  sw_artifact_free(&a);
+  write_fake_run_h5(dir, true, NULL);
+  cr_assert(sw_artifact_read(dir, &a, why, sizeof why), "%s", why);
+  js_error err = {0};
+  cr_assert_eq(sw_db_exec(db,
+                          "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
+                          "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('r', 1, '', 0, "
+                          "'done');",
+                          &err),
+               JS_OK, "%s", err.msg);
+  cr_assert_eq(sw_artifact_record(db, "r", &a, &err), JS_OK, "%s", err.msg);
+  sw_artifact_free(&a);
+  sw_db_close(db);
+  size_t n;
+  const js_result_field *fields = js_result_fields(&n);
+  for (size_t k = 0; k < n; k++) {
+    char sql[256];
+    if (fields[k].type == JS_RESULT_TEXT)
+      snprintf(sql, sizeof sql, "SELECT %s = 'at_rest' FROM results", fields[k].column);
+    else
+      snprintf(sql, sizeof sql, "SELECT %s = %zu FROM results", fields[k].column, k + 1);
+    cr_expect_eq(db_int(path, sql), 1, "%s", sql);
+  }
+  expect_results_columns_are_the_result_table(path);
+}
+
+/* Version 8: the stages' end reasons as words, read back from the numbers of the runs already
+ * recorded. */
+Test(runner, a_version_7_database_gains_the_reasons_as_words) {
+  char dir[] = "/tmp/jetsweep-migrate-XXXXXX", path[1100];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  cr_assert_eq(
+      sw_db_exec(db,
+                 "ALTER TABLE results DROP COLUMN press_end; ALTER TABLE results DROP COLUMN hold_end; "
+                 "ALTER TABLE results DROP COLUMN fall_end; "
+                 "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
+                 "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('r', 1, '', 0, "
+                 "'done'); "
+                 "INSERT INTO results(run_id, press_end_reason, hold_end_reason, fall_end_reason) "
+                 "VALUES ('r', 2, 1, 3); PRAGMA user_version = 7;",
+                 &err),
+      JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 8);
+  cr_expect_eq(db_int(path, "SELECT count(*) FROM results WHERE press_end = 'overlap_limit' AND hold_end = "
+                            "'at_rest' AND fall_end = 'whole_fall'"),
+               1, "the recorded run's reasons as words");
+  expect_results_columns_are_the_result_table(path);
 }
 
 /* A database of an older schema is not upgraded under a runner that is still working in it (an
@@ -717,14 +867,15 @@ Test(runner, a_version_1_database_is_migrated) {
  * for every command, and the file keeps its version. Once the runner's heartbeat is older than
  * the lease timeout, the upgrade goes ahead. */
 Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
-  char dir[] = "/tmp/jetsweep-migrate-XXXXXX", path[1100], sql[512];
+  char dir[] = "/tmp/jetsweep-migrate-XXXXXX", path[1100], sql[1024];
   sqlite3 *db = fresh_db(dir, path);
   js_error err = {0};
   snprintf(
       sql, sizeof sql,
       "ALTER TABLE results DROP COLUMN press_end_reason; ALTER TABLE results DROP COLUMN hold_end_reason; "
       "ALTER TABLE results DROP COLUMN fall_end_reason; ALTER TABLE results DROP COLUMN "
-      "settle_packing_fraction; "
+      "settle_packing_fraction; ALTER TABLE results DROP COLUMN press_end; ALTER TABLE results DROP COLUMN "
+      "hold_end; ALTER TABLE results DROP COLUMN fall_end; "
       "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
       "INSERT INTO runs(id, study_id, point, replicate, status, heartbeat) VALUES ('r', 1, '', 0, "
       "'running', %.0f); PRAGMA user_version = 4;",
@@ -750,7 +901,7 @@ Test(runner, an_older_database_is_not_migrated_under_a_live_runner) {
   cr_expect_eq(sw_db_open(&db, path, &err), JS_OK, "a runner silent for longer than the lease timeout: %s",
                err.msg);
   sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 7);
+  cr_expect_eq(db_int(path, "PRAGMA user_version"), 8);
 }
 
 /* A query never upgrades a database, even with no runner at work: an older runner may still come
