@@ -73,6 +73,10 @@ js_status sw_ledger_interrupt(sqlite3 *db, const char *id, bool not_an_attempt, 
 /* How many runs of the study are runnable. */
 js_status sw_ledger_runnable(sqlite3 *db, long long study_id, int retries, int *n, js_error *err);
 
+/* Into path (len bytes), the run.h5 of the study's run that ended last and is still there, or ""
+ * when it has none yet: its stages' steps give a new run's ETA (jetsim run --eta-from). */
+js_status sw_ledger_newest_artifact(sqlite3 *db, long long study_id, char *path, size_t len, js_error *err);
+
 /* Into *n, the study's runs that failed for good: failed with a class that is not retried, or
  * with no retries left (more than `retries` attempts). */
 js_status sw_ledger_failed_for_good(sqlite3 *db, long long study_id, int retries, int *n, js_error *err);
