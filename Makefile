@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs check-install check-demo check-sizes install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs check-install check-demo check-sizes check-paraview install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -45,6 +45,7 @@ help:
 	@echo "make check-vector    the batched contact law's AVX-512 and AVX2 clones hold packed vector instructions"
 	@echo "make check-sql-docs  every SQL block of results/README.md runs against results/schema.sql"
 	@echo "make check-python-docs  the Python example of doc/jetsweep.md runs on an export"
+	@echo "make check-paraview ParaView (pvbatch, python3-paraview) opens a process run's run.xdmf"
 	@echo "make check-sizes    no function in engine/ or runner/ over 80 lines, no file over 600"
 	@echo "make check-demo     make demo's study: every run with a jet, beta through the origin with R^2 >= 0.9"
 	@echo "make check-install  make install into a scratch PREFIX; the installed programs run an installed study"
@@ -185,6 +186,14 @@ accuracy-half: deps
 demo: deps
 	$(MAKE) all
 	bash tests/demo.sh $(BIN)
+
+# ParaView's XDMF reader opens a process run's run.xdmf (not in make test: Debian's paraview and
+# python3-paraview are large, and the C tests check the file's frames and meshes)
+check-paraview: $(BIN)/jetsim
+	@rm -rf $(BUILD)/paraview-run
+	@$(BIN)/jetsim run studies/scenes/test-process.scene --out $(BUILD)/paraview-run --quiet \
+	  --set jet.snapshot_interval=1e-3 --set output.snapshot_interval=0.02
+	@pvbatch tests/xdmf_paraview.py $(BUILD)/paraview-run
 
 # no function in engine/ or runner/ longer than 80 lines, no file longer than 600
 check-sizes:
