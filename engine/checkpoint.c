@@ -145,9 +145,9 @@ js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_serie
   if (st == JS_OK) st = js_h5_attr_double(f, "available", sim->available, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "energy_floor", sim->energy_floor, err);
   if (st == JS_OK) st = js_h5_attr_double(f, "gravity", sim->gravity, err);
-  if (st == JS_OK)
-    st =
-        js_h5_write_doubles(f, "process_state", (const double *)&sim->proc, JS_PROCESS_STATE_DOUBLES, 1, err);
+  const js_checkpoint_section *section = &progress->section;
+  if (st == JS_OK && section->values)
+    st = js_h5_write_doubles(f, section->name, section->values, section->n, 1, err);
   if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", progress->n_snapshots, err);
   if (st == JS_OK)
     st = js_h5_write_doubles(f, "snapshot_times", progress->snapshot_times, progress->n_snapshots, 1, err);
@@ -410,8 +410,9 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   if (st == JS_OK) st = js_h5_get_attr_double(f, "available", &sim->available, err);
   if (st == JS_OK) st = js_h5_get_attr_double(f, "energy_floor", &sim->energy_floor, err);
   if (st == JS_OK) st = js_h5_get_attr_double(f, "gravity", &sim->gravity, err);
-  if (st == JS_OK)
-    st = js_h5_read_doubles(f, "process_state", (double *)&sim->proc, JS_PROCESS_STATE_DOUBLES, 1, err);
+  const js_checkpoint_section *section = &progress->section;
+  if (st == JS_OK && section->values)
+    st = js_h5_read_doubles(f, section->name, section->values, section->n, 1, err);
   if (st == JS_OK) st = read_walls(f, sim, err);
   if (st == JS_OK) {
     sim->step = step;

@@ -13,7 +13,6 @@
 
 #include "keys.h"
 #include "result_table.h"
-#include "stage.h"
 #include "wall_mesh.h"
 #include "version.h"
 
@@ -98,8 +97,8 @@ static int derived_rows(const js_sim *sim, derived_row *rows) {
   ROW("m_star_pp", "kg", pp->m_star);
   ROW("m_star_pw", "kg", pw->m_star);
   ROW("r_star_pp", "m", pp->r_star);
-  ROW("e_star_pp", "Pa", d->pp.e_star);
-  ROW("e_star_pw", "Pa", d->pw.e_star);
+  ROW("e_star_pp", "Pa", d->grain_grain.e_star);
+  ROW("e_star_pw", "Pa", d->grain_wall.e_star);
   ROW("omega_n", "1/s", sqrt(pp->kn / pp->m_star));
   ROW("t_contact_pp", "s", pp->t_contact);
   ROW("t_contact_pw", "s", pw->t_contact);
@@ -237,13 +236,6 @@ static js_status write_wall_meshes(hid_t f, const js_sim *sim, js_error *err) {
   return st;
 }
 
-/* The times run.xdmf gives its frames: after the release in a process run that has released
- * (frames before it are then negative), the run's own otherwise. */
-static double xdmf_time_origin(const js_sim *sim) {
-  const bool released = sim->cfg.process.enabled && sim->proc.stage >= JS_STAGE_JET;
-  return released && isfinite(sim->proc.release_time) ? sim->proc.release_time : 0.0;
-}
-
 /* One frame's walls (those its snapshot file holds) as grids of quads. */
 static void xdmf_walls(FILE *f, const char *dir, const char *h5, const js_sim *sim) {
   char path[3 * JS_PATH_MAX];
@@ -274,19 +266,19 @@ static void xdmf_walls(FILE *f, const char *dir, const char *h5, const js_sim *s
 }
 
 static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const double *times,
-                            js_error *err) {
+                            const js_snapshot_clock *clock, js_error *err) {
   char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
   snprintf(path, sizeof path, "%s/run.xdmf", dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot write", tmp);
   int n = sim->p.n;
-  const double origin = xdmf_time_origin(sim);
+  const double origin = clock->origin;
   fprintf(f,
           "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
           "  <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
           "   <Information Name=\"time\" Value=\"%s\"/>\n",
-          origin != 0.0 ? "s after the release" : "s since the run's start");
+          clock->meaning);
   for (int k = 0; k < count; k++) {
     char h5[64];
     snprintf(h5, sizeof h5, "snapshots/snap_%06d.h5", k);
@@ -326,7 +318,7 @@ static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const
 }
 
 js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
-                             js_error *err) {
+                             const js_snapshot_clock *clock, js_error *err) {
   char sdir[2 * JS_PATH_MAX], path[3 * JS_PATH_MAX], tmp[3 * JS_PATH_MAX + 8];
   snprintf(sdir, sizeof sdir, "%s/snapshots", dir);
   if (mkdir(sdir, 0777) != 0 && errno != EEXIST)
@@ -339,7 +331,7 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
   if (st == JS_OK) st = write_wall_meshes(f, sim, err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
   if (st == JS_OK) st = finish_atomic(tmp, path, err);
-  if (st == JS_OK) st = write_xdmf(dir, sim, index + 1, times, err);
+  if (st == JS_OK) st = write_xdmf(dir, sim, index + 1, times, clock, err);
   /* the same frame for OVITO (dump.h): one file per frame, which a resume rewrites like the rest */
   snprintf(path, sizeof path, "%s/snap_%06d.dump", sdir, index);
   if (st == JS_OK) st = js_dump_write(path, sim, err);

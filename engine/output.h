@@ -19,10 +19,17 @@ js_status js_make_dirs(const char *path, js_error *err);
 
 js_status js_output_state(hid_t loc, const js_sim *sim, js_error *err);
 
-/* Writes snapshot number index at the current time and rewrites run.xdmf for snapshots
- * 0..index (times[k]). */
+/* The time axis of run.xdmf: a frame's time is its simulated time less origin, and meaning says
+ * what that is ("s since the run's start"; the process: "s after the release"). */
+typedef struct {
+  double origin;
+  const char *meaning;
+} js_snapshot_clock;
+
+/* Writes snapshot number index at the current time (the grains, and the active tube and ball as
+ * meshes) and rewrites run.xdmf for snapshots 0..index (times[k], on clock's axis). */
 js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
-                             js_error *err);
+                             const js_snapshot_clock *clock, js_error *err);
 
 /* What run.h5 holds besides the keys and the final state. */
 typedef js_status (*js_output_extra)(hid_t file, const void *ctx, js_error *err);

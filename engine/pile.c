@@ -25,7 +25,7 @@ static double top_near_axis(const js_sim *sim, double radius) {
 }
 
 /* m g D of a grain of the mean diameter: the unit of the settle threshold. */
-double js_pile_mgd(const js_config *cfg) {
+double js_pile_rest_energy_unit(const js_config *cfg) {
   double r = 0.5 * cfg->grain.diameter;
   return cfg->gravity * cfg->grain.diameter * 4.0 / 3.0 * M_PI * r * r * r * cfg->grain.density;
 }
@@ -54,13 +54,12 @@ double js_pile_mean_overlap(const js_sim *sim) {
 
 /* The compression the pile stores now: overlaps of the grain-grain contacts in grain
  * diameters, the contacts' elastic energy per grain, the ball's load in pile weights. */
-js_compression js_pile_compression(const js_sim *sim, const js_wall *ball) {
+js_compression js_pile_compression(const js_sim *sim, const js_wall *ball, double pile_weight) {
   const js_particles *p = &sim->p;
-  const js_process_state *ps = &sim->proc;
   js_compression c;
   js_pile_overlaps(sim, &c.overlap_mean, &c.overlap_max);
   c.elastic_per_grain = js_sim_energy(sim).elastic / (p->n > 0 ? p->n : 1);
-  c.ball_load = ball && ps->pile_weight > 0 ? ball->force[2] / ps->pile_weight : 0.0;
+  c.ball_load = ball && pile_weight > 0 ? ball->force[2] / pile_weight : 0.0;
   return c;
 }
 

@@ -3,6 +3,7 @@
  * energy per grain and its unit m g D, the overlaps of the grain contacts, the compression the
  * pile stores, the free surface on the axis and the packing fraction. */
 
+#include "process_state.h"
 #include "sim.h"
 
 /* The wall called name ("ball", "tube", ...), or NULL. */
@@ -12,7 +13,7 @@ js_wall *js_pile_wall(js_sim *sim, const char *name);
 double js_pile_kinetic_per_grain(const js_sim *sim);
 
 /* m g D of a grain of the mean diameter: the unit of the rest criterion (settle.ke_per_grain). */
-double js_pile_mgd(const js_config *cfg);
+double js_pile_rest_energy_unit(const js_config *cfg);
 
 /* Mean and largest normal overlap of the grain-grain contacts, in grain diameters (0 without
  * contacts). */
@@ -20,8 +21,9 @@ void js_pile_overlaps(const js_sim *sim, double *mean, double *max);
 double js_pile_mean_overlap(const js_sim *sim);
 
 /* The compression the pile stores now: overlaps of the grain-grain contacts in grain diameters,
- * the contacts' elastic energy per grain, the ball's load in pile weights (ball may be NULL). */
-js_compression js_pile_compression(const js_sim *sim, const js_wall *ball);
+ * the contacts' elastic energy per grain, the ball's load in pile weights (pile_weight, N; ball
+ * may be NULL). */
+js_compression js_pile_compression(const js_sim *sim, const js_wall *ball, double pile_weight);
 
 /* The free surface on the axis: the top of the highest grain within process.axis_radius of it. */
 double js_pile_surface(const js_sim *sim);

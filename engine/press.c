@@ -17,9 +17,8 @@ double js_process_ball_start_z(const js_particles *p, double radius, double clea
 /* Starts the press: the ball press.gap D above the settled surface on the axis and clear of
  * every grain under it by as much (the surface is not flat: near the wall a grain can stand
  * higher than the top on the axis), coming down. */
-js_status js_press_start(js_sim *sim, js_error *err) {
+js_status js_press_start(js_sim *sim, js_process_state *ps, js_error *err) {
   const js_config *cfg = &sim->cfg;
-  js_process_state *ps = &sim->proc;
   double D = cfg->grain.diameter;
   ps->z_surface = js_pile_surface(sim);
   ps->pile_weight = 0;
@@ -38,17 +37,16 @@ js_status js_press_start(js_sim *sim, js_error *err) {
  * pile's weight, then press.speed sqrt(load / pile weight), at most press.speed_max. The inertial
  * number of the shear the ball drives, I = gamma' D sqrt(rho / P), grows with the speed and falls
  * with sqrt of the pressure under the ball: this speed keeps it at its value at the first full load. */
-void js_press_speed_under_load(js_sim *sim) {
+void js_press_speed_under_load(js_sim *sim, const js_process_state *ps) {
   const js_process_config *pc = &sim->cfg.process;
   js_wall *ball = js_pile_wall(sim, "ball");
-  double ratio = sim->proc.pile_weight > 0 ? ball->force[2] / sim->proc.pile_weight : 0.0;
+  double ratio = ps->pile_weight > 0 ? ball->force[2] / ps->pile_weight : 0.0;
   double speed = pc->press_speed * sqrt(fmax(ratio, 1.0));
   ball->velocity[2] = -fmax(pc->press_speed, fmin(speed, pc->press_speed_max));
 }
 
-bool js_press_done(js_sim *sim) {
+bool js_press_done(js_sim *sim, js_process_state *ps) {
   const js_config *cfg = &sim->cfg;
-  js_process_state *ps = &sim->proc;
   js_wall *ball = js_pile_wall(sim, "ball");
   double load = ball->force[2];
   if (isnan(ps->full_load_z) && load >= ps->pile_weight) ps->full_load_z = ball->origin[2];
@@ -79,7 +77,7 @@ bool js_press_done(js_sim *sim) {
   return !isnan(ps->full_contact_z) && ball->origin[2] <= ps->full_contact_z - beyond;
 }
 
-/* Overlap mode, the hold: the ball moves to keep the stored overlap at its target (the pile
+/* Overlap mode, the hold: the ball moves to keep the stored overlap at target (the pile
  * creeps and would otherwise relax away from a fixed ball). The ball moves at a speed
  * proportional to the error, a quarter of press.speed at the edge of the tolerance band, at
  * most press.speed (a stiffer servo hunts: the pile's answer lags the ball), and so comes to
@@ -91,9 +89,9 @@ bool js_press_done(js_sim *sim) {
  * follows the pile down, to the overlap the press reached, and never backs off, so it cannot
  * hunt around a caught grain; a pile above its target counts as kept. A fixed ball instead let
  * such piles lose nearly all their compression in the hold (doc/press-and-jet.md). */
-static bool hold_overlap(js_sim *sim, bool follow_only) {
+static bool hold_overlap(js_sim *sim, double target, bool follow_only) {
   const js_process_config *pc = &sim->cfg.process;
-  double error = 1.0 - js_pile_mean_overlap(sim) / sim->proc.hold_overlap; /* > 0: too little */
+  double error = 1.0 - js_pile_mean_overlap(sim) / target; /* > 0: too little */
   double u = error / pc->press_tolerance;
   bool inside = fabs(u) <= 1.0 || (follow_only && u < 0);
   bool blocked = 0.5 * sim->stats.max_overlap >= pc->press_overlap_limit && u > 0;
@@ -104,10 +102,9 @@ static bool hold_overlap(js_sim *sim, bool follow_only) {
 
 /* The servo of the hold and the fall (overlap mode, every JS_CHECK_EVERY steps, once the press has
  * ended). Returns whether the overlap is kept; true where no servo acts this step. */
-bool js_press_servo_step(js_sim *sim) {
-  const js_process_state *ps = &sim->proc;
+bool js_press_servo_step(js_sim *sim, const js_process_state *ps) {
   if (sim->cfg.process.press_mode != JS_PRESS_OVERLAP || ps->press_end_reason < 1 ||
       sim->step % JS_CHECK_EVERY)
     return true;
-  return hold_overlap(sim, ps->press_end_reason == 2);
+  return hold_overlap(sim, ps->hold_overlap, ps->press_end_reason == 2);
 }

@@ -32,12 +32,11 @@ static void set_gravity(js_sim *sim, double g) {
   rebase_energy(sim, before);
 }
 
-void js_process_release(js_sim *sim) {
-  js_process_state *ps = &sim->proc;
+void js_process_release(js_sim *sim, js_process_state *ps) {
   js_wall *ball = js_pile_wall(sim, "ball");
   const js_config *cfg = &sim->cfg;
   ps->ball_load_release = ball ? ball->force[2] : 0.0;
-  ps->release = js_pile_compression(sim, ball);
+  ps->release = js_pile_compression(sim, ball, ps->pile_weight);
   if (ball) {
     ball->active = false;
     ball->n_cand = 0;
@@ -54,6 +53,9 @@ void js_process_release(js_sim *sim) {
   js_jet_early_init(&ps->early);
 }
 
+/* The process's state, which it gave the runner it drives (js_process_run). */
+static js_process_state *state_of(const js_runner *r) { return r->driver; }
+
 /* The process' DBSCAN and axis keys as the tip search takes them (m, grains, m). */
 typedef struct {
   double eps;
@@ -67,18 +69,18 @@ static tip_search tip_search_of(const js_config *cfg) {
 }
 
 /* The jet's tip now (jet.c) above z_meniscus. */
-static js_status find_tip(const js_sim *sim, js_jet_tip *tip, js_error *err) {
+static js_status find_tip(const js_sim *sim, double z_meniscus, js_jet_tip *tip, js_error *err) {
   const tip_search ts = tip_search_of(&sim->cfg);
-  return js_jet_find_tip(&sim->p, sim->proc.z_meniscus, ts.eps, ts.min_pts, ts.axis_radius, tip, err);
+  return js_jet_find_tip(&sim->p, z_meniscus, ts.eps, ts.min_pts, ts.axis_radius, tip, err);
 }
 
 static js_status jet_sample(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
-  js_process_state *ps = &sim->proc;
+  js_process_state *ps = state_of(r);
   const js_config *cfg = &sim->cfg;
   double D = cfg->grain.diameter;
   js_jet_tip tip;
-  js_status st = find_tip(sim, &tip, err);
+  js_status st = find_tip(sim, ps->z_meniscus, &tip, err);
   if (st != JS_OK) return st;
   double t = js_sim_time(sim) - ps->release_time, L = tip.tip_z - ps->z_meniscus;
   double v_jet = t > 0 ? L / t : 0.0;
@@ -97,7 +99,8 @@ static js_status jet_snapshot(js_runner *r, js_error *err) {
   if (pr->n_snapshots >= (int)(sizeof pr->snapshot_times / sizeof(double)))
     return js_error_set(err, JS_ERR_INPUT, "jet.snapshot_interval: too many snapshots");
   pr->snapshot_times[pr->n_snapshots] = js_sim_time(&r->sim);
-  js_status st = js_output_snapshot(r->opt->out_dir, &r->sim, pr->n_snapshots, pr->snapshot_times, err);
+  js_status st =
+      js_output_snapshot(r->opt->out_dir, &r->sim, pr->n_snapshots, pr->snapshot_times, &r->clock, err);
   pr->n_snapshots++;
   return st;
 }
@@ -107,17 +110,17 @@ static js_status jet_snapshot(js_runner *r, js_error *err) {
  * m g D). Without gravity and with the ball and tube falling with it, nothing drives it after
  * that: the rest of the fall would only let the stored compression creep (doc/time-to-result.md
  * measures the difference). */
-static bool fall_at_rest(const js_sim *sim) {
+static bool fall_at_rest(const js_sim *sim, const js_process_state *ps) {
   const js_process_config *pc = &sim->cfg.process;
-  return sim->step % JS_CHECK_EVERY == 0 && js_sim_time(sim) - sim->proc.stage_start >= pc->settle_min_time &&
-         js_pile_kinetic_per_grain(sim) < pc->settle_ke * js_pile_mgd(&sim->cfg);
+  return sim->step % JS_CHECK_EVERY == 0 && js_sim_time(sim) - ps->stage_start >= pc->settle_min_time &&
+         js_pile_kinetic_per_grain(sim) < pc->settle_ke * js_pile_rest_energy_unit(&sim->cfg);
 }
 
-static const char *stage_label(const js_runner *r) { return js_stage_name((js_stage)r->sim.proc.stage); }
+static const char *stage_label(const js_runner *r) { return js_stage_name((js_stage)state_of(r)->stage); }
 
 /* The progress line's account of the stage (stage_note.h), with the ETA's memory in note_ctx. */
 static void progress_note(const js_runner *r, double steps_per_s, char *buf, size_t len) {
-  js_stage_note(&r->sim, r->note_ctx, steps_per_s, buf, len);
+  js_stage_note(&r->sim, state_of(r), r->note_ctx, steps_per_s, buf, len);
 }
 
 /* output.release_state: the pile as the release finds it, before -V0 (the ball is not a grain and
@@ -144,14 +147,17 @@ static js_status start_jet(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = sim->cfg.output.release_state ? write_release_state(r, err) : JS_OK;
   if (st != JS_OK) return st;
-  js_runner_set_step(r, js_step_rule_jet(sim)); /* the jet's own step from here (forces anew below) */
-  js_process_release(sim);
+  js_runner_set_step(r, js_step_rule_scene(sim)); /* the jet's own step from here (forces anew below) */
+  js_process_state *ps = state_of(r);
+  js_process_release(sim, ps);
+  /* run.xdmf's frames in seconds after the release from here on (all of them: it is rewritten) */
+  r->clock = (js_snapshot_clock){ps->release_time, "s after the release"};
   st = js_sim_rebuild(sim, err);
   if (st == JS_OK) js_sim_forces_now(sim); /* the first half kick of the jet sees the kicked grains */
   const tip_search ts = tip_search_of(&sim->cfg);
   if (st == JS_OK)
     st = js_jet_reference(&sim->p, sim->cfg.grain.diameter, ts.eps, ts.min_pts, ts.axis_radius,
-                          &sim->proc.z_meniscus, err);
+                          &ps->z_meniscus, err);
   if (st == JS_OK) st = jet_sample(r, err);
   if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
   return st;
@@ -162,7 +168,7 @@ static js_status start_jet(js_runner *r, js_error *err) {
  * and the pile weight the press would have measured are measured here. */
 static js_status start_at_release(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
-  js_process_state *ps = &sim->proc;
+  js_process_state *ps = state_of(r);
   ps->z_surface = js_pile_surface(sim);
   ps->pile_weight = 0;
   for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * sim->cfg.gravity;
@@ -182,7 +188,7 @@ static js_status soften_settle(js_runner *r, double softness, js_error *err) {
                      (js_step_rule){sim->d.dt_preparation, sim->cfg.numerics.preparation_damping_velocity});
   js_sim_forces_now(sim);
   if (softness == 1.0) {
-    sim->proc.settle_soft_end_t = js_sim_time(sim);
+    state_of(r)->settle_soft_end_t = js_sim_time(sim);
     if (!r->opt->quiet)
       fprintf(stderr,
               "jetsim: the softened pile came to rest at t = %.6g s: the scene's contacts from here\n",
@@ -194,13 +200,13 @@ static js_status soften_settle(js_runner *r, double softness, js_error *err) {
 /* Moves to the next stage at the current step; checkpoints the end of the last one. */
 static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
-  js_process_state *ps = &sim->proc;
+  js_process_state *ps = state_of(r);
   js_status st = JS_OK;
   if (!r->opt->quiet)
     fprintf(stderr, "jetsim: %s ended at t = %.6g s (step %ld)\n", js_stage_name((js_stage)ps->stage),
             js_sim_time(sim), sim->step);
   js_stage done = (js_stage)ps->stage;
-  double t = js_sim_time(sim), ke = js_pile_kinetic_per_grain(sim) / js_pile_mgd(&sim->cfg);
+  double t = js_sim_time(sim), ke = js_pile_kinetic_per_grain(sim) / js_pile_rest_energy_unit(&sim->cfg);
   ps->stage_time[done] = t - ps->stage_start;
   ps->stage_steps[done] = (double)sim->step - ps->stage_step0;
   ps->stage_step0 = (double)sim->step;
@@ -215,7 +221,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   }
   if (done == JS_STAGE_PRESS) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
-    ps->press_end = js_pile_compression(sim, ball);
+    ps->press_end = js_pile_compression(sim, ball, ps->pile_weight);
     if (ps->press_end_reason == 0) ps->press_end_reason = 1;
     /* the hold keeps the target (the press reached it), or after the limit what it reached */
     ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
@@ -232,7 +238,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   }
   ps->stage = next;
   ps->stage_start = t;
-  if (next == JS_STAGE_PRESS) st = js_press_start(&r->sim, err);
+  if (next == JS_STAGE_PRESS) st = js_press_start(&r->sim, ps, err);
   if (next == JS_STAGE_HOLD) js_pile_wall(sim, "ball")->velocity[2] = 0.0;
   if (next == JS_STAGE_FALL) set_gravity(sim, 0.0);
   if (next == JS_STAGE_JET) st = start_jet(r, err);
@@ -255,7 +261,7 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
 typedef struct {
   js_runner *r;
   const char *cache; /* where the prepared state goes after the hold (process.cache_dir), or "" */
-  double m_g_d;      /* the energy scale of the rest criterion */
+  double rest_unit;  /* the energy scale of the rest criterion */
   long every_jet, every_jet_snap; /* the jet's sampling and snapshot intervals, in jet steps */
 } stage_loop;
 
@@ -269,12 +275,12 @@ typedef js_status (*stage_work)(stage_loop *l, double t_stage, bool *moved, js_e
 static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
   js_runner *r = l->r;
   js_sim *sim = &r->sim;
-  js_process_state *ps = &sim->proc;
+  js_process_state *ps = state_of(r);
   const js_process_config *pc = &sim->cfg.process;
   const js_stage stage = (js_stage)ps->stage;
   /* the stored overlap, in overlap mode; after a press ended by the overlap limit (a grain
    * caught at the ball) the ball only follows the pile down (hold_overlap) */
-  bool kept = stage != JS_STAGE_HOLD || js_press_servo_step(sim);
+  bool kept = stage != JS_STAGE_HOLD || js_press_servo_step(sim, ps);
   /* a pile that creeps under the servoed ball for good (strong damping, e = 0.1, on a smooth
    * ball) keeps its overlap but never comes to rest: after press.hold_max_time it is released
    * as it is, and marked (doc/press-and-jet.md) */
@@ -285,7 +291,7 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
                            ? js_sim_time(sim) - ps->settle_soft_end_t
                            : t_stage;
   bool check = sim->step % JS_CHECK_EVERY == 0 && kept && since >= pc->settle_min_time;
-  bool at_rest = check && js_pile_kinetic_per_grain(sim) < pc->settle_ke * l->m_g_d;
+  bool at_rest = check && js_pile_kinetic_per_grain(sim) < pc->settle_ke * l->rest_unit;
   if (at_rest && soft) return *moved = true, soften_settle(r, 1.0, err);
   bool held_long =
       check && stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && t_stage >= pc->hold_max_time;
@@ -296,7 +302,7 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
       fprintf(stderr,
               "jetsim: warning: the hold ended at press.hold_max_time = %g s with the overlap kept and the "
               "pile still creeping (kinetic energy per grain %.3g x m g D, at rest below %g)\n",
-              pc->hold_max_time, js_pile_kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+              pc->hold_max_time, js_pile_kinetic_per_grain(sim) / l->rest_unit, pc->settle_ke);
     js_status st = next_stage(r, stage == JS_STAGE_SETTLE ? JS_STAGE_PRESS : JS_STAGE_FALL, err);
     if (st == JS_OK && stage == JS_STAGE_HOLD && l->cache[0]) st = js_make_dirs(pc->cache_dir, err);
     if (st == JS_OK && stage == JS_STAGE_HOLD && l->cache[0])
@@ -308,7 +314,8 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
         err, JS_ERR_NUMERIC,
         "%s did not come to rest within settle.max_time = %g s (kinetic energy per grain %.3g "
         "x m g D, threshold %g)",
-        js_stage_name(stage), pc->settle_max_time, js_pile_kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+        js_stage_name(stage), pc->settle_max_time, js_pile_kinetic_per_grain(sim) / l->rest_unit,
+        pc->settle_ke);
   return JS_OK;
 }
 
@@ -316,14 +323,15 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
  * press.mode's target or press.overlap_limit (js_press_done) */
 static js_status press_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
   js_sim *sim = &l->r->sim;
+  js_process_state *ps = state_of(l->r);
   const js_process_config *pc = &sim->cfg.process;
   if (pc->press_speed_max > pc->press_speed && sim->step % JS_CHECK_EVERY == 0)
-    js_press_speed_under_load(sim);
-  if (js_press_done(sim)) return *moved = true, next_stage(l->r, JS_STAGE_HOLD, err);
+    js_press_speed_under_load(sim, ps);
+  if (js_press_done(sim, ps)) return *moved = true, next_stage(l->r, JS_STAGE_HOLD, err);
   if (t_stage > pc->press_max_time)
     return js_error_set(err, JS_ERR_NUMERIC,
                         "press not done within press.max_time = %g s (ball load %.3g pile weights)",
-                        pc->press_max_time, js_pile_wall(sim, "ball")->force[2] / sim->proc.pile_weight);
+                        pc->press_max_time, js_pile_wall(sim, "ball")->force[2] / ps->pile_weight);
   return JS_OK;
 }
 
@@ -332,11 +340,12 @@ static js_status press_stage(stage_loop *l, double t_stage, bool *moved, js_erro
 static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
   js_runner *r = l->r;
   js_sim *sim = &r->sim;
+  js_process_state *ps = state_of(r);
   const js_process_config *pc = &sim->cfg.process;
   /* the overlap hold goes on through the fall: without gravity the pile, a strongly damped one
    * above all, creeps away from a fixed ball (e = 0.1 on the half scene kept a quarter of the
    * overlap the hold had kept; doc/press-and-jet.md) */
-  js_press_servo_step(sim);
+  js_press_servo_step(sim, ps);
   /* a pile still moving after fall.max_time creeps under the servoed ball (e = 0.1 on the
    * half scene): its weight, what the fall relaxes, is well under 1 % of the press's load,
    * and the rest of the fall only squeezed a grain at the ball until press.overlap_limit
@@ -344,17 +353,17 @@ static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error
   const bool rest = pc->fall_end == JS_FALL_END_REST;
   const double full = js_fall_duration(&sim->cfg);
   const int reason = t_stage >= full - 0.5 * sim->dt                        ? 3
-                     : rest && fall_at_rest(sim)                            ? 1
+                     : rest && fall_at_rest(sim, ps)                        ? 1
                      : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? 2
                                                                             : 0;
   if (!reason) return JS_OK;
   *moved = true;
-  sim->proc.fall_end_reason = full > 0.0 ? reason : 0;
+  ps->fall_end_reason = full > 0.0 ? reason : 0;
   if (reason == 2 && !r->opt->quiet)
     fprintf(stderr,
             "jetsim: warning: the fall ended at fall.max_time = %g s with the pile still moving "
             "(kinetic energy per grain %.3g x m g D, at rest below %g)\n",
-            pc->fall_max_time, js_pile_kinetic_per_grain(sim) / l->m_g_d, pc->settle_ke);
+            pc->fall_max_time, js_pile_kinetic_per_grain(sim) / l->rest_unit, pc->settle_ke);
   return next_stage(r, JS_STAGE_JET, err);
 }
 
@@ -479,7 +488,7 @@ static js_status find_start(const js_scene *scene, const js_run_options *opt, ru
  * release). A run from the prepared state begins at the fall and spent nothing on what it spared. */
 static js_status begin(js_runner *r, const run_start *s, js_error *err) {
   js_sim *sim = &r->sim;
-  js_process_state *ps = &sim->proc;
+  js_process_state *ps = state_of(r);
   const js_config *cfg = &r->scene->cfg;
   js_status st = JS_OK;
   if (!r->opt->resume && !s->cached) {
@@ -517,7 +526,7 @@ static js_status begin(js_runner *r, const run_start *s, js_error *err) {
  * it up to date), the largest overlaps of the run and of the jet. */
 static js_status run_stages(js_runner *r, const char *cache, js_error *err) {
   js_sim *sim = &r->sim;
-  js_process_state *ps = &sim->proc;
+  js_process_state *ps = state_of(r);
   const js_process_config *pc = &r->scene->cfg.process;
   js_stage_eta eta; /* the progress lines' ETA */
   js_stage_eta_init(&eta);
@@ -531,7 +540,8 @@ static js_status run_stages(js_runner *r, const char *cache, js_error *err) {
   r->note_ctx = &eta;
   r->stage = stage_label;
   const double dt_jet = sim->d.dt; /* the jet's step (the preparation takes another) */
-  stage_loop loop = {r, cache, js_pile_mgd(&r->scene->cfg), (long)fmax(1.0, round(pc->jet_interval / dt_jet)),
+  stage_loop loop = {r, cache, js_pile_rest_energy_unit(&r->scene->cfg),
+                     (long)fmax(1.0, round(pc->jet_interval / dt_jet)),
                      pc->jet_snapshots > 0 ? (long)fmax(1.0, round(pc->jet_snapshots / dt_jet)) : 0};
   double wall_mark = js_clock_s();
   while (st == JS_OK && ps->stage != JS_STAGE_DONE && !r->interrupted) {
@@ -560,8 +570,16 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   js_status st = find_start(scene, opt, &start, &own, &stopped, err);
   if (st != JS_OK) return st;
   if (stopped) return summary->interrupted = true, JS_OK; /* nothing of this run yet */
+  /* the process's own state, beside the sim's: in each checkpoint as a section the runner carries,
+   * read back by a resume or from a prepared state */
+  js_process_state ps;
+  js_process_state_init(&ps);
+  own.section = (js_checkpoint_section){"process_state", (double *)&ps, JS_PROCESS_STATE_DOUBLES};
   js_runner r;
   st = js_runner_open(&r, scene, &own, start.cached ? start.cache : NULL, err);
+  r.driver = &ps;
+  if (ps.stage >= JS_STAGE_JET) /* resumed after the release */
+    r.clock = (js_snapshot_clock){ps.release_time, "s after the release"};
   if (st == JS_OK) st = begin(&r, &start, err);
   if (st == JS_OK) st = run_stages(&r, start.cache, err);
   const js_sim *sim = &r.sim;
@@ -569,13 +587,13 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->t_end = js_sim_time(sim);
   summary->n_grains = sim->p.n;
   summary->interrupted = r.interrupted;
-  summary->v_jet_early = sim->proc.early.v_max;
-  summary->t_v_jet_early = sim->proc.early.t_max;
+  summary->v_jet_early = ps.early.v_max;
+  summary->t_v_jet_early = ps.early.t_max;
   summary->wall_s = js_clock_s() - r.t0;
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
   const bool finish = st == JS_OK && !r.interrupted && !own.pile_out;
-  if (finish && !own.quiet) js_process_print_costs(sim, start.cached);
-  if (finish) st = js_runner_finish(&r, js_process_write_summary, &sim->proc, err);
+  if (finish && !own.quiet) js_process_print_costs(sim, &ps, start.cached);
+  if (finish) st = js_runner_finish(&r, js_process_write_summary, &ps, err);
   js_runner_close(&r);
   return st;
 }

@@ -19,12 +19,13 @@
  * after hold depends on JS_KEYS_PREPARATION (keys.h) and is reused from process.cache_dir. */
 
 #include "error.h"
+#include "process_state.h"
 #include "run.h"
 #include "series.h"
 #include "stage.h"
 
 /* The release: ball removed, -V_0 along z for every grain, gravity back. Exposed for tests. */
-void js_process_release(js_sim *sim);
+void js_process_release(js_sim *sim, js_process_state *ps);
 
 /* The whole process of a scene validated by js_scene_open (js_scene_validate checks what the
  * process needs of its keys). */

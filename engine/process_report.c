@@ -91,8 +91,7 @@ static void cost_row(const char *name, double time, double steps, double wall, d
 }
 
 /* The table a user reads at the end of a run: what each stage simulated and cost. */
-void js_process_print_costs(const js_sim *sim, bool cached) {
-  const js_process_state *ps = &sim->proc;
+void js_process_print_costs(const js_sim *sim, const js_process_state *ps, bool cached) {
   double wall = ps->fill_wall, steps = 0, time = 0;
   for (int k = JS_STAGE_SETTLE; k < JS_STAGE_DONE; k++)
     wall += ps->stage_wall[k], steps += ps->stage_steps[k], time += ps->stage_time[k];

@@ -6,6 +6,7 @@
 #include <stdbool.h>
 
 #include "h5io.h"
+#include "process_state.h"
 #include "sim.h"
 
 /* A js_output_extra: the summary of the process state ctx (a const js_process_state *). */
@@ -13,4 +14,4 @@ js_status js_process_write_summary(hid_t f, const void *ctx, js_error *err);
 
 /* The table a user reads at the end of a run (stderr); cached: the preparation came from
  * process.cache_dir. */
-void js_process_print_costs(const js_sim *sim, bool cached);
+void js_process_print_costs(const js_sim *sim, const js_process_state *ps, bool cached);

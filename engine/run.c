@@ -97,6 +97,8 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   r->all[0] = &r->main, r->all[1] = &r->jet;
   r->progress = calloc(1, sizeof *r->progress); /* 32 KiB: not on the stack */
   if (!r->progress) return js_error_set(err, JS_ERR_NOMEM, "out of memory");
+  r->progress->section = opt->section;
+  r->clock = (js_snapshot_clock){0.0, "s since the run's start"};
   js_status st = js_make_dirs(opt->out_dir, err);
   if (st != JS_OK) return st;
   if (from) {
@@ -127,7 +129,7 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   log_progress(r, r->last_progress, line);
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
     r->progress->snapshot_times[0] = 0.0;
-    st = js_output_snapshot(opt->out_dir, &r->sim, 0, r->progress->snapshot_times, err);
+    st = js_output_snapshot(opt->out_dir, &r->sim, 0, r->progress->snapshot_times, &r->clock, err);
     r->progress->n_snapshots = 1;
   }
   return st;
@@ -151,7 +153,8 @@ js_status js_runner_step(js_runner *r, js_error *err) {
     if (r->progress->n_snapshots >= max_snaps)
       return js_error_set(err, JS_ERR_INPUT, "output.snapshot_interval: more than %ld snapshots", max_snaps);
     r->progress->snapshot_times[r->progress->n_snapshots] = js_sim_time(sim);
-    st = js_output_snapshot(r->opt->out_dir, sim, r->progress->n_snapshots, r->progress->snapshot_times, err);
+    st = js_output_snapshot(r->opt->out_dir, sim, r->progress->n_snapshots, r->progress->snapshot_times,
+                            &r->clock, err);
     r->progress->n_snapshots++;
   }
   if (st != JS_OK) return st;

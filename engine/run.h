@@ -23,9 +23,11 @@ typedef struct {
                                       * checkpoint (a shared pile, share.h), not init.* */
   const char *pile_out;              /* NULL, or a process ends with its settle and writes it here as a
                                       * checkpoint, with no run.h5 (share.h) */
-  const js_step_rule *first_step;    /* how a new run steps from its start; NULL: js_step_rule_jet */
+  const js_step_rule *first_step;    /* how a new run steps from its start; NULL: js_step_rule_scene */
   const char *eta_from;              /* NULL, or an earlier run's run.h5: the steps its stages took
                                       * (cost_<stage>_steps) give the ETA of the stages to come */
+  js_checkpoint_section section;     /* the driving layer's state in each checkpoint (the process's), or
+                                      * none (values NULL): read back on a resume */
 } js_run_options;
 
 typedef struct {
@@ -57,9 +59,11 @@ struct js_runner {
   long every_sample, every_snap, every_ckpt;
   double t0, last_ckpt, last_progress;
   long start_step, last_progress_step;
-  js_progress_note note; /* NULL: a plain run, whose line gives the share of run.time and an ETA */
-  js_stage_label stage;  /* NULL: a plain run */
-  void *note_ctx;        /* what note keeps between two lines (the process's ETA) */
+  js_progress_note note;   /* NULL: a plain run, whose line gives the share of run.time and an ETA */
+  js_stage_label stage;    /* NULL: a plain run */
+  void *note_ctx;          /* what note keeps between two lines (the process's ETA) */
+  void *driver;            /* the state of the layer that drives this runner (the process's), or NULL */
+  js_snapshot_clock clock; /* run.xdmf's time axis (the process moves it to the release) */
   bool interrupted;
   bool log_failed;    /* DIR/progress.log could not be written: the run goes on without it */
   bool thermo_failed; /* DIR/thermo.log could not be written: the run goes on without it */

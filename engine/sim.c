@@ -14,17 +14,14 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   js_status st = js_memory_check(n, err); /* before anything is allocated */
   if (st == JS_OK) st = js_derive(cfg, &sim->d, err);
   if (st != JS_OK) return st;
-  sim->eff = js_effects_of(&sim->d.pp, cfg);
-  sim->wall_eff[JS_LAW_WALL] = js_effects_of(&sim->d.pw, cfg);
-  sim->wall_eff[JS_LAW_BALL] = js_effects_of(&sim->d.pb, cfg);
+  sim->eff = js_effects_of(&sim->d.grain_grain, cfg);
+  sim->wall_eff[JS_LAW_WALL] = js_effects_of(&sim->d.grain_wall, cfg);
+  sim->wall_eff[JS_LAW_BALL] = js_effects_of(&sim->d.grain_ball, cfg);
   sim->pair_kernel = js_pair_kernel_select(sim->eff);
   sim->dt = sim->d.dt;
   sim->damping = cfg->numerics.damping_velocity;
   sim->softness = 1.0;
   sim->gravity = cfg->gravity;
-  sim->proc.full_load_z = NAN;
-  sim->proc.full_contact_z = NAN;
-  sim->proc.settle_soft_end_t = NAN;
   sim->skin = cfg->numerics.skin * 2 * sim->d.r_max;
   js_walls_from_config(&sim->walls, cfg);
   st = js_particles_alloc(&sim->p, n, err);
@@ -136,11 +133,12 @@ static void forces(js_sim *sim, bool advance, bool kick) {
   const double dt_history = advance ? sim->dt : 0.0;
   /* the batch pays where most listed pairs touch and costs where most are apart (doc/engine.md) */
   const bool batch = sim->cfg.numerics.batch && sim->pair_touch_share >= sim->cfg.numerics.batch_min_share;
-  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, limit_force, correct,
-                                sim->dt,    dt_history,      batch};
+  const js_contact_ctx pairs = {
+      &sim->d.grain_grain, &sim->d.pp_mean, limit_force, correct, sim->dt, dt_history, batch};
   const js_contact_ctx walls[JS_N_WALL_LAWS] = {
-      [JS_LAW_WALL] = {&sim->d.pw, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false},
-      [JS_LAW_BALL] = {&sim->d.pb, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false}};
+      [JS_LAW_WALL] = {&sim->d.grain_wall, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history, false},
+      [JS_LAW_BALL] = {&sim->d.grain_ball, &sim->d.pw_mean, limit_force, correct, sim->dt, dt_history,
+                       false}};
   const int blocks = js_pair_kernel_threads(sim->p.n);
   js_wall_stats per_block[blocks];
   for (int b = 0; b < blocks; b++) per_block[b] = (js_wall_stats){0, 0.0, -1, -1, -1};
@@ -227,7 +225,7 @@ static int deepest_pair_grain(const js_sim *sim, double *ov_out) {
   return who;
 }
 
-js_step_rule js_step_rule_jet(const js_sim *sim) {
+js_step_rule js_step_rule_scene(const js_sim *sim) {
   return (js_step_rule){sim->d.dt, sim->cfg.numerics.damping_velocity};
 }
 
@@ -324,9 +322,9 @@ js_energy js_sim_energy(const js_sim *sim) {
       if (delta <= 0) continue;
       double r_star = p->radius[i] * p->radius[j] / (p->radius[i] + p->radius[j]);
       double m_star = p->mass[i] * p->mass[j] / (p->mass[i] + p->mass[j]);
-      double kn = js_contact_law_eval(&sim->d.pp, r_star, m_star).kn;
-      e.elastic += 0.5 * kn * delta * delta +
-                   cohesion_potential(coh_pp, sim->d.pp.k_ced, p->radius[i], p->radius[j], r_star, delta);
+      double kn = js_contact_law_eval(&sim->d.grain_grain, r_star, m_star).kn;
+      e.elastic += 0.5 * kn * delta * delta + cohesion_potential(coh_pp, sim->d.grain_grain.k_ced,
+                                                                 p->radius[i], p->radius[j], r_star, delta);
     }
   for (int k = 0; k < sim->walls.n; k++) {
     const js_wall *w = &sim->walls.w[k];
@@ -335,9 +333,9 @@ js_energy js_sim_energy(const js_sim *sim) {
       int i = w->cand[c];
       double gap, n[3];
       if (!js_wall_gap(w, p->x[i], p->radius[i], &gap, n) || gap >= 0) continue;
-      double kn = js_contact_law_eval(&sim->d.pw, p->radius[i], p->mass[i]).kn;
+      double kn = js_contact_law_eval(&sim->d.grain_wall, p->radius[i], p->mass[i]).kn;
       e.elastic += 0.5 * kn * gap * gap +
-                   cohesion_potential(coh_pw, sim->d.pw.k_ced, p->radius[i], 0.0, p->radius[i], -gap);
+                   cohesion_potential(coh_pw, sim->d.grain_wall.k_ced, p->radius[i], 0.0, p->radius[i], -gap);
     }
   }
   e.total = e.kinetic + e.rotational + e.potential + e.elastic;

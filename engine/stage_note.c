@@ -10,8 +10,8 @@ _Static_assert((int)JS_STAGE_DONE <= (int)JS_ETA_MAX_STAGES, "js_stage_eta holds
 
 /* Where the stage stands (into buf) and the simulated seconds it has left (NaN: not known from
  * its criterion alone). */
-static double stage_progress(const js_sim *sim, js_stage_eta *eta, char *buf, size_t len) {
-  const js_process_state *ps = &sim->proc;
+static double stage_progress(const js_sim *sim, const js_process_state *ps, js_stage_eta *eta, char *buf,
+                             size_t len) {
   const js_process_config *pc = &sim->cfg.process;
   const js_stage stage = (js_stage)ps->stage;
   const double t = js_sim_time(sim), t_stage = t - ps->stage_start, D = sim->cfg.grain.diameter;
@@ -40,7 +40,7 @@ static double stage_progress(const js_sim *sim, js_stage_eta *eta, char *buf, si
   }
   /* settle, hold, a fall that ends at rest: the kinetic energy decaying to its threshold, after
    * settle.min_time at least */
-  const double ke = js_pile_kinetic_per_grain(sim) / js_pile_mgd(&sim->cfg);
+  const double ke = js_pile_kinetic_per_grain(sim) / js_pile_rest_energy_unit(&sim->cfg);
   int k = snprintf(buf, len, "kinetic energy %.3g of %.3g m g D", ke, pc->settle_ke);
   if (stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && k > 0 && (size_t)k < len)
     snprintf(buf + k, len - (size_t)k,
@@ -68,18 +68,18 @@ static void format_wall(char *buf, size_t len, double seconds, bool at_least) {
     snprintf(buf, len, "%s%.0f s", at_least ? ">= " : "", seconds);
 }
 
-void js_stage_note(const js_sim *sim, js_stage_eta *eta, double steps_per_s, char *buf, size_t len) {
-  const js_stage stage = (js_stage)sim->proc.stage;
+void js_stage_note(const js_sim *sim, const js_process_state *ps, js_stage_eta *eta, double steps_per_s,
+                   char *buf, size_t len) {
+  const js_stage stage = (js_stage)ps->stage;
   int n = snprintf(buf, len, "stage %d/5 %s: ", (int)stage + 1, js_stage_name(stage));
   if (n < 0 || (size_t)n >= len) return;
   char where[256];
-  double left_steps = stage_progress(sim, eta, where, sizeof where) / sim->dt;
+  double left_steps = stage_progress(sim, ps, eta, where, sizeof where) / sim->dt;
   /* as long as the earlier run's stage where the criterion tells nothing, and in the press always:
    * how fast its overlap or load grows changes as the ball goes in, and the extrapolation from
    * the last two lines is off by a factor of a few */
   const double expect = eta->expect_steps[stage],
-               earlier =
-                   isfinite(expect) ? fmax(0.0, expect - ((double)sim->step - sim->proc.stage_step0)) : NAN;
+               earlier = isfinite(expect) ? fmax(0.0, expect - ((double)sim->step - ps->stage_step0)) : NAN;
   if (isfinite(earlier) && (!isfinite(left_steps) || stage == JS_STAGE_PRESS)) left_steps = earlier;
   bool unknown = !isfinite(left_steps); /* then the run's ETA is at least that of the stages after */
   double run_steps = unknown ? 0.0 : left_steps;

@@ -290,12 +290,14 @@ Test(process, release_gives_minus_v0_once) {
   ball->active = true;
   double *vz = malloc((size_t)sim.p.n * sizeof(double));
   for (int i = 0; i < sim.p.n; i++) vz[i] = sim.p.v[i][2];
-  js_process_release(&sim);
+  js_process_state ps;
+  js_process_state_init(&ps);
+  js_process_release(&sim, &ps);
   double v0 = sqrt(2 * scene.cfg.gravity * scene.cfg.process.height);
   cr_expect(!ball->active, "the ball must be gone");
   cr_expect_eq(sim.gravity, scene.cfg.gravity, "gravity must be back");
-  cr_expect_eq(sim.proc.stage, JS_STAGE_JET);
-  cr_expect(fabs(sim.proc.v0 - v0) < 1e-15);
+  cr_expect_eq(ps.stage, JS_STAGE_JET);
+  cr_expect(fabs(ps.v0 - v0) < 1e-15);
   for (int i = 0; i < sim.p.n; i++) cr_expect_eq(sim.p.v[i][2], vz[i] - v0, "grain %d: not exactly -V_0", i);
   free(vz);
   js_sim_free(&sim);

@@ -1,0 +1,60 @@
+#pragma once
+/* What the paper's process measured and decided so far: its state beside the engine's (the sim
+ * knows nothing of it), owned by the process, kept in each checkpoint as a section of doubles. */
+
+#include "jet.h"
+
+/* The compression a pressed pile stores (process.c), all doubles. */
+typedef struct {
+  double overlap_mean, overlap_max; /* normal overlap of the grain-grain contacts, in grain diameters D */
+  double elastic_per_grain;         /* J, the contacts' elastic (and cohesion) energy over the grain count */
+  double ball_load;                 /* the ball's load along +z, in pile weights */
+} js_compression;
+
+/* Where the paper's process stands (process.c). Only doubles: a checkpoint stores it whole, as a
+ * section the run driver carries (checkpoint.h). */
+typedef struct {
+  double stage;             /* js_stage (process.h) */
+  double stage_start;       /* s, when the stage began */
+  double z_surface;         /* m, settled free surface on the axis (top of the grains) */
+  double pile_weight;       /* N */
+  double full_load_z;       /* m, ball centre when its load first reached the pile weight; NaN before */
+  double full_contact_z;    /* m, ball centre at the first full contact (press.mode contact); NaN before */
+  double release_time;      /* s */
+  double z_meniscus;        /* m, the jet tip at release (grain centre): the reference of L */
+  double ball_load_release; /* N, load on the ball just before release */
+  double v0;                /* m/s, speed given at release */
+  js_jet_early early;       /* the early V_jet so far (jet.c: which samples count) */
+  double settle_end_t, settle_end_ke;              /* s; kinetic energy per grain / (m g D) at the end */
+  double press_end_t, press_end_z, press_end_load; /* s, m (ball centre), N */
+  double hold_end_t, hold_end_ke;
+  /* delta / R, the largest overlap at any step (not only at samples): whole run, jet stage;
+   * process.c keeps them from each step's contact statistics */
+  double overlap_max_run, overlap_max_jet;
+  double e_kin_peak, t_e_kin_peak;   /* J, s after release: the largest kinetic energy in the jet stage */
+  js_compression press_end, release; /* the compression the pile stores at those two moments */
+  double press_end_reason;           /* what ended the press: 1 its mode's criterion, 2 press.overlap_limit */
+  double hold_overlap;               /* D, the mean overlap the hold keeps (overlap mode) */
+  /* what each stage (js_stage order: settle, press, hold, fall, jet) cost: simulated seconds
+   * (its steps follow from dt) and wall seconds of this run (0 wall for stages a cached
+   * prepared state spared) */
+  double stage_time[5], stage_wall[5];
+  double stage_steps[5];    /* the steps each stage took (stages may step with different dt) */
+  double stage_step0;       /* the step at which the current stage began */
+  double settle_soft_end_t; /* s, when the settle's softened contacts (settle.stiffness_scale) gave way
+                             * to the scene's; NaN without */
+  double settle_packing;    /* packing fraction of the settled pile away from floor and surface (process.c) */
+  double fall_end_ke;       /* kinetic energy per grain / (m g D) at the end of the fall */
+  double fill_wall;         /* wall seconds of the fill: making the grains, their lists, first forces */
+  /* what ended the hold: 1 the pile at rest, 2 press.hold_max_time with the overlap kept, the
+   * pile still creeping (overlap mode) */
+  double hold_end_reason;
+  /* what ended the fall: 1 the pile at rest, 2 fall.max_time with the pile still moving, 3 its
+   * full duration (fall.end = time, or not at rest by then); 0 no fall */
+  double fall_end_reason;
+} js_process_state;
+
+enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };
+
+/* A state before the fill: zeros, and NaN for what the press has not measured yet. */
+void js_process_state_init(js_process_state *ps);
