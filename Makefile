@@ -1,4 +1,4 @@
-# jetsim (engine/) and, later, jetsweep (runner/). `make help` lists the targets.
+# jetsim (engine/), jetsweep (runner/) and jetplot (engine/tools/). `make help` lists the targets.
 CC      := gcc
 PKGS    := hdf5 inih gsl sqlite3
 # Every pkg-config call is deferred (=, never :=) to the recipes that use it: `make demo` and

@@ -94,7 +94,7 @@ static const double STABLE_SHARE = 2.0 / 3.0;
  * stiffest, most damped contact kind present. */
 static double preparation_step_bound(const js_derived *d, js_damping_velocity damping) {
   const js_contact_pair *kinds[2] = {&d->pp_min, &d->pw_min};
-  const double zeta[2] = {d->pp.zeta, d->pw.zeta};
+  const double zeta[2] = {d->grain_grain.zeta, d->grain_wall.zeta};
   double bound = HUGE_VAL;
   for (int k = 0; k < (d->has_walls ? 2 : 1); k++) {
     const double omega = sqrt(kinds[k]->kn / kinds[k]->m_star);
@@ -116,42 +116,43 @@ static js_status derive(const js_config *cfg, double softness, js_derived *out, 
                                      g->mat.poisson_ratio);
   double e_pw =
       js_effective_modulus(g->mat.youngs_modulus, g->mat.poisson_ratio, wm.youngs_modulus, wm.poisson_ratio);
-  out->pp = (js_contact_law){.e_star = e_pp,
-                             .kn_coef = kn_coef(e_pp, v),
-                             .zeta = damping_ratio(g->mat.restitution),
-                             .kt_to_kn = cfg->contact.kt_to_kn,
-                             .tangential_damping = cfg->contact.tangential_damping,
-                             .mu_s = g->mat.friction,
-                             .mu_r = g->mat.rolling_friction,
-                             .k_ced = g->mat.cohesion};
-  out->pw = (js_contact_law){.e_star = e_pw,
-                             .kn_coef = kn_coef(e_pw, v),
-                             .zeta = damping_ratio(wm.restitution),
-                             .kt_to_kn = cfg->contact.kt_to_kn,
-                             .tangential_damping = cfg->contact.tangential_damping,
-                             .mu_s = wm.friction,
-                             .mu_r = wm.rolling_friction,
-                             .k_ced = wm.cohesion};
+  out->grain_grain = (js_contact_law){.e_star = e_pp,
+                                      .kn_coef = kn_coef(e_pp, v),
+                                      .zeta = damping_ratio(g->mat.restitution),
+                                      .kt_to_kn = cfg->contact.kt_to_kn,
+                                      .tangential_damping = cfg->contact.tangential_damping,
+                                      .mu_s = g->mat.friction,
+                                      .mu_r = g->mat.rolling_friction,
+                                      .k_ced = g->mat.cohesion};
+  out->grain_wall = (js_contact_law){.e_star = e_pw,
+                                     .kn_coef = kn_coef(e_pw, v),
+                                     .zeta = damping_ratio(wm.restitution),
+                                     .kt_to_kn = cfg->contact.kt_to_kn,
+                                     .tangential_damping = cfg->contact.tangential_damping,
+                                     .mu_s = wm.friction,
+                                     .mu_r = wm.rolling_friction,
+                                     .k_ced = wm.cohesion};
   /* softened contacts: every stiffness (and the cohesion, whose force is a stiffness too) over
    * softness; the damping follows k_n through zeta, so that e stays (exact for softness = 1) */
-  out->pp.kn_coef /= softness, out->pp.k_ced /= softness;
-  out->pw.kn_coef /= softness, out->pw.k_ced /= softness;
+  out->grain_grain.kn_coef /= softness, out->grain_grain.k_ced /= softness;
+  out->grain_wall.kn_coef /= softness, out->grain_wall.k_ced /= softness;
   js_material bm = js_config_ball_material(cfg);
-  out->pb = out->pw;
-  out->pb.mu_s = bm.friction;
-  out->pb.mu_r = bm.rolling_friction;
+  out->grain_ball = out->grain_wall;
+  out->grain_ball.mu_s = bm.friction;
+  out->grain_ball.mu_r = bm.rolling_friction;
   js_cohesion_model cm = cfg->contact.cohesion_model;
   double m_mean = sphere_mass(out->r_mean, rho), m_min = sphere_mass(out->r_min, rho);
-  out->pp_mean = law_with_cohesion(&out->pp, out->r_mean / 2, m_mean / 2, cm, false);
-  out->pw_mean = law_with_cohesion(&out->pw, out->r_mean, m_mean, cm, true);
-  out->pp_min = law_with_cohesion(&out->pp, out->r_min / 2, m_min / 2, cm, false);
-  out->pw_min = law_with_cohesion(&out->pw, out->r_min, m_min, cm, true);
+  out->pp_mean = law_with_cohesion(&out->grain_grain, out->r_mean / 2, m_mean / 2, cm, false);
+  out->pw_mean = law_with_cohesion(&out->grain_wall, out->r_mean, m_mean, cm, true);
+  out->pp_min = law_with_cohesion(&out->grain_grain, out->r_min / 2, m_min / 2, cm, false);
+  out->pw_min = law_with_cohesion(&out->grain_wall, out->r_min, m_min, cm, true);
 
   /* For one density k_n / k_cohesion is the same for every equal pair and lowest for the most
    * unequal one, so the smallest-with-largest pair is the one to check. */
   double m_max = sphere_mass(out->r_max, rho);
-  js_contact_pair pp_mixed = law_with_cohesion(&out->pp, out->r_min * out->r_max / (out->r_min + out->r_max),
-                                               m_min * m_max / (m_min + m_max), cm, false);
+  js_contact_pair pp_mixed =
+      law_with_cohesion(&out->grain_grain, out->r_min * out->r_max / (out->r_min + out->r_max),
+                        m_min * m_max / (m_min + m_max), cm, false);
   /* values each in range can still overflow together (rho = 1e308 makes every mass inf): refuse
    * them here, not at the first step */
   js_status st = check_finite(cfg, "k_n (grain-grain)", out->pp_min.kn, false, err);
@@ -159,8 +160,9 @@ static js_status derive(const js_config *cfg, double softness, js_derived *out, 
   if (st == JS_OK) st = check_finite(cfg, "m* of the smallest grains", m_min / 2, false, err);
   if (st == JS_OK) st = check_finite(cfg, "gamma_n", out->pp_min.gamma_n, true, err);
   if (st == JS_OK) st = check_finite(cfg, "k_n (smallest with largest grain)", pp_mixed.kn, false, err);
-  if (st == JS_OK) st = check_cohesion(&pp_mixed, out->pp.k_ced, "grain-grain", err);
-  if (st == JS_OK && out->has_walls) st = check_cohesion(&out->pw_min, out->pw.k_ced, "grain-wall", err);
+  if (st == JS_OK) st = check_cohesion(&pp_mixed, out->grain_grain.k_ced, "grain-grain", err);
+  if (st == JS_OK && out->has_walls)
+    st = check_cohesion(&out->pw_min, out->grain_wall.k_ced, "grain-wall", err);
   if (st != JS_OK) return st;
 
   out->t_contact = out->pp_min.t_contact;

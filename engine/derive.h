@@ -31,10 +31,10 @@ typedef struct {
 } js_contact_pair;
 
 typedef struct {
-  js_contact_law pp, pw;
-  /* the grain-ball law: pw with the ball's friction (the same stiffness and damping, so
+  js_contact_law grain_grain, grain_wall; /* the grain-grain and grain-wall laws */
+  /* the grain-ball law: grain_wall with the ball's friction (the same stiffness and damping, so
    * pw_mean and pw_min serve it too) */
-  js_contact_law pb;
+  js_contact_law grain_ball;
   js_contact_pair pp_mean, pw_mean; /* for grains of the mean diameter */
   js_contact_pair pp_min, pw_min;   /* for the smallest grains (shortest contacts) */
   bool has_walls;

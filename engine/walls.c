@@ -70,7 +70,8 @@ void js_walls_from_config(js_walls *walls, const js_config *cfg) {
 }
 
 bool js_walls_need_history(const js_derived *d, const js_config *cfg) {
-  return d->pw.mu_s > 0.0 || (cfg->ball.enabled && d->pb.mu_s > 0.0) || cfg->numerics.impact_correction;
+  return d->grain_wall.mu_s > 0.0 || (cfg->ball.enabled && d->grain_ball.mu_s > 0.0) ||
+         cfg->numerics.impact_correction;
 }
 
 js_status js_walls_alloc(js_walls *walls, int n_grains, bool with_history, js_error *err) {

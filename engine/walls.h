@@ -17,7 +17,7 @@ enum { JS_MAX_WALLS = 16 };
 typedef enum { JS_WALL_PLANE, JS_WALL_CYLINDER, JS_WALL_SPHERE } js_wall_kind;
 
 /* Which grain-wall law a wall's contacts follow: the walls' material, or the ball's (its own
- * friction: js_derived.pb). */
+ * friction: js_derived.grain_ball). */
 typedef enum { JS_LAW_WALL, JS_LAW_BALL, JS_N_WALL_LAWS } js_wall_law;
 
 typedef struct {
@@ -106,7 +106,7 @@ typedef struct {
 /* Adds the active walls' contact forces and torques on the grains lo .. hi-1 (a thread's block
  * of them) to p->f and p->t, wall after wall, and leaves each candidate's part of its wall's total
  * (js_walls_totals). e and ctx, indexed by js_wall_law: each law's effects, chosen once at set-up
- * (js_effects_of(&d->pw, cfg), of &d->pb), and its law and the step. */
+ * (js_effects_of(&d->grain_wall, cfg), of &d->grain_ball), and its law and the step. */
 void js_walls_force_block(js_walls *walls, js_particles *p, const js_effects e[JS_N_WALL_LAWS],
                           const js_contact_ctx ctx[JS_N_WALL_LAWS], int lo, int hi, js_wall_stats *stats);
 

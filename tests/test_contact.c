@@ -34,8 +34,8 @@ static long reference(js_sim *sim, js_effects e, js_effects we, sums *out) {
   js_particles *p = &sim->p;
   js_neighbors *nb = &sim->nb;
   const bool lf = sim->cfg.contact.limit_force, cor = sim->cfg.numerics.impact_correction;
-  const js_contact_ctx pairs = {&sim->d.pp, &sim->d.pp_mean, lf, cor, sim->dt, sim->dt, false};
-  const js_contact_ctx walls = {&sim->d.pw, &sim->d.pw_mean, lf, cor, sim->dt, sim->dt, false};
+  const js_contact_ctx pairs = {&sim->d.grain_grain, &sim->d.pp_mean, lf, cor, sim->dt, sim->dt, false};
+  const js_contact_ctx walls = {&sim->d.grain_wall, &sim->d.pw_mean, lf, cor, sim->dt, sim->dt, false};
   for (int i = 0; i < p->n; i++) {
     out->f[i][0] = out->f[i][1] = 0.0, out->f[i][2] = -p->mass[i] * sim->gravity;
     out->t[i][0] = out->t[i][1] = out->t[i][2] = 0.0;

@@ -43,7 +43,7 @@ Test(derive, kn_closed_form_matches_the_scaled_law) {
   /* js_contact_law_eval uses k_n = c R*^(2/5) m*^(1/5): equal to the LIGGGHTS form */
   js_derived d = derive_table2(100e6, 0.62);
   double m = 4.0 / 3.0 * M_PI * 1e-12 * 2500;
-  double kn = js_hooke_kn(d.pp.e_star, 50e-6, m / 2, 0.62);
+  double kn = js_hooke_kn(d.grain_grain.e_star, 50e-6, m / 2, 0.62);
   ASSERT_REL(d.pp_mean.kn, kn, 1e-13);
 }
 
@@ -114,11 +114,14 @@ Test(derive, the_ball_has_its_own_friction_and_the_walls_stiffness) {
   js_derived d;
   js_error err = {0};
   cr_assert_eq(js_derive(&cfg, &d, &err), JS_OK, "%s", err.msg);
-  cr_expect(d.pb.mu_s == 0 && d.pb.mu_r == 0, "default ball: mu_s %g, mu_r %g", d.pb.mu_s, d.pb.mu_r);
-  cr_expect(d.pw.mu_s == cfg.grain.mat.friction && d.pw.mu_r == cfg.grain.mat.rolling_friction);
-  cr_expect(d.pb.kn_coef == d.pw.kn_coef && d.pb.zeta == d.pw.zeta && d.pb.k_ced == d.pw.k_ced);
+  cr_expect(d.grain_ball.mu_s == 0 && d.grain_ball.mu_r == 0, "default ball: mu_s %g, mu_r %g",
+            d.grain_ball.mu_s, d.grain_ball.mu_r);
+  cr_expect(d.grain_wall.mu_s == cfg.grain.mat.friction &&
+            d.grain_wall.mu_r == cfg.grain.mat.rolling_friction);
+  cr_expect(d.grain_ball.kn_coef == d.grain_wall.kn_coef && d.grain_ball.zeta == d.grain_wall.zeta &&
+            d.grain_ball.k_ced == d.grain_wall.k_ced);
   cfg.ball.friction = NAN, cfg.ball.rolling_friction = 0.2;
   cr_assert_eq(js_derive(&cfg, &d, &err), JS_OK, "%s", err.msg);
-  cr_expect(d.pb.mu_s == cfg.grain.mat.friction && d.pb.mu_r == 0.2, "mu_s %g, mu_r %g", d.pb.mu_s,
-            d.pb.mu_r);
+  cr_expect(d.grain_ball.mu_s == cfg.grain.mat.friction && d.grain_ball.mu_r == 0.2, "mu_s %g, mu_r %g",
+            d.grain_ball.mu_s, d.grain_ball.mu_r);
 }

@@ -205,7 +205,7 @@ Test(forces, a_resting_contact_is_stable_below_its_stable_step_and_grows_above) 
         th_sim_with(&sim, &cfg, 1, x, v, NULL);
         const js_contact_pair *pw = &sim.d.pw_mean;
         const double omega = sqrt(pw->kn / pw->m_star), z_rest = R - sim.p.mass[0] * 9.8 / pw->kn;
-        const double bound = js_stable_step(omega, sim.d.pw.zeta, schemes[s]);
+        const double bound = js_stable_step(omega, sim.d.grain_wall.zeta, schemes[s]);
         const double amp0 = 1e-3 * (R - z_rest); /* a small push: the contact never opens while it decays */
         sim.p.x[0][2] = z_rest;
         sim.p.v[0][2] = amp0 * omega;

@@ -102,7 +102,7 @@ static void write_lammps_input(const js_sim *sim, const bench_config *c, long st
   FILE *f = fopen(c->in_lmp, "w");
   if (!f) die("cannot write the LAMMPS input", NULL);
   const js_contact_pair *pp = &sim->d.pp_mean, *pw = &sim->d.pw_mean;
-  double mu = sim->d.pp.mu_s;
+  double mu = sim->d.grain_grain.mu_s;
   /* LAMMPS' damping coefficients are per effective mass: gamma / m* */
   fprintf(f, "atom_style sphere\natom_modify map array\nboundary %s\nnewton off\ncomm_modify vel yes\n",
           boundary(c));
