@@ -54,9 +54,9 @@ bool js_press_done(js_sim *sim, js_process_state *ps) {
   if (cfg->process.press_mode == JS_PRESS_OVERLAP) {
     /* stats.max_overlap is delta / R of the grain: half of it is in its diameters */
     if (0.5 * sim->stats.max_overlap >= cfg->process.press_overlap_limit)
-      return ps->press_end_reason = 2, true;
+      return ps->press_end_reason = JS_PRESS_ENDED_OVERLAP_LIMIT, true;
     return sim->step % JS_CHECK_EVERY == 0 && js_pile_mean_overlap(sim) >= cfg->process.press_overlap &&
-           (ps->press_end_reason = 1, true);
+           (ps->press_end_reason = JS_PRESS_ENDED_TARGET, true);
   }
   double beyond = cfg->process.press_beyond * cfg->grain.diameter;
   if (cfg->process.press_mode == JS_PRESS_DEPTH)
@@ -103,8 +103,8 @@ static bool hold_overlap(js_sim *sim, double target, bool follow_only) {
 /* The servo of the hold and the fall (overlap mode, every JS_CHECK_EVERY steps, once the press has
  * ended). Returns whether the overlap is kept; true where no servo acts this step. */
 bool js_press_servo_step(js_sim *sim, const js_process_state *ps) {
-  if (sim->cfg.process.press_mode != JS_PRESS_OVERLAP || ps->press_end_reason < 1 ||
+  if (sim->cfg.process.press_mode != JS_PRESS_OVERLAP || ps->press_end_reason == JS_PRESS_ENDED_NONE ||
       sim->step % JS_CHECK_EVERY)
     return true;
-  return hold_overlap(sim, ps->hold_overlap, ps->press_end_reason == 2);
+  return hold_overlap(sim, ps->hold_overlap, ps->press_end_reason == JS_PRESS_ENDED_OVERLAP_LIMIT);
 }

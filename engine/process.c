@@ -222,10 +222,10 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   if (done == JS_STAGE_PRESS) {
     ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
     ps->press_end = js_pile_compression(sim, ball, ps->pile_weight);
-    if (ps->press_end_reason == 0) ps->press_end_reason = 1;
+    if (ps->press_end_reason == JS_PRESS_ENDED_NONE) ps->press_end_reason = JS_PRESS_ENDED_TARGET;
     /* the hold keeps the target (the press reached it), or after the limit what it reached */
     ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
-    if (ps->press_end_reason == 2 && !r->opt->quiet)
+    if (ps->press_end_reason == JS_PRESS_ENDED_OVERLAP_LIMIT && !r->opt->quiet)
       fprintf(stderr,
               "jetsim: warning: the press stopped at press.overlap_limit (a grain caught between ball and "
               "tube) with a mean overlap of %.3g D, short of press.overlap = %.3g D\n",
@@ -297,7 +297,8 @@ static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error
       check && stage == JS_STAGE_HOLD && pc->press_mode == JS_PRESS_OVERLAP && t_stage >= pc->hold_max_time;
   if (at_rest || held_long) {
     *moved = true;
-    if (stage == JS_STAGE_HOLD) ps->hold_end_reason = at_rest ? 1 : 2;
+    if (stage == JS_STAGE_HOLD)
+      ps->hold_end_reason = at_rest ? JS_HOLD_ENDED_AT_REST : JS_HOLD_ENDED_MAX_TIME;
     if (!at_rest && !r->opt->quiet)
       fprintf(stderr,
               "jetsim: warning: the hold ended at press.hold_max_time = %g s with the overlap kept and the "
@@ -352,14 +353,14 @@ static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error
    * stopped the servo, and the pile lost a sixth of its overlap (doc/press-and-jet.md) */
   const bool rest = pc->fall_end == JS_FALL_END_REST;
   const double full = js_fall_duration(&sim->cfg);
-  const int reason = t_stage >= full - 0.5 * sim->dt                        ? 3
-                     : rest && fall_at_rest(sim, ps)                        ? 1
-                     : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? 2
-                                                                            : 0;
-  if (!reason) return JS_OK;
+  const js_fall_ended reason = t_stage >= full - 0.5 * sim->dt                        ? JS_FALL_ENDED_WHOLE
+                               : rest && fall_at_rest(sim, ps)                        ? JS_FALL_ENDED_AT_REST
+                               : rest && t_stage >= pc->fall_max_time - 0.5 * sim->dt ? JS_FALL_ENDED_MAX_TIME
+                                                                                      : JS_FALL_ENDED_NO_FALL;
+  if (reason == JS_FALL_ENDED_NO_FALL) return JS_OK; /* not ended yet */
   *moved = true;
-  ps->fall_end_reason = full > 0.0 ? reason : 0;
-  if (reason == 2 && !r->opt->quiet)
+  ps->fall_end_reason = full > 0.0 ? reason : JS_FALL_ENDED_NO_FALL;
+  if (reason == JS_FALL_ENDED_MAX_TIME && !r->opt->quiet)
     fprintf(stderr,
             "jetsim: warning: the fall ended at fall.max_time = %g s with the pile still moving "
             "(kinetic energy per grain %.3g x m g D, at rest below %g)\n",

@@ -61,13 +61,12 @@ js_status js_process_write_summary(hid_t f, const void *ctx, js_error *err) {
   for (size_t k = 0; st == JS_OK && k < sizeof a / sizeof a[0]; k++)
     st = js_output_attr_with_unit(f, a[k].name, a[k].v, a[k].unit, err);
   /* the reasons as words too */
-  static const char *const press_end[] = {"none", "target", "overlap_limit"},
-                           *const hold_end[] = {"none", "at_rest", "hold_max_time"},
-                           *const fall_end[] = {"no_fall", "at_rest", "fall_max_time", "whole_fall"};
-  const int pr = (int)ps->press_end_reason, hr = (int)ps->hold_end_reason, fr = (int)ps->fall_end_reason;
-  if (st == JS_OK) st = js_output_result_text(f, "press_end", pr >= 0 && pr <= 2 ? press_end[pr] : "?", err);
-  if (st == JS_OK) st = js_output_result_text(f, "hold_end", hr >= 0 && hr <= 2 ? hold_end[hr] : "?", err);
-  if (st == JS_OK) st = js_output_result_text(f, "fall_end", fr >= 0 && fr <= 3 ? fall_end[fr] : "?", err);
+  if (st == JS_OK)
+    st = js_output_result_text(f, "press_end", js_end_reason_word('p', ps->press_end_reason), err);
+  if (st == JS_OK)
+    st = js_output_result_text(f, "hold_end", js_end_reason_word('h', ps->hold_end_reason), err);
+  if (st == JS_OK)
+    st = js_output_result_text(f, "fall_end", js_end_reason_word('f', ps->fall_end_reason), err);
   if (st == JS_OK) st = js_output_attr_with_unit(f, "cost_fill_wall_s", ps->fill_wall, "s", err);
   for (int k = JS_STAGE_SETTLE; st == JS_OK && k < JS_STAGE_DONE; k++) {
     const char *stage = js_stage_name((js_stage)k);

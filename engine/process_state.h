@@ -33,7 +33,7 @@ typedef struct {
   double overlap_max_run, overlap_max_jet;
   double e_kin_peak, t_e_kin_peak;   /* J, s after release: the largest kinetic energy in the jet stage */
   js_compression press_end, release; /* the compression the pile stores at those two moments */
-  double press_end_reason;           /* what ended the press: 1 its mode's criterion, 2 press.overlap_limit */
+  double press_end_reason;           /* js_press_ended: its mode's criterion, or press.overlap_limit */
   double hold_overlap;               /* D, the mean overlap the hold keeps (overlap mode) */
   /* what each stage (js_stage order: settle, press, hold, fall, jet) cost: simulated seconds
    * (its steps follow from dt) and wall seconds of this run (0 wall for stages a cached
@@ -46,15 +46,34 @@ typedef struct {
   double settle_packing;    /* packing fraction of the settled pile away from floor and surface (process.c) */
   double fall_end_ke;       /* kinetic energy per grain / (m g D) at the end of the fall */
   double fill_wall;         /* wall seconds of the fill: making the grains, their lists, first forces */
-  /* what ended the hold: 1 the pile at rest, 2 press.hold_max_time with the overlap kept, the
-   * pile still creeping (overlap mode) */
+  /* js_hold_ended: the pile at rest, or press.hold_max_time with the overlap kept, the pile still
+   * creeping (overlap mode) */
   double hold_end_reason;
-  /* what ended the fall: 1 the pile at rest, 2 fall.max_time with the pile still moving, 3 its
-   * full duration (fall.end = time, or not at rest by then); 0 no fall */
+  /* js_fall_ended: the pile at rest, fall.max_time with the pile still moving, its full duration
+   * (fall.end = time, or not at rest by then), or no fall */
   double fall_end_reason;
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };
+
+/* What ended the press, the hold and the fall (the numbers run.h5's *_reason and the database
+ * keep; js_end_reason_word gives the words). 0: not ended yet, or no such stage. */
+typedef enum {
+  JS_PRESS_ENDED_NONE = 0,
+  JS_PRESS_ENDED_TARGET = 1,
+  JS_PRESS_ENDED_OVERLAP_LIMIT = 2
+} js_press_ended;
+typedef enum { JS_HOLD_ENDED_NONE = 0, JS_HOLD_ENDED_AT_REST = 1, JS_HOLD_ENDED_MAX_TIME = 2 } js_hold_ended;
+typedef enum {
+  JS_FALL_ENDED_NO_FALL = 0,
+  JS_FALL_ENDED_AT_REST = 1,
+  JS_FALL_ENDED_MAX_TIME = 2,
+  JS_FALL_ENDED_WHOLE = 3
+} js_fall_ended; /* (fall.end, js_fall_end, is the key: when a fall may end) */
+
+/* The word of a reason: of the press (stage 'p'), the hold ('h') or the fall ('f'); "?" for a
+ * number that is none of them. */
+const char *js_end_reason_word(char stage, double reason);
 
 /* A state before the fill: zeros, and NaN for what the press has not measured yet. */
 void js_process_state_init(js_process_state *ps);
