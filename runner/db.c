@@ -460,8 +460,8 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
   js_status st = sw_db_prepare(
       db,
       "SELECT r.id, r.status, r.point, r.failure, x.v_jet_early, x.t_v_jet_early, "
-      "x.omega_n, x.release_ball_load, x.jet_formed, x.press_end_reason, "
-      "x.hold_end_reason, x.fall_end_reason FROM runs r JOIN studies s ON s.id = "
+      "x.omega_n, x.release_ball_load, x.jet_formed, coalesce(x.press_end, ''), "
+      "coalesce(x.hold_end, ''), coalesce(x.fall_end, '') FROM runs r JOIN studies s ON s.id = "
       "r.study_id LEFT JOIN "
       "results x ON x.run_id = r.id WHERE s.name = ?1 ORDER BY r.point COLLATE point, r.replicate",
       &s, err);
@@ -477,9 +477,9 @@ js_status sw_db_each_result(sqlite3 *db, const char *study,
                        .omega_n = column_or_nan(s, 6),
                        .release_ball_load = column_or_nan(s, 7),
                        .jet_formed = sqlite3_column_type(s, 8) == SQLITE_NULL ? -1 : sqlite3_column_int(s, 8),
-                       .press_end_reason = sqlite3_column_int(s, 9), /* NULL reads as 0 */
-                       .hold_end_reason = sqlite3_column_int(s, 10),
-                       .fall_end_reason = sqlite3_column_int(s, 11)};
+                       .press_end = (const char *)sqlite3_column_text(s, 9),
+                       .hold_end = (const char *)sqlite3_column_text(s, 10),
+                       .fall_end = (const char *)sqlite3_column_text(s, 11)};
     each(user, &r);
   }
   sqlite3_finalize(s);

@@ -92,8 +92,9 @@ typedef struct {
   const char *run, *status, *point, *failure; /* failure: "" when none */
   double v_jet_early, t_v_jet_early, omega_n, release_ball_load;
   int jet_formed; /* 1, 0, or -1 when not recorded */
-  /* what ended the press, the hold and the fall (results/schema.sql), 0 when not recorded */
-  int press_end_reason, hold_end_reason, fall_end_reason;
+  /* what ended the press, the hold and the fall, as the database's words (results/schema.sql:
+   * press_end, hold_end, fall_end), "" when not recorded */
+  const char *press_end, *hold_end, *fall_end;
 } sw_result_row;
 
 /* Calls each(user, row) for every run of the study, by point and replicate. */

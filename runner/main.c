@@ -403,11 +403,11 @@ static void print_result(void *user, const sw_result_row *r) {
   sw_report_one_line(r->point, line, sizeof line);
   /* a pile whose compression is not the setting, or that was released creeping */
   size_t used = strlen(line);
-  if (r->press_end_reason == 2 && used < sizeof line)
+  if (!strcmp(r->press_end, "overlap_limit") && used < sizeof line)
     used += (size_t)snprintf(line + used, sizeof line - used, " [press stopped at press.overlap_limit]");
-  if (r->hold_end_reason == 2 && used < sizeof line)
+  if (!strcmp(r->hold_end, "hold_max_time") && used < sizeof line)
     used += (size_t)snprintf(line + used, sizeof line - used, " [hold ended at press.hold_max_time]");
-  if (r->fall_end_reason == 2 && used < sizeof line)
+  if (!strcmp(r->fall_end, "fall_max_time") && used < sizeof line)
     snprintf(line + used, sizeof line - used, " [fall ended at fall.max_time]");
   if (!isnan(r->release_ball_load)) snprintf(load, sizeof load, "%.3g", r->release_ball_load);
   if (!isnan(r->v_jet_early))

@@ -1275,7 +1275,9 @@ Test(runner, results_mark_a_press_stopped_at_the_limit_and_a_hold_and_a_fall_at_
   sqlite3 *raw;
   cr_assert_eq(sqlite3_open(path, &raw), SQLITE_OK);
   cr_assert_eq(
-      sqlite3_exec(raw, "UPDATE results SET press_end_reason = 2, hold_end_reason = 2, fall_end_reason = 2",
+      sqlite3_exec(raw,
+                   "UPDATE results SET press_end = 'overlap_limit', hold_end = 'hold_max_time', fall_end = "
+                   "'fall_max_time'",
                    NULL, NULL, NULL),
       SQLITE_OK);
   sqlite3_close(raw);
