@@ -29,7 +29,21 @@ typedef struct {
   const char *choices;  /* JS_KEY_ENUM */
   size_t offset;        /* into js_config */
   const char *help;
+  unsigned flags; /* JS_KEY_NO_RESULT, JS_KEY_JET_ONLY, JS_KEY_PER_POINT */
 } js_key;
+
+/* What a key is to the fingerprints and the shared pile, stated in the key's own row. */
+enum {
+  /* changes no bit of a result (output.*, run.time, numerics.batch*): in no fingerprint, so a
+   * resume may change it */
+  JS_KEY_NO_RESULT = 1u << 0,
+  /* read only after the preparation (the fall, the jet, the jet's step): not in the prepared
+   * state's fingerprint, so runs that differ in it share a prepared state */
+  JS_KEY_JET_ONLY = 1u << 1,
+  /* not read by the settle of a shared pile (the material, the press, what comes after): points
+   * that differ in it start from one shared pile (share.h) */
+  JS_KEY_PER_POINT = 1u << 2,
+};
 
 /* The table and its length. */
 const js_key *js_keys(size_t *n_keys);

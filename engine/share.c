@@ -7,20 +7,9 @@
 #include "keys.h"
 #include "version.h"
 
-static bool has_prefix(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
-
 bool js_share_point_key(const char *name) {
-  static const char *const material[] = {
-      "grain.density",  "grain.youngs_modulus",   "grain.poisson_ratio", "grain.restitution",
-      "grain.friction", "grain.rolling_friction", "grain.cohesion",      "grain.char_velocity",
-      "ball.friction",  "ball.rolling_friction"};
-  for (size_t i = 0; i < sizeof material / sizeof material[0]; i++)
-    if (!strcmp(name, material[i])) return true;
-  static const char *const unread[] = {"wall.", "contact.", "press.", "fall.", "jet.", "output."};
-  for (size_t i = 0; i < sizeof unread / sizeof unread[0]; i++)
-    if (has_prefix(name, unread[i])) return true;
-  return !strcmp(name, "run.time") || !strcmp(name, "process.height") || !strcmp(name, "process.cache_dir") ||
-         !strcmp(name, "settle.share_dir");
+  const js_key *key = js_key_find(name);
+  return key && (key->flags & JS_KEY_PER_POINT);
 }
 
 js_status js_share_open_base(const js_scene *scene, js_scene *base, js_error *err) {

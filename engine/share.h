@@ -12,9 +12,10 @@
 
 #include "scene.h"
 
-/* Whether the key may differ between runs that share a pile: a material key (grain, wall,
- * contact, the ball's friction) or one the settle never reads (press, fall, jet, output,
- * run.time, process.height, process.cache_dir, settle.share_dir). */
+/* Whether the key (a name or an alias) may differ between runs that share a pile: its row in the
+ * key table says so (JS_KEY_PER_POINT): a material key (grain, wall, contact, the ball's
+ * friction) or one the settle never reads (press, fall, jet, output, run.time, process.height,
+ * process.cache_dir, settle.share_dir). */
 bool js_share_point_key(const char *key_name);
 
 /* The scene the shared pile is settled from: scene's file with those of its overrides that

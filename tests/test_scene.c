@@ -73,6 +73,34 @@ static int run_info(const char *scene, const char *set, char *msg, int len) {
   return th_spawn(argv, msg, len);
 }
 
+/* The key table's flags say what the fingerprints and the shared pile do with each key: every
+ * output key and run.time change no result, every fall and jet key is read after the preparation
+ * only, and both kinds, the press and the grains' material, may differ between points sharing a
+ * pile, while the fill, the grains' size, the settle and the ball's size may not. A key added without its
+ * flags fails. */
+Test(scene, each_keys_flags_match_what_its_section_is) {
+  size_t n;
+  const js_key *keys = js_keys(&n);
+  for (size_t i = 0; i < n; i++) {
+    const char *name = keys[i].name;
+    const unsigned f = keys[i].flags;
+    const bool output = !strncmp(name, "output.", 7) || !strcmp(name, "run.time");
+    const bool after =
+        !strncmp(name, "fall.", 5) || !strncmp(name, "jet.", 4) || !strcmp(name, "process.height");
+    const bool size = !strcmp(name, "grain.diameter") || !strcmp(name, "grain.radius_spread");
+    const bool fill = size || !strncmp(name, "init.", 5) || !strncmp(name, "settle.min", 10) ||
+                      !strncmp(name, "settle.ke", 9) || !strncmp(name, "tube.", 5) ||
+                      !strcmp(name, "ball.radius");
+    if (output) cr_expect(f & JS_KEY_NO_RESULT, "%s changes no result", name);
+    if (after)
+      cr_expect((f & JS_KEY_JET_ONLY) && !(f & JS_KEY_NO_RESULT), "%s is read after the preparation", name);
+    if (output || after || !strncmp(name, "press.", 6) || (!strncmp(name, "grain.", 6) && !size))
+      cr_expect(f & JS_KEY_PER_POINT, "%s may differ between points sharing a pile", name);
+    if (fill)
+      cr_expect(!(f & (JS_KEY_PER_POINT | JS_KEY_JET_ONLY | JS_KEY_NO_RESULT)), "%s shapes the pile", name);
+  }
+}
+
 Test(scene, each_bad_scene_exits_2_naming_file_line_key) {
   for (size_t i = 0; i < sizeof CASES / sizeof CASES[0]; i++) {
     char path[1024], msg[4096], text[1024];
