@@ -73,6 +73,59 @@ static int run_info(const char *scene, const char *set, char *msg, int len) {
   return th_spawn(argv, msg, len);
 }
 
+/* Each enum key's words are matched to config.h's values by their order in the key's choices:
+ * every word, set by --set, gives the enum value of its name (a word added in the wrong place
+ * fails here). */
+Test(scene, each_enum_word_sets_the_value_of_its_name) {
+  static const struct {
+    const char *set;
+    int value;
+  } words[] = {{"contact.cohesion_model=sjkr2", JS_COHESION_SJKR2},
+               {"contact.cohesion_model=sjkr", JS_COHESION_SJKR},
+               {"init.mode=lattice", JS_INIT_LATTICE},
+               {"init.mode=file", JS_INIT_FILE},
+               {"init.mode=deposit", JS_INIT_DEPOSIT},
+               {"init.mode=pour", JS_INIT_POUR},
+               {"init.region=tube", JS_REGION_TUBE},
+               {"init.region=box", JS_REGION_BOX},
+               {"numerics.damping_velocity=predicted", JS_DAMPING_PREDICTED},
+               {"numerics.damping_velocity=half", JS_DAMPING_HALF},
+               {"numerics.preparation_damping_velocity=predicted", JS_DAMPING_PREDICTED},
+               {"numerics.preparation_damping_velocity=half", JS_DAMPING_HALF},
+               {"numerics.preset=none", JS_PRESET_NONE},
+               {"numerics.preset=fast", JS_PRESET_FAST},
+               {"numerics.preset=default", JS_PRESET_DEFAULT},
+               {"numerics.preset=converged", JS_PRESET_CONVERGED},
+               {"process.start=fill", JS_START_FILL},
+               {"process.start=release", JS_START_RELEASE},
+               {"press.mode=contact", JS_PRESS_CONTACT},
+               {"press.mode=depth", JS_PRESS_DEPTH},
+               {"press.mode=force", JS_PRESS_FORCE},
+               {"press.mode=overlap", JS_PRESS_OVERLAP},
+               {"fall.mode=full", JS_FALL_FULL},
+               {"fall.mode=short", JS_FALL_SHORT},
+               {"fall.mode=skip", JS_FALL_SKIP},
+               {"fall.end=rest", JS_FALL_END_REST},
+               {"fall.end=time", JS_FALL_END_TIME}};
+  size_t n_enum = 0, n_keys;
+  const js_key *keys = js_keys(&n_keys);
+  for (size_t i = 0; i < n_keys; i++)
+    if (keys[i].type == JS_KEY_ENUM)
+      for (const char *c = keys[i].choices; c; c = strchr(c + 1, '|')) n_enum++;
+  cr_expect_eq(n_enum, sizeof words / sizeof words[0], "every word of every enum key is listed here");
+  for (size_t k = 0; k < sizeof words / sizeof words[0]; k++) {
+    js_config cfg;
+    js_config_defaults(&cfg);
+    char name[64];
+    snprintf(name, sizeof name, "%.*s", (int)strcspn(words[k].set, "="), words[k].set);
+    const js_key *key = js_key_find(name);
+    cr_assert_not_null(key, "%s", name);
+    js_error err = {0};
+    cr_assert_eq(js_key_set(&cfg, key, strchr(words[k].set, '=') + 1, &err), JS_OK, "%s", err.msg);
+    cr_expect_eq(*(const int *)((const char *)&cfg + key->offset), words[k].value, "%s", words[k].set);
+  }
+}
+
 /* The key table's flags say what the fingerprints and the shared pile do with each key: every
  * output key and run.time change no result, every fall and jet key is read after the preparation
  * only, and both kinds, the press and the grains' material, may differ between points sharing a
