@@ -10,6 +10,7 @@
 
 #include "error.h"
 #include "keys.h"
+#include "run_dir.h" /* js_checkpoint_newest */
 #include "scene.h"
 #include "series.h"
 #include "sim.h"
@@ -37,11 +38,6 @@ js_status js_checkpoint_write(const char *dir, const js_sim *sim, js_series *con
 /* The same into an explicit path (written as path.tmp and renamed). */
 js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_series *const *series,
                                    int n_series, const js_run_progress *progress, js_error *err);
-
-/* Path of the newest intact checkpoint in dir: one whose bytes match its seal (h5io.h; fails
- * with JS_ERR_IO if none). With set_aside, each newer one that is damaged is renamed to
- * NAME.damaged, with a warning on stderr, and never tried again. */
-js_status js_checkpoint_newest(const char *dir, bool set_aside, char *path, size_t len, js_error *err);
 
 /* Whether the checkpoint (or prepared state, or shared pile) at path matches its seal. */
 bool js_checkpoint_intact(const char *path);

@@ -9,14 +9,12 @@
 
 #include "error.h"
 #include "h5io.h"
+#include "run_dir.h" /* js_make_dirs */
 #include "scene.h"
 #include "series.h"
 #include "sim.h"
 
 /* The grain state in id order: positions, velocities, angular velocities, radii, ids. */
-/* Creates path and its parents (as mkdir -p). */
-js_status js_make_dirs(const char *path, js_error *err);
-
 js_status js_output_state(hid_t loc, const js_sim *sim, js_error *err);
 
 /* The time axis of run.xdmf: a frame's time is its simulated time less origin, and meaning says
