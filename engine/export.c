@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "version.h"
+
 /* Opens path.tmp for writing; tmp receives its name. */
 static FILE *open_tmp(const char *path, char *tmp, size_t len, js_error *err) {
   if ((size_t)snprintf(tmp, len, "%s.tmp", path) >= len) {
@@ -65,4 +67,22 @@ void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3
   for (int i = 0; i < p->n; i++) top = fmax(top, p->x[i][2] + cfg->grain.diameter);
   lo[0] = lo[1] = -rt, lo[2] = cfg->tube.bottom_z - 1e-4;
   hi[0] = hi[1] = rt, hi[2] = top;
+}
+
+/* output.release_state: the pile as the release finds it, before -V0 (the ball is not a grain and
+ * is in neither file), for `process.start = release` and for other codes (doc/validation.md). */
+js_status js_export_release_state(const char *dir, const js_sim *sim, js_error *err) {
+  const js_config *cfg = &sim->cfg;
+  char path[JS_PATH_MAX + 32], what[160];
+  snprintf(what, sizeof what, "jetsim %s: the pile at release, t = %.9g s, %d grains", JS_VERSION,
+           js_sim_time(sim), sim->p.n);
+  if ((size_t)snprintf(path, sizeof path, "%s/release.data", dir) >= sizeof path)
+    return js_error_set(err, JS_ERR_INPUT, "%s: output directory path too long", dir);
+  snprintf(path, sizeof path, "%s/release.csv", dir);
+  js_status st = js_export_csv(path, &sim->p, what, err);
+  double lo[3], hi[3];
+  js_export_tube_box(&sim->p, cfg, lo, hi);
+  snprintf(path, sizeof path, "%s/release.data", dir);
+  if (st == JS_OK) st = js_export_lammps_data(path, &sim->p, cfg->grain.density, lo, hi, what, err);
+  return st;
 }

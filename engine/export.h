@@ -11,6 +11,7 @@
 #include "config.h"
 #include "error.h"
 #include "particles.h"
+#include "sim.h"
 
 /* comment: the first line, after "# " (no newline in it). */
 js_status js_export_csv(const char *path, const js_particles *p, const char *comment, js_error *err);
@@ -22,3 +23,7 @@ js_status js_export_lammps_data(const char *path, const js_particles *p, double 
 /* A data file's box for grains in the scene's tube: the tube's cross-section and bottom with a
  * 0.1 mm margin, up to the tube's top or a diameter above the highest grain. */
 void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3], double hi[3]);
+
+/* output.release_state: DIR/release.csv and DIR/release.data, the pile as the release finds it
+ * (before -V0; the ball is not a grain and is in neither file). */
+js_status js_export_release_state(const char *dir, const js_sim *sim, js_error *err);

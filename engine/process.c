@@ -9,6 +9,7 @@
 
 #include "export.h"
 #include "jet.h"
+#include "jet_sample.h"
 #include "keys.h"
 #include "pile.h"
 #include "press.h"
@@ -56,55 +57,6 @@ void js_process_release(js_sim *sim, js_process_state *ps) {
 /* The process's state, which it gave the runner it drives (js_process_run). */
 static js_process_state *state_of(const js_runner *r) { return r->driver; }
 
-/* The process' DBSCAN and axis keys as the tip search takes them (m, grains, m). */
-typedef struct {
-  double eps;
-  int min_pts;
-  double axis_radius;
-} tip_search;
-
-static tip_search tip_search_of(const js_config *cfg) {
-  return (tip_search){cfg->process.dbscan_eps * cfg->grain.diameter, cfg->process.dbscan_min_pts,
-                      cfg->process.axis_radius * 0.5 * cfg->tube.diameter};
-}
-
-/* The jet's tip now (jet.c) above z_meniscus. */
-static js_status find_tip(const js_sim *sim, double z_meniscus, js_jet_tip *tip, js_error *err) {
-  const tip_search ts = tip_search_of(&sim->cfg);
-  return js_jet_find_tip(&sim->p, z_meniscus, ts.eps, ts.min_pts, ts.axis_radius, tip, err);
-}
-
-static js_status jet_sample(js_runner *r, js_error *err) {
-  js_sim *sim = &r->sim;
-  js_process_state *ps = state_of(r);
-  const js_config *cfg = &sim->cfg;
-  double D = cfg->grain.diameter;
-  js_jet_tip tip;
-  js_status st = find_tip(sim, ps->z_meniscus, &tip, err);
-  if (st != JS_OK) return st;
-  double t = js_sim_time(sim) - ps->release_time, L = tip.tip_z - ps->z_meniscus;
-  double v_jet = t > 0 ? L / t : 0.0;
-  js_jet_rule rule = {cfg->process.jet_window, cfg->process.jet_clear * D, cfg->process.jet_min_grains};
-  js_jet_early_add(&ps->early, &rule, t, L, tip.jet_grains);
-  double e_kin = js_pile_kinetic_per_grain(sim) * sim->p.n;
-  if (e_kin > ps->e_kin_peak) ps->e_kin_peak = e_kin, ps->t_e_kin_peak = t;
-  double row[JS_JET_COLS] = {
-      t, tip.tip_z, L, v_jet, e_kin, (double)sim->stats.n_contacts, (double)tip.jet_grains};
-  return js_series_append(&r->jet, row, err);
-}
-
-/* A particle snapshot in the jet stage (at release too): snapshots/ and run.xdmf. */
-static js_status jet_snapshot(js_runner *r, js_error *err) {
-  js_run_progress *pr = r->progress;
-  if (pr->n_snapshots >= (int)(sizeof pr->snapshot_times / sizeof(double)))
-    return js_error_set(err, JS_ERR_INPUT, "jet.snapshot_interval: too many snapshots");
-  pr->snapshot_times[pr->n_snapshots] = js_sim_time(&r->sim);
-  js_status st =
-      js_output_snapshot(r->opt->out_dir, &r->sim, pr->n_snapshots, pr->snapshot_times, &r->clock, err);
-  pr->n_snapshots++;
-  return st;
-}
-
 /* fall.end = rest: the pile is at rest in the falling frame by the settle's own measure (at
  * least settle.min_time into the fall, kinetic energy per grain below settle.ke_per_grain x
  * m g D). Without gravity and with the ball and tube falling with it, nothing drives it after
@@ -123,29 +75,10 @@ static void progress_note(const js_runner *r, double steps_per_s, char *buf, siz
   js_stage_note(&r->sim, state_of(r), r->note_ctx, steps_per_s, buf, len);
 }
 
-/* output.release_state: the pile as the release finds it, before -V0 (the ball is not a grain and
- * is in neither file), for `process.start = release` and for other codes (doc/validation.md). */
-static js_status write_release_state(const js_runner *r, js_error *err) {
-  const js_sim *sim = &r->sim;
-  const js_config *cfg = &sim->cfg;
-  char path[JS_PATH_MAX + 32], what[160];
-  snprintf(what, sizeof what, "jetsim %s: the pile at release, t = %.9g s, %d grains", JS_VERSION,
-           js_sim_time(sim), sim->p.n);
-  if ((size_t)snprintf(path, sizeof path, "%s/release.data", r->opt->out_dir) >= sizeof path)
-    return js_error_set(err, JS_ERR_INPUT, "%s: output directory path too long", r->opt->out_dir);
-  snprintf(path, sizeof path, "%s/release.csv", r->opt->out_dir);
-  js_status st = js_export_csv(path, &sim->p, what, err);
-  double lo[3], hi[3];
-  js_export_tube_box(&sim->p, cfg, lo, hi);
-  snprintf(path, sizeof path, "%s/release.data", r->opt->out_dir);
-  if (st == JS_OK) st = js_export_lammps_data(path, &sim->p, cfg->grain.density, lo, hi, what, err);
-  return st;
-}
-
 /* The release and the jet's first sample, L measured from js_jet_reference (L(0) = 0). */
 static js_status start_jet(js_runner *r, js_error *err) {
   js_sim *sim = &r->sim;
-  js_status st = sim->cfg.output.release_state ? write_release_state(r, err) : JS_OK;
+  js_status st = sim->cfg.output.release_state ? js_export_release_state(r->opt->out_dir, sim, err) : JS_OK;
   if (st != JS_OK) return st;
   js_runner_set_step(r, js_step_rule_scene(sim)); /* the jet's own step from here (forces anew below) */
   js_process_state *ps = state_of(r);
@@ -154,12 +87,9 @@ static js_status start_jet(js_runner *r, js_error *err) {
   r->clock = (js_snapshot_clock){ps->release_time, "s after the release"};
   st = js_sim_rebuild(sim, err);
   if (st == JS_OK) js_sim_forces_now(sim); /* the first half kick of the jet sees the kicked grains */
-  const tip_search ts = tip_search_of(&sim->cfg);
-  if (st == JS_OK)
-    st = js_jet_reference(&sim->p, sim->cfg.grain.diameter, ts.eps, ts.min_pts, ts.axis_radius,
-                          &ps->z_meniscus, err);
-  if (st == JS_OK) st = jet_sample(r, err);
-  if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = jet_snapshot(r, err);
+  if (st == JS_OK) st = js_jet_sample_reference(sim, &ps->z_meniscus, err);
+  if (st == JS_OK) st = js_jet_sample(r, ps, err);
+  if (st == JS_OK && sim->cfg.process.jet_snapshots > 0) st = js_jet_sample_snapshot(r, err);
   return st;
 }
 
@@ -197,51 +127,120 @@ static js_status soften_settle(js_runner *r, double softness, js_error *err) {
   return st;
 }
 
-/* Moves to the next stage at the current step; checkpoints the end of the last one. */
+/* What a stage records when it ends (its time, steps and kinetic energy are next_stage's), given
+ * the time t and the kinetic energy ke in m g D per grain; *stop: the run ends here. */
+typedef js_status (*stage_end)(js_runner *r, double t, double ke, bool *stop, js_error *err);
+/* How a stage begins, at the step the last one ended. */
+typedef js_status (*stage_begin)(js_runner *r, js_error *err);
+
+/* settle: the settled pile's packing; a run that makes a shared pile (share.h) writes it, with its
+ * contact histories, and ends */
+static js_status end_settle(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+  js_process_state *ps = state_of(r);
+  ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = js_pile_packing_fraction(&r->sim);
+  if (!r->opt->quiet) fprintf(stderr, "jetsim: settled packing fraction %.4f\n", ps->settle_packing);
+  if (!r->opt->pile_out) return JS_OK;
+  *stop = true;
+  ps->stage = JS_STAGE_DONE;
+  return js_checkpoint_write_grains(r->opt->pile_out, &r->sim, err);
+}
+
+/* press: where the ball stands and what the pile stores; the hold keeps the target (the press
+ * reached it), or after press.overlap_limit what it reached */
+static js_status end_press(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+  (void)ke, (void)stop, (void)err;
+  js_sim *sim = &r->sim;
+  js_process_state *ps = state_of(r);
+  js_wall *ball = js_pile_wall(sim, "ball");
+  ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
+  ps->press_end = js_pile_compression(sim, ball, ps->pile_weight);
+  if (ps->press_end_reason == JS_PRESS_ENDED_NONE) ps->press_end_reason = JS_PRESS_ENDED_TARGET;
+  ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
+  if (ps->press_end_reason == JS_PRESS_ENDED_OVERLAP_LIMIT && !r->opt->quiet)
+    fprintf(stderr,
+            "jetsim: warning: the press stopped at press.overlap_limit (a grain caught between ball and "
+            "tube) with a mean overlap of %.3g D, short of press.overlap = %.3g D\n",
+            ps->press_end.overlap_mean, sim->cfg.process.press_overlap);
+  return JS_OK;
+}
+
+/* hold: the ball stops (the overlap hold may have left it moving) */
+static js_status end_hold(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+  (void)stop, (void)err;
+  js_process_state *ps = state_of(r);
+  ps->hold_end_t = t, ps->hold_end_ke = ke;
+  js_pile_wall(&r->sim, "ball")->velocity[2] = 0.0;
+  return JS_OK;
+}
+
+static js_status end_fall(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+  (void)t, (void)stop, (void)err;
+  state_of(r)->fall_end_ke = ke;
+  return JS_OK;
+}
+
+static js_status begin_press(js_runner *r, js_error *err) {
+  return js_press_start(&r->sim, state_of(r), err);
+}
+
+static js_status begin_hold(js_runner *r, js_error *err) {
+  (void)err;
+  js_pile_wall(&r->sim, "ball")->velocity[2] = 0.0;
+  return JS_OK;
+}
+
+/* fall: the falling frame has no gravity */
+static js_status begin_fall(js_runner *r, js_error *err) {
+  (void)err;
+  set_gravity(&r->sim, 0.0);
+  return JS_OK;
+}
+
+/* A stage's work before each of its steps: what ends it (next_stage, which also begins the next
+ * one), and what it does to the walls. *moved: it ended, or changed how the pile steps, and the
+ * loop looks again before stepping. A stage that goes wrong returns an error. */
+typedef struct stage_loop stage_loop;
+typedef js_status (*stage_work)(stage_loop *l, double t_stage, bool *moved, js_error *err);
+static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error *err);
+static js_status press_stage(stage_loop *l, double t_stage, bool *moved, js_error *err);
+static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error *err);
+static js_status jet_stage(stage_loop *l, double t_stage, bool *moved, js_error *err);
+
+/* The process's stages in their order: how each begins, what it does before each step and what
+ * ends it, what it records when it ends (NULL: nothing of its own). What its progress line says
+ * is stage_note.c's. */
+static const struct {
+  js_stage stage;
+  stage_begin begin;
+  stage_work before_step;
+  stage_end end;
+} STAGES[] = {{JS_STAGE_SETTLE, NULL, rest_stage, end_settle},
+              {JS_STAGE_PRESS, begin_press, press_stage, end_press},
+              {JS_STAGE_HOLD, begin_hold, rest_stage, end_hold},
+              {JS_STAGE_FALL, begin_fall, fall_stage, end_fall},
+              {JS_STAGE_JET, start_jet, jet_stage, NULL}};
+_Static_assert(sizeof STAGES / sizeof STAGES[0] == JS_STAGE_DONE,
+               "a row per stage, in the order of js_stage");
+
+/* Moves to the next stage at the current step: the last one's time, steps and what it records,
+ * the next one's beginning, and a checkpoint of the state between them. */
 static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
-  js_status st = JS_OK;
+  const js_stage done = (js_stage)ps->stage;
   if (!r->opt->quiet)
-    fprintf(stderr, "jetsim: %s ended at t = %.6g s (step %ld)\n", js_stage_name((js_stage)ps->stage),
-            js_sim_time(sim), sim->step);
-  js_stage done = (js_stage)ps->stage;
+    fprintf(stderr, "jetsim: %s ended at t = %.6g s (step %ld)\n", js_stage_name(done), js_sim_time(sim),
+            sim->step);
   double t = js_sim_time(sim), ke = js_pile_kinetic_per_grain(sim) / js_pile_rest_energy_unit(&sim->cfg);
   ps->stage_time[done] = t - ps->stage_start;
   ps->stage_steps[done] = (double)sim->step - ps->stage_step0;
   ps->stage_step0 = (double)sim->step;
-  js_wall *ball = js_pile_wall(sim, "ball");
-  if (done == JS_STAGE_SETTLE) {
-    ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = js_pile_packing_fraction(sim);
-    if (!r->opt->quiet) fprintf(stderr, "jetsim: settled packing fraction %.4f\n", ps->settle_packing);
-    if (r->opt->pile_out) { /* a shared pile (share.h), with its contact histories: its run ends here */
-      ps->stage = JS_STAGE_DONE;
-      return js_checkpoint_write_grains(r->opt->pile_out, sim, err);
-    }
-  }
-  if (done == JS_STAGE_PRESS) {
-    ps->press_end_t = t, ps->press_end_z = ball->origin[2], ps->press_end_load = ball->force[2];
-    ps->press_end = js_pile_compression(sim, ball, ps->pile_weight);
-    if (ps->press_end_reason == JS_PRESS_ENDED_NONE) ps->press_end_reason = JS_PRESS_ENDED_TARGET;
-    /* the hold keeps the target (the press reached it), or after the limit what it reached */
-    ps->hold_overlap = fmin(sim->cfg.process.press_overlap, ps->press_end.overlap_mean);
-    if (ps->press_end_reason == JS_PRESS_ENDED_OVERLAP_LIMIT && !r->opt->quiet)
-      fprintf(stderr,
-              "jetsim: warning: the press stopped at press.overlap_limit (a grain caught between ball and "
-              "tube) with a mean overlap of %.3g D, short of press.overlap = %.3g D\n",
-              ps->press_end.overlap_mean, sim->cfg.process.press_overlap);
-  }
-  if (done == JS_STAGE_FALL) ps->fall_end_ke = ke;
-  if (done == JS_STAGE_HOLD) {
-    ps->hold_end_t = t, ps->hold_end_ke = ke;
-    ball->velocity[2] = 0.0; /* the overlap hold may have left it moving */
-  }
+  bool stop = false;
+  js_status st = STAGES[done].end ? STAGES[done].end(r, t, ke, &stop, err) : JS_OK;
+  if (st != JS_OK || stop) return st;
   ps->stage = next;
   ps->stage_start = t;
-  if (next == JS_STAGE_PRESS) st = js_press_start(&r->sim, ps, err);
-  if (next == JS_STAGE_HOLD) js_pile_wall(sim, "ball")->velocity[2] = 0.0;
-  if (next == JS_STAGE_FALL) set_gravity(sim, 0.0);
-  if (next == JS_STAGE_JET) st = start_jet(r, err);
+  if (next != JS_STAGE_DONE && STAGES[next].begin) st = STAGES[next].begin(r, err);
   if (st == JS_OK && next != JS_STAGE_DONE) st = js_runner_checkpoint(r, err);
   return st;
 }
@@ -258,17 +257,12 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
 }
 
 /* What the stages' work needs besides the runner, computed once per run. */
-typedef struct {
+struct stage_loop {
   js_runner *r;
   const char *cache; /* where the prepared state goes after the hold (process.cache_dir), or "" */
   double rest_unit;  /* the energy scale of the rest criterion */
   long every_jet, every_jet_snap; /* the jet's sampling and snapshot intervals, in jet steps */
-} stage_loop;
-
-/* A stage's work before each of its steps: what ends it (next_stage, which also begins the next
- * one), and what it does to the walls. *moved: it ended, or changed how the pile steps, and the
- * loop looks again before stepping. A stage that goes wrong returns an error. */
-typedef js_status (*stage_work)(stage_loop *l, double t_stage, bool *moved, js_error *err);
+};
 
 /* settle and hold: at rest (kinetic energy per grain under settle.ke_per_grain x m g D, checked
  * every JS_CHECK_EVERY steps after settle.min_time); the hold keeps the stored overlap by its servo */
@@ -374,27 +368,14 @@ static js_status jet_stage(stage_loop *l, double t_stage, bool *moved, js_error 
   js_sim *sim = &r->sim;
   long since = lround(t_stage / sim->dt);
   js_status st = JS_OK;
-  if (since > 0 && since % l->every_jet == 0) st = jet_sample(r, err);
+  if (since > 0 && since % l->every_jet == 0) st = js_jet_sample(r, state_of(r), err);
   /* the release's own frame is start_jet's: one frame per time */
   if (st == JS_OK && l->every_jet_snap > 0 && since > 0 && since % l->every_jet_snap == 0)
-    st = jet_snapshot(r, err);
+    st = js_jet_sample_snapshot(r, err);
   if (st == JS_OK && t_stage >= sim->cfg.process.jet_time - 0.5 * sim->dt)
     return *moved = true, next_stage(r, JS_STAGE_DONE, err);
   return st;
 }
-
-/* The process's stages in their order: how each begins is next_stage's, what it does before each
- * step and what ends it is its work here, what its progress line says is progress_note's. */
-static const struct {
-  js_stage stage;
-  stage_work before_step;
-} STAGES[] = {{JS_STAGE_SETTLE, rest_stage},
-              {JS_STAGE_PRESS, press_stage},
-              {JS_STAGE_HOLD, rest_stage},
-              {JS_STAGE_FALL, fall_stage},
-              {JS_STAGE_JET, jet_stage}};
-_Static_assert(sizeof STAGES / sizeof STAGES[0] == JS_STAGE_DONE,
-               "a row per stage, in the order of js_stage");
 
 /* The shared pile this run starts from (share.h), made now by a settle-only run of the base
  * scene when no run has made it yet. That run writes through a file of this process's own: two
