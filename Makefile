@@ -87,6 +87,13 @@ $(BIN)/jetsweep: $(BUILD)/runner/main.o $(BUILD)/librunner.a $(BUILD)/libjetsim.
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lsqlite3
 
+# The tests' jetsweep: bin/jetsweep with its test hooks compiled in (runner/ledger.c's fault points)
+$(BUILD)/runner/ledger_hooks.o: runner/ledger.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -DSW_TEST_HOOKS -MMD -MP -c $< -o $@
+$(BUILD)/jetsweep-hooks: $(BUILD)/runner/main.o $(BUILD)/runner/ledger_hooks.o $(BUILD)/librunner.a $(BUILD)/libjetsim.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lsqlite3
+
 $(BIN)/jetplot: $(BUILD)/engine/tools/jetplot.o $(BUILD)/libjetsim.a
 	@mkdir -p $(BIN)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
@@ -102,8 +109,8 @@ $(BUILD)/failmalloc.so: tests/fault/failmalloc.c
 	@mkdir -p $(dir $@)
 	$(CC) -std=c17 -O1 -Wall -Wextra -Werror -shared -fPIC -o $@ $<
 
-test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep $(BUILD)/unit_tests $(BUILD)/failmalloc.so
-	JETSIM=$(abspath $(BIN)/jetsim) JETSIM_SANITIZED=$(JETSIM_SANITIZED) \
+test-unit: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep $(BUILD)/jetsweep-hooks $(BUILD)/unit_tests $(BUILD)/failmalloc.so
+	JETSIM=$(abspath $(BIN)/jetsim) JETSIM_SANITIZED=$(JETSIM_SANITIZED) JETSWEEP_HOOKS=$(abspath $(BUILD)/jetsweep-hooks) \
 	  FAILMALLOC=$(abspath $(BUILD)/failmalloc.so) \
 	  LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp) \
 	  $(BUILD)/unit_tests --jobs 2
@@ -288,6 +295,6 @@ clean:
 
 # every object's header dependencies, the bench's too (without them a changed struct in engine/
 # leaves a stale object linked against the new library)
--include $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(VALIDATE_OBJ:.o=.d) $(BUILD)/engine/main.d $(RUNNER_OBJ:.o=.d) \
+-include $(BUILD)/runner/ledger_hooks.d $(ENGINE_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(VALIDATE_OBJ:.o=.d) $(BUILD)/engine/main.d $(RUNNER_OBJ:.o=.d) \
   $(BUILD)/tests/slurm/test_slurm.d $(BUILD)/tests/stress/test_stress.d \
   $(BUILD)/tests/bench/bench.d $(BUILD)/tests/bench/whole_run.d

@@ -214,13 +214,18 @@ static const char *classify(int code) {
   }
 }
 
-/* Test hook: JETSWEEP_FAULT=before-ingest|during-ingest|after-ingest makes the runner die
- * (SIGKILL) at that moment of recording a finished run, so that tests can show that no
- * moment loses or duplicates a result (tests/test_runner.c). */
+/* Test hook, compiled only into the tests' jetsweep (build/jetsweep-hooks, -DSW_TEST_HOOKS) as
+ * SQLite compiles its own: JETSWEEP_FAULT=before-ingest|during-ingest|after-ingest makes the
+ * runner die (SIGKILL) at that moment of recording a finished run, so that tests can show that
+ * no moment loses or duplicates a result (tests/test_runner.c). bin/jetsweep never reads it. */
+#ifdef SW_TEST_HOOKS
 static void fault_point(const char *moment) {
   const char *fault = getenv("JETSWEEP_FAULT");
   if (fault && !strcmp(fault, moment)) raise(SIGKILL);
 }
+#else
+static void fault_point(const char *moment) { (void)moment; }
+#endif
 
 js_status sw_ledger_finish(sqlite3 *db, const char *id, const char *dir, const sw_outcome *o,
                            sw_run_counts *counts, js_error *err) {

@@ -536,11 +536,26 @@ Test(runner, a_runner_killed_before_during_or_after_ingesting_loses_and_repeats_
       cr_expect(strstr(text, "stage") && strstr(text, " settle "), "%s: %s", thermo, text);
     }
   }
+  /* the fault points are compiled into the tests' jetsweep only (make test-unit builds it) */
+  const char *hooks = getenv("JETSWEEP_HOOKS");
+  cr_assert(hooks && access(hooks, X_OK) == 0,
+            "JETSWEEP_HOOKS must name build/jetsweep-hooks (make test-unit)");
+  /* and bin/jetsweep never reads JETSWEEP_FAULT: the sweep ends as it would */
+  {
+    char fdir[] = "/tmp/jetsweep-ingest-XXXXXX", fdb[1100], fout[1100];
+    sweep_dirs(fdir, fdb, fout, jetsweep);
+    char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", fdb, "--out", fout, NULL};
+    setenv("JETSWEEP_FAULT", "during-ingest", 1);
+    int rc = th_spawn(argv, msg, sizeof msg);
+    unsetenv("JETSWEEP_FAULT");
+    cr_expect_eq(rc, 0, "bin/jetsweep has no fault hook: %s", msg);
+  }
   static const char *moments[] = {"before-ingest", "during-ingest", "after-ingest"};
   for (int m = 0; m < 3; m++) {
     char mdir[] = "/tmp/jetsweep-ingest-XXXXXX", mdb[1100], mout[1100];
     sweep_dirs(mdir, mdb, mout, jetsweep);
-    char *argv[] = {jetsweep, "run", "studies/test-sweep.study", "-j", "2", "--db", mdb, "--out", mout, NULL};
+    char *argv[] = {(char *)hooks, "run",      "studies/test-sweep.study", "-j", "2", "--db", mdb, "--out",
+                    mout,          "--jetsim", (char *)th_jetsim(),        NULL};
     setenv("JETSWEEP_FAULT", moments[m], 1);
     int rc = th_spawn(argv, msg, sizeof msg);
     unsetenv("JETSWEEP_FAULT");
