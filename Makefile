@@ -17,7 +17,7 @@ ENGINE_OBJ := $(ENGINE_SRC:%.c=$(BUILD)/%.o)
 TEST_SRC   := $(wildcard tests/test_*.c)
 TEST_OBJ   := $(TEST_SRC:%.c=$(BUILD)/%.o) $(BUILD)/tests/helpers.o
 
-.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs check-install check-demo check-sizes check-paraview install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
+.PHONY: debug all deps check-makefile check-keys check-man check-includes check-vector check-sql-docs check-python-docs check-install check-demo check-sizes check-paraview check-schema install test test-unit asan fuzz-build fuzz-seeds fuzz-smoke fuzz validate stress test-slurm bench accuracy accuracy-half demo format format-check clean help
 
 all: $(BIN)/jetsim $(BIN)/jetplot $(BIN)/jetsweep
 
@@ -29,6 +29,7 @@ help:
 	@echo "make demo       install missing packages, build, run studies/quick.study with jetsweep"
 	@echo "                (3 densities x 3 seeds at H = 0, the beta fit, pictures of one jet; ~1 min)"
 	@echo "make check-makefile  the Makefile reads no library flags before the packages are installed"
+	@echo "make check-schema results/schema.sql's results table is engine/result_table.c's (tests/check-schema.sh --update)"
 	@echo "make check-keys doc/keys.md is what jetsim keys prints (tests/check-keys.sh --update)"
 	@echo "make fuzz       the scene, study, grain-file and checkpoint readers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
 	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts; the jet from one pile; the poured pile)"
@@ -151,6 +152,7 @@ test: deps
 	$(MAKE) check-makefile
 	$(MAKE) all
 	$(MAKE) check-keys
+	$(MAKE) check-schema
 	$(MAKE) check-man
 	$(MAKE) check-includes
 	$(MAKE) check-sizes
@@ -214,6 +216,12 @@ check-demo: $(BIN)/jetsim $(BIN)/jetsweep $(BIN)/jetplot
 # libraries' flags before deps has installed them.
 check-makefile:
 	@bash tests/check-makefile.sh
+
+# the results table of results/schema.sql is engine/result_table.c's (tests/check-schema.sh --update)
+$(BUILD)/results_schema: $(BUILD)/tests/results_schema.o $(BUILD)/libjetsim.a
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+check-schema: $(BUILD)/results_schema
+	@BUILD=$(BUILD) bash tests/check-schema.sh
 
 check-keys: $(BIN)/jetsim
 	@bash tests/check-keys.sh $(BIN)/jetsim

@@ -3,6 +3,7 @@
  * knows nothing of it), owned by the process, kept in each checkpoint as a section of doubles. */
 
 #include "jet.h"
+#include "stage.h"
 
 /* The compression a pressed pile stores (process.c), all doubles. */
 typedef struct {
@@ -38,9 +39,9 @@ typedef struct {
   /* what each stage (js_stage order: settle, press, hold, fall, jet) cost: simulated seconds
    * (its steps follow from dt) and wall seconds of this run (0 wall for stages a cached
    * prepared state spared) */
-  double stage_time[5], stage_wall[5];
-  double stage_steps[5];    /* the steps each stage took (stages may step with different dt) */
-  double stage_step0;       /* the step at which the current stage began */
+  double stage_time[JS_STAGE_DONE], stage_wall[JS_STAGE_DONE];
+  double stage_steps[JS_STAGE_DONE]; /* the steps each stage took (stages may step with different dt) */
+  double stage_step0;                /* the step at which the current stage began */
   double settle_soft_end_t; /* s, when the settle's softened contacts (settle.stiffness_scale) gave way
                              * to the scene's; NaN without */
   double settle_packing;    /* packing fraction of the settled pile away from floor and surface (process.c) */

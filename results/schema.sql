@@ -39,23 +39,64 @@ CREATE TABLE params (           -- every override of a run, typed for SQL
   PRIMARY KEY (run_id, key)
 );
 
+-- BEGIN results (generated from engine/result_table.c)
+-- One row per done run; its columns are the rows of engine/result_table.c, in their order
+-- (this block is generated: tests/check-schema.sh --update). Each column, the run.h5
+-- attribute it is read from and its unit (D: grain diameters; W: the pile's weight):
+--   v_jet_early                m/s
+--   t_v_jet_early              s after release
+--   kn                         from kn_pp, N/m
+--   m_star                     from m_star_pp, kg
+--   omega_n                    1/s
+--   n_grains                   1
+--   steps                      steps
+--   e_kin_peak                 J
+--   t_e_kin_peak               s after release
+--   jet_formed                 1: a jet stood clear (jet.clear, jet.min_grains) within jet.window, 0: none
+--   press_overlap_mean         from press_end_overlap_mean, D
+--   press_overlap_max          from press_end_overlap_max, D
+--   press_elastic_per_grain    from press_end_elastic_per_grain, J
+--   press_ball_load            from press_end_ball_load, W (pile weights)
+--   release_overlap_mean       D
+--   release_overlap_max        D
+--   release_elastic_per_grain  J
+--   release_ball_load          W (pile weights)
+--   press_end_reason           1: its target, 2: press.overlap_limit
+--   hold_end_reason            1: the pile at rest, 2: press.hold_max_time
+--   fall_end_reason            0: no fall, 1: the pile at rest, 2: fall.max_time, 3: the whole fall
+--   settle_packing_fraction    1
+--   press_end                  target or overlap_limit
+--   hold_end                   at_rest or hold_max_time
+--   fall_end                   no_fall, at_rest, fall_max_time or whole_fall
 CREATE TABLE results (
   run_id TEXT PRIMARY KEY REFERENCES runs(id),
-  v_jet_early REAL, t_v_jet_early REAL,   -- m/s, s after release
-  kn REAL, m_star REAL, omega_n REAL,     -- N/m, kg, 1/s (sqrt(k_n/m*))
-  n_grains INTEGER, steps INTEGER,
-  e_kin_peak REAL, t_e_kin_peak REAL,     -- J, s after release: the kinetic energy's peak in the jet stage
-  jet_formed INTEGER,                     -- 1: a jet stood clear (jet.clear, jet.min_grains) within jet.window;
-                                          -- 0: no jet formed (v_jet_early is then NULL); NULL: not a process run
-  -- the compression the pile stores, at the end of the press and at release: mean and largest
-  -- normal overlap of the grain contacts (in grain diameters), elastic energy per grain (J), the
-  -- ball's load (in pile weights)
-  press_overlap_mean REAL, press_overlap_max REAL, press_elastic_per_grain REAL, press_ball_load REAL,
-  release_overlap_mean REAL, release_overlap_max REAL, release_elastic_per_grain REAL, release_ball_load REAL,
-  press_end_reason INTEGER, hold_end_reason INTEGER,
-  fall_end_reason INTEGER, settle_packing_fraction REAL,
-  press_end TEXT, hold_end TEXT, fall_end TEXT
+  v_jet_early REAL,
+  t_v_jet_early REAL,
+  kn REAL,
+  m_star REAL,
+  omega_n REAL,
+  n_grains INTEGER,
+  steps INTEGER,
+  e_kin_peak REAL,
+  t_e_kin_peak REAL,
+  jet_formed INTEGER,
+  press_overlap_mean REAL,
+  press_overlap_max REAL,
+  press_elastic_per_grain REAL,
+  press_ball_load REAL,
+  release_overlap_mean REAL,
+  release_overlap_max REAL,
+  release_elastic_per_grain REAL,
+  release_ball_load REAL,
+  press_end_reason INTEGER,
+  hold_end_reason INTEGER,
+  fall_end_reason INTEGER,
+  settle_packing_fraction REAL,
+  press_end TEXT,
+  hold_end TEXT,
+  fall_end TEXT
 );
+-- END results
 -- press_end_reason: what ended the press, 1 its target, 2 press.overlap_limit (a grain caught at
 -- the ball); hold_end_reason: what ended the hold, 1 the pile at rest, 2 press.hold_max_time with
 -- the overlap kept and the pile creeping; fall_end_reason: what ended the fall, 1 the pile at rest,

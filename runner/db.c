@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "jetsim.h"
 #include "order.h"
 #include "schema_sql.h" /* SW_SCHEMA_SQL: results/schema.sql as a string (Makefile) */
 
@@ -131,6 +132,40 @@ static js_status rekey_runs(sqlite3 *db, js_error *err) {
   return st;
 }
 
+/* Whether the results table of db has the column. */
+static bool has_result_column(sqlite3 *db, const char *column) {
+  sqlite3_stmt *q = NULL;
+  bool found = sqlite3_prepare_v2(db, "SELECT 1 FROM pragma_table_info('results') WHERE name = ?1", -1, &q,
+                                  NULL) == SQLITE_OK &&
+               sqlite3_bind_text(q, 1, column, -1, SQLITE_STATIC) == SQLITE_OK &&
+               sqlite3_step(q) == SQLITE_ROW;
+  sqlite3_finalize(q);
+  return found;
+}
+
+/* The results table's columns follow the engine's result table (engine/result_table.c): a column
+ * the file lacks (a result this jetsweep keeps and the one that made the file did not) is added,
+ * NULL for the runs already recorded. A new result needs no migration of its own. */
+static js_status add_result_columns(sqlite3 *db, const char *path, js_error *err) {
+  size_t n;
+  const js_result_field *fields = js_result_fields(&n);
+  bool missing = false;
+  for (size_t k = 0; k < n && !missing; k++) missing = !has_result_column(db, fields[k].column);
+  if (!missing) return JS_OK;
+  js_status st = sw_db_exec(db, "BEGIN IMMEDIATE", err);
+  for (size_t k = 0; st == JS_OK && k < n; k++) {
+    if (has_result_column(db, fields[k].column)) continue; /* another runner may have added it */
+    static const char *const TYPES[] = {
+        [JS_RESULT_REAL] = "REAL", [JS_RESULT_INTEGER] = "INTEGER", [JS_RESULT_TEXT] = "TEXT"};
+    char sql[256];
+    snprintf(sql, sizeof sql, "ALTER TABLE results ADD COLUMN %s %s", fields[k].column,
+             TYPES[fields[k].type]);
+    st = sw_db_exec(db, sql, err);
+    if (st != JS_OK) js_error_prefix(err, "%s: adding the results column %s", path, fields[k].column);
+  }
+  return st == JS_OK ? sw_db_exec(db, "COMMIT", err) : (sw_db_exec(db, "ROLLBACK", &(js_error){0}), st);
+}
+
 /* Brings the database from version v to SCHEMA_VERSION in one transaction. */
 static js_status migrate(sqlite3 *db, const char *path, js_error *err) {
   js_status st = sw_db_exec(db, "BEGIN IMMEDIATE", err);
@@ -214,6 +249,7 @@ js_status sw_db_open(sqlite3 **db, const char *path, js_error *err) {
     st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v,
                       SCHEMA_VERSION);
   }
+  if (st == JS_OK) st = add_result_columns(*db, path, err);
   if (st != JS_OK) {
     if (err && !err->msg[0]) js_error_set(err, JS_ERR_IO, "%s: cannot set up the schema", path);
     sqlite3_close(*db);

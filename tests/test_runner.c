@@ -317,24 +317,20 @@ static sqlite3 *fresh_db(char *dir, char path[1100]) {
   return db;
 }
 
-/* The results table's columns are the engine's result table's (engine/result_table.c), in its
- * order after run_id: what the runner records is what the schema holds. */
+/* The results table's columns are the engine's result table's (engine/result_table.c) and run_id,
+ * no more, no fewer (in any order: a column added to an older file comes last): what the runner
+ * records is what the schema holds. */
 static void expect_results_columns_are_the_result_table(const char *db_path) {
-  char want[4096] = "run_id";
-  size_t n, used = strlen(want);
+  size_t n;
   const js_result_field *fields = js_result_fields(&n);
-  for (size_t k = 0; k < n; k++)
-    used += (size_t)snprintf(want + used, sizeof want - used, ",%s", fields[k].column);
-  sqlite3 *db;
-  cr_assert_eq(sqlite3_open(db_path, &db), SQLITE_OK);
-  sqlite3_stmt *s;
-  cr_assert_eq(sqlite3_prepare_v2(db, "SELECT group_concat(name, ',') FROM pragma_table_info('results')", -1,
-                                  &s, NULL),
-               SQLITE_OK);
-  cr_assert_eq(sqlite3_step(s), SQLITE_ROW);
-  cr_expect_str_eq((const char *)sqlite3_column_text(s, 0), want, "%s: the results table's columns", db_path);
-  sqlite3_finalize(s);
-  sqlite3_close(db);
+  cr_expect_eq(db_int(db_path, "SELECT count(*) FROM pragma_table_info('results')"), (long long)n + 1,
+               "%s: the results table's columns are run_id and the result table's", db_path);
+  for (size_t k = 0; k < n; k++) {
+    char sql[256];
+    snprintf(sql, sizeof sql, "SELECT count(*) FROM pragma_table_info('results') WHERE name = '%s'",
+             fields[k].column);
+    cr_expect_eq(db_int(db_path, sql), 1, "%s: no results column %s", db_path, fields[k].column);
+  }
 }
 
 /* Ctrl-C (SIGINT) stops a sweep as the README says: the engines checkpoint, their runs are marked
@@ -847,6 +843,31 @@ Test(runner, a_run_h5_lacking_a_result_is_refused_by_name) {
       snprintf(sql, sizeof sql, "SELECT %s = %zu FROM results", fields[k].column, k + 1);
     cr_expect_eq(db_int(path, sql), 1, "%s", sql);
   }
+  expect_results_columns_are_the_result_table(path);
+}
+
+/* A file of this schema version that lacks a results column (one a later result table added) gets
+ * it when a runner opens it, NULL for the runs already there: a new result needs no migration. */
+Test(runner, a_results_column_the_file_lacks_is_added_when_a_runner_opens_it) {
+  char dir[] = "/tmp/jetsweep-columns-XXXXXX", path[1100];
+  sqlite3 *db = fresh_db(dir, path);
+  js_error err = {0};
+  cr_assert_eq(sw_db_exec(db,
+                          "ALTER TABLE results DROP COLUMN settle_packing_fraction; "
+                          "INSERT INTO studies(name, file, scene, created) VALUES ('s', 'f', 'c', 0); "
+                          "INSERT INTO runs(id, study_id, point, replicate, status) VALUES ('r', 1, '', 0, "
+                          "'done'); INSERT INTO results(run_id, v_jet_early) VALUES ('r', 1.5);",
+                          &err),
+               JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_expect_eq(db_int(path, "SELECT count(*) FROM pragma_table_info('results') WHERE name = "
+                            "'settle_packing_fraction'"),
+               0);
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  cr_expect_eq(db_int(path, "SELECT count(*) FROM results WHERE settle_packing_fraction IS NULL AND "
+                            "v_jet_early = 1.5"),
+               1, "the column is back, NULL for the recorded run");
   expect_results_columns_are_the_result_table(path);
 }
 
