@@ -109,19 +109,54 @@ int js_dbscan(const js_vec3 *x, int n, double eps, int min_pts, int *labels, js_
   return clusters;
 }
 
+static int compare_doubles(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The focus of the jet cluster (label jet among the m points looked at, of the grains idx[k]):
+ * scratch holds m doubles. */
+static js_jet_focus focus_of(const js_particles *p, const int *idx, const int *labels, int m, int jet,
+                             double z_ref, double tip_z, double *scratch) {
+  js_jet_focus f = {NAN, NAN, 0};
+  double half = z_ref + 0.5 * (tip_z - z_ref), diameter = 0, angle2 = 0;
+  int n = 0, upper = 0, moving = 0;
+  for (int k = 0; k < m; k++) {
+    const int i = idx[k];
+    if (labels[k] != jet || !(p->x[i][2] > z_ref)) continue;
+    n++, diameter += 2.0 * p->radius[i];
+    const double vr = hypot(p->v[i][0], p->v[i][1]), vz = p->v[i][2];
+    if (vr > 0 || vz != 0) angle2 += pow(atan2(vr, vz), 2), moving++;
+    if (p->x[i][2] >= half) scratch[upper++] = hypot(p->x[i][0], p->x[i][1]);
+  }
+  if (n == 0) return f;
+  diameter /= n;
+  for (int k = 0; k < m; k++)
+    if (labels[k] == jet && p->x[idx[k]][2] > z_ref && p->x[idx[k]][2] >= tip_z - 2.0 * diameter)
+      f.tip_grains++;
+  if (moving > 0) f.spread = sqrt(angle2 / moving) * 180.0 / acos(-1.0);
+  if (upper > 0) {
+    qsort(scratch, (size_t)upper, sizeof *scratch, compare_doubles);
+    f.width = scratch[(int)ceil(0.8 * upper) - 1]; /* the smallest radius holding 80 % of them */
+  }
+  return f;
+}
+
 js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int min_pts, double axis_radius,
                           js_jet_tip *tip, js_error *err) {
   memset(tip, 0, sizeof *tip);
   tip->tip_z = z_ref;
+  tip->focus = (js_jet_focus){NAN, NAN, 0};
   int m = 0;
   js_vec3 *pts = malloc((size_t)(p->n + 1) * sizeof(js_vec3));
-  int *labels = malloc((size_t)(p->n + 1) * sizeof(int));
-  if (!pts || !labels) {
-    free(pts), free(labels);
+  int *labels = malloc((size_t)(p->n + 1) * sizeof(int)), *idx = malloc((size_t)(p->n + 1) * sizeof(int));
+  double *scratch = malloc((size_t)(p->n + 1) * sizeof(double));
+  if (!pts || !labels || !idx || !scratch) {
+    free(pts), free(labels), free(idx), free(scratch);
     return js_error_set(err, JS_ERR_NOMEM, "out of memory for the jet tip");
   }
   for (int i = 0; i < p->n; i++)
-    if (p->x[i][2] > z_ref - 3 * eps) memcpy(pts[m++], p->x[i], sizeof(js_vec3));
+    if (p->x[i][2] > z_ref - 3 * eps) idx[m] = i, memcpy(pts[m++], p->x[i], sizeof(js_vec3));
   int clusters = js_dbscan(pts, m, eps, min_pts, labels, err);
   js_status st = clusters < 0 ? JS_ERR_NOMEM : JS_OK;
   int *on_axis = st == JS_OK ? calloc((size_t)clusters + 1, sizeof(int)) : NULL;
@@ -144,9 +179,10 @@ js_status js_jet_find_tip(const js_particles *p, double z_ref, double eps, int m
       for (int k = 0; k < m; k++)
         if (labels[k] == jet && pts[k][0] * pts[k][0] + pts[k][1] * pts[k][1] <= r2)
           tip->tip_z = fmax(tip->tip_z, pts[k][2]);
+      tip->focus = focus_of(p, idx, labels, m, jet, z_ref, tip->tip_z, scratch);
     }
   }
-  free(pts), free(labels), free(on_axis);
+  free(pts), free(labels), free(on_axis), free(idx), free(scratch);
   return st;
 }
 

@@ -15,11 +15,22 @@
  * Returns the number of clusters, or -1 (err set) when out of memory. */
 int js_dbscan(const js_vec3 *x, int n, double eps, int min_pts, int *labels, js_error *err);
 
+/* How focused the jet is, of the jet cluster's grains above z_ref (doc/beyond.md, "Focus"):
+ * its width, the radius from the axis holding 80 % of the grains of its upper half (from
+ * z_ref + L/2 to the tip); the spread of their velocity directions, the RMS angle from +z;
+ * and the grains of its tip, within two grain diameters below the tip. NaN and 0 without a jet. */
+typedef struct {
+  double width;   /* m */
+  double spread;  /* degrees */
+  int tip_grains; /* grains */
+} js_jet_focus;
+
 typedef struct {
   double tip_z;   /* m, top of the jet cluster on the axis (grain centre); z_ref if none */
   int jet_grains; /* grains of the jet cluster above z_ref and near the axis */
   int clusters;   /* clusters among the grains looked at */
   int noise;      /* noise grains among them (dispersed, "atomized") */
+  js_jet_focus focus;
 } js_jet_tip;
 
 /* Finds the tip among grains above z_ref - 3 eps: the jet cluster is the cluster with the

@@ -39,10 +39,21 @@ js_status js_jet_sample(js_runner *r, js_process_state *ps, js_error *err) {
   double v_jet = t > 0 ? L / t : 0.0;
   js_jet_rule rule = {cfg->process.jet_window, cfg->process.jet_clear * D, cfg->process.jet_min_grains};
   js_jet_early_add(&ps->early, &rule, t, L, tip.jet_grains);
+  if (ps->early.t_max == t) /* this sample is the early V_jet's: the jet's focus then */
+    ps->focus_width = tip.focus.width / D, ps->focus_spread = tip.focus.spread,
+    ps->focus_tip_grains = tip.focus.tip_grains;
   double e_kin = js_pile_kinetic_per_grain(sim) * sim->p.n;
   if (e_kin > ps->e_kin_peak) ps->e_kin_peak = e_kin, ps->t_e_kin_peak = t;
-  double row[JS_JET_COLS] = {
-      t, tip.tip_z, L, v_jet, e_kin, (double)sim->stats.n_contacts, (double)tip.jet_grains};
+  double row[JS_JET_COLS] = {t,
+                             tip.tip_z,
+                             L,
+                             v_jet,
+                             e_kin,
+                             (double)sim->stats.n_contacts,
+                             (double)tip.jet_grains,
+                             tip.focus.width,
+                             tip.focus.spread,
+                             (double)tip.focus.tip_grains};
   return js_series_append(&r->jet, row, err);
 }
 

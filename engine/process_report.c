@@ -28,7 +28,10 @@ js_status js_process_write_summary(hid_t f, const void *ctx, js_error *err) {
               {"press_end_reason", ps->press_end_reason},
               {"hold_end_reason", ps->hold_end_reason},
               {"fall_end_reason", ps->fall_end_reason},
-              {"settle_packing_fraction", ps->settle_packing}};
+              {"settle_packing_fraction", ps->settle_packing},
+              {"jet_width", ps->focus_width},
+              {"jet_spread", ps->focus_spread},
+              {"jet_tip_grains", ps->focus_tip_grains}};
   js_status st = JS_OK;
   for (size_t k = 0; st == JS_OK && k < sizeof kept / sizeof kept[0]; k++)
     st = js_output_result(f, kept[k].name, kept[k].v, err);

@@ -53,6 +53,9 @@ typedef struct {
   /* js_fall_ended: the pile at rest, fall.max_time with the pile still moving, its full duration
    * (fall.end = time, or not at rest by then), or no fall */
   double fall_end_reason;
+  /* the jet's focus at the early V_jet's sample (jet.h): its width in grain diameters, the spread
+   * of its grains' directions in degrees, the grains of its tip; NaN and 0 without a jet */
+  double focus_width, focus_spread, focus_tip_grains;
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

@@ -35,6 +35,13 @@ static const js_result_field FIELDS[] = {
     {"press_end", "press_end", "target or overlap_limit", JS_RESULT_TEXT, true},
     {"hold_end", "hold_end", "at_rest or hold_max_time", JS_RESULT_TEXT, true},
     {"fall_end", "fall_end", "no_fall, at_rest, fall_max_time or whole_fall", JS_RESULT_TEXT, true},
+    {"jet_width", "jet_width", "D: the radius holding 80 % of the upper half of the jet, at the early V_jet",
+     JS_RESULT_REAL, true},
+    {"jet_spread", "jet_spread",
+     "degrees: the RMS angle of the jet grains' velocities from +z, at the early V_jet", JS_RESULT_REAL,
+     true},
+    {"jet_tip_grains", "jet_tip_grains", "grains within 2 D below the tip, at the early V_jet",
+     JS_RESULT_INTEGER, true},
 };
 
 const js_result_field *js_result_fields(size_t *n) {

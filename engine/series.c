@@ -47,9 +47,18 @@ static const char *const MAIN_UNITS[MAIN_COLS] = {"s", "1", "J", "J",        "J"
 
 void js_series_init_main(js_series *s) { js_series_init(s, "series", MAIN_COLS, MAIN_NAMES, MAIN_UNITS); }
 
-static const char *const JET_NAMES[JS_JET_COLS] = {"t",     "tip_z",      "L",         "v_jet",
-                                                   "e_kin", "n_contacts", "jet_grains"};
-static const char *const JET_UNITS[JS_JET_COLS] = {"s (after release)", "m", "m", "m/s", "J", "1", "1"};
+static const char *const JET_NAMES[JS_JET_COLS] = {
+    "t", "tip_z", "L", "v_jet", "e_kin", "n_contacts", "jet_grains", "jet_width", "jet_spread", "tip_grains"};
+static const char *const JET_UNITS[JS_JET_COLS] = {"s (after release)",
+                                                   "m",
+                                                   "m",
+                                                   "m/s",
+                                                   "J",
+                                                   "1",
+                                                   "1",
+                                                   "m (80 % of the upper half within)",
+                                                   "degrees (RMS from +z)",
+                                                   "1 (within 2 D of the tip)"};
 
 void js_series_init_jet(js_series *s) { js_series_init(s, "jet", JS_JET_COLS, JET_NAMES, JET_UNITS); }
 

@@ -27,10 +27,11 @@ void js_series_free(js_series *s);
 /* The main series: t, step, energies, wall work, contacts, max overlap, rebuilds. */
 void js_series_init_main(js_series *s);
 
-/* The process' jet table (filled by process.c): t after release, tip height, L, V_jet, E_k,
- * contacts, grains in the jet. Every run has it, empty outside the process, so that a
- * checkpoint always holds the same two series. */
-enum { JS_JET_COLS = 7 };
+/* The process' jet table (filled by jet_sample.c): t after release, tip height, L, V_jet, E_k,
+ * contacts, grains in the jet, and its focus (width, spread of directions, grains in the tip:
+ * jet.h). Every run has it, empty outside the process, so that a checkpoint always holds the
+ * same two series. */
+enum { JS_JET_COLS = 10 };
 void js_series_init_jet(js_series *s);
 /* Appends the main row for the sim's current state and its energy e (js_sim_energy). */
 js_status js_series_sample(js_series *s, const js_sim *sim, const js_energy *e, js_error *err);

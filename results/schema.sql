@@ -68,6 +68,9 @@ CREATE TABLE params (           -- every override of a run, typed for SQL
 --   press_end                  target or overlap_limit
 --   hold_end                   at_rest or hold_max_time
 --   fall_end                   no_fall, at_rest, fall_max_time or whole_fall
+--   jet_width                  D: the radius holding 80 % of the upper half of the jet, at the early V_jet
+--   jet_spread                 degrees: the RMS angle of the jet grains' velocities from +z, at the early V_jet
+--   jet_tip_grains             grains within 2 D below the tip, at the early V_jet
 CREATE TABLE results (
   run_id TEXT PRIMARY KEY REFERENCES runs(id),
   v_jet_early REAL,
@@ -94,7 +97,10 @@ CREATE TABLE results (
   settle_packing_fraction REAL,
   press_end TEXT,
   hold_end TEXT,
-  fall_end TEXT
+  fall_end TEXT,
+  jet_width REAL,
+  jet_spread REAL,
+  jet_tip_grains INTEGER
 );
 -- END results
 -- press_end_reason: what ended the press, 1 its target, 2 press.overlap_limit (a grain caught at

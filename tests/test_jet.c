@@ -115,6 +115,44 @@ Test(jet, tip_of_a_synthetic_jet) {
   gsl_rng_free(rng);
 }
 
+/* The jet's focus on a synthetic jet: 20 layers 150 um apart above the surface, each a grain on
+ * the axis and four on a ring of 0.2 mm, every grain moving 10 degrees off +z. Its width is the
+ * ring's radius (80 % of the upper half's grains are within it), the spread 10 degrees, the tip
+ * the three layers within two diameters (0.4 mm) below the top: 15 grains. A ring of 0.1 mm gives
+ * half the width; grains moving straight up, no spread. */
+Test(jet, focus_of_a_synthetic_jet) {
+  for (int c = 0; c < 2; c++) {
+    const double ring = c == 0 ? 0.2e-3 : 0.1e-3, theta = c == 0 ? 10.0 : 0.0, z_ref = 3e-3;
+    js_particles p;
+    js_error err = {0};
+    cr_assert_eq(js_particles_alloc(&p, 200, &err), JS_OK);
+    for (int layer = 0; layer < 20; layer++)
+      for (int g = 0; g < 5; g++) {
+        const double a = acos(-1.0) / 2 * g, r = g == 0 ? 0.0 : ring, th = theta * acos(-1.0) / 180;
+        const js_vec3 x = {r * cos(a), r * sin(a), z_ref + (layer + 1) * 150e-6};
+        js_particles_add(&p, x, 100e-6, 2500);
+        const int i = p.n - 1;
+        p.v[i][0] = sin(th) * cos(a + 0.3), p.v[i][1] = sin(th) * sin(a + 0.3), p.v[i][2] = cos(th);
+      }
+    js_jet_tip tip;
+    cr_assert_eq(js_jet_find_tip(&p, z_ref, 300e-6, 3, 0.5e-3, &tip, &err), JS_OK, "%s", err.msg);
+    cr_expect_eq(tip.jet_grains, 100);
+    cr_expect(fabs(tip.focus.width - ring) < 1e-12, "width %.6g m, the ring %.6g m", tip.focus.width, ring);
+    cr_expect(fabs(tip.focus.spread - theta) < 1e-9, "spread %.6g degrees, set %.6g", tip.focus.spread,
+              theta);
+    cr_expect_eq(tip.focus.tip_grains, 15);
+    js_particles_free(&p);
+  }
+  /* no jet: no width, no spread, no tip */
+  js_particles p;
+  js_error err = {0};
+  cr_assert_eq(js_particles_alloc(&p, 4, &err), JS_OK);
+  js_jet_tip tip;
+  cr_assert_eq(js_jet_find_tip(&p, 3e-3, 300e-6, 3, 0.5e-3, &tip, &err), JS_OK, "%s", err.msg);
+  cr_expect(isnan(tip.focus.width) && isnan(tip.focus.spread) && tip.focus.tip_grains == 0);
+  js_particles_free(&p);
+}
+
 /* The early V_jet rule (js_jet_early_add) on synthetic tip series sampled every 20 us: a tip
  * that rises at a set speed after a delay, with the artefacts that made the plain max(L/t)
  * meaningless: a tip jitter of a fraction of a grain in the first samples, one grain thrown
