@@ -28,7 +28,7 @@ static js_status find_tip(const js_sim *sim, double z_meniscus, js_jet_tip *tip,
   return js_jet_find_tip(&sim->p, z_meniscus, ts.eps, ts.min_pts, ts.axis_radius, tip, err);
 }
 
-js_status js_jet_sample(js_runner *r, js_process_state *ps, js_error *err) {
+js_status js_jet_sample(js_driver *r, js_process_state *ps, js_error *err) {
   js_sim *sim = &r->sim;
   const js_config *cfg = &sim->cfg;
   double D = cfg->grain.diameter;
@@ -57,7 +57,7 @@ js_status js_jet_sample(js_runner *r, js_process_state *ps, js_error *err) {
   return js_series_append(&r->jet, row, err);
 }
 
-js_status js_jet_sample_snapshot(js_runner *r, js_error *err) {
+js_status js_jet_sample_snapshot(js_driver *r, js_error *err) {
   js_run_progress *pr = r->progress;
   if (pr->n_snapshots >= (int)(sizeof pr->snapshot_times / sizeof(double)))
     return js_error_set(err, JS_ERR_INPUT, "jet.snapshot_interval: too many snapshots");

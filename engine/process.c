@@ -54,8 +54,8 @@ void js_process_release(js_sim *sim, js_process_state *ps) {
   js_jet_early_init(&ps->early);
 }
 
-/* The process's state, which it gave the runner it drives (js_process_run). */
-static js_process_state *state_of(const js_runner *r) { return r->driver; }
+/* The process's state, which it gave the run driver it drives (js_process_run). */
+static js_process_state *state_of(const js_driver *r) { return r->caller_state; }
 
 /* fall.end = rest: the pile is at rest in the falling frame by the settle's own measure (at
  * least settle.min_time into the fall, kinetic energy per grain below settle.ke_per_grain x
@@ -68,19 +68,19 @@ static bool fall_at_rest(const js_sim *sim, const js_process_state *ps) {
          js_pile_kinetic_per_grain(sim) < pc->settle_ke * js_pile_rest_energy_unit(&sim->cfg);
 }
 
-static const char *stage_label(const js_runner *r) { return js_stage_name((js_stage)state_of(r)->stage); }
+static const char *stage_label(const js_driver *r) { return js_stage_name((js_stage)state_of(r)->stage); }
 
 /* The progress line's account of the stage (stage_note.h), with the ETA's memory in note_ctx. */
-static void progress_note(const js_runner *r, double steps_per_s, char *buf, size_t len) {
+static void progress_note(const js_driver *r, double steps_per_s, char *buf, size_t len) {
   js_stage_note(&r->sim, state_of(r), r->note_ctx, steps_per_s, buf, len);
 }
 
 /* The release and the jet's first sample, L measured from js_jet_reference (L(0) = 0). */
-static js_status start_jet(js_runner *r, js_error *err) {
+static js_status start_jet(js_driver *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = sim->cfg.output.release_state ? js_export_release_state(r->opt->out_dir, sim, err) : JS_OK;
   if (st != JS_OK) return st;
-  js_runner_set_step(r, js_step_rule_scene(sim)); /* the jet's own step from here (forces anew below) */
+  js_driver_set_step(r, js_step_rule_scene(sim)); /* the jet's own step from here (forces anew below) */
   js_process_state *ps = state_of(r);
   js_process_release(sim, ps);
   /* run.xdmf's frames in seconds after the release from here on (all of them: it is rewritten) */
@@ -96,25 +96,25 @@ static js_status start_jet(js_runner *r, js_error *err) {
 /* process.start = release: the grains as given are the pile at release (written by a run with
  * output.release_state; a file holds no contact history): the jet starts at once. The surface
  * and the pile weight the press would have measured are measured here. */
-static js_status start_at_release(js_runner *r, js_error *err) {
+static js_status start_at_release(js_driver *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
   ps->z_surface = js_pile_surface(sim);
   ps->pile_weight = 0;
   for (int i = 0; i < sim->p.n; i++) ps->pile_weight += sim->p.mass[i] * sim->cfg.gravity;
   js_status st = start_jet(r, err);
-  if (st == JS_OK) st = js_runner_checkpoint(r, err);
+  if (st == JS_OK) st = js_driver_checkpoint(r, err);
   return st;
 }
 
 /* The settle's contacts made softness times softer than the scene's (settle.stiffness_scale), or,
  * with softness 1, the scene's own again once the softened pile has come to rest: the laws derived
  * anew, the preparation's step of those laws, the forces of the state as it stands. */
-static js_status soften_settle(js_runner *r, double softness, js_error *err) {
+static js_status soften_settle(js_driver *r, double softness, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = js_sim_soften(sim, softness, err);
   if (st != JS_OK) return st;
-  js_runner_set_step(r,
+  js_driver_set_step(r,
                      (js_step_rule){sim->d.dt_preparation, sim->cfg.numerics.preparation_damping_velocity});
   js_sim_forces_now(sim);
   if (softness == 1.0) {
@@ -129,13 +129,13 @@ static js_status soften_settle(js_runner *r, double softness, js_error *err) {
 
 /* What a stage records when it ends (its time, steps and kinetic energy are next_stage's), given
  * the time t and the kinetic energy ke in m g D per grain; *stop: the run ends here. */
-typedef js_status (*stage_end)(js_runner *r, double t, double ke, bool *stop, js_error *err);
+typedef js_status (*stage_end)(js_driver *r, double t, double ke, bool *stop, js_error *err);
 /* How a stage begins, at the step the last one ended. */
-typedef js_status (*stage_begin)(js_runner *r, js_error *err);
+typedef js_status (*stage_begin)(js_driver *r, js_error *err);
 
 /* settle: the settled pile's packing; a run that makes a shared pile (share.h) writes it, with its
  * contact histories, and ends */
-static js_status end_settle(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+static js_status end_settle(js_driver *r, double t, double ke, bool *stop, js_error *err) {
   js_process_state *ps = state_of(r);
   ps->settle_end_t = t, ps->settle_end_ke = ke, ps->settle_packing = js_pile_packing_fraction(&r->sim);
   if (!r->opt->quiet) fprintf(stderr, "jetsim: settled packing fraction %.4f\n", ps->settle_packing);
@@ -147,7 +147,7 @@ static js_status end_settle(js_runner *r, double t, double ke, bool *stop, js_er
 
 /* press: where the ball stands and what the pile stores; the hold keeps the target (the press
  * reached it), or after press.overlap_limit what it reached */
-static js_status end_press(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+static js_status end_press(js_driver *r, double t, double ke, bool *stop, js_error *err) {
   (void)ke, (void)stop, (void)err;
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
@@ -165,7 +165,7 @@ static js_status end_press(js_runner *r, double t, double ke, bool *stop, js_err
 }
 
 /* hold: the ball stops (the overlap hold may have left it moving) */
-static js_status end_hold(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+static js_status end_hold(js_driver *r, double t, double ke, bool *stop, js_error *err) {
   (void)stop, (void)err;
   js_process_state *ps = state_of(r);
   ps->hold_end_t = t, ps->hold_end_ke = ke;
@@ -173,24 +173,24 @@ static js_status end_hold(js_runner *r, double t, double ke, bool *stop, js_erro
   return JS_OK;
 }
 
-static js_status end_fall(js_runner *r, double t, double ke, bool *stop, js_error *err) {
+static js_status end_fall(js_driver *r, double t, double ke, bool *stop, js_error *err) {
   (void)t, (void)stop, (void)err;
   state_of(r)->fall_end_ke = ke;
   return JS_OK;
 }
 
-static js_status begin_press(js_runner *r, js_error *err) {
+static js_status begin_press(js_driver *r, js_error *err) {
   return js_press_start(&r->sim, state_of(r), err);
 }
 
-static js_status begin_hold(js_runner *r, js_error *err) {
+static js_status begin_hold(js_driver *r, js_error *err) {
   (void)err;
   js_pile_wall(&r->sim, "ball")->velocity[2] = 0.0;
   return JS_OK;
 }
 
 /* fall: the falling frame has no gravity */
-static js_status begin_fall(js_runner *r, js_error *err) {
+static js_status begin_fall(js_driver *r, js_error *err) {
   (void)err;
   set_gravity(&r->sim, 0.0);
   return JS_OK;
@@ -224,7 +224,7 @@ _Static_assert(sizeof STAGES / sizeof STAGES[0] == JS_STAGE_DONE,
 
 /* Moves to the next stage at the current step: the last one's time, steps and what it records,
  * the next one's beginning, and a checkpoint of the state between them. */
-static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
+static js_status next_stage(js_driver *r, js_stage next, js_error *err) {
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
   const js_stage done = (js_stage)ps->stage;
@@ -241,7 +241,7 @@ static js_status next_stage(js_runner *r, js_stage next, js_error *err) {
   ps->stage = next;
   ps->stage_start = t;
   if (next != JS_STAGE_DONE && STAGES[next].begin) st = STAGES[next].begin(r, err);
-  if (st == JS_OK && next != JS_STAGE_DONE) st = js_runner_checkpoint(r, err);
+  if (st == JS_OK && next != JS_STAGE_DONE) st = js_driver_checkpoint(r, err);
   return st;
 }
 
@@ -256,9 +256,9 @@ static js_status cache_path(const js_config *cfg, char *path, size_t len, js_err
   return st;
 }
 
-/* What the stages' work needs besides the runner, computed once per run. */
+/* What the stages' work needs besides the run driver, computed once per run. */
 struct stage_loop {
-  js_runner *r;
+  js_driver *r;
   const char *cache; /* where the prepared state goes after the hold (process.cache_dir), or "" */
   double rest_unit;  /* the energy scale of the rest criterion */
   long every_jet, every_jet_snap; /* the jet's sampling and snapshot intervals, in jet steps */
@@ -267,7 +267,7 @@ struct stage_loop {
 /* settle and hold: at rest (kinetic energy per grain under settle.ke_per_grain x m g D, checked
  * every JS_CHECK_EVERY steps after settle.min_time); the hold keeps the stored overlap by its servo */
 static js_status rest_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
-  js_runner *r = l->r;
+  js_driver *r = l->r;
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
   const js_process_config *pc = &sim->cfg.process;
@@ -333,7 +333,7 @@ static js_status press_stage(stage_loop *l, double t_stage, bool *moved, js_erro
 /* fall: without gravity, the ball and tube falling with the pile, the overlap hold going on,
  * until the pile rests (fall.end = rest, at most fall.max_time) or the whole fall from H */
 static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
-  js_runner *r = l->r;
+  js_driver *r = l->r;
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
   const js_process_config *pc = &sim->cfg.process;
@@ -364,7 +364,7 @@ static js_status fall_stage(stage_loop *l, double t_stage, bool *moved, js_error
 
 /* jet: jet.time after the release, the tip sampled every jet.interval */
 static js_status jet_stage(stage_loop *l, double t_stage, bool *moved, js_error *err) {
-  js_runner *r = l->r;
+  js_driver *r = l->r;
   js_sim *sim = &r->sim;
   long since = lround(t_stage / sim->dt);
   js_status st = JS_OK;
@@ -468,7 +468,7 @@ static js_status find_start(const js_scene *scene, const js_run_options *opt, ru
 /* A run's first moments after its fill (not after a resume): the settle begins, softened
  * (settle.stiffness_scale) when the run filled its own pile; or the jet at once (process.start =
  * release). A run from the prepared state begins at the fall and spent nothing on what it spared. */
-static js_status begin(js_runner *r, const run_start *s, js_error *err) {
+static js_status begin(js_driver *r, const run_start *s, js_error *err) {
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
   const js_config *cfg = &r->scene->cfg;
@@ -506,7 +506,7 @@ static js_status begin(js_runner *r, const run_start *s, js_error *err) {
 /* The stages, one step at a time, until the jet is done or a stop is asked for: each stage's
  * work before each step (STAGES), its wall time charged every step (so that a checkpoint holds
  * it up to date), the largest overlaps of the run and of the jet. */
-static js_status run_stages(js_runner *r, const char *cache, js_error *err) {
+static js_status run_stages(js_driver *r, const char *cache, js_error *err) {
   js_sim *sim = &r->sim;
   js_process_state *ps = state_of(r);
   const js_process_config *pc = &r->scene->cfg.process;
@@ -534,7 +534,7 @@ static js_status run_stages(js_runner *r, const char *cache, js_error *err) {
     bool moved = false; /* the stage ended, or changed how it steps: look again before stepping */
     st = STAGES[stage].before_step(&loop, js_sim_time(sim) - ps->stage_start, &moved, err);
     if (st != JS_OK || moved) continue;
-    st = js_runner_step(r, err);
+    st = js_driver_step(r, err);
     if (st == JS_OK) ps->overlap_max_run = fmax(ps->overlap_max_run, sim->stats.max_overlap);
     if (st == JS_OK && stage == JS_STAGE_JET)
       ps->overlap_max_jet = fmax(ps->overlap_max_jet, sim->stats.max_overlap);
@@ -552,14 +552,14 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   js_status st = find_start(scene, opt, &start, &own, &stopped, err);
   if (st != JS_OK) return st;
   if (stopped) return summary->interrupted = true, JS_OK; /* nothing of this run yet */
-  /* the process's own state, beside the sim's: in each checkpoint as a section the runner carries,
+  /* the process's own state, beside the sim's: in each checkpoint as a section the run driver carries,
    * read back by a resume or from a prepared state */
   js_process_state ps;
   js_process_state_init(&ps);
   own.section = (js_checkpoint_section){"process_state", (double *)&ps, JS_PROCESS_STATE_DOUBLES};
-  js_runner r;
-  st = js_runner_open(&r, scene, &own, start.cached ? start.cache : NULL, err);
-  r.driver = &ps;
+  js_driver r;
+  st = js_driver_open(&r, scene, &own, start.cached ? start.cache : NULL, err);
+  r.caller_state = &ps;
   if (ps.stage >= JS_STAGE_JET) /* resumed after the release */
     r.clock = (js_snapshot_clock){ps.release_time, "s after the release"};
   if (st == JS_OK) st = begin(&r, &start, err);
@@ -575,7 +575,7 @@ js_status js_process_run(const js_scene *scene, const js_run_options *opt, js_ru
   summary->particle_steps_per_s = (double)(sim->step - r.start_step) * sim->p.n / fmax(summary->wall_s, 1e-9);
   const bool finish = st == JS_OK && !r.interrupted && !own.pile_out;
   if (finish && !own.quiet) js_process_print_costs(sim, &ps, start.cached);
-  if (finish) st = js_runner_finish(&r, js_process_write_summary, &ps, err);
-  js_runner_close(&r);
+  if (finish) st = js_driver_finish(&r, js_process_write_summary, &ps, err);
+  js_driver_close(&r);
   return st;
 }

@@ -1,9 +1,9 @@
 #pragma once
 /* The results a run leaves in run.h5 that jetsweep keeps in its database: for each, the root
- * attribute the engine writes, the column of the results table (results/schema.sql) the runner
+ * attribute the engine writes, the column of the results table (results/schema.sql) jetsweep
  * ingests it into, its unit (written to run.h5's /units group) and its type. One row here and
  * the quantity's computation are all a new result takes: the engine writes it with
- * js_output_result, the runner reads it by this table, and a test compares the table with the
+ * js_output_result, jetsweep reads it by this table, and a test compares the table with the
  * schema. */
 
 #include <stdbool.h>

@@ -22,20 +22,20 @@ static long steps_per(double interval, double dt) {
 }
 
 /* The output keys' intervals in steps of the current dt. */
-static void output_intervals(js_runner *r) {
+static void output_intervals(js_driver *r) {
   const js_output_config *out = &r->scene->cfg.output;
   r->every_sample = steps_per(out->series_interval, r->sim.dt);
   r->every_snap = steps_per(out->snapshot_interval, r->sim.dt);
   r->every_ckpt = steps_per(out->checkpoint_interval, r->sim.dt);
 }
 
-void js_runner_set_step(js_runner *r, js_step_rule rule) {
+void js_driver_set_step(js_driver *r, js_step_rule rule) {
   js_sim_set_step(&r->sim, rule);
   output_intervals(r);
 }
 
 /* A row of DIR/thermo.log every output.log_steps steps (of every step size: a step is a step). */
-static void thermo_row(js_runner *r) {
+static void thermo_row(js_driver *r) {
   const int every = r->scene->cfg.output.log_steps;
   if (every <= 0 || r->thermo_failed || r->sim.step % every != 0) return;
   if (!js_thermo_row(r->opt->out_dir, &r->sim, r->stage ? r->stage(r) : "run")) {
@@ -45,7 +45,7 @@ static void thermo_row(js_runner *r) {
   }
 }
 
-static js_status sample(js_runner *r, js_error *err) {
+static js_status sample(js_driver *r, js_error *err) {
   js_energy e = js_sim_energy(&r->sim);
   js_status st = js_series_sample(&r->main, &r->sim, &e, err);
   return st == JS_OK ? js_sim_check(&r->sim, &e, err) : st;
@@ -53,7 +53,7 @@ static js_status sample(js_runner *r, js_error *err) {
 
 /* The newest checkpoint of the run that reads whole, past any that are damaged (each set aside,
  * with a warning): one whose keys differ is an error, not a reason to go further back. */
-static js_status resume_newest_intact(js_runner *r, js_error *err) {
+static js_status resume_newest_intact(js_driver *r, js_error *err) {
   char path[2 * JS_PATH_MAX];
   for (;;) {
     js_status st = js_checkpoint_newest(r->opt->out_dir, true, path, sizeof path, err);
@@ -73,7 +73,7 @@ static js_status resume_newest_intact(js_runner *r, js_error *err) {
 /* One line into DIR/progress.log (appended, so that a resumed run's log goes on), the wall
  * seconds since the run's start first. A log that cannot be written costs the run nothing: a
  * warning once, then no log. */
-static void log_progress(js_runner *r, double now, const char *line) {
+static void log_progress(js_driver *r, double now, const char *line) {
   if (r->log_failed) return;
   char path[JS_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/progress.log", r->opt->out_dir);
@@ -86,7 +86,7 @@ static void log_progress(js_runner *r, double now, const char *line) {
   }
 }
 
-js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_options *opt, const char *from,
+js_status js_driver_open(js_driver *r, const js_scene *scene, const js_run_options *opt, const char *from,
                          js_error *err) {
   memset(r, 0, sizeof *r);
   r->t0 = js_clock_s(); /* the run's wall time includes making the grains */
@@ -135,13 +135,13 @@ js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_optio
   return st;
 }
 
-js_status js_runner_checkpoint(js_runner *r, js_error *err) {
+js_status js_driver_checkpoint(js_driver *r, js_error *err) {
   r->last_ckpt = js_clock_s();
   return js_checkpoint_write(r->opt->out_dir, &r->sim, r->all, 2, r->progress,
                              r->scene->cfg.output.keep_checkpoints, err);
 }
 
-js_status js_runner_step(js_runner *r, js_error *err) {
+js_status js_driver_step(js_driver *r, js_error *err) {
   js_sim *sim = &r->sim;
   js_status st = js_sim_step(sim, err);
   if (st != JS_OK) return st;
@@ -162,7 +162,7 @@ js_status js_runner_step(js_runner *r, js_error *err) {
   bool stop = r->opt->stop && *r->opt->stop;
   if ((r->every_ckpt > 0 && steps % r->every_ckpt == 0) ||
       (wall_every > 0 && t - r->last_ckpt >= wall_every) || stop)
-    st = js_runner_checkpoint(r, err);
+    st = js_driver_checkpoint(r, err);
   if (st == JS_OK && stop) r->interrupted = true;
   /* a line every 2 s on a terminal, every 10 s into the run's progress.log alone (--quiet) */
   if (t - r->last_progress >= (r->opt->quiet ? 10.0 : 2.0)) {
@@ -185,7 +185,7 @@ js_status js_runner_step(js_runner *r, js_error *err) {
   return st;
 }
 
-js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx, js_error *err) {
+js_status js_driver_finish(js_driver *r, js_output_extra extra, const void *ctx, js_error *err) {
   js_status st = JS_OK;
   if (r->main.n == 0 || r->main.col[1][r->main.n - 1] != (double)r->sim.step) st = sample(r, err);
   if (st == JS_OK) {
@@ -203,7 +203,7 @@ js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx,
   return st;
 }
 
-void js_runner_close(js_runner *r) {
+void js_driver_close(js_driver *r) {
   js_sim_free(&r->sim);
   js_series_free(&r->main);
   js_series_free(&r->jet);
@@ -213,10 +213,10 @@ void js_runner_close(js_runner *r) {
 
 js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summary *summary, js_error *err) {
   memset(summary, 0, sizeof *summary);
-  js_runner r;
-  js_status st = js_runner_open(&r, scene, opt, NULL, err);
+  js_driver r;
+  js_status st = js_driver_open(&r, scene, opt, NULL, err);
   const long total = st == JS_OK ? (long)ceil(scene->cfg.run_time / r.sim.dt - 1e-9) : 0;
-  while (st == JS_OK && r.sim.step < total && !r.interrupted) st = js_runner_step(&r, err);
+  while (st == JS_OK && r.sim.step < total && !r.interrupted) st = js_driver_step(&r, err);
   summary->steps = r.sim.step;
   summary->t_end = js_sim_time(&r.sim);
   summary->n_grains = r.sim.p.n;
@@ -224,7 +224,7 @@ js_status js_run(const js_scene *scene, const js_run_options *opt, js_run_summar
   summary->particle_steps_per_s =
       (double)(r.sim.step - r.start_step) * r.sim.p.n / fmax(summary->wall_s, 1e-9);
   summary->interrupted = r.interrupted;
-  if (st == JS_OK && !r.interrupted) st = js_runner_finish(&r, NULL, NULL, err);
-  js_runner_close(&r);
+  if (st == JS_OK && !r.interrupted) st = js_driver_finish(&r, NULL, NULL, err);
+  js_driver_close(&r);
   return st;
 }

@@ -1,7 +1,7 @@
 #pragma once
-/* One `jetsim run`: a runner integrates the scene, sampling the time series, writing
+/* One `jetsim run`: a run driver integrates the scene, sampling the time series, writing
  * snapshots and checkpoints as the output keys say, then run.h5. js_run runs a plain scene
- * for run.time; the paper's process (process.h) drives the same runner through its stages. */
+ * for run.time; the paper's process (process.h) drives the same driver through its stages. */
 
 #include <signal.h>
 #include <stdbool.h>
@@ -38,18 +38,18 @@ typedef struct {
   double v_jet_early, t_v_jet_early; /* process runs: the early jet velocity and its time */
 } js_run_summary;
 
-typedef struct js_runner js_runner;
+typedef struct js_driver js_driver;
 
 /* What the progress line says of where a run stands, after the time, the step and the rate:
  * written into buf by the process (its stage and how far it is from its end), given the
  * current rate in steps per second. */
-typedef void (*js_progress_note)(const js_runner *r, double steps_per_s, char *buf, size_t len);
+typedef void (*js_progress_note)(const js_driver *r, double steps_per_s, char *buf, size_t len);
 
 /* The name of the stage a run is in, for its thermo log ("run" for a plain run). */
-typedef const char *(*js_stage_label)(const js_runner *r);
+typedef const char *(*js_stage_label)(const js_driver *r);
 
 /* The state of a run in progress, shared by the plain run and the process. */
-struct js_runner {
+struct js_driver {
   const js_scene *scene;
   const js_run_options *opt;
   js_sim sim;
@@ -62,7 +62,7 @@ struct js_runner {
   js_progress_note note;   /* NULL: a plain run, whose line gives the share of run.time and an ETA */
   js_stage_label stage;    /* NULL: a plain run */
   void *note_ctx;          /* what note keeps between two lines (the process's ETA) */
-  void *driver;            /* the state of the layer that drives this runner (the process's), or NULL */
+  void *caller_state;      /* the state of the layer that drives this run (the process's), or NULL */
   js_snapshot_clock clock; /* run.xdmf's time axis (the process moves it to the release) */
   bool interrupted;
   bool log_failed;    /* DIR/progress.log could not be written: the run goes on without it */
@@ -71,23 +71,23 @@ struct js_runner {
 
 /* Creates the sim (or restores it from the newest checkpoint with opt->resume, or from
  * `from` when not NULL: a prepared state, see process.c). */
-js_status js_runner_open(js_runner *r, const js_scene *scene, const js_run_options *opt, const char *from,
+js_status js_driver_open(js_driver *r, const js_scene *scene, const js_run_options *opt, const char *from,
                          js_error *err);
 
 /* One step with sampling, guards, snapshots, periodic checkpoints, progress and the stop
  * request (r->interrupted is set after the checkpoint is written). */
-js_status js_runner_step(js_runner *r, js_error *err);
+js_status js_driver_step(js_driver *r, js_error *err);
 
 /* Takes the following steps by rule (js_sim_set_step), the output intervals in its steps. */
-void js_runner_set_step(js_runner *r, js_step_rule rule);
+void js_driver_set_step(js_driver *r, js_step_rule rule);
 
 /* A checkpoint now. */
-js_status js_runner_checkpoint(js_runner *r, js_error *err);
+js_status js_driver_checkpoint(js_driver *r, js_error *err);
 
 /* Writes run.h5 (with `extra` root attributes) and removes the checkpoints. */
-js_status js_runner_finish(js_runner *r, js_output_extra extra, const void *ctx, js_error *err);
+js_status js_driver_finish(js_driver *r, js_output_extra extra, const void *ctx, js_error *err);
 
-void js_runner_close(js_runner *r);
+void js_driver_close(js_driver *r);
 
 /* Seconds on a monotonic clock (wall time, for costs and progress). */
 double js_clock_s(void);
