@@ -121,6 +121,13 @@ typedef struct {
   bool release_state; /* write release.csv and release.data at the release */
 } js_output_config;
 
+/* Drag of still air on every grain (air.h), off unless a scene asks. */
+typedef struct {
+  bool enabled;
+  double density;   /* kg/m^3 */
+  double viscosity; /* Pa s, dynamic */
+} js_air_config;
+
 /* The paper's process (fill, settle, press, hold, fall, release, jet); see process.c. */
 typedef struct {
   bool enabled;
@@ -164,7 +171,8 @@ typedef struct {
   js_grain_config grain;
   js_material wall;
   js_contact_config contact;
-  double gravity;  /* m/s^2 along -z */
+  double gravity; /* m/s^2 along -z */
+  js_air_config air;
   double run_time; /* s */
   js_box_config box;
   js_plane_config plane;

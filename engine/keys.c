@@ -63,6 +63,14 @@ static const js_key KEYS[] = {
     /* forces and run */
     {"gravity.g", NULL, JS_KEY_DOUBLE, "m/s^2", "9.8", 0, INF, 0, 1, NULL, OFF(gravity),
      "gravity along -z; 0 switches gravity off", 0},
+    {"air.enabled", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(air.enabled),
+     "drag of still air on every grain (Schiller-Naumann: Stokes' law with its finite-Reynolds correction, "
+     "Newton's C_d = 0.44 above Re = 1000; doc/physics.md); off: no air, no cost",
+     0},
+    {"air.density", NULL, JS_KEY_DOUBLE, "kg/m^3", "1.204", 0, INF, 0, 1, NULL, OFF(air.density),
+     "air's density (20 C, 1 atm)", 0},
+    {"air.viscosity", NULL, JS_KEY_DOUBLE, "Pa s", "1.825e-5", 0, INF, 1, 1, NULL, OFF(air.viscosity),
+     "air's dynamic viscosity (20 C)", 0},
     {"run.time", NULL, JS_KEY_DOUBLE, "s", "1e-3", 0, INF, 1, 1, NULL, OFF(run_time),
      "simulated time of the run", JS_KEY_NO_RESULT | JS_KEY_PER_POINT},
     /* walls */

@@ -6,6 +6,7 @@
 
 #include "init.h"
 #include "memory.h"
+#include "air.h"
 #include "contact.h"
 
 static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) {
@@ -121,6 +122,7 @@ static void block_tail_fn(void *ctx, int lo, int hi, int thread) {
   block_tail *c = ctx;
   js_sim *sim = c->sim;
   js_walls_force_block(&sim->walls, &sim->p, sim->wall_eff, c->walls, lo, hi, &c->stats[thread]);
+  if (sim->cfg.air.enabled) js_air_drag_block(&sim->cfg.air, &sim->p, lo, hi); /* each grain alone */
   if (c->kick) kick_range(&sim->p, sim->dt, lo, hi);
 }
 

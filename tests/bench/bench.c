@@ -340,6 +340,7 @@ static void compare(const bench_config *c, const char *dir, long steps, int roun
 static void effects(const bench_config *packing, const bench_config *cloud, long steps, int rounds) {
   static const char *normal_only[] = {"mu_s=0", "mu_r=0", "k_CED=0"};
   static const char *tangential[] = {"mu_s=0.5", "mu_r=0", "k_CED=0"};
+  static const char *air[] = {"mu_s=0.5", "mu_r=0", "k_CED=0", "air.enabled=on"};
   static const char *rolling[] = {"mu_s=0.5", "mu_r=0.01", "k_CED=0"};
   static const char *rolling_one_at_a_time[] = {"mu_s=0.5", "mu_r=0.01", "k_CED=0", "numerics.batch=off"};
   static const char *cohesion[] = {"mu_s=0.5", "mu_r=0.01", "k_CED=50e3"};
@@ -355,6 +356,7 @@ static void effects(const bench_config *packing, const bench_config *cloud, long
     int n;
   } rows[] = {{packing, "packing: normal only", normal_only, 3},
               {packing, "packing: + tangential history", tangential, 3},
+              {packing, "packing: + tangential history, + air drag (air.enabled)", air, 4},
               {packing, "packing: + rolling (CDT)", rolling, 3},
               {packing, "packing: + rolling, contacts one at a time (numerics.batch = off)",
                rolling_one_at_a_time, 4},
