@@ -317,6 +317,15 @@ static sqlite3 *fresh_db(char *dir, char path[1100]) {
   return db;
 }
 
+/* Opens the database at path as a runner does (upgrading it) and closes it: its schema version then. */
+static long long opened_by_a_runner(const char *path) {
+  sqlite3 *db;
+  js_error err = {0};
+  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
+  sw_db_close(db);
+  return db_int(path, "PRAGMA user_version");
+}
+
 /* The results table's columns are the engine's result table's (engine/result_table.c) and run_id,
  * no more, no fewer (in any order: a column added to an older file comes last): what the runner
  * records is what the schema holds. */
@@ -755,9 +764,7 @@ Test(runner, a_version_1_database_is_migrated) {
           &err),
       JS_OK, "%s", err.msg);
   sw_db_close(db);
-  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
-  sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 8);
+  cr_expect_eq(opened_by_a_runner(path), 8);
   /* version 5: the run's id has its study's name in it */
   char id[17], sql[256];
   sw_run_id("r", "s", id);
@@ -889,9 +896,7 @@ Test(runner, a_version_7_database_gains_the_reasons_as_words) {
                  &err),
       JS_OK, "%s", err.msg);
   sw_db_close(db);
-  cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
-  sw_db_close(db);
-  cr_expect_eq(db_int(path, "PRAGMA user_version"), 8);
+  cr_expect_eq(opened_by_a_runner(path), 8);
   cr_expect_eq(db_int(path, "SELECT count(*) FROM results WHERE press_end = 'overlap_limit' AND hold_end = "
                             "'at_rest' AND fall_end = 'whole_fall'"),
                1, "the recorded run's reasons as words");
