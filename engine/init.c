@@ -1,11 +1,13 @@
 #include "init.h"
 
+#include <errno.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "deposit.h"
 #include "pour.h"
@@ -45,7 +47,13 @@ static int parse_csv_line(const char *line, double vals[10]) {
 js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles *p, int *count,
                            js_error *err) {
   FILE *f = fopen(path, "r");
-  if (!f) return js_error_set(err, JS_ERR_IO, "init.file: cannot open '%s'", path);
+  if (!f) { /* a path the scene gives: bad input (exit 2), named as it was resolved */
+    const int e = errno;
+    char cwd[JS_PATH_MAX] = "";
+    if (path[0] != '/' && !getcwd(cwd, sizeof cwd)) cwd[0] = '\0';
+    return js_error_set(err, JS_ERR_INPUT, "init.file: cannot open '%s': %s (looked for %s%s%s)", path,
+                        strerror(e), cwd, cwd[0] ? "/" : "", path);
+  }
   char line[1024];
   int lineno = 0, n = 0;
   js_status st = JS_OK;

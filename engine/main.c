@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "error.h"
 #include "h5io.h"
@@ -182,6 +183,9 @@ static int cmd_run(int argc, char **argv) {
     return usage_error("--out and --resume name different directories", NULL);
   const char *dir = a.resume ? a.resume : a.out;
   if (!dir) return usage_error("run needs --out DIR (or --resume DIR)", NULL);
+  struct stat resume_dir;
+  if (a.resume && (stat(a.resume, &resume_dir) != 0 || !S_ISDIR(resume_dir.st_mode)))
+    return usage_error("--resume names no directory of a run", a.resume);
   /* only with more threads than one does the wait policy matter; a 1-thread run is not
    * executed again (under valgrind an exec would leave the tool). See spawn.h. */
   if (a.threads > 1) js_exec_waiting_passively(argv);

@@ -1,11 +1,14 @@
 #include "scene.h"
 
+#include <errno.h>
 #include <ini.h>
 #include <libgen.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "ini_lines.h"
 #include "keys.h"
@@ -65,9 +68,21 @@ static int on_key(void *user, const char *section, const char *name, const char 
   return 1;
 }
 
+/* A scene path the user gave that names no readable file: bad input (exit 2), with the path as
+ * the program resolved it. */
+static js_status bad_scene_path(const char *path, const char *why, js_error *err) {
+  char cwd[JS_PATH_MAX] = "";
+  if (path[0] != '/' && !getcwd(cwd, sizeof cwd)) cwd[0] = '\0';
+  return js_error_set(err, JS_ERR_INPUT, "%s: cannot open scene file: %s (looked for %s%s%s)", path, why, cwd,
+                      cwd[0] ? "/" : "", path);
+}
+
 static js_status read_text(const char *path, char **out, js_error *err) {
+  struct stat info;
+  if (stat(path, &info) != 0) return bad_scene_path(path, strerror(errno), err);
+  if (S_ISDIR(info.st_mode)) return bad_scene_path(path, "a directory, not a file", err);
   FILE *f = fopen(path, "rb");
-  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot open scene file", path);
+  if (!f) return bad_scene_path(path, strerror(errno), err);
   char *buf = malloc(JS_SCENE_TEXT_MAX + 1);
   if (!buf) {
     fclose(f);

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "h5io.h"
 #include "helpers.h"
@@ -209,6 +210,39 @@ Test(scene, a_nul_byte_is_refused) {
   fclose(f);
   cr_expect_eq(run_info(path, NULL, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "nul.scene:2") && strstr(msg, "NUL"), "%s", msg);
+}
+
+/* Every path the user gives that names nothing to read is bad input, exit 2, with the path as the
+ * program resolved it: a missing scene (run and info), a directory given as the scene, a missing
+ * init.file (resolved from the scene's directory), a --resume directory that is not there. */
+Test(scene, a_bad_path_exits_2_naming_what_was_looked_for) {
+  char msg[4096], cwd[1024], want[1200];
+  cr_assert_not_null(getcwd(cwd, sizeof cwd));
+  char *run_missing[] = {(char *)th_jetsim(), "run", "no/such.scene", "--out", "/tmp/jetsim-bad-path", NULL};
+  cr_expect_eq(th_spawn(run_missing, msg, sizeof msg), 2, "%s", msg);
+  snprintf(want, sizeof want, "looked for %s/no/such.scene", cwd);
+  cr_expect(strstr(msg, want) && strstr(msg, "No such file"), "%s", msg);
+  char *info_dir[] = {(char *)th_jetsim(), "info", "studies/scenes", NULL};
+  cr_expect_eq(th_spawn(info_dir, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "a directory, not a file"), "%s", msg);
+  char *no_file[] = {(char *)th_jetsim(),
+                     "run",
+                     "studies/scenes/test-process.scene",
+                     "--set",
+                     "init.mode=file",
+                     "--set",
+                     "init.file=gone.csv",
+                     "--out",
+                     "/tmp/jetsim-bad-path",
+                     "--quiet",
+                     NULL};
+  cr_expect_eq(th_spawn(no_file, msg, sizeof msg), 2, "%s", msg);
+  snprintf(want, sizeof want, "looked for %s/studies/scenes/gone.csv", cwd);
+  cr_expect(strstr(msg, want), "%s", msg);
+  char *no_dir[] = {(char *)th_jetsim(),  "run", "studies/scenes/test-process.scene", "--resume",
+                    "/tmp/jetsim-no/dir", NULL};
+  cr_expect_eq(th_spawn(no_dir, msg, sizeof msg), 2, "%s", msg);
+  cr_expect(strstr(msg, "--resume names no directory"), "%s", msg);
 }
 
 Test(scene, bad_overrides_exit_2) {
