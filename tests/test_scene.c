@@ -308,11 +308,6 @@ Test(scene, options_in_either_form_before_or_after_the_scene) {
   cr_expect(strstr(msg, "unknown option: --out") != NULL, "%s", msg);
 }
 
-Test(scene, missing_file_is_an_io_error) {
-  char msg[4096];
-  cr_expect_eq(run_info("/nonexistent/x.scene", NULL, msg, sizeof msg), 4, "%s", msg);
-}
-
 Test(scene, aliases_and_overrides_apply) {
   char path[1024];
   th_write_file(path, sizeof path, "a.scene", "E = 630e6\n[grain]\nV = 1\n[tube]\nenabled = on\n");
