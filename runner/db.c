@@ -166,6 +166,23 @@ static js_status add_result_columns(sqlite3 *db, const char *path, js_error *err
   return st == JS_OK ? sw_db_exec(db, "COMMIT", err) : (sw_db_exec(db, "ROLLBACK", &(js_error){0}), st);
 }
 
+/* For a query, which never changes a file: a results column the file lacks (a result this
+ * jetsweep records and the one that made the file did not) is an error saying what adds it. */
+static js_status check_result_columns(sqlite3 *db, const char *path, js_error *err) {
+  size_t n;
+  const js_result_field *fields = js_result_fields(&n);
+  int missing = 0;
+  const char *first = NULL;
+  for (size_t k = 0; k < n; k++)
+    if (!has_result_column(db, fields[k].column)) missing++, first = first ? first : fields[k].column;
+  if (!missing) return JS_OK;
+  return js_error_set(
+      err, JS_ERR_IO,
+      "%s: its results table lacks %s%s, which this jetsweep records: a query never changes a "
+      "database; the next `jetsweep run` on it adds %s",
+      path, first, missing > 1 ? " and more" : "", missing > 1 ? "them" : "it");
+}
+
 /* Brings the database from version v to SCHEMA_VERSION in one transaction. */
 static js_status migrate(sqlite3 *db, const char *path, js_error *err) {
   js_status st = sw_db_exec(db, "BEGIN IMMEDIATE", err);
@@ -301,6 +318,7 @@ js_status sw_db_open_query(sqlite3 **db, const char *path, js_error *err) {
   else if (st == JS_OK && v > SCHEMA_VERSION)
     st = js_error_set(err, JS_ERR_IO, "%s: schema version %d is newer than this jetsweep (%d)", path, v,
                       SCHEMA_VERSION);
+  if (st == JS_OK) st = check_result_columns(*db, path, err);
   if (st != JS_OK) sqlite3_close(*db), *db = NULL;
   return st;
 }

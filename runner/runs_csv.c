@@ -14,7 +14,8 @@
 static const char QUERY[] =
     "SELECT r.id, r.point, r.replicate, r.status, r.attempts, x.jet_formed, x.v_jet_early, x.t_v_jet_early, "
     "x.release_ball_load, x.release_overlap_mean, x.release_elastic_per_grain, x.kn, x.m_star, x.omega_n, "
-    "x.n_grains, x.steps, r.wall_s, r.cpu_s, r.failure, r.artifact "
+    "x.n_grains, x.steps, x.jet_width, x.jet_spread, x.jet_tip_grains, x.press_end, x.hold_end, x.fall_end, "
+    "r.wall_s, r.cpu_s, r.failure, r.artifact "
     "FROM runs r JOIN studies s ON s.id = r.study_id LEFT JOIN results x ON x.run_id = r.id "
     "WHERE s.name = ?1 ORDER BY r.point COLLATE point, r.replicate";
 enum { COL_ID, COL_POINT, COL_REPLICATE, COL_STATUS, COL_ATTEMPTS, EXTRA_FIRST = 5 };
@@ -29,6 +30,12 @@ static const char *const EXTRA_HEADER[] = {"jet_formed",
                                            "sqrt_kn_over_m_star (1/s)",
                                            "n_grains",
                                            "steps",
+                                           "jet_width (D)",
+                                           "jet_spread (degrees)",
+                                           "jet_tip_grains",
+                                           "press_end",
+                                           "hold_end",
+                                           "fall_end",
                                            "wall (s)",
                                            "cpu (s)",
                                            "failure",

@@ -870,11 +870,19 @@ Test(runner, a_results_column_the_file_lacks_is_added_when_a_runner_opens_it) {
   cr_expect_eq(db_int(path, "SELECT count(*) FROM pragma_table_info('results') WHERE name = "
                             "'settle_packing_fraction'"),
                0);
+  /* a query never changes the file: it says what adds the column */
+  char msg[4096], jetsweep[1024];
+  char *status[] = {(char *)th_bin("jetsweep", jetsweep, sizeof jetsweep), "status", "--db", path, NULL};
+  cr_expect_neq(th_spawn(status, msg, sizeof msg), 0, "%s", msg);
+  cr_expect(strstr(msg, "lacks settle_packing_fraction") &&
+                strstr(msg, "the next `jetsweep run` on it adds it"),
+            "%s", msg);
   cr_assert_eq(sw_db_open(&db, path, &err), JS_OK, "%s", err.msg);
   sw_db_close(db);
   cr_expect_eq(db_int(path, "SELECT count(*) FROM results WHERE settle_packing_fraction IS NULL AND "
                             "v_jet_early = 1.5"),
                1, "the column is back, NULL for the recorded run");
+  cr_expect_eq(th_spawn(status, msg, sizeof msg), 0, "then queries read it: %s", msg);
   expect_results_columns_are_the_result_table(path);
 }
 
