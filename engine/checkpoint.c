@@ -151,6 +151,8 @@ js_status js_checkpoint_write_path(const char *path, const js_sim *sim, js_serie
   if (st == JS_OK) st = js_h5_attr_long(f, "n_snapshots", progress->n_snapshots, err);
   if (st == JS_OK)
     st = js_h5_write_doubles(f, "snapshot_times", progress->snapshot_times, progress->n_snapshots, 1, err);
+  if (st == JS_OK)
+    st = js_h5_write_doubles(f, "snapshot_walls", progress->snapshot_walls, progress->n_snapshots, 1, err);
   if (st == JS_OK) st = write_grains(f, sim, err);
   if (st == JS_OK) st = write_pairs(f, sim, err);
   if (st == JS_OK) st = write_walls(f, sim, err);
@@ -430,6 +432,7 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   if (st == JS_OK) {
     progress->n_snapshots = (int)n_snap;
     st = js_h5_read_doubles(f, "snapshot_times", progress->snapshot_times, n_snap, 1, err);
+    if (st == JS_OK) st = js_h5_read_doubles(f, "snapshot_walls", progress->snapshot_walls, n_snap, 1, err);
   }
   H5Fclose(f);
   if (st != JS_OK) js_error_prefix(err, "%s", path);

@@ -27,6 +27,7 @@ typedef struct {
 typedef struct {
   int n_snapshots;
   double snapshot_times[4096];
+  double snapshot_walls[4096];   /* the walls each snapshot drew (js_output_snapshot) */
   js_checkpoint_section section; /* the driver's state (the process's) */
 } js_run_progress;
 

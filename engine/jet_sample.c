@@ -62,8 +62,8 @@ js_status js_jet_sample_snapshot(js_driver *r, js_error *err) {
   if (pr->n_snapshots >= (int)(sizeof pr->snapshot_times / sizeof(double)))
     return js_error_set(err, JS_ERR_INPUT, "jet.snapshot_interval: too many snapshots");
   pr->snapshot_times[pr->n_snapshots] = js_sim_time(&r->sim);
-  js_status st =
-      js_output_snapshot(r->opt->out_dir, &r->sim, pr->n_snapshots, pr->snapshot_times, &r->clock, err);
+  js_status st = js_output_snapshot(r->opt->out_dir, &r->sim, pr->n_snapshots, pr->snapshot_times,
+                                    pr->snapshot_walls, &r->clock, err);
   pr->n_snapshots++;
   return st;
 }

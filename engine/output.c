@@ -236,37 +236,35 @@ static js_status write_wall_meshes(hid_t f, const js_sim *sim, js_error *err) {
   return st;
 }
 
-/* One frame's walls (those its snapshot file holds) as grids of quads. */
-static void xdmf_walls(FILE *f, const char *dir, const char *h5, const js_sim *sim) {
-  char path[3 * JS_PATH_MAX];
-  snprintf(path, sizeof path, "%s/%s", dir, h5);
-  js_error ignored;
-  hid_t file = js_h5_open(path, &ignored);
-  if (file < 0) return;
+/* One frame's walls as grids of quads: those of the sim drawn in that frame (bit k of drawn: wall
+ * k, whose mesh its snapshot file holds under walls/<name>). */
+static void xdmf_walls(FILE *f, const char *h5, const js_sim *sim, unsigned drawn) {
   for (int k = 0; k < sim->walls.n; k++) {
-    char link[64];
-    snprintf(link, sizeof link, "walls/%s", sim->walls.w[k].name);
-    if (H5Lexists(file, "walls", H5P_DEFAULT) <= 0 || H5Lexists(file, link, H5P_DEFAULT) <= 0) continue;
-    char points[80], quads[80];
-    snprintf(points, sizeof points, "%s/points", link);
-    snprintf(quads, sizeof quads, "%s/quads", link);
-    const long np = js_h5_rows(file, points), nq = js_h5_rows(file, quads);
-    if (np <= 0 || nq <= 0) continue;
+    int np, nq;
+    if (!(drawn & (1u << k)) || !js_wall_mesh_size(&sim->walls.w[k], &np, &nq)) continue;
+    const char *name = sim->walls.w[k].name;
     fprintf(f,
             "    <Grid Name=\"%s\" GridType=\"Uniform\">\n"
-            "     <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"%ld\"><DataItem "
-            "Dimensions=\"%ld 4\" "
-            "NumberType=\"Int\" Format=\"HDF\">%s:/%s</DataItem></Topology>\n"
-            "     <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%ld 3\" NumberType=\"Float\" "
-            "Precision=\"8\" "
-            "Format=\"HDF\">%s:/%s</DataItem></Geometry>\n    </Grid>\n",
-            sim->walls.w[k].name, nq, nq, h5, quads, np, h5, points);
+            "     <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"%d\"><DataItem "
+            "Dimensions=\"%d 4\" NumberType=\"Int\" Format=\"HDF\">%s:/walls/%s/quads</DataItem></Topology>\n"
+            "     <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"%d 3\" NumberType=\"Float\" "
+            "Precision=\"8\" Format=\"HDF\">%s:/walls/%s/points</DataItem></Geometry>\n    </Grid>\n",
+            name, nq, nq, h5, name, np, h5, name);
   }
-  H5Fclose(file);
+}
+
+/* The walls write_wall_meshes draws now, bit k for wall k. */
+static unsigned walls_drawn(const js_sim *sim) {
+  unsigned drawn = 0;
+  for (int k = 0; k < sim->walls.n; k++) {
+    int np, nq;
+    if (sim->walls.w[k].active && js_wall_mesh_size(&sim->walls.w[k], &np, &nq)) drawn |= 1u << k;
+  }
+  return drawn;
 }
 
 static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const double *times,
-                            const js_snapshot_clock *clock, js_error *err) {
+                            const double *walls, const js_snapshot_clock *clock, js_error *err) {
   char path[2 * JS_PATH_MAX], tmp[2 * JS_PATH_MAX + 8];
   snprintf(path, sizeof path, "%s/run.xdmf", dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -309,7 +307,7 @@ static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const
             "Dimensions=\"%d\" NumberType=\"Int\" Format=\"HDF\">%s:/id</DataItem></Attribute>\n",
             n, h5);
     fprintf(f, "    </Grid>\n");
-    xdmf_walls(f, dir, h5, sim);
+    xdmf_walls(f, h5, sim, (unsigned)walls[k]);
     fprintf(f, "   </Grid>\n");
   }
   fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
@@ -318,7 +316,7 @@ static js_status write_xdmf(const char *dir, const js_sim *sim, int count, const
 }
 
 js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
-                             const js_snapshot_clock *clock, js_error *err) {
+                             double *walls, const js_snapshot_clock *clock, js_error *err) {
   char sdir[2 * JS_PATH_MAX], path[3 * JS_PATH_MAX], tmp[3 * JS_PATH_MAX + 8];
   snprintf(sdir, sizeof sdir, "%s/snapshots", dir);
   if (mkdir(sdir, 0777) != 0 && errno != EEXIST)
@@ -331,7 +329,8 @@ js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, cons
   if (st == JS_OK) st = write_wall_meshes(f, sim, err);
   if (H5Fclose(f) < 0 && st == JS_OK) st = js_error_set(err, JS_ERR_IO, "%s: close failed", tmp);
   if (st == JS_OK) st = finish_atomic(tmp, path, err);
-  if (st == JS_OK) st = write_xdmf(dir, sim, index + 1, times, clock, err);
+  walls[index] = (double)walls_drawn(sim);
+  if (st == JS_OK) st = write_xdmf(dir, sim, index + 1, times, walls, clock, err);
   /* the same frame for OVITO (dump.h): one file per frame, which a resume rewrites like the rest */
   snprintf(path, sizeof path, "%s/snap_%06d.dump", sdir, index);
   if (st == JS_OK) st = js_dump_write(path, sim, err);

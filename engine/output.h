@@ -25,9 +25,10 @@ typedef struct {
 } js_snapshot_clock;
 
 /* Writes snapshot number index at the current time (the grains, and the active tube and ball as
- * meshes) and rewrites run.xdmf for snapshots 0..index (times[k], on clock's axis). */
+ * meshes; walls[index]: which, bit k for the sim's wall k) and rewrites run.xdmf for snapshots
+ * 0..index (times[k] on clock's axis, walls[k]) without opening their files. */
 js_status js_output_snapshot(const char *dir, const js_sim *sim, int index, const double *times,
-                             const js_snapshot_clock *clock, js_error *err);
+                             double *walls, const js_snapshot_clock *clock, js_error *err);
 
 /* What run.h5 holds besides the keys and the final state. */
 typedef js_status (*js_output_extra)(hid_t file, const void *ctx, js_error *err);

@@ -129,7 +129,8 @@ js_status js_driver_open(js_driver *r, const js_scene *scene, const js_run_optio
   log_progress(r, r->last_progress, line);
   if (r->every_snap > 0 && r->sim.step == 0 && r->progress->n_snapshots == 0) {
     r->progress->snapshot_times[0] = 0.0;
-    st = js_output_snapshot(opt->out_dir, &r->sim, 0, r->progress->snapshot_times, &r->clock, err);
+    st = js_output_snapshot(opt->out_dir, &r->sim, 0, r->progress->snapshot_times,
+                            r->progress->snapshot_walls, &r->clock, err);
     r->progress->n_snapshots = 1;
   }
   return st;
@@ -154,7 +155,7 @@ js_status js_driver_step(js_driver *r, js_error *err) {
       return js_error_set(err, JS_ERR_INPUT, "output.snapshot_interval: more than %ld snapshots", max_snaps);
     r->progress->snapshot_times[r->progress->n_snapshots] = js_sim_time(sim);
     st = js_output_snapshot(r->opt->out_dir, sim, r->progress->n_snapshots, r->progress->snapshot_times,
-                            &r->clock, err);
+                            r->progress->snapshot_walls, &r->clock, err);
     r->progress->n_snapshots++;
   }
   if (st != JS_OK) return st;

@@ -13,6 +13,12 @@ static void quads_between_rings(int n_rings, int (*quads)[4], int *n_quads) {
     }
 }
 
+bool js_wall_mesh_size(const js_wall *w, int *n_points, int *n_quads) {
+  const int rings = w->kind == JS_WALL_CYLINDER ? 1 : w->kind == JS_WALL_SPHERE ? JS_MESH_RINGS : 0;
+  *n_points = (rings + 1) * JS_MESH_SEGMENTS, *n_quads = rings * JS_MESH_SEGMENTS;
+  return rings > 0;
+}
+
 bool js_wall_mesh(const js_wall *w, double (*points)[3], int *n_points, int (*quads)[4], int *n_quads) {
   const int S = JS_MESH_SEGMENTS;
   const double two_pi = 2.0 * acos(-1.0);

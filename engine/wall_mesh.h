@@ -12,6 +12,9 @@ enum {
   JS_MESH_MAX_QUADS = JS_MESH_SEGMENTS * JS_MESH_RINGS
 };
 
+/* The size of w's mesh: false for a wall that is not drawn (a plane). */
+bool js_wall_mesh_size(const js_wall *w, int *n_points, int *n_quads);
+
 /* The mesh of w into points and quads (four point indices each): false for a wall that is not
  * drawn (a plane). */
 bool js_wall_mesh(const js_wall *w, double (*points)[3], int *n_points, int (*quads)[4], int *n_quads);
