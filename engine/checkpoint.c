@@ -357,6 +357,13 @@ static js_status read_series(hid_t f, js_series *series, js_error *err) {
   return st;
 }
 
+/* The snapshots so far: their times and the walls each drew (run.xdmf is rewritten from them). */
+static js_status read_snapshots(hid_t f, js_run_progress *progress, long n_snap, js_error *err) {
+  progress->n_snapshots = (int)n_snap;
+  js_status st = js_h5_read_doubles(f, "snapshot_times", progress->snapshot_times, n_snap, 1, err);
+  return st == JS_OK ? js_h5_read_doubles(f, "snapshot_walls", progress->snapshot_walls, n_snap, 1, err) : st;
+}
+
 js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_filter must_match, js_sim *sim,
                              js_series *const *series, int n_series, js_run_progress *progress,
                              js_error *err) {
@@ -429,11 +436,7 @@ js_status js_checkpoint_read(const char *path, const js_config *cfg, js_keys_fil
   }
   if (st == JS_OK) st = read_pairs(f, sim, false, err);
   for (int k = 0; st == JS_OK && k < n_series; k++) st = read_series(f, series[k], err);
-  if (st == JS_OK) {
-    progress->n_snapshots = (int)n_snap;
-    st = js_h5_read_doubles(f, "snapshot_times", progress->snapshot_times, n_snap, 1, err);
-    if (st == JS_OK) st = js_h5_read_doubles(f, "snapshot_walls", progress->snapshot_walls, n_snap, 1, err);
-  }
+  if (st == JS_OK) st = read_snapshots(f, progress, n_snap, err);
   H5Fclose(f);
   if (st != JS_OK) js_error_prefix(err, "%s", path);
   return st;
