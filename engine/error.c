@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 js_status js_error_set(js_error *err, js_status status, const char *fmt, ...) {
   if (err) {
@@ -47,4 +48,12 @@ void *js_alloc(size_t n_bytes) {
   void *p = aligned_alloc(64, rounded);
   if (p) memset(p, 0, rounded);
   return p;
+}
+
+void js_path_as_resolved(const char *path, char *out, size_t len) {
+  char cwd[4096];
+  if (path[0] != '/' && getcwd(cwd, sizeof cwd))
+    snprintf(out, len, "%s/%s", cwd, path);
+  else
+    snprintf(out, len, "%s", path);
 }

@@ -25,6 +25,9 @@ js_status js_error_set(js_error *err, js_status status, const char *fmt, ...)
 /* Prepends "prefix: " to an already set message (e.g. a file name). */
 void js_error_prefix(js_error *err, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* path as the program resolves it, for a message (the working directory before a relative one). */
+void js_path_as_resolved(const char *path, char *out, size_t len);
+
 /* JS_ASSERT(c): an invariant the code relies on, checked in the debug build (-DJS_DEBUG, as
  * `make asan` builds the tests) and compiled away otherwise. A failure is a bug in jetsim,
  * never bad input (input is refused with a status): it names the condition, file and line,

@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "deposit.h"
 #include "pour.h"
@@ -49,10 +48,10 @@ js_status js_init_read_csv(const js_config *cfg, const char *path, js_particles 
   FILE *f = fopen(path, "r");
   if (!f) { /* a path the scene gives: bad input (exit 2), named as it was resolved */
     const int e = errno;
-    char cwd[JS_PATH_MAX] = "";
-    if (path[0] != '/' && !getcwd(cwd, sizeof cwd)) cwd[0] = '\0';
-    return js_error_set(err, JS_ERR_INPUT, "init.file: cannot open '%s': %s (looked for %s%s%s)", path,
-                        strerror(e), cwd, cwd[0] ? "/" : "", path);
+    char resolved[2 * JS_PATH_MAX];
+    js_path_as_resolved(path, resolved, sizeof resolved);
+    return js_error_set(err, JS_ERR_INPUT, "init.file: cannot open '%s': %s (looked for %s)", path,
+                        strerror(e), resolved);
   }
   char line[1024];
   int lineno = 0, n = 0;

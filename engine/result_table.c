@@ -49,6 +49,10 @@ const js_result_field *js_result_fields(size_t *n) {
   return FIELDS;
 }
 
+const char *js_result_sql_type(js_result_type type) {
+  return type == JS_RESULT_REAL ? "REAL" : type == JS_RESULT_INTEGER ? "INTEGER" : "TEXT";
+}
+
 const js_result_field *js_result_field_find(const char *attr) {
   for (size_t k = 0; k < sizeof FIELDS / sizeof FIELDS[0]; k++)
     if (!strcmp(FIELDS[k].attr, attr)) return &FIELDS[k];

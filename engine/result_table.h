@@ -26,5 +26,8 @@ typedef struct {
 /* The table, n rows. */
 const js_result_field *js_result_fields(size_t *n);
 
+/* The SQL type of a column of this type: REAL, INTEGER or TEXT. */
+const char *js_result_sql_type(js_result_type type);
+
 /* The row of a run.h5 attribute, or NULL when the database does not keep it. */
 const js_result_field *js_result_field_find(const char *attr);

@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include "ini_lines.h"
 #include "keys.h"
@@ -71,10 +70,10 @@ static int on_key(void *user, const char *section, const char *name, const char 
 /* A scene path the user gave that names no readable file: bad input (exit 2), with the path as
  * the program resolved it. */
 static js_status bad_scene_path(const char *path, const char *why, js_error *err) {
-  char cwd[JS_PATH_MAX] = "";
-  if (path[0] != '/' && !getcwd(cwd, sizeof cwd)) cwd[0] = '\0';
-  return js_error_set(err, JS_ERR_INPUT, "%s: cannot open scene file: %s (looked for %s%s%s)", path, why, cwd,
-                      cwd[0] ? "/" : "", path);
+  char resolved[2 * JS_PATH_MAX];
+  js_path_as_resolved(path, resolved, sizeof resolved);
+  return js_error_set(err, JS_ERR_INPUT, "%s: cannot open scene file: %s (looked for %s)", path, why,
+                      resolved);
 }
 
 static js_status read_text(const char *path, char **out, js_error *err) {

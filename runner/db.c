@@ -143,23 +143,31 @@ static bool has_result_column(sqlite3 *db, const char *column) {
   return found;
 }
 
+/* How many of the result table's columns the file's results table lacks; *first: the first of them. */
+static int missing_result_columns(sqlite3 *db, const char **first) {
+  size_t n;
+  const js_result_field *fields = js_result_fields(&n);
+  int missing = 0;
+  *first = NULL;
+  for (size_t k = 0; k < n; k++)
+    if (!has_result_column(db, fields[k].column)) missing++, *first = *first ? *first : fields[k].column;
+  return missing;
+}
+
 /* The results table's columns follow the engine's result table (engine/result_table.c): a column
  * the file lacks (a result this jetsweep keeps and the one that made the file did not) is added,
  * NULL for the runs already recorded. A new result needs no migration of its own. */
 static js_status add_result_columns(sqlite3 *db, const char *path, js_error *err) {
   size_t n;
   const js_result_field *fields = js_result_fields(&n);
-  bool missing = false;
-  for (size_t k = 0; k < n && !missing; k++) missing = !has_result_column(db, fields[k].column);
-  if (!missing) return JS_OK;
+  const char *first;
+  if (missing_result_columns(db, &first) == 0) return JS_OK;
   js_status st = sw_db_exec(db, "BEGIN IMMEDIATE", err);
   for (size_t k = 0; st == JS_OK && k < n; k++) {
     if (has_result_column(db, fields[k].column)) continue; /* another runner may have added it */
-    static const char *const TYPES[] = {
-        [JS_RESULT_REAL] = "REAL", [JS_RESULT_INTEGER] = "INTEGER", [JS_RESULT_TEXT] = "TEXT"};
     char sql[256];
     snprintf(sql, sizeof sql, "ALTER TABLE results ADD COLUMN %s %s", fields[k].column,
-             TYPES[fields[k].type]);
+             js_result_sql_type(fields[k].type));
     st = sw_db_exec(db, sql, err);
     if (st != JS_OK) js_error_prefix(err, "%s: adding the results column %s", path, fields[k].column);
   }
@@ -169,12 +177,8 @@ static js_status add_result_columns(sqlite3 *db, const char *path, js_error *err
 /* For a query, which never changes a file: a results column the file lacks (a result this
  * jetsweep records and the one that made the file did not) is an error saying what adds it. */
 static js_status check_result_columns(sqlite3 *db, const char *path, js_error *err) {
-  size_t n;
-  const js_result_field *fields = js_result_fields(&n);
-  int missing = 0;
-  const char *first = NULL;
-  for (size_t k = 0; k < n; k++)
-    if (!has_result_column(db, fields[k].column)) missing++, first = first ? first : fields[k].column;
+  const char *first;
+  const int missing = missing_result_columns(db, &first);
   if (!missing) return JS_OK;
   return js_error_set(
       err, JS_ERR_IO,

@@ -10,8 +10,6 @@
 int main(void) {
   size_t n;
   const js_result_field *f = js_result_fields(&n);
-  static const char *const TYPES[] = {
-      [JS_RESULT_REAL] = "REAL", [JS_RESULT_INTEGER] = "INTEGER", [JS_RESULT_TEXT] = "TEXT"};
   printf("-- One row per done run; its columns are the rows of engine/result_table.c, in their order\n"
          "-- (this block is generated: tests/check-schema.sh --update). Each column, the run.h5\n"
          "-- attribute it is read from and its unit (D: grain diameters; W: the pile's weight):\n");
@@ -20,7 +18,7 @@ int main(void) {
            strcmp(f[k].attr, f[k].column) ? f[k].attr : "", strcmp(f[k].attr, f[k].column) ? ", " : "",
            f[k].unit);
   printf("CREATE TABLE results (\n  run_id TEXT PRIMARY KEY REFERENCES runs(id)");
-  for (size_t k = 0; k < n; k++) printf(",\n  %s %s", f[k].column, TYPES[f[k].type]);
+  for (size_t k = 0; k < n; k++) printf(",\n  %s %s", f[k].column, js_result_sql_type(f[k].type));
   printf("\n);\n");
   return 0;
 }
