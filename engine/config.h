@@ -93,6 +93,7 @@ typedef struct {
   double pour_height;    /* pour: m, the entry plane above the region's floor; 0 = the region's top */
   double pour_speed;     /* pour: m/s, downward speed at the entry plane */
   char file[JS_PATH_MAX];
+  char history[JS_PATH_MAX]; /* file mode: the pile's contact history (history_file.h); "" = none */
   long seed;
 } js_init_config;
 

@@ -110,22 +110,31 @@ js_contact_force(const int tang, const int roll, const int coh, const bool limit
     for (int d = 0; d < 3; d++) wsum[d] = ci * g->wi[d] + cj * g->wj[d];
     js_cross(wsum, n, wxn);
     for (int d = 0; d < 3; d++) vt[d] = g->vr[d] - vn * n[d] - wxn[d];
-    for (int d = 0; d < 3; d++) s[d] += vt[d] * dt;
-    const double sn = js_dot(s, n);
-    for (int d = 0; d < 3; d++) s[d] -= sn * n[d];
-    const double s2 = js_dot(s, s);
+    /* An evaluation that advances the spring (dt > 0) projects it onto the tangent plane, cuts it
+     * to the Coulomb limit and keeps it; one that does not (a run's first forces, the forces
+     * evaluated anew at the release) uses the spring as it stands and changes nothing, as
+     * LIGGGHTS' setup does (update_history = computeflag && shearupdate): a pile handed over with
+     * its springs, or read back from a file, keeps them exactly until its first step. */
+    const bool advance = dt > 0.0;
+    double sv[3];
+    for (int d = 0; d < 3; d++) sv[d] = s[d] + vt[d] * dt;
+    const double sn = advance ? js_dot(sv, n) : 0.0;
+    for (int d = 0; d < 3; d++) sv[d] -= sn * n[d];
+    const double s2 = js_dot(sv, sv);
     const double ft_friction = c->mu_s * fabs(fn);
     double ft[3];
     if (c->kt * c->kt * s2 > ft_friction * ft_friction) {
       /* sliding: |F_t| = mu |F_n|, spring shortened to match, no damping */
       const double scale = ft_friction / (c->kt * sqrt(s2));
       for (int d = 0; d < 3; d++) {
-        s[d] *= scale;
-        ft[d] = -c->kt * s[d];
+        sv[d] *= scale;
+        ft[d] = -c->kt * sv[d];
       }
     } else {
-      for (int d = 0; d < 3; d++) ft[d] = -c->kt * s[d] - c->gamma_t * vt[d];
+      for (int d = 0; d < 3; d++) ft[d] = -c->kt * sv[d] - c->gamma_t * vt[d];
     }
+    if (advance)
+      for (int d = 0; d < 3; d++) s[d] = sv[d];
     double nxft[3];
     js_cross(n, ft, nxft);
     for (int d = 0; d < 3; d++) {
@@ -176,8 +185,9 @@ typedef struct {
   bool limit_force;            /* no attractive normal spring-dashpot force (LIGGGHTS limitForce) */
   bool correct;                /* the impact correction at the onset and the end of a contact */
   double dt;                   /* s, the time step */
-  /* s by which the tangential springs advance: dt, or 0 at a run's first evaluation, where the
-   * grains have not moved yet (LIGGGHTS' setup does not update the shear history either) */
+  /* s by which the tangential springs advance: dt, or 0 for an evaluation that does not step (a
+   * run's first, the release's), which leaves every spring as it is (LIGGGHTS' setup does not
+   * update the shear history either) */
   double dt_history;
   bool batch; /* the grain-grain kernel may evaluate contacts in batches (batch.h) */
 } js_contact_ctx;

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "history_file.h"
 #include "version.h"
 
 /* Opens path.tmp for writing; tmp receives its name. */
@@ -70,7 +71,8 @@ void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3
 }
 
 /* output.release_state: the pile as the release finds it, before -V0 (the ball is not a grain and
- * is in neither file), for `process.start = release` and for other codes (doc/validation.md). */
+ * is in neither file, nor are its contacts in the history), for `process.start = release` and for
+ * other codes (doc/validation.md). */
 js_status js_export_release_state(const char *dir, const js_sim *sim, js_error *err) {
   const js_config *cfg = &sim->cfg;
   char path[JS_PATH_MAX + 32], what[160];
@@ -84,5 +86,7 @@ js_status js_export_release_state(const char *dir, const js_sim *sim, js_error *
   js_export_tube_box(&sim->p, cfg, lo, hi);
   snprintf(path, sizeof path, "%s/release.data", dir);
   if (st == JS_OK) st = js_export_lammps_data(path, &sim->p, cfg->grain.density, lo, hi, what, err);
+  snprintf(path, sizeof path, "%s/release-history.csv", dir);
+  if (st == JS_OK) st = js_history_write(path, &sim->p, &sim->nb, &sim->walls, "ball", what, err);
   return st;
 }

@@ -25,5 +25,6 @@ js_status js_export_lammps_data(const char *path, const js_particles *p, double 
 void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3], double hi[3]);
 
 /* output.release_state: DIR/release.csv and DIR/release.data, the pile as the release finds it
- * (before -V0; the ball is not a grain and is in neither file). */
+ * (before -V0; the ball is not a grain and is in neither file), and DIR/release-history.csv, its
+ * contacts' tangential springs (history_file.h; the ball's contacts left out). */
 js_status js_export_release_state(const char *dir, const js_sim *sim, js_error *err);

@@ -12,11 +12,11 @@
 #include "pour.h"
 #include "walls.h"
 
-static void resolve_path(const js_config *cfg, char *out, size_t len) {
-  if (cfg->init.file[0] == '/')
-    snprintf(out, len, "%s", cfg->init.file);
+void js_init_path(const js_config *cfg, const char *file, char *out, size_t len) {
+  if (file[0] == '/')
+    snprintf(out, len, "%s", file);
   else
-    snprintf(out, len, "%s/%s", cfg->scene_dir, cfg->init.file);
+    snprintf(out, len, "%s/%s", cfg->scene_dir, file);
 }
 
 /* Parses one CSV line: 6, 9 or 10 numbers. Returns the count, 0 for a blank/comment line,
@@ -133,7 +133,7 @@ static js_status check_against_walls(const js_config *cfg, const js_particles *p
 
 static js_status read_file(const js_config *cfg, js_particles *p, int *count, js_error *err) {
   char path[2 * JS_PATH_MAX];
-  resolve_path(cfg, path, sizeof path);
+  js_init_path(cfg, cfg->init.file, path, sizeof path);
   js_status st = js_init_read_csv(cfg, path, p, count, err);
   return st == JS_OK && p ? check_against_walls(cfg, p, path, err) : st;
 }

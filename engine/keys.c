@@ -157,6 +157,11 @@ static const js_key KEYS[] = {
      "initial velocity along z added to every grain", 0},
     {"init.file", NULL, JS_KEY_STRING, "-", "", 0, 0, 0, 0, NULL, OFF(init.file),
      "CSV (file mode): x,y,z,vx,vy,vz[,wx,wy,wz[,radius]] per line, SI; relative to the scene", 0},
+    {"init.history", NULL, JS_KEY_STRING, "-", "", 0, 0, 0, 0, NULL, OFF(init.history),
+     "CSV (file mode): the pile's contact history, a,b,sx,sy,sz per contact (a, b: grains by their line in "
+     "init.file, or b a wall's name; s: the tangential spring of a against b, m), as output.release_state "
+     "writes release-history.csv; relative to the scene; \"\" = none",
+     0},
     {"init.seed", NULL, JS_KEY_LONG, "1", "1", 0, 4294967295.0, 0, 0, NULL, OFF(init.seed),
      "seed of the random generator (GSL mt19937)", 0},
     /* numerics */
@@ -336,7 +341,8 @@ static const js_key KEYS[] = {
      JS_KEY_NO_RESULT | JS_KEY_PER_POINT},
     {"output.release_state", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(output.release_state),
      "write the pile at release (before -V0, the ball taken out) as release.csv (init.file format) and "
-     "release.data (LAMMPS/LIGGGHTS read_data) in the output directory",
+     "release.data (LAMMPS/LIGGGHTS read_data), and its contact history as release-history.csv (init.history "
+     "format), in the output directory",
      JS_KEY_NO_RESULT | JS_KEY_PER_POINT},
     {"output.keep_checkpoints", NULL, JS_KEY_INT, "1", "2", 1, 1000, 0, 0, NULL, OFF(output.keep_checkpoints),
      "how many of the newest checkpoints are kept", JS_KEY_NO_RESULT | JS_KEY_PER_POINT},

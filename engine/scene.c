@@ -202,6 +202,10 @@ js_status js_scene_validate(const js_scene *scene, js_error *err) {
   } else if (c->init.file[0] == '\0') {
     return js_error_set(err, JS_ERR_INPUT, "%s: init.mode = file needs init.file", p);
   }
+  if (c->init.history[0] && c->init.mode != JS_INIT_FILE)
+    return js_error_set(
+        err, JS_ERR_INPUT,
+        "%s: init.history needs init.mode = file (the history belongs to the grains of init.file)", p);
   /* the process's needs, here so that `jetsim info` and `jetsweep plan` refuse what `run` would */
   if (c->process.enabled && (!c->tube.enabled || !c->ball.enabled))
     return js_error_set(err, JS_ERR_INPUT, "%s: process.enabled needs tube.enabled and ball.enabled", p);

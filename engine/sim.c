@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "history_file.h"
 #include "init.h"
 #include "memory.h"
 #include "air.h"
@@ -46,7 +47,13 @@ js_status js_sim_create_stepping(js_sim *sim, const js_config *cfg, const js_ste
   if (st == JS_OK) st = setup(sim, cfg, n, err);
   if (st == JS_OK && rule) sim->dt = rule->dt, sim->damping = rule->damping;
   if (st == JS_OK) st = js_init_fill(cfg, &sim->p, err);
-  if (st == JS_OK) st = js_sim_start(sim, err);
+  if (st == JS_OK) st = js_sim_rebuild(sim, err);
+  if (st == JS_OK && cfg->init.history[0]) { /* the springs before the first forces, which use them */
+    char path[2 * JS_PATH_MAX];
+    js_init_path(cfg, cfg->init.history, path, sizeof path);
+    st = js_history_apply(path, &sim->p, &sim->nb, &sim->walls, err);
+  }
+  if (st == JS_OK) js_sim_begin(sim);
   return st;
 }
 
@@ -126,7 +133,8 @@ static void block_tail_fn(void *ctx, int lo, int hi, int thread) {
   if (c->kick) kick_range(&sim->p, sim->dt, lo, hi);
 }
 
-/* advance: whether the tangential springs grow by this step's slip (not at the first evaluation);
+/* advance: whether the tangential springs grow by this step's slip and are kept (not at an evaluation
+ * that does not step: js_sim_forces_now);
  * kick: the second half kick follows in the same parallel region, each block's grains once their
  * forces are complete (pairs, then the walls in order, as for one thread: the same bits) */
 static void forces(js_sim *sim, bool advance, bool kick) {
