@@ -127,7 +127,7 @@ asan:
 debug:
 	$(MAKE) BUILD=build-debug BIN=build-debug/bin CFLAGS="-O1 -g -DJS_DEBUG" all
 
-VALIDATE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/validate/test_*.c)) $(BUILD)/tests/helpers.o \
+VALIDATE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/validate/*.c)) $(BUILD)/tests/helpers.o \
   $(BUILD)/tests/liggghts_deck.o
 $(BUILD)/validate_tests: $(VALIDATE_OBJ) $(BUILD)/libjetsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcriterion

@@ -20,6 +20,9 @@ typedef enum { JS_FALL_END_REST = 0, JS_FALL_END_TIME = 1 } js_fall_end;
 /* fill: the whole process; release: the grains given are the pile at release (the jet only) */
 typedef enum { JS_START_FILL = 0, JS_START_RELEASE = 1 } js_process_start;
 typedef enum { JS_REGION_TUBE = 0, JS_REGION_BOX = 1 } js_init_region;
+/* What a grain pair that comes apart does with its tangential spring: loses it (reset), or keeps it
+ * until the next neighbour-list rebuild, as LIGGGHTS 3.8 does (doc/validation.md) */
+typedef enum { JS_APART_RESET = 0, JS_APART_UNTIL_REBUILD = 1 } js_apart_springs;
 
 /* Material of one body; for walls a NaN field means "same as the grain" (resolved by
  * js_config_wall_material, below). */
@@ -45,6 +48,7 @@ typedef struct {
   bool tangential_damping; /* gamma_t = gamma_n (true) or 0 */
   bool limit_force;        /* clip attractive normal force to 0 */
   js_cohesion_model cohesion_model;
+  js_apart_springs apart_springs; /* grain pairs only: LIGGGHTS' walls reset theirs too */
 } js_contact_config;
 
 typedef struct {
@@ -119,7 +123,8 @@ typedef struct {
   double checkpoint_wall;     /* s of wall time, 0 = off */
   int keep_checkpoints;
   int log_steps;      /* steps between two rows of DIR/thermo.log, 0 = none */
-  bool release_state; /* write release.csv and release.data at the release */
+  bool release_state; /* write the pile at the release (export.h) */
+  bool stage_piles;   /* ... and at the end of each stage of the preparation */
 } js_output_config;
 
 /* Drag of still air on every grain (air.h), off unless a scene asks. */

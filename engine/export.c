@@ -70,23 +70,22 @@ void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3
   hi[0] = hi[1] = rt, hi[2] = top;
 }
 
-/* output.release_state: the pile as the release finds it, before -V0 (the ball is not a grain and
- * is in neither file, nor are its contacts in the history), for `process.start = release` and for
- * other codes (doc/validation.md). */
-js_status js_export_release_state(const char *dir, const js_sim *sim, js_error *err) {
+/* The pile as it stands, for another run or another code: DIR/NAME.csv, NAME.data and
+ * NAME-history.csv (the ball is not a grain, and its contacts are not the pile's). */
+js_status js_export_pile_state(const char *dir, const char *name, const js_sim *sim, js_error *err) {
   const js_config *cfg = &sim->cfg;
-  char path[JS_PATH_MAX + 32], what[160];
-  snprintf(what, sizeof what, "jetsim %s: the pile at release, t = %.9g s, %d grains", JS_VERSION,
+  char path[JS_PATH_MAX + 64], what[160];
+  snprintf(what, sizeof what, "jetsim %s: the pile at the end of %s, t = %.9g s, %d grains", JS_VERSION, name,
            js_sim_time(sim), sim->p.n);
-  if ((size_t)snprintf(path, sizeof path, "%s/release.data", dir) >= sizeof path)
+  if ((size_t)snprintf(path, sizeof path, "%s/%s-history.csv", dir, name) >= sizeof path)
     return js_error_set(err, JS_ERR_INPUT, "%s: output directory path too long", dir);
-  snprintf(path, sizeof path, "%s/release.csv", dir);
+  snprintf(path, sizeof path, "%s/%s.csv", dir, name);
   js_status st = js_export_csv(path, &sim->p, what, err);
   double lo[3], hi[3];
   js_export_tube_box(&sim->p, cfg, lo, hi);
-  snprintf(path, sizeof path, "%s/release.data", dir);
+  snprintf(path, sizeof path, "%s/%s.data", dir, name);
   if (st == JS_OK) st = js_export_lammps_data(path, &sim->p, cfg->grain.density, lo, hi, what, err);
-  snprintf(path, sizeof path, "%s/release-history.csv", dir);
+  snprintf(path, sizeof path, "%s/%s-history.csv", dir, name);
   if (st == JS_OK) st = js_history_write(path, &sim->p, &sim->nb, &sim->walls, "ball", what, err);
   return st;
 }

@@ -24,7 +24,8 @@ js_status js_export_lammps_data(const char *path, const js_particles *p, double 
  * 0.1 mm margin, up to the tube's top or a diameter above the highest grain. */
 void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3], double hi[3]);
 
-/* output.release_state: DIR/release.csv and DIR/release.data, the pile as the release finds it
- * (before -V0; the ball is not a grain and is in neither file), and DIR/release-history.csv, its
- * contacts' tangential springs (history_file.h; the ball's contacts left out). */
-js_status js_export_release_state(const char *dir, const js_sim *sim, js_error *err);
+/* DIR/NAME.csv and DIR/NAME.data, the pile as it stands (the ball is not a grain and is in
+ * neither file), and DIR/NAME-history.csv, its contacts' tangential springs (history_file.h; the
+ * ball's contacts left out): output.release_state at the release (NAME "release", before -V0),
+ * output.stage_piles at the end of each stage of the preparation (NAME the stage's). */
+js_status js_export_pile_state(const char *dir, const char *name, const js_sim *sim, js_error *err);

@@ -33,13 +33,16 @@ static inline __attribute__((always_inline)) pair_distance distance_of(const js_
 
 /* Pair k, apart (r2 >= rsum^2, dx = x_i - x_j): returns true and its force on i when it acts this
  * step, the separation correction of a contact that ended inside the step (its torques are
- * zero). Pairs apart lose their history. */
+ * zero). Pairs apart lose their history (with contact.apart_springs = until_rebuild, all but the
+ * spring). */
 static inline __attribute__((always_inline)) bool pair_apart(js_neighbors *nb, const js_contact_ctx *ctx,
                                                              int k, double dx, double dy, double dz,
                                                              double r2, double rsum, double f[3]) {
   if (!nb->with_history) return false;
   js_pair_history *h = &nb->hist[k];
-  if (h->delta_prev == 0.0 && h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)
+  const bool keep_spring = nb->apart_springs_until_rebuild;
+  if (h->delta_prev == 0.0 &&
+      (keep_spring || (h->shear[0] == 0.0 && h->shear[1] == 0.0 && h->shear[2] == 0.0)))
     return false; /* apart now and at the last step: nothing to write */
   bool acts = false;
   if (ctx->correct && h->delta_prev > 0.0) { /* the contact ended inside this step */
@@ -48,7 +51,10 @@ static inline __attribute__((always_inline)) bool pair_apart(js_neighbors *nb, c
     f[0] = fc * dx, f[1] = fc * dy, f[2] = fc * dz;
     acts = true;
   }
-  memset(h, 0, sizeof *h);
+  if (keep_spring)
+    h->delta_prev = 0.0, h->fd_prev = 0.0; /* the spring waits for the pair to touch again, or the rebuild */
+  else
+    memset(h, 0, sizeof *h);
   return acts;
 }
 

@@ -60,6 +60,12 @@ static const js_key KEYS[] = {
      "clip an attractive total normal force to 0 (LIGGGHTS limitForce)", JS_KEY_PER_POINT},
     {"contact.cohesion_model", NULL, JS_KEY_ENUM, "-", "sjkr2", 0, 0, 0, 0, "sjkr2|sjkr",
      OFF(contact.cohesion_model), "SJKR2 (A = 4 pi R* delta) or SJKR (lens area)", JS_KEY_PER_POINT},
+    {"contact.apart_springs", NULL, JS_KEY_ENUM, "-", "reset", 0, 0, 0, 0, "reset|until_rebuild",
+     OFF(contact.apart_springs),
+     "a grain pair that comes apart loses its tangential spring (reset), or keeps it until the next "
+     "neighbour-list rebuild and takes it up again if it touches before (until_rebuild: LIGGGHTS 3.8, whose "
+     "pair style never clears a spring while the pair is listed; for comparisons with it)",
+     JS_KEY_PER_POINT},
     /* forces and run */
     {"gravity.g", NULL, JS_KEY_DOUBLE, "m/s^2", "9.8", 0, INF, 0, 1, NULL, OFF(gravity),
      "gravity along -z; 0 switches gravity off", 0},
@@ -216,8 +222,8 @@ static const js_key KEYS[] = {
      "run fill -> settle -> press -> hold -> fall -> release -> jet (run.time is then unused)", 0},
     {"process.start", NULL, JS_KEY_ENUM, "-", "fill", 0, 0, 0, 0, "fill|release", OFF(process.start),
      "fill: the whole process; release: the grains init.file gives (a pile another run wrote with "
-     "output.release_state) are the pile at release, and the run is its jet alone (no ball, no contact "
-     "history, -V0 as process.height says)",
+     "output.release_state) are the pile at release, and the run is its jet alone (no ball; the contact "
+     "history init.history gives, or none; -V0 as process.height says)",
      0},
     {"process.height", "H", JS_KEY_DOUBLE, "m", "20e-3", 0, INF, 0, 1, NULL, OFF(process.height),
      "free-fall height H; at release every grain gets -sqrt(2 g H) along z (0: pure unloading)",
@@ -343,6 +349,10 @@ static const js_key KEYS[] = {
      "write the pile at release (before -V0, the ball taken out) as release.csv (init.file format) and "
      "release.data (LAMMPS/LIGGGHTS read_data), and its contact history as release-history.csv (init.history "
      "format), in the output directory",
+     JS_KEY_NO_RESULT | JS_KEY_PER_POINT},
+    {"output.stage_piles", NULL, JS_KEY_BOOL, "-", "off", 0, 0, 0, 0, NULL, OFF(output.stage_piles),
+     "write the pile at the end of each stage of the preparation as output.release_state does at the "
+     "release: settle.csv, settle.data, settle-history.csv, and so for press, hold and fall",
      JS_KEY_NO_RESULT | JS_KEY_PER_POINT},
     {"output.keep_checkpoints", NULL, JS_KEY_INT, "1", "2", 1, 1000, 0, 0, NULL, OFF(output.keep_checkpoints),
      "how many of the newest checkpoints are kept", JS_KEY_NO_RESULT | JS_KEY_PER_POINT},

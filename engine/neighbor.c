@@ -250,7 +250,8 @@ js_status js_neighbors_build(js_neighbors *nb, js_particles *p, double skin, dou
       int oi = old_of_new[i], oj = old_of_new[nb->partner[k]];
       int lo = oi < oj ? oi : oj, hi = oi < oj ? oj : oi;
       int ko = find_old(nb, lo, hi);
-      if (ko < 0) continue;
+      if (ko < 0 || (nb->apart_springs_until_rebuild && js_pair_overlap(p, i, nb->partner[k]) <= 0.0))
+        continue;
       nb->hist[k] = nb->old_hist[ko];
       if (oi > oj) /* the pair is held the other way round now: shear of i against j flips */
         for (int d = 0; d < 3; d++) nb->hist[k].shear[d] = -nb->old_hist[ko].shear[d];

@@ -12,7 +12,10 @@
 
 typedef struct {
   int n_grains, n_pairs, cap_pairs;
-  bool with_history;     /* contacts keep a js_pair_history */
+  bool with_history; /* contacts keep a js_pair_history */
+  /* contact.apart_springs = until_rebuild: a pair apart keeps its spring (kernel.c), and a rebuild
+   * carries over only the springs of the pairs in touch (LIGGGHTS' neigh_gran.cpp) */
+  bool apart_springs_until_rebuild;
   int *row_start;        /* n_grains + 1: pairs of grain i are row_start[i] .. row_start[i+1] */
   int *partner;          /* cap_pairs: j of each pair */
   int *col_start;        /* n_grains + 1: pairs in which grain j is the partner ... */

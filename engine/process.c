@@ -37,6 +37,7 @@ void js_process_release(js_sim *sim, js_process_state *ps) {
   js_wall *ball = js_pile_wall(sim, "ball");
   const js_config *cfg = &sim->cfg;
   ps->ball_load_release = ball ? ball->force[2] : 0.0;
+  ps->release_ball_z = ball && ball->active ? ball->origin[2] : NAN;
   ps->release = js_pile_compression(sim, ball, ps->pile_weight);
   if (ball) {
     ball->active = false;
@@ -78,7 +79,8 @@ static void progress_note(const js_driver *r, double steps_per_s, char *buf, siz
 /* The release and the jet's first sample, L measured from js_jet_reference (L(0) = 0). */
 static js_status start_jet(js_driver *r, js_error *err) {
   js_sim *sim = &r->sim;
-  js_status st = sim->cfg.output.release_state ? js_export_release_state(r->opt->out_dir, sim, err) : JS_OK;
+  js_status st =
+      sim->cfg.output.release_state ? js_export_pile_state(r->opt->out_dir, "release", sim, err) : JS_OK;
   if (st != JS_OK) return st;
   js_driver_set_step(r, js_step_rule_scene(sim)); /* the jet's own step from here (forces anew below) */
   js_process_state *ps = state_of(r);
@@ -94,7 +96,7 @@ static js_status start_jet(js_driver *r, js_error *err) {
 }
 
 /* process.start = release: the grains as given are the pile at release (written by a run with
- * output.release_state; a file holds no contact history): the jet starts at once. The surface
+ * output.release_state, with the springs init.history gave them): the jet starts at once. The surface
  * and the pile weight the press would have measured are measured here. */
 static js_status start_at_release(js_driver *r, js_error *err) {
   js_sim *sim = &r->sim;
@@ -237,6 +239,8 @@ static js_status next_stage(js_driver *r, js_stage next, js_error *err) {
   ps->stage_step0 = (double)sim->step;
   bool stop = false;
   js_status st = STAGES[done].end ? STAGES[done].end(r, t, ke, &stop, err) : JS_OK;
+  if (st == JS_OK && sim->cfg.output.stage_piles && done != JS_STAGE_JET)
+    st = js_export_pile_state(r->opt->out_dir, js_stage_name(done), sim, err);
   if (st != JS_OK || stop) return st;
   ps->stage = next;
   ps->stage_start = t;

@@ -57,6 +57,7 @@ js_status js_process_write_summary(hid_t f, const void *ctx, js_error *err) {
            {"settle_soft_end_t", ps->settle_soft_end_t, "s"},
            {"press_end_t", ps->press_end_t, "s"},
            {"press_end_z", ps->press_end_z, "m"},
+           {"release_ball_z", ps->release_ball_z, "m"},
            {"press_end_load", ps->press_end_load, "N"},
            {"hold_end_t", ps->hold_end_t, "s"},
            {"hold_end_ke", ps->hold_end_ke, "m g D per grain"},

@@ -9,6 +9,7 @@ void js_process_state_init(js_process_state *ps) {
   ps->full_contact_z = NAN;
   ps->settle_soft_end_t = NAN;
   ps->focus_width = ps->focus_spread = NAN;
+  ps->release_ball_z = NAN;
 }
 
 const char *js_end_reason_word(char stage, double reason) {

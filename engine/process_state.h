@@ -56,6 +56,7 @@ typedef struct {
   /* the jet's focus at the early V_jet's sample (jet.h): its width in grain diameters, the spread
    * of its grains' directions in degrees, the grains of its tip; NaN and 0 without a jet */
   double focus_width, focus_spread, focus_tip_grains;
+  double release_ball_z; /* m, the ball's centre when the release took it out; NaN without a ball there */
 } js_process_state;
 
 enum { JS_PROCESS_STATE_DOUBLES = sizeof(js_process_state) / sizeof(double) };

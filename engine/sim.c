@@ -29,6 +29,7 @@ static js_status setup(js_sim *sim, const js_config *cfg, int n, js_error *err) 
   st = js_particles_alloc(&sim->p, n, err);
   if (st == JS_OK)
     st = js_neighbors_alloc(&sim->nb, n, sim->eff.tangential || cfg->numerics.impact_correction, err);
+  sim->nb.apart_springs_until_rebuild = cfg->contact.apart_springs == JS_APART_UNTIL_REBUILD;
   if (st == JS_OK) st = js_walls_alloc(&sim->walls, n, js_walls_need_history(&sim->d, cfg), err);
   if (st != JS_OK) return st;
   sim->old_of_new = malloc((size_t)(n > 0 ? n : 1) * sizeof(int));

@@ -18,4 +18,4 @@
  * checkpoints of 0.7.0 resume). 0.9.0: the preparation's own time step and damping velocity
  * (numerics.preparation_*), the ball starting 0.05 D above the pile, shared piles with their contact
  * histories, sealed checkpoints (checkpoints of 0.8.0 do not resume: new keys, and no seal). */
-#define JS_VERSION "0.10.0"
+#define JS_VERSION "0.11.0"

@@ -1,5 +1,7 @@
 #include "liggghts_deck.h"
 
+#include <math.h>
+
 void th_liggghts_preamble(FILE *f, const char *data, const js_config *cfg, double dt, double skin) {
   const js_material *m = &cfg->grain.mat;
   fprintf(f,
@@ -30,4 +32,69 @@ void th_liggghts_dump_and_run(FILE *f, const char *dump, long every, long steps)
           "dump d all custom %ld %s id x y z vx vy vz radius\n"
           "dump_modify d format \"%%d %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g\"\nrun %ld\n",
           every, dump, steps);
+}
+
+/* Where the facets go: f (NULL: nowhere), the corners' radius and the centre's height, and the
+ * facets' area and area-weighted distance of their planes from the centre so far. */
+typedef struct {
+  FILE *f;
+  double radius, z0;
+  double area, moment;
+} stl_out;
+
+/* One facet of the ball, its corners on the unit sphere, scaled and moved to (0, 0, z0). */
+static void facet(stl_out *o, const double a[3], const double b[3], const double c[3]) {
+  double u[3], v[3], n[3];
+  for (int d = 0; d < 3; d++) u[d] = b[d] - a[d], v[d] = c[d] - a[d];
+  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
+  double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  o->area += 0.5 * len, o->moment += 0.5 * (n[0] * a[0] + n[1] * a[1] + n[2] * a[2]);
+  if (!o->f) return;
+  fprintf(o->f, " facet normal %.9g %.9g %.9g\n  outer loop\n", n[0] / len, n[1] / len, n[2] / len);
+  const double *p[3] = {a, b, c};
+  for (int k = 0; k < 3; k++)
+    fprintf(o->f, "   vertex %.17g %.17g %.17g\n", o->radius * p[k][0], o->radius * p[k][1],
+            o->z0 + o->radius * p[k][2]);
+  fprintf(o->f, "  endloop\n endfacet\n");
+}
+
+static void midpoint(const double a[3], const double b[3], double m[3]) {
+  for (int d = 0; d < 3; d++) m[d] = 0.5 * (a[d] + b[d]);
+  double len = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+  for (int d = 0; d < 3; d++) m[d] /= len;
+}
+
+/* Each level splits a triangle into four, the new corners pushed out onto the sphere. */
+static void subdivide(stl_out *o, const double a[3], const double b[3], const double c[3], int level) {
+  if (level == 0) return facet(o, a, b, c);
+  double ab[3], bc[3], ca[3];
+  midpoint(a, b, ab), midpoint(b, c, bc), midpoint(c, a, ca);
+  subdivide(o, a, ab, ca, level - 1);
+  subdivide(o, ab, b, bc, level - 1);
+  subdivide(o, ca, bc, c, level - 1);
+  subdivide(o, ab, bc, ca, level - 1);
+}
+
+static void icosphere(stl_out *o, int level) {
+  const double g = 0.5 * (1.0 + sqrt(5.0)), s = 1.0 / sqrt(1.0 + g * g);
+  const double v[12][3] = {{-s, g * s, 0}, {s, g * s, 0}, {-s, -g * s, 0}, {s, -g * s, 0},
+                           {0, -s, g * s}, {0, s, g * s}, {0, -s, -g * s}, {0, s, -g * s},
+                           {g * s, 0, -s}, {g * s, 0, s}, {-g * s, 0, -s}, {-g * s, 0, s}};
+  static const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                   {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                   {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                   {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int k = 0; k < 20; k++) subdivide(o, v[faces[k][0]], v[faces[k][1]], v[faces[k][2]], level);
+}
+
+bool th_liggghts_ball_stl(const char *path, double radius, double z0, int level) {
+  stl_out unit = {NULL, 1.0, 0.0, 0.0, 0.0};
+  icosphere(&unit, level); /* the planes' mean distance for corners on the unit sphere */
+  FILE *f = fopen(path, "w");
+  if (!f) return false;
+  stl_out o = {f, radius * unit.area / unit.moment, z0, 0.0, 0.0};
+  fprintf(f, "solid ball\n");
+  icosphere(&o, level);
+  fprintf(f, "endsolid ball\n");
+  return fclose(f) == 0;
 }

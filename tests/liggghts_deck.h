@@ -5,6 +5,7 @@
  * the tube and its bottom as primitive walls, gravity and velocity Verlet. Used by make validate
  * (tests/validate/test_release.c) and make bench (tests/bench/whole_run.c). */
 
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "config.h"
@@ -18,9 +19,12 @@
 #define TH_LIGGGHTS_KEYWORDS "tangential_damping on ktToKnUser on"
 
 /* The --set overrides that put jetsim in LIGGGHTS' integration scheme (half-step damping
- * velocity, no impact correction) with its k_t / k_n, as an initializer list of strings. */
+ * velocity, no impact correction) with its k_t / k_n and its springs of pairs come apart (kept
+ * until the next rebuild), as an initializer list of TH_LIGGGHTS_SCHEME_N strings. */
 #define TH_LIGGGHTS_SCHEME                                                                                   \
-  "numerics.damping_velocity=half", "numerics.impact_correction=off", "contact.kt_to_kn=" TH_LIGGGHTS_KT_TO_KN
+  "numerics.damping_velocity=half", "numerics.impact_correction=off",                                        \
+      "contact.kt_to_kn=" TH_LIGGGHTS_KT_TO_KN, "contact.apart_springs=until_rebuild"
+enum { TH_LIGGGHTS_SCHEME_N = 4 };
 
 /* Writes the shared part (to the gravity and the integrator) for time step dt and skin. */
 void th_liggghts_preamble(FILE *f, const char *data, const js_config *cfg, double dt, double skin);
@@ -28,3 +32,13 @@ void th_liggghts_preamble(FILE *f, const char *data, const js_config *cfg, doubl
 /* Writes a dump of "id x y z vx vy vz radius" every `every` steps to dump (full precision), then
  * "run steps". */
 void th_liggghts_dump_and_run(FILE *f, const char *dump, long every, long steps);
+
+/* The ball as an ASCII STL icosphere centred on (0, 0, z0): the icosahedron's 20 faces each
+ * subdivided `level` times (20 * 4^level facets, wound outwards), its corners at the radius that
+ * puts the facets' planes at the given radius on average (area-weighted), so that the mesh is as
+ * far outside the sphere at its corners as inside it at its facets' middles: flat to 6e-4 R at
+ * level 4 (5,120 facets), 3.7e-5 R at level 6 (81,920). With the corners on the sphere the mesh lies
+ * inside it, and at level 4 a grain under a facet's middle overlaps it by up to 0.6 um less, as
+ * much as a pressed pile's overlaps (doc/validation.md). For `fix mesh/surface`. False if the
+ * file cannot be written. */
+bool th_liggghts_ball_stl(const char *path, double radius, double z0, int level);

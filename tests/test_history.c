@@ -180,3 +180,38 @@ Test(history, a_history_that_is_not_the_piles_is_refused_naming_the_line) {
   cr_expect_eq(run(out, lattice, msg, sizeof msg), 2, "%s", msg);
   cr_expect(strstr(msg, "init.history needs init.mode = file") != NULL, "%s", msg);
 }
+
+/* output.stage_piles: the pile at the end of each stage of the preparation, each with its springs,
+ * and each a pile a run can start from. */
+Test(history, each_stage_leaves_its_pile_and_springs_a_run_can_start_from) {
+  char dir[] = "/tmp/jetsim-history-XXXXXX", prep[300], msg[8192];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(prep, sizeof prep, "%s/prep", dir);
+  const char *prep_sets[] = {"output.stage_piles=on", "jet.time=1e-4", NULL};
+  cr_assert_eq(run(prep, prep_sets, msg, sizeof msg), 0, "%s", msg);
+  static const char *const stage[] = {"settle", "press", "hold", "fall"};
+  for (int s = 0; s < 4; s++) {
+    char csv[400], hist[400], data[400], line[512], file_set[500], hist_set[500], out[400];
+    snprintf(csv, sizeof csv, "%s/%s.csv", prep, stage[s]);
+    snprintf(hist, sizeof hist, "%s/%s-history.csv", prep, stage[s]);
+    snprintf(data, sizeof data, "%s/%s.data", prep, stage[s]);
+    cr_expect_eq(access(data, R_OK), 0, "%s: missing", data);
+    FILE *f = fopen(csv, "r");
+    cr_assert_not_null(f, "%s: missing", csv);
+    int grains = 0, rows = 0;
+    while (fgets(line, sizeof line, f)) grains += line[0] != '#';
+    fclose(f);
+    f = fopen(hist, "r");
+    cr_assert_not_null(f, "%s: missing", hist);
+    while (fgets(line, sizeof line, f)) rows += line[0] != '#';
+    fclose(f);
+    cr_expect_eq(grains, 300, "%s: %d grains", csv, grains);
+    cr_expect(rows > 300, "%s: a settled pile of 300 grains has more contacts than grains: %d", hist, rows);
+    snprintf(file_set, sizeof file_set, "init.file=%s", csv);
+    snprintf(hist_set, sizeof hist_set, "init.history=%s", hist);
+    snprintf(out, sizeof out, "%s/from-%s", dir, stage[s]);
+    const char *sets[] = {
+        "process.start=release", "init.mode=file", file_set, hist_set, "jet.time=1e-4", NULL};
+    cr_expect_eq(run(out, sets, msg, sizeof msg), 0, "a run from the %s pile: %s", stage[s], msg);
+  }
+}

@@ -67,57 +67,6 @@ static bool read_record(const char *dir, run_record *r) {
   return ok;
 }
 
-/* One facet of the ball, its corners on the unit sphere, scaled and moved to (0, 0, z0). */
-static void facet(FILE *f, const double a[3], const double b[3], const double c[3], double radius,
-                  double z0) {
-  double u[3], v[3], n[3];
-  for (int d = 0; d < 3; d++) u[d] = b[d] - a[d], v[d] = c[d] - a[d];
-  n[0] = u[1] * v[2] - u[2] * v[1], n[1] = u[2] * v[0] - u[0] * v[2], n[2] = u[0] * v[1] - u[1] * v[0];
-  double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  fprintf(f, " facet normal %.9g %.9g %.9g\n  outer loop\n", n[0] / len, n[1] / len, n[2] / len);
-  const double *p[3] = {a, b, c};
-  for (int k = 0; k < 3; k++)
-    fprintf(f, "   vertex %.17g %.17g %.17g\n", radius * p[k][0], radius * p[k][1], z0 + radius * p[k][2]);
-  fprintf(f, "  endloop\n endfacet\n");
-}
-
-static void midpoint(const double a[3], const double b[3], double m[3]) {
-  for (int d = 0; d < 3; d++) m[d] = 0.5 * (a[d] + b[d]);
-  double len = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
-  for (int d = 0; d < 3; d++) m[d] /= len;
-}
-
-/* Each level splits a triangle into four, the new corners pushed out onto the sphere. */
-static void subdivide(FILE *f, const double a[3], const double b[3], const double c[3], int level,
-                      double radius, double z0) {
-  if (level == 0) return facet(f, a, b, c, radius, z0);
-  double ab[3], bc[3], ca[3];
-  midpoint(a, b, ab), midpoint(b, c, bc), midpoint(c, a, ca);
-  subdivide(f, a, ab, ca, level - 1, radius, z0);
-  subdivide(f, ab, b, bc, level - 1, radius, z0);
-  subdivide(f, ca, bc, c, level - 1, radius, z0);
-  subdivide(f, ab, bc, ca, level - 1, radius, z0);
-}
-
-/* An icosphere: the icosahedron's 20 faces subdivided 4 times (5,120 facets, edges of about
- * R/15, flat to 6e-4 R). Facets wind outwards. */
-static bool write_ball_stl(const char *path, double radius, double z0) {
-  FILE *f = fopen(path, "w");
-  if (!f) return false;
-  const double g = 0.5 * (1.0 + sqrt(5.0)), s = 1.0 / sqrt(1.0 + g * g);
-  const double v[12][3] = {{-s, g * s, 0}, {s, g * s, 0}, {-s, -g * s, 0}, {s, -g * s, 0},
-                           {0, -s, g * s}, {0, s, g * s}, {0, -s, -g * s}, {0, s, -g * s},
-                           {g * s, 0, -s}, {g * s, 0, s}, {-g * s, 0, -s}, {-g * s, 0, s}};
-  static const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                   {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                   {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                   {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  fprintf(f, "solid ball\n");
-  for (int k = 0; k < 20; k++) subdivide(f, v[faces[k][0]], v[faces[k][1]], v[faces[k][2]], 4, radius, z0);
-  fprintf(f, "endsolid ball\n");
-  return fclose(f) == 0;
-}
-
 /* The scene's grains at t = 0, as jetsim fills them; *skin: jetsim's neighbour skin. */
 static bool write_fill(const js_config *cfg, const char *path, double *skin) {
   js_sim sim;
@@ -238,7 +187,7 @@ void bench_whole_run(const char *scene_path, const char *dir, int rounds) {
       double start_z = rec[r].press_end_z + scene.cfg.process.press_speed * rec[r].press_time;
       double skin = 0;
       deck_written = write_fill(&scene.cfg, data, &skin) &&
-                     write_ball_stl(stl, scene.cfg.ball.radius, start_z) &&
+                     th_liggghts_ball_stl(stl, scene.cfg.ball.radius, start_z, 4) &&
                      write_deck(deck, data, stl, &scene.cfg, &rec[r], skin);
       if (!deck_written) {
         fprintf(stderr, "bench: whole: cannot write the LIGGGHTS files in %s\n", dir);

@@ -131,7 +131,7 @@ Test(pour, the_same_stream_settles_into_the_same_pile_in_jetsim_and_liggghts, .t
   /* 2. jetsim: the stream from the file, no process, no ball, LIGGGHTS' scheme */
   snprintf(file, sizeof file, "init.file=%s", csv);
   snprintf(run_time, sizeof run_time, "run.time=%.17g", POUR_TIME);
-  char *argv[24] = {(char *)th_jetsim(),
+  char *argv[32] = {(char *)th_jetsim(),
                     "run",
                     (char *)SCENE,
                     "--out",
@@ -149,7 +149,7 @@ Test(pour, the_same_stream_settles_into_the_same_pile_in_jetsim_and_liggghts, .t
                     run_time};
   char *scheme[] = {TH_LIGGGHTS_SCHEME};
   int n_args = 16;
-  for (int k = 0; k < 3; k++) argv[n_args++] = "--set", argv[n_args++] = scheme[k];
+  for (int k = 0; k < TH_LIGGGHTS_SCHEME_N; k++) argv[n_args++] = "--set", argv[n_args++] = scheme[k];
   argv[n_args] = NULL;
   char msg[8192];
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "jetsim failed: %s", msg);
