@@ -32,7 +32,7 @@ help:
 	@echo "make check-schema results/schema.sql's results table is engine/result_table.c's (tests/check-schema.sh --update)"
 	@echo "make check-keys doc/keys.md is what jetsim keys prints (tests/check-keys.sh --update)"
 	@echo "make fuzz       the scene, study, grain-file and checkpoint readers under libFuzzer for FUZZ_SECONDS (600; make test runs 30)"
-	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts; the jet from one pile; the poured pile)"
+	@echo "make validate   cross-checks against liggghts (two-sphere and sphere-plane impacts; the jet from one pile, without and with its contact history; the poured pile; the preparation stage by stage)"
 	@echo "make stress     the hard cases: the jet process at the corners of the paper's ranges and beyond"
 	@echo "make test-slurm jetsweep's Slurm backend on a single-node Slurm started for it (root)"
 	@echo "make bench      speed: jetsim 1/2 threads against LAMMPS and LIGGGHTS (packing, jet, dilute cloud),"

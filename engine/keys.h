@@ -1,6 +1,6 @@
 #pragma once
-/* The one table of scene keys: name, alias, unit, type, default, range, help. Parsing,
- * validation, `jetsim keys`, the HDF5 key attributes and --help all read this table. */
+/* The one table of scene keys (key_table.c): name, alias, unit, type, default, range, help. Parsing,
+ * validation, `jetsim keys`, the HDF5 key attributes and --help all read this table (keys.c). */
 
 #include <stdbool.h>
 #include <stddef.h>

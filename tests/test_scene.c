@@ -83,6 +83,8 @@ Test(scene, each_enum_word_sets_the_value_of_its_name) {
     int value;
   } words[] = {{"contact.cohesion_model=sjkr2", JS_COHESION_SJKR2},
                {"contact.cohesion_model=sjkr", JS_COHESION_SJKR},
+               {"contact.apart_springs=reset", JS_APART_RESET},
+               {"contact.apart_springs=until_rebuild", JS_APART_UNTIL_REBUILD},
                {"init.mode=lattice", JS_INIT_LATTICE},
                {"init.mode=file", JS_INIT_FILE},
                {"init.mode=deposit", JS_INIT_DEPOSIT},

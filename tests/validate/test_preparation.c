@@ -13,10 +13,14 @@
  *    back with its springs): packing fraction, contacts per grain, mean and largest overlap, the
  *    normal and tangential elastic energy, the ball's load; then the jet of each.
  * The two codes follow each other to round-off for a while; a pile is chaotic, so by the end of a
- * settle they are two piles of one protocol. The bounds are therefore those of two seeds of one code
- * (doc/validation.md, where jetsim's seed scatter of each measure is written): packing fraction
- * within 0.01, contacts per grain within 10 %, mean overlap within 25 %, ball load within 50 %, and
- * a jet in both. PREPARATION_SEEDS=1,2,3 (default 1) repeats it for other fills. */
+ * settle they are two piles of one protocol, and one pile is no measurement of what a protocol
+ * stores: over seeds 1-3 jetsim's mean overlap after the press was 0.0019-0.0057 D, LIGGGHTS'
+ * 0.0036-0.0040 D (doc/validation.md, "The preparation in both codes", compares the means). What
+ * one pile can show is asserted, with bounds from the same seeds: at the end of every stage the
+ * packing fraction within 0.01 (seeds 1-3: at most 0.005 apart) and the contacts per grain within
+ * 20 % (15 %); after the settle, before any ball, the mean overlap and the normal elastic energy
+ * within 50 % (the two codes' seeds 1-3 spread over 1.6x in energy);
+ * and a jet in both whole runs. PREPARATION_SEEDS=1,2,3 (default 1) repeats it for other fills. */
 
 #include <criterion/criterion.h>
 #include <math.h>
@@ -34,9 +38,10 @@
 #include "sim.h"
 
 static const char *SCENE = "studies/scenes/quick.scene";
-/* the ball's STL icosphere (liggghts_deck.h): the press stores overlaps of 0.003 D = 0.6 um: the mesh must be
- * flat to much less (3.7e-5 R = 0.035 um) */
-enum { BALL_MESH_LEVEL = 6 };
+/* the ball's STL icosphere (liggghts_deck.h): level 4, its corners at the mean radius, lies within
+ * +-0.3 um of the sphere; level 6 (+-0.02 um) stored the same in LIGGGHTS' press within 7 % (mean
+ * overlap 0.00359 against 0.00337 D on seed 1) at 17 times the press's cost */
+enum { BALL_MESH_LEVEL = 4 };
 enum { N_GRAINS = 1200, N_STAGES = 3 };
 static const char *const STAGE[N_STAGES] = {"settle", "press", "hold"};
 
@@ -250,14 +255,15 @@ static void one_fill(const js_scene *scene, long seed) {
     print_row("jetsim", STAGE[s], &a), print_row("LIGGGHTS", STAGE[s], &b);
     cr_expect(fabs(a.packing - b.packing) <= 0.01, "%s: packing fraction %.4f against %.4f", STAGE[s],
               a.packing, b.packing);
-    cr_expect(rel(a.contacts_per_grain, b.contacts_per_grain) <= 0.10,
+    cr_expect(rel(a.contacts_per_grain, b.contacts_per_grain) <= 0.20,
               "%s: contacts per grain %.3f against %.3f", STAGE[s], a.contacts_per_grain,
               b.contacts_per_grain);
-    cr_expect(rel(a.overlap_mean, b.overlap_mean) <= 0.25, "%s: mean overlap %.5f against %.5f D", STAGE[s],
-              a.overlap_mean, b.overlap_mean);
-    if (s > 0)
-      cr_expect(rel(a.ball_load, b.ball_load) <= 0.5, "%s: ball load %.2f against %.2f W", STAGE[s],
-                a.ball_load, b.ball_load);
+    if (s == 0) {
+      cr_expect(rel(a.overlap_mean, b.overlap_mean) <= 0.5, "settle: mean overlap %.3g against %.3g D",
+                a.overlap_mean, b.overlap_mean);
+      cr_expect(rel(a.normal_energy, b.normal_energy) <= 0.5,
+                "settle: normal elastic energy %.3g against %.3g", a.normal_energy, b.normal_energy);
+    }
   }
   char jet[1100];
   snprintf(jet, sizeof jet, "%s/lg-jet.dump", dir);
