@@ -14,12 +14,13 @@
  *    normal and tangential elastic energy, the ball's load; then the jet of each.
  * The two codes follow each other to round-off for a while; a pile is chaotic, so by the end of a
  * settle they are two piles of one protocol, and one pile is no measurement of what a protocol
- * stores: over seeds 1-3 jetsim's mean overlap after the press was 0.0019-0.0057 D, LIGGGHTS'
- * 0.0036-0.0040 D (doc/validation.md, "The preparation in both codes", compares the means). What
- * one pile can show is asserted, with bounds from the same seeds: at the end of every stage the
- * packing fraction within 0.01 (seeds 1-3: at most 0.005 apart) and the contacts per grain within
- * 20 % (15 %); after the settle, before any ball, the mean overlap and the normal elastic energy
- * within 50 % (the two codes' seeds 1-3 spread over 1.6x in energy);
+ * stores: over seeds 1-10 the mean overlap after the press was 0.0019-0.0057 D in jetsim, 0.0007-0.0048 D
+ * in LIGGGHTS (doc/validation.md, "The preparation in both codes", compares the means). What
+ * one pile can show is asserted, with bounds from seeds 1-10: at the end of every stage the
+ * packing fraction within 0.01 (measured: at most 0.0096 apart); after the settle, before any
+ * ball, the contacts per grain within 20 % (15.5 %) and the mean overlap and the normal elastic
+ * energy within 50 % (40 %); after the press the contacts follow what a pile kept, as the
+ * overlaps do, and are compared over seeds only;
  * and a jet in both whole runs. PREPARATION_SEEDS=1,2,3 (default 1) repeats it for other fills. */
 
 #include <criterion/criterion.h>
@@ -67,6 +68,9 @@ static pile_measure measure(const js_config *scene_cfg, const char *csv, const c
   snprintf(cfg.init.history, sizeof cfg.init.history, "%s", hist);
   cfg.ball.enabled = !isnan(ball_z);
   cfg.ball.center_z = ball_z;
+  /* a measure, not a run: a grain a press drove deep into the wedge between ball and tube (LIGGGHTS
+   * let one reach 0.25 R on seed 9) is measured, not refused as a start */
+  cfg.numerics.max_overlap = 1.0;
   js_sim sim;
   js_error err = {0};
   cr_assert_eq(js_sim_create(&sim, &cfg, &err), JS_OK, "%s: %s", csv, err.msg);
@@ -255,10 +259,9 @@ static void one_fill(const js_scene *scene, long seed) {
     print_row("jetsim", STAGE[s], &a), print_row("LIGGGHTS", STAGE[s], &b);
     cr_expect(fabs(a.packing - b.packing) <= 0.01, "%s: packing fraction %.4f against %.4f", STAGE[s],
               a.packing, b.packing);
-    cr_expect(rel(a.contacts_per_grain, b.contacts_per_grain) <= 0.20,
-              "%s: contacts per grain %.3f against %.3f", STAGE[s], a.contacts_per_grain,
-              b.contacts_per_grain);
     if (s == 0) {
+      cr_expect(rel(a.contacts_per_grain, b.contacts_per_grain) <= 0.20,
+                "settle: contacts per grain %.3f against %.3f", a.contacts_per_grain, b.contacts_per_grain);
       cr_expect(rel(a.overlap_mean, b.overlap_mean) <= 0.5, "settle: mean overlap %.3g against %.3g D",
                 a.overlap_mean, b.overlap_mean);
       cr_expect(rel(a.normal_energy, b.normal_energy) <= 0.5,
