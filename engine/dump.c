@@ -1,11 +1,11 @@
 #include "dump.h"
 
-#include <errno.h>
-#include <stdbool.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "atomic_file.h"
 
 js_status js_dump_write(const char *path, const js_sim *sim, js_error *err) {
   const js_particles *p = &sim->p;
@@ -22,11 +22,10 @@ js_status js_dump_write(const char *path, const js_sim *sim, js_error *err) {
   if (p->n == 0)
     for (int d = 0; d < 3; d++) lo[d] = 0.0, hi[d] = 1.0; /* a box LAMMPS accepts */
   char tmp[JS_PATH_MAX * 3 + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
+  FILE *f = js_atomic_open(path, tmp, sizeof tmp, err);
   if (!f) {
     free(order);
-    return js_error_set(err, JS_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+    return err->status;
   }
   /* no "ITEM: TIME": the read_dump of the LAMMPS that Debian packages refuses it (the time is in
    * the snapshot's .h5 and in run.xdmf) */
@@ -39,13 +38,5 @@ js_status js_dump_write(const char *path, const js_sim *sim, js_error *err) {
             p->x[i][2], p->v[i][0], p->v[i][1], p->v[i][2], p->w[i][0], p->w[i][1], p->w[i][2], p->radius[i]);
   }
   free(order);
-  bool ok = !ferror(f);
-  if (fclose(f) != 0) ok = false;
-  if (!ok) {
-    remove(tmp);
-    return js_error_set(err, JS_ERR_IO, "%s: write failed", tmp);
-  }
-  if (rename(tmp, path) != 0)
-    return js_error_set(err, JS_ERR_IO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-  return JS_OK;
+  return js_atomic_commit(f, tmp, path, err);
 }

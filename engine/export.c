@@ -1,54 +1,28 @@
 #include "export.h"
 
-#include <errno.h>
 #include <math.h>
-#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "atomic_file.h"
 #include "history_file.h"
 #include "version.h"
 
-/* Opens path.tmp for writing; tmp receives its name. */
-static FILE *open_tmp(const char *path, char *tmp, size_t len, js_error *err) {
-  if ((size_t)snprintf(tmp, len, "%s.tmp", path) >= len) {
-    js_error_set(err, JS_ERR_INPUT, "%s: path too long", path);
-    return NULL;
-  }
-  FILE *f = fopen(tmp, "w");
-  if (!f) js_error_set(err, JS_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
-  return f;
-}
-
-/* Closes f (reporting any write error) and renames tmp to path. */
-static js_status close_and_rename(FILE *f, const char *tmp, const char *path, js_error *err) {
-  bool failed = ferror(f) != 0;
-  int saved = errno;
-  if (fclose(f) != 0 && !failed) failed = true, saved = errno;
-  if (failed) {
-    remove(tmp);
-    return js_error_set(err, JS_ERR_IO, "%s: write failed: %s", tmp, strerror(saved));
-  }
-  if (rename(tmp, path) != 0)
-    return js_error_set(err, JS_ERR_IO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-  return JS_OK;
-}
-
 js_status js_export_csv(const char *path, const js_particles *p, const char *comment, js_error *err) {
   char tmp[4096];
-  FILE *f = open_tmp(path, tmp, sizeof tmp, err);
+  FILE *f = js_atomic_open(path, tmp, sizeof tmp, err);
   if (!f) return err->status;
   fprintf(f, "# %s\n# x,y,z,vx,vy,vz,wx,wy,wz,radius (SI)\n", comment);
   for (int i = 0; i < p->n; i++)
     fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p->x[i][0], p->x[i][1],
             p->x[i][2], p->v[i][0], p->v[i][1], p->v[i][2], p->w[i][0], p->w[i][1], p->w[i][2], p->radius[i]);
-  return close_and_rename(f, tmp, path, err);
+  return js_atomic_commit(f, tmp, path, err);
 }
 
 js_status js_export_lammps_data(const char *path, const js_particles *p, double density, const double lo[3],
                                 const double hi[3], const char *title, js_error *err) {
   char tmp[4096];
-  FILE *f = open_tmp(path, tmp, sizeof tmp, err);
+  FILE *f = js_atomic_open(path, tmp, sizeof tmp, err);
   if (!f) return err->status;
   fprintf(f, "%s\n\n%d atoms\n1 atom types\n\n", title, p->n);
   fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n", lo[0],
@@ -60,7 +34,7 @@ js_status js_export_lammps_data(const char *path, const js_particles *p, double 
   for (int i = 0; i < p->n; i++)
     fprintf(f, "%d %.17g %.17g %.17g %.17g %.17g %.17g\n", i + 1, p->v[i][0], p->v[i][1], p->v[i][2],
             p->w[i][0], p->w[i][1], p->w[i][2]);
-  return close_and_rename(f, tmp, path, err);
+  return js_atomic_commit(f, tmp, path, err);
 }
 
 void js_export_tube_box(const js_particles *p, const js_config *cfg, double lo[3], double hi[3]) {

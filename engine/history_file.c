@@ -8,14 +8,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic_file.h"
+
 js_status js_history_write(const char *path, const js_particles *p, const js_neighbors *nb,
                            const js_walls *walls, const char *except_wall, const char *comment,
                            js_error *err) {
   char tmp[JS_PATH_MAX + 8];
-  if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
-    return js_error_set(err, JS_ERR_INPUT, "%s: path too long", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) return js_error_set(err, JS_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+  FILE *f = js_atomic_open(path, tmp, sizeof tmp, err);
+  if (!f) return err->status;
   fprintf(f, "# %s\n# a,b,sx,sy,sz: the tangential spring of grain a against b (a grain or a wall), m\n",
           comment);
   if (nb->with_history)
@@ -37,15 +37,7 @@ js_status js_history_write(const char *path, const js_particles *p, const js_nei
         fprintf(f, "%d,%s,%.17g,%.17g,%.17g\n", i + 1, wall->name, s[0], s[1], s[2]);
     }
   }
-  bool failed = ferror(f) != 0;
-  if (fclose(f) != 0) failed = true;
-  if (failed) {
-    remove(tmp);
-    return js_error_set(err, JS_ERR_IO, "%s: write failed", tmp);
-  }
-  if (rename(tmp, path) != 0)
-    return js_error_set(err, JS_ERR_IO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-  return JS_OK;
+  return js_atomic_commit(f, tmp, path, err);
 }
 
 /* One row: grain a, and b either a grain (*b_grain >= 1) or a wall's name (b_wall), and s.

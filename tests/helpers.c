@@ -157,3 +157,17 @@ char *th_read_text(const char *path, char *buf, size_t len) {
   fclose(f);
   return buf;
 }
+
+int th_seeds(const char *var, long *seeds, int max) {
+  const char *list = getenv(var) ? getenv(var) : "1";
+  int n = 0;
+  for (const char *s = list; *s;) {
+    char *end;
+    long seed = strtol(s, &end, 10);
+    cr_assert(end != s && seed > 0 && n < max && (*end == ',' || *end == '\0'),
+              "%s: '%s' is not a list of at most %d seeds", var, list, max);
+    seeds[n++] = seed;
+    s = *end == ',' ? end + 1 : end;
+  }
+  return n;
+}

@@ -52,5 +52,10 @@ const char *th_write_file(char *buf, int len, const char *name, const char *text
  * file cannot be opened. Returns buf. */
 char *th_read_text(const char *path, char *buf, size_t len);
 
+/* The seeds a test repeats itself for: the comma-separated list in the environment variable var
+ * (each a positive integer; "1" when var is unset), into seeds (at most max; fails the test on a
+ * bad list). Returns how many. */
+int th_seeds(const char *var, long *seeds, int max);
+
 /* Enables floating-point traps for invalid operations, division by zero and overflow. */
 void th_fp_traps(void);

@@ -34,6 +34,32 @@ void th_liggghts_dump_and_run(FILE *f, const char *dump, long every, long steps)
           every, dump, steps);
 }
 
+void th_liggghts_ball_press(FILE *f, const char *stl, double speed) {
+  fprintf(f,
+          "fix cad all mesh/surface file %s type 1\n"
+          "fix ball all wall/gran " TH_LIGGGHTS_MODEL " mesh n_meshes 1 meshes cad " TH_LIGGGHTS_KEYWORDS "\n"
+          "fix press all move/mesh mesh cad linear 0 0 %.17g\n",
+          stl, -speed);
+}
+
+void th_liggghts_dump_springs(FILE *f, const char *pile_dump, const char *pairs_dump) {
+  fprintf(f,
+          "dump pairs all local 1 %s c_springs[1] c_springs[2] c_springs[4] c_springs[5] c_springs[6]\n"
+          "dump_modify pairs format \"%%.17g %%.17g %%.17g %%.17g %%.17g\"\n"
+          "dump pile all custom 1 %s id x y z vx vy vz omegax omegay omegaz radius "
+          "f_history_tube[1] f_history_tube[2] f_history_tube[3] f_history_bottom[1] f_history_bottom[2] "
+          "f_history_bottom[3]\ndump_modify pile sort id format \"%%d %%.17g %%.17g %%.17g %%.17g %%.17g "
+          "%%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g\"\n"
+          "run 0\nundump pairs\nundump pile\n",
+          pairs_dump, pile_dump);
+}
+
+void th_liggghts_release_and_jet(FILE *f, const js_config *cfg, double dt, double v0, const char *dump) {
+  if (v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -v0);
+  th_liggghts_dump_and_run(f, dump, lround(fmax(1.0, round(cfg->process.jet_interval / dt))),
+                           lround(cfg->process.jet_time / dt));
+}
+
 /* Where the facets go: f (NULL: nowhere), the corners' radius and the centre's height, and the
  * facets' area and area-weighted distance of their planes from the centre so far. */
 typedef struct {

@@ -33,6 +33,24 @@ void th_liggghts_preamble(FILE *f, const char *data, const js_config *cfg, doubl
  * "run steps". */
 void th_liggghts_dump_and_run(FILE *f, const char *dump, long every, long steps);
 
+/* The compute the springs' dump reads: LIGGGHTS wants it defined before the deck's first run, and
+ * evaluates it only where th_liggghts_dump_springs' dump asks. */
+#define TH_LIGGGHTS_SPRINGS_COMPUTE "compute springs all pair/gran/local id history\n"
+
+/* The ball from an STL file of the grains' material (fix cad, fix ball), coming down at speed
+ * (fix press: unfix press holds it still, unfix ball and cad take it out). */
+void th_liggghts_ball_press(FILE *f, const char *stl, double speed);
+
+/* The pile as it stands to pile_dump (id x y z vx vy vz omegax omegay omegaz radius and the springs
+ * of the tube's and the bottom's contacts, f_history_tube[1-3] f_history_bottom[1-3], sorted by id),
+ * the grain pairs' springs to pairs_dump (id1 id2 s1 s2 s3), by a run 0, whose set-up evaluates the
+ * forces without updating any spring. Needs TH_LIGGGHTS_SPRINGS_COMPUTE. */
+void th_liggghts_dump_springs(FILE *f, const char *pile_dump, const char *pairs_dump);
+
+/* The release and the jet: -v0 along z (none for v0 = 0), then cfg's jet.time at step dt, a dump of
+ * th_liggghts_dump_and_run's columns every jet.interval to dump. */
+void th_liggghts_release_and_jet(FILE *f, const js_config *cfg, double dt, double v0, const char *dump);
+
 /* The ball as an ASCII STL icosphere centred on (0, 0, z0): the icosahedron's 20 faces each
  * subdivided `level` times (20 * 4^level facets, wound outwards), its corners at the radius that
  * puts the facets' planes at the given radius on average (area-weighted), so that the mesh is as

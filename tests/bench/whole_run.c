@@ -90,11 +90,8 @@ static bool write_deck(const char *path, const char *data, const char *stl, cons
   th_liggghts_preamble(f, data, cfg, r->dt, skin);
   fprintf(f, "thermo 100000\n");
   fprintf(f, "run %.0f\n", r->steps[0]);
-  fprintf(f,
-          "fix cad all mesh/surface file %s type 1\n"
-          "fix ball all wall/gran " TH_LIGGGHTS_MODEL " mesh n_meshes 1 meshes cad " TH_LIGGGHTS_KEYWORDS "\n"
-          "fix press all move/mesh mesh cad linear 0 0 %.17g\nrun %.0f\nunfix press\nrun %.0f\n",
-          stl, -cfg->process.press_speed, r->steps[1], r->steps[2]);
+  th_liggghts_ball_press(f, stl, cfg->process.press_speed);
+  fprintf(f, "run %.0f\nunfix press\nrun %.0f\n", r->steps[1], r->steps[2]);
   if (r->steps[3] > 0)
     fprintf(f, "unfix g\nrun %.0f\nfix g all gravity %.17g vector 0 0 -1\n", r->steps[3], cfg->gravity);
   fprintf(f, "unfix ball\nunfix cad\n");

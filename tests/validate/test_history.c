@@ -32,6 +32,7 @@
 #include "init.h"
 #include "jet_curve.h"
 #include "liggghts_deck.h"
+#include "liggghts_pile.h"
 #include "scene.h"
 
 static const char *SCENE = "studies/scenes/quick.scene";
@@ -54,32 +55,17 @@ static void write_press_deck(const char *path, const char *dir, const char *data
                              const char *jet_dump) {
   FILE *f = fopen(path, "w");
   cr_assert_not_null(f);
-  const double speed = cfg->process.press_speed;
   th_liggghts_preamble(f, data, cfg, dt, skin);
-  /* LIGGGHTS wants the compute before the first run; it is evaluated only where a dump asks */
-  fprintf(f, "compute springs all pair/gran/local id history\n");
-  fprintf(f,
-          "fix cad all mesh/surface file %s type 1\n"
-          "fix ball all wall/gran " TH_LIGGGHTS_MODEL " mesh n_meshes 1 meshes cad " TH_LIGGGHTS_KEYWORDS "\n"
-          "fix press all move/mesh mesh cad linear 0 0 %.17g\nrun %ld\nunfix press\nrun %ld\n"
-          "unfix ball\nunfix cad\n",
-          stl, -speed, lround(press_time / dt), lround(HOLD_TIME / dt));
-  /* the springs as the last step left them: run 0's set-up evaluates forces without updating any */
-  fprintf(f,
-          "dump pairs all local 1 %s/pairs.dump c_springs[1] c_springs[2] c_springs[4] c_springs[5] "
-          "c_springs[6]\n"
-          "dump_modify pairs format \"%%.17g %%.17g %%.17g %%.17g %%.17g\"\n"
-          "dump pile all custom 1 %s/pile.dump id x y z vx vy vz omegax omegay omegaz radius "
-          "f_history_tube[1] f_history_tube[2] f_history_tube[3] f_history_bottom[1] f_history_bottom[2] "
-          "f_history_bottom[3]\n"
-          "dump_modify pile sort id format \"%%d"
-          " %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g"
-          " %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g\"\nrun 0\nundump pairs\nundump pile\n"
-          "reset_timestep 0\n",
-          dir, dir);
-  if (v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -v0);
-  th_liggghts_dump_and_run(f, jet_dump, lround(fmax(1.0, round(cfg->process.jet_interval / dt))),
-                           lround(cfg->process.jet_time / dt));
+  fputs(TH_LIGGGHTS_SPRINGS_COMPUTE, f);
+  th_liggghts_ball_press(f, stl, cfg->process.press_speed);
+  fprintf(f, "run %ld\nunfix press\nrun %ld\nunfix ball\nunfix cad\n", lround(press_time / dt),
+          lround(HOLD_TIME / dt));
+  char pile[1100], pairs[1100];
+  snprintf(pile, sizeof pile, "%s/pile.dump", dir);
+  snprintf(pairs, sizeof pairs, "%s/pairs.dump", dir);
+  th_liggghts_dump_springs(f, pile, pairs);
+  fprintf(f, "reset_timestep 0\n");
+  th_liggghts_release_and_jet(f, cfg, dt, v0, jet_dump);
   cr_assert_eq(fclose(f), 0);
 }
 
@@ -89,66 +75,19 @@ static void write_jet_deck(const char *path, const char *data, const js_config *
   FILE *f = fopen(path, "w");
   cr_assert_not_null(f);
   th_liggghts_preamble(f, data, cfg, dt, skin);
-  if (v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -v0);
-  th_liggghts_dump_and_run(f, jet_dump, lround(fmax(1.0, round(cfg->process.jet_interval / dt))),
-                           lround(cfg->process.jet_time / dt));
+  th_liggghts_release_and_jet(f, cfg, dt, v0, jet_dump);
   cr_assert_eq(fclose(f), 0);
 }
 
-/* Skips to the line after "ITEM: <item>"; false at the end of the file. */
-static bool skip_to(FILE *f, const char *item) {
-  char line[1024];
-  while (fgets(line, sizeof line, f))
-    if (strncmp(line, "ITEM: ", 6) == 0 && strncmp(line + 6, item, strlen(item)) == 0) return true;
-  return false;
-}
-
-/* LIGGGHTS' pile (pile.dump, in id order) as init.file CSV and a data file, and its springs
- * (pairs.dump, the walls' columns of pile.dump) as init.history; returns the rows written. */
+/* LIGGGHTS' pile (dir/pile.dump, dir/pairs.dump) as init.file CSV and init.history (dir/pile.csv,
+ * dir/pile-history.csv) and as a data file (dir/pile.data); returns the springs' rows. */
 static int convert_pile(const char *dir, const js_config *cfg, int *pair_rows) {
-  char path[1100], csv[1100], hist[1100], data[1100];
-  snprintf(path, sizeof path, "%s/pile.dump", dir);
+  char pile[1100], pairs[1100], csv[1100], hist[1100], data[1100];
+  snprintf(pile, sizeof pile, "%s/pile.dump", dir);
+  snprintf(pairs, sizeof pairs, "%s/pairs.dump", dir);
   snprintf(csv, sizeof csv, "%s/pile.csv", dir);
   snprintf(hist, sizeof hist, "%s/pile-history.csv", dir);
-  FILE *in = fopen(path, "r"), *g = fopen(csv, "w"), *h = fopen(hist, "w");
-  cr_assert(in && g && h, "%s: no pile from LIGGGHTS", path);
-  cr_assert(skip_to(in, "ATOMS"));
-  fprintf(g, "# LIGGGHTS 3.8's pile (%s)\n", path);
-  fprintf(h, "# LIGGGHTS 3.8's contact history (%s/pairs.dump, %s)\n", dir, path);
-  int rows = 0;
-  static const char *wall[2] = {"tube", "tube_bottom"};
-  for (int i = 0; i < N_GRAINS; i++) {
-    int id;
-    double v[16];
-    cr_assert_eq(fscanf(in, "%d", &id), 1);
-    for (int c = 0; c < 16; c++) cr_assert_eq(fscanf(in, "%lf", &v[c]), 1);
-    cr_assert_eq(id, i + 1, "pile.dump not sorted by id");
-    for (int c = 0; c < 10; c++) fprintf(g, c < 9 ? "%.17g," : "%.17g\n", v[c]);
-    for (int w = 0; w < 2; w++) {
-      const double *s = v + 10 + 3 * w;
-      if (s[0] != 0 || s[1] != 0 || s[2] != 0)
-        fprintf(h, "%d,%s,%.17g,%.17g,%.17g\n", id, wall[w], s[0], s[1], s[2]), rows++;
-    }
-  }
-  fclose(in);
-  cr_assert_eq(fclose(g), 0);
-  snprintf(path, sizeof path, "%s/pairs.dump", dir);
-  in = fopen(path, "r");
-  cr_assert_not_null(in, "%s: no springs from LIGGGHTS", path);
-  *pair_rows = 0;
-  while (skip_to(in, "NUMBER OF ENTRIES")) {
-    long n;
-    cr_assert_eq(fscanf(in, "%ld", &n), 1);
-    cr_assert(skip_to(in, "ENTRIES"));
-    for (long k = 0; k < n; k++) {
-      double a, b, s[3];
-      cr_assert_eq(fscanf(in, "%lf %lf %lf %lf %lf", &a, &b, &s[0], &s[1], &s[2]), 5);
-      fprintf(h, "%ld,%ld,%.17g,%.17g,%.17g\n", lround(a), lround(b), s[0], s[1], s[2]);
-      (*pair_rows)++;
-    }
-  }
-  fclose(in);
-  cr_assert_eq(fclose(h), 0);
+  const int rows = lp_convert(pile, pairs, csv, hist, N_GRAINS, pair_rows);
   /* the same pile as a data file, for LIGGGHTS' start without history */
   js_particles p = {0};
   js_error err = {0};
@@ -161,7 +100,7 @@ static int convert_pile(const char *dir, const js_config *cfg, int *pair_rows) {
   cr_assert_eq(js_export_lammps_data(data, &p, cfg->grain.density, lo, hi, "LIGGGHTS' pile", &err), JS_OK,
                "%s", err.msg);
   js_particles_free(&p);
-  return rows + *pair_rows;
+  return rows;
 }
 
 /* jetsim's jet from LIGGGHTS' pile, in LIGGGHTS' scheme, with its history or without. */
@@ -261,14 +200,13 @@ static void release_at(const char *dir, const char *prep, const js_config *cfg, 
 TestSuite(history, .timeout = 900);
 
 Test(history, a_pile_pressed_by_liggghts_jets_alike_in_jetsim_with_its_history) {
-  const char *seeds = getenv("HISTORY_SEEDS") ? getenv("HISTORY_SEEDS") : "1";
+  long seeds[64];
+  const int n_seeds = th_seeds("HISTORY_SEEDS", seeds, 64);
   js_scene scene;
   js_error err = {0};
   cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
-  for (const char *s = seeds; *s;) {
-    char *end;
-    long seed = strtol(s, &end, 10);
-    cr_assert(end != s && seed > 0, "HISTORY_SEEDS: '%s' is not a list of seeds", seeds);
+  for (int k = 0; k < n_seeds; k++) {
+    const long seed = seeds[k];
     char dir[] = "/tmp/jetsim-history-XXXXXX", prep[300], seed_set[64];
     cr_assert_not_null(mkdtemp(dir));
     snprintf(prep, sizeof prep, "%s/prepare", dir);
@@ -296,7 +234,6 @@ Test(history, a_pile_pressed_by_liggghts_jets_alike_in_jetsim_with_its_history) 
     printf("seed %ld\n", seed);
     release_at(dir, prep, &scene.cfg, scene.cfg.process.height, true);
     release_at(dir, prep, &scene.cfg, 0.0, false);
-    s = *end == ',' ? end + 1 : end;
   }
   js_scene_free(&scene);
 }

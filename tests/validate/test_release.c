@@ -83,15 +83,13 @@ static void nudge_csv(const char *in, const char *out) {
   cr_assert_eq(fclose(g), 0);
 }
 
-/* The LIGGGHTS deck: the data file, the scene's materials and walls, gravity, -V0, a dump every
- * `every` steps. */
+/* The LIGGGHTS deck: the data file, the scene's materials and walls, gravity, -V0, the jet. */
 static void write_deck(const char *path, const char *data, const char *dump, const js_config *cfg, double dt,
-                       double skin, double v0, long every, long steps) {
+                       double skin, double v0) {
   FILE *f = fopen(path, "w");
   cr_assert_not_null(f);
   th_liggghts_preamble(f, data, cfg, dt, skin);
-  if (v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -v0);
-  th_liggghts_dump_and_run(f, dump, every, steps);
+  th_liggghts_release_and_jet(f, cfg, dt, v0, dump);
   cr_assert_eq(fclose(f), 0);
 }
 
@@ -114,9 +112,7 @@ static void compare_at(const char *dir, const char *csv, const char *data, const
   snprintf(js_d, sizeof js_d, "%s/jetsim-defaults-h%g", dir, 1e3 * height);
   jetsim_jet(csv, js_d, height, false);
   double dt = th_run_attr(js_a, "dt"), v0 = sqrt(2.0 * cfg->gravity * height), D = cfg->grain.diameter;
-  long every = lround(fmax(1.0, round(cfg->process.jet_interval / dt))),
-       steps = lround(cfg->process.jet_time / dt);
-  write_deck(deck, data, dump, cfg, dt, th_run_attr(js_a, "skin"), v0, every, steps);
+  write_deck(deck, data, dump, cfg, dt, th_run_attr(js_a, "skin"), v0);
   char msg[8192];
   char *argv[] = {"/usr/bin/liggghts", "-in", deck, "-log", lg_log, "-screen", "none", NULL};
   cr_assert_eq(th_spawn(argv, msg, sizeof msg), 0, "liggghts failed (%s): %s", lg_log, msg);
@@ -154,14 +150,13 @@ static void compare_at(const char *dir, const char *csv, const char *data, const
 
 /* RELEASE_SEEDS (a comma-separated list, default 1) picks the piles: init.seed of the quick scene. */
 Test(release, the_jet_from_one_pile_in_jetsim_and_liggghts) {
-  const char *seeds = getenv("RELEASE_SEEDS") ? getenv("RELEASE_SEEDS") : "1";
+  long seeds[64];
+  const int n_seeds = th_seeds("RELEASE_SEEDS", seeds, 64);
   js_scene scene;
   js_error err = {0};
   cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
-  for (const char *s = seeds; *s;) {
-    char *end;
-    long seed = strtol(s, &end, 10);
-    cr_assert(end != s && seed > 0, "RELEASE_SEEDS: '%s' is not a list of seeds", seeds);
+  for (int k = 0; k < n_seeds; k++) {
+    const long seed = seeds[k];
     char dir[] = "/tmp/jetsim-release-XXXXXX";
     cr_assert_not_null(mkdtemp(dir));
     char prep[256], csv[300], data[300], seed_set[64];
@@ -175,7 +170,6 @@ Test(release, the_jet_from_one_pile_in_jetsim_and_liggghts) {
     printf("seed %ld\n", seed);
     compare_at(dir, csv, data, &scene.cfg, scene.cfg.process.height, th_run_attr(prep, "v_jet_early"));
     compare_at(dir, csv, data, &scene.cfg, 0.0, NAN);
-    s = *end == ',' ? end + 1 : end;
   }
   js_scene_free(&scene);
 }
