@@ -34,14 +34,15 @@
 #include "helpers.h"
 #include "jet_curve.h"
 #include "liggghts_deck.h"
+#include "liggghts_pile.h"
 #include "pile.h"
 #include "scene.h"
 #include "sim.h"
 
 static const char *SCENE = "studies/scenes/quick.scene";
 /* the ball's STL icosphere (liggghts_deck.h): level 4, its corners at the mean radius, lies within
- * +-0.3 um of the sphere; level 6 (+-0.02 um) stored the same in LIGGGHTS' press within 7 % (mean
- * overlap 0.00359 against 0.00337 D on seed 1) at 17 times the press's cost */
+ * +-0.3 um of the sphere; level 6 (+-0.02 um) stored the same in LIGGGHTS' press within 1.4 % (mean
+ * overlap 0.00359 against 0.00364 D on seed 1) at 17 times the press's cost */
 enum { BALL_MESH_LEVEL = 4 };
 enum { N_GRAINS = 1200, N_STAGES = 3 };
 static const char *const STAGE[N_STAGES] = {"settle", "press", "hold"};
@@ -104,85 +105,33 @@ static void write_deck(const char *path, const char *dir, const char *data, cons
   FILE *f = fopen(path, "w");
   cr_assert_not_null(f);
   th_liggghts_preamble(f, data, cfg, dt, skin);
-  fprintf(f, "compute springs all pair/gran/local id history\nthermo 20000\n");
+  fputs(TH_LIGGGHTS_SPRINGS_COMPUTE "thermo 20000\n", f);
   for (int s = 0; s < N_STAGES; s++) {
-    if (s == 1)
-      fprintf(f,
-              "fix cad all mesh/surface file %s type 1\n"
-              "fix ball all wall/gran " TH_LIGGGHTS_MODEL " mesh n_meshes 1 meshes cad " TH_LIGGGHTS_KEYWORDS
-              "\n"
-              "fix press all move/mesh mesh cad linear 0 0 %.17g\n",
-              stl, -cfg->process.press_speed);
+    if (s == 1) th_liggghts_ball_press(f, stl, cfg->process.press_speed);
     if (s == 2) fprintf(f, "unfix press\n");
     fprintf(f, "run %.0f\n", steps[s]);
-    fprintf(f,
-            "dump pairs all local 1 %s/lg-%s-pairs.dump c_springs[1] c_springs[2] c_springs[4] c_springs[5] "
-            "c_springs[6]\ndump_modify pairs format \"%%.17g %%.17g %%.17g %%.17g %%.17g\"\n"
-            "dump pile all custom 1 %s/lg-%s.dump id x y z vx vy vz omegax omegay omegaz radius "
-            "f_history_tube[1] f_history_tube[2] f_history_tube[3] f_history_bottom[1] f_history_bottom[2] "
-            "f_history_bottom[3]\ndump_modify pile sort id format \"%%d %%.17g %%.17g %%.17g %%.17g %%.17g "
-            "%%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g %%.17g\"\n"
-            "run 0\nundump pairs\nundump pile\n",
-            dir, STAGE[s], dir, STAGE[s]);
+    char pile[1100], pairs[1100];
+    snprintf(pile, sizeof pile, "%s/lg-%s.dump", dir, STAGE[s]);
+    snprintf(pairs, sizeof pairs, "%s/lg-%s-pairs.dump", dir, STAGE[s]);
+    th_liggghts_dump_springs(f, pile, pairs);
   }
   fprintf(f, "unfix ball\nunfix cad\nreset_timestep 0\n");
-  if (v0 > 0) fprintf(f, "velocity all set NULL NULL %.17g sum yes units box\n", -v0);
   char jet[1100];
   snprintf(jet, sizeof jet, "%s/lg-jet.dump", dir);
-  th_liggghts_dump_and_run(f, jet, lround(fmax(1.0, round(cfg->process.jet_interval / dt))),
-                           lround(cfg->process.jet_time / dt));
+  th_liggghts_release_and_jet(f, cfg, dt, v0, jet);
   cr_assert_eq(fclose(f), 0);
-}
-
-/* Skips to the line after "ITEM: <item>"; false at the end of the file. */
-static bool skip_to(FILE *f, const char *item) {
-  char line[1024];
-  while (fgets(line, sizeof line, f))
-    if (strncmp(line, "ITEM: ", 6) == 0 && strncmp(line + 6, item, strlen(item)) == 0) return true;
-  return false;
 }
 
 /* LIGGGHTS' pile at the end of stage as init.file CSV and init.history (dir/lg-STAGE.csv and
  * dir/lg-STAGE-history.csv). */
 static void convert(const char *dir, const char *stage) {
-  char path[1100], csv[1100], hist[1100];
-  snprintf(path, sizeof path, "%s/lg-%s.dump", dir, stage);
+  char pile[1100], pairs[1100], csv[1100], hist[1100];
+  snprintf(pile, sizeof pile, "%s/lg-%s.dump", dir, stage);
+  snprintf(pairs, sizeof pairs, "%s/lg-%s-pairs.dump", dir, stage);
   snprintf(csv, sizeof csv, "%s/lg-%s.csv", dir, stage);
   snprintf(hist, sizeof hist, "%s/lg-%s-history.csv", dir, stage);
-  FILE *in = fopen(path, "r"), *g = fopen(csv, "w"), *h = fopen(hist, "w");
-  cr_assert(in && g && h, "%s: no pile from LIGGGHTS", path);
-  cr_assert(skip_to(in, "ATOMS"));
-  static const char *wall[2] = {"tube", "tube_bottom"};
-  for (int i = 0; i < N_GRAINS; i++) {
-    int id;
-    double v[16];
-    cr_assert_eq(fscanf(in, "%d", &id), 1);
-    for (int c = 0; c < 16; c++) cr_assert_eq(fscanf(in, "%lf", &v[c]), 1);
-    cr_assert_eq(id, i + 1, "%s: not sorted by id", path);
-    for (int c = 0; c < 10; c++) fprintf(g, c < 9 ? "%.17g," : "%.17g\n", v[c]);
-    for (int w = 0; w < 2; w++) {
-      const double *s = v + 10 + 3 * w;
-      if (s[0] != 0 || s[1] != 0 || s[2] != 0)
-        fprintf(h, "%d,%s,%.17g,%.17g,%.17g\n", id, wall[w], s[0], s[1], s[2]);
-    }
-  }
-  fclose(in);
-  cr_assert_eq(fclose(g), 0);
-  snprintf(path, sizeof path, "%s/lg-%s-pairs.dump", dir, stage);
-  in = fopen(path, "r");
-  cr_assert_not_null(in, "%s: no springs from LIGGGHTS", path);
-  while (skip_to(in, "NUMBER OF ENTRIES")) {
-    long n;
-    cr_assert_eq(fscanf(in, "%ld", &n), 1);
-    cr_assert(skip_to(in, "ENTRIES"));
-    for (long k = 0; k < n; k++) {
-      double a, b, s[3];
-      cr_assert_eq(fscanf(in, "%lf %lf %lf %lf %lf", &a, &b, &s[0], &s[1], &s[2]), 5);
-      fprintf(h, "%ld,%ld,%.17g,%.17g,%.17g\n", lround(a), lround(b), s[0], s[1], s[2]);
-    }
-  }
-  fclose(in);
-  cr_assert_eq(fclose(h), 0);
+  int pair_rows;
+  lp_convert(pile, pairs, csv, hist, N_GRAINS, &pair_rows);
 }
 
 static void print_row(const char *code, const char *stage, const pile_measure *m) {
@@ -280,16 +229,14 @@ static void one_fill(const js_scene *scene, long seed) {
 TestSuite(preparation, .timeout = 1200);
 
 Test(preparation, one_protocol_stage_by_stage_in_jetsim_and_liggghts) {
-  const char *seeds = getenv("PREPARATION_SEEDS") ? getenv("PREPARATION_SEEDS") : "1";
+  long seeds[64];
+  const int n_seeds = th_seeds("PREPARATION_SEEDS", seeds, 64);
   js_scene scene;
   js_error err = {0};
   cr_assert_eq(js_scene_open(&scene, SCENE, NULL, 0, &err), JS_OK, "%s", err.msg);
-  for (const char *s = seeds; *s;) {
-    char *end;
-    long seed = strtol(s, &end, 10);
-    cr_assert(end != s && seed > 0, "PREPARATION_SEEDS: '%s' is not a list of seeds", seeds);
+  for (int k = 0; k < n_seeds; k++) {
+    const long seed = seeds[k];
     one_fill(&scene, seed);
-    s = *end == ',' ? end + 1 : end;
   }
   js_scene_free(&scene);
 }
